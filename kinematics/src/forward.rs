@@ -1,0 +1,145 @@
+//! Forward kinematics: the frames along the chain, backbone points and the Jacobian of a point
+//! fixed to the tip.
+//!
+//! Every function takes one angle per section (`robot.dof()` of them; extra entries are ignored,
+//! missing ones leave the distal sections out). Validate user input with
+//! [`Robot::check_angles`](crate::Robot::check_angles) first; the functions here do not enforce
+//! limits, so that solvers may probe just past them.
+
+use nalgebra::{Isometry3, Matrix3xX, Point3, Vector3};
+
+use crate::robot::Robot;
+use crate::section::{arc_end_derivative, arc_point, bending_axis, section_pose, start_from_arc_point};
+
+/// The frames of one section in the robot's base frame.
+#[derive(Debug, Clone, Copy)]
+pub struct SectionFrames {
+    /// The section's base (the previous connector's distal face, or the robot base).
+    pub base_from_start: Isometry3<f64>,
+    /// The sheet's distal end, where the connector starts.
+    pub base_from_arc_end: Isometry3<f64>,
+    /// The connector's distal face, the next section's base.
+    pub base_from_end: Isometry3<f64>,
+}
+
+/// The tip frame (distal face of the last connector) in the base frame.
+pub fn base_from_tip(robot: &Robot, angles: &[f64]) -> Isometry3<f64> {
+    let mut base_from_end = Isometry3::identity();
+    for (section, &a) in robot.sections().iter().zip(angles) {
+        base_from_end *= section_pose(section, a).start_from_end;
+    }
+    base_from_end
+}
+
+/// The tool frame in the base frame, or `None` when the robot defines no tool.
+pub fn base_from_tool(robot: &Robot, angles: &[f64]) -> Option<Isometry3<f64>> {
+    robot.tip_from_tool().map(|t| base_from_tip(robot, angles) * t)
+}
+
+/// The frames of every section, base to tip.
+pub fn section_frames(robot: &Robot, angles: &[f64]) -> Vec<SectionFrames> {
+    let mut out = Vec::with_capacity(robot.dof());
+    let mut base_from_start = Isometry3::identity();
+    for (section, &a) in robot.sections().iter().zip(angles) {
+        let pose = section_pose(section, a);
+        let frames = SectionFrames {
+            base_from_start,
+            base_from_arc_end: base_from_start * pose.start_from_arc_end,
+            base_from_end: base_from_start * pose.start_from_end,
+        };
+        base_from_start = frames.base_from_end;
+        out.push(frames);
+    }
+    out
+}
+
+/// Position of the backbone at arc length `s` from the base, counting sheets and connectors;
+/// clamped to [0, straight length].
+pub fn backbone_point(robot: &Robot, angles: &[f64], s: f64) -> Point3<f64> {
+    base_from_backbone(robot, angles, s).translation.vector.into()
+}
+
+/// Frame of the backbone at arc length `s` from the base (z along the backbone's tangent);
+/// clamped to [0, straight length].
+pub fn base_from_backbone(robot: &Robot, angles: &[f64], s: f64) -> Isometry3<f64> {
+    let mut remaining = s.max(0.0);
+    let mut base_from_start = Isometry3::identity();
+    let n = robot.dof().min(angles.len());
+    for (i, (section, &a)) in robot.sections().iter().zip(angles).enumerate() {
+        let pose = section_pose(section, a);
+        if remaining <= section.arc_length {
+            return base_from_start * start_from_arc_point(section, a, remaining);
+        }
+        remaining -= section.arc_length;
+        if remaining <= section.connector || i + 1 == n {
+            let along = remaining.min(section.connector);
+            let mut f = base_from_start * pose.start_from_arc_end;
+            f.translation.vector += f.rotation * Vector3::z() * along;
+            return f;
+        }
+        remaining -= section.connector;
+        base_from_start *= pose.start_from_end;
+    }
+    base_from_start
+}
+
+/// A point fixed to the tip frame with its derivatives with respect to the angles.
+#[derive(Debug, Clone)]
+pub struct PointJacobian {
+    /// The frame `tip_from_point` composed onto the tip, in the base frame.
+    pub base_from_point: Isometry3<f64>,
+    /// ∂position/∂α, 3 × dof (mm/rad).
+    pub position: Matrix3xX<f64>,
+    /// ∂(frame z axis)/∂α, 3 × dof (1/rad).
+    pub axis: Matrix3xX<f64>,
+}
+
+/// Jacobian of the frame `tip_from_point` attached to the tip, from the chain's geometry: a
+/// section's angle moves every distal point by the sheet end's own motion plus a rotation about
+/// the section's bending axis through the sheet end.
+pub fn point_jacobian(robot: &Robot, angles: &[f64], tip_from_point: &Isometry3<f64>) -> PointJacobian {
+    let n = robot.dof().min(angles.len());
+    let frames = section_frames(robot, angles);
+    let base_from_point = frames.last().map_or(Isometry3::identity(), |f| f.base_from_end) * tip_from_point;
+    let p = base_from_point.translation.vector;
+    let u = base_from_point.rotation * Vector3::z();
+    let mut position = Matrix3xX::zeros(n);
+    let mut axis = Matrix3xX::zeros(n);
+    for (j, (section, f)) in robot.sections().iter().zip(&frames).enumerate() {
+        let r = f.base_from_start.rotation;
+        let w = r * bending_axis(section);
+        let e = f.base_from_arc_end.translation.vector;
+        let dp = r * arc_end_derivative(section, angles[j]) + w.cross(&(p - e));
+        position.set_column(j, &dp);
+        axis.set_column(j, &w.cross(&u));
+    }
+    PointJacobian { base_from_point, position, axis }
+}
+
+/// Largest distance any point of the backbone, or of a body rigidly attached to the tip within
+/// `tip_reach` of the tip's origin, can move per radian of each angle: the lever arm of section
+/// j is at most the straight length from its base to the tip plus `tip_reach`.
+///
+/// This is a bound, not an estimate: for a point at chain distance L past a section's base, the
+/// point's path length per radian of that section's angle cannot exceed L (the arc shape moves
+/// points by at most their arc length times the rotation) — see `tests/lever_arm_bound.rs`.
+pub fn lever_arms(robot: &Robot, tip_reach: f64) -> Vec<f64> {
+    let mut arms = vec![0.0; robot.dof()];
+    let mut distal = tip_reach.max(0.0);
+    for (j, s) in robot.sections().iter().enumerate().rev() {
+        distal += s.straight_length();
+        arms[j] = distal;
+    }
+    arms
+}
+
+/// Unit z axis of a frame.
+#[inline]
+pub fn z_axis(frame: &Isometry3<f64>) -> Vector3<f64> {
+    frame.rotation * Vector3::z()
+}
+
+/// Position of the backbone in a section's own frame; exposed for the collision envelope.
+pub fn section_arc_point(robot: &Robot, section: usize, angle: f64, s: f64) -> Option<Vector3<f64>> {
+    robot.sections().get(section).map(|sec| arc_point(sec, angle, s))
+}
