@@ -1,1 +1,3 @@
-pub mod placeholder {}
+//! Collision model, scene geometry, sampling planners, smoothing and time scaling.
+
+pub mod geometry;
