@@ -25,11 +25,7 @@ pub fn cable_length(robot: &Robot, angles: &[f64], cable: usize) -> f64 {
 
 /// Length of each cable of the straight robot (mm).
 pub fn straight_lengths(robot: &Robot) -> Vec<f64> {
-    robot
-        .cables()
-        .iter()
-        .map(|c| robot.sections()[..=c.section].iter().map(|s| s.straight_length()).sum())
-        .collect()
+    robot.cables().iter().map(|c| robot.sections()[..=c.section].iter().map(|s| s.straight_length()).sum()).collect()
 }
 
 /// Lengths of all cables, in the robot's cable order, written into `out` (cleared first).
@@ -154,7 +150,11 @@ pub fn angles_from_lengths(robot: &Robot, lengths: &[f64], tolerance: f64) -> Re
             // Measured minus model: positive means the cable is longer than the shape allows.
             excess: -e,
             tolerance,
-            state: if e < 0.0 { "slack: longer than the shape allows" } else { "over-tight: shorter than the shape allows" },
+            state: if e < 0.0 {
+                "slack: longer than the shape allows"
+            } else {
+                "over-tight: shorter than the shape allows"
+            },
         });
     }
     for (j, (s, &a)) in robot.sections().iter().zip(&angles).enumerate() {

@@ -14,13 +14,16 @@ pub mod error;
 pub mod file_error;
 pub mod file_values;
 pub mod forward;
+pub mod inverse;
 pub mod pose;
 pub mod robot;
 pub mod robot_file;
 pub mod section;
 pub mod small_angle;
+pub mod workspace;
+pub mod workspace_plot;
 
 pub use error::{KinematicsError, ModelError};
 pub use file_error::FileError;
-pub use robot_file::{load_robot, parse_robot};
 pub use robot::{Cable, CableDrive, Robot, Section};
+pub use robot_file::{load_robot, parse_robot};

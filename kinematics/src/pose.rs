@@ -67,7 +67,11 @@ mod tests {
     fn quaternion_is_xyzw() {
         // 90° about z: (x, y, z, w) = (0, 0, sin 45°, cos 45°).
         let s = std::f64::consts::FRAC_1_SQRT_2;
-        let p = PoseFile { position: None, rpy_deg: None, quaternion: Some([Finite(0.0), Finite(0.0), Finite(s), Finite(s)]) };
+        let p = PoseFile {
+            position: None,
+            rpy_deg: None,
+            quaternion: Some([Finite(0.0), Finite(0.0), Finite(s), Finite(s)]),
+        };
         let r = p.to_isometry().unwrap().rotation;
         assert!((r * Vector3::x() - Vector3::y()).norm() < 1e-12);
     }

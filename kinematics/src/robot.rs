@@ -103,11 +103,9 @@ impl Robot {
             if !(s.limit.is_finite() && s.limit > 0.0 && s.limit < fold.min(std::f64::consts::PI)) {
                 return Err(bad("limit must be between 0° and 180° (exclusive)"));
             }
-            for (v, n) in [
-                (s.sheet_thickness, "sheet_thickness"),
-                (s.sheet_width, "sheet_width"),
-                (s.body_radius, "body_radius"),
-            ] {
+            for (v, n) in
+                [(s.sheet_thickness, "sheet_thickness"), (s.sheet_width, "sheet_width"), (s.body_radius, "body_radius")]
+            {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(bad(&format!("{n} must be a positive number of mm")));
                 }
@@ -122,7 +120,7 @@ impl Robot {
                     sections.len()
                 )));
             }
-            if !(c.radius.is_finite() && c.radius >= 0.0) || !c.angle.is_finite() {
+            if !(c.radius.is_finite() && c.radius >= 0.0 && c.angle.is_finite()) {
                 return Err(bad("radius must be ≥ 0 mm and angle finite".into()));
             }
             if cables[..i].iter().any(|o| o.name == c.name) {
@@ -137,22 +135,17 @@ impl Robot {
         for (i, s) in sections.iter().enumerate() {
             // Each section needs a cable ending on it whose offset is not zero, else its angle
             // is neither controllable nor observable from the cable lengths.
-            let drives = cables
-                .iter()
-                .filter(|c| c.section == i)
-                .any(|c| (c.radius * (c.angle - s.plane).cos()).abs() > 1e-6);
+            let drives =
+                cables.iter().filter(|c| c.section == i).any(|c| (c.radius * (c.angle - s.plane).cos()).abs() > 1e-6);
             if !drives {
                 return Err(ModelError::Section {
                     index: i + 1,
-                    what: "no cable ends on this section off its neutral plane, so nothing bends it"
-                        .into(),
+                    what: "no cable ends on this section off its neutral plane, so nothing bends it".into(),
                 });
             }
         }
-        let offsets = cables
-            .iter()
-            .flat_map(|c| sections.iter().map(move |s| c.radius * (c.angle - s.plane).cos()))
-            .collect();
+        let offsets =
+            cables.iter().flat_map(|c| sections.iter().map(move |s| c.radius * (c.angle - s.plane).cos())).collect();
         Ok(Self { name: name.into(), sections, cables, tip_from_tool, offsets })
     }
 

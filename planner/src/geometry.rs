@@ -8,16 +8,31 @@ use nalgebra::{Isometry3, Point3, Vector3};
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// Axis-aligned box centred on the origin.
-    Cuboid { half_extents: Vector3<f64> },
-    Ball { radius: f64 },
+    Cuboid {
+        half_extents: Vector3<f64>,
+    },
+    Ball {
+        radius: f64,
+    },
     /// Cylinder along z, centred on the origin.
-    Cylinder { radius: f64, half_height: f64 },
+    Cylinder {
+        radius: f64,
+        half_height: f64,
+    },
     /// Capsule along z, centred on the origin: segment from −half_length to +half_length.
-    Capsule { radius: f64, half_length: f64 },
+    Capsule {
+        radius: f64,
+        half_length: f64,
+    },
     /// Convex hull of the points.
-    ConvexHull { points: Vec<Point3<f64>> },
+    ConvexHull {
+        points: Vec<Point3<f64>>,
+    },
     /// A closed triangle mesh, treated as the solid it encloses.
-    TriMesh { vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]> },
+    TriMesh {
+        vertices: Vec<Point3<f64>>,
+        triangles: Vec<[u32; 3]>,
+    },
 }
 
 /// One solid of the scene. `group` names the obstacle or head region it belongs to (several

@@ -1,0 +1,1 @@
+//! Inverse kinematics: tool or tip position targets, optionally with an axis cone.

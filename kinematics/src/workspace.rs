@@ -1,0 +1,1 @@
+//! Workspace analysis: exact reachable bounds of the tip and cable-length ranges.

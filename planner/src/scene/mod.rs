@@ -1,0 +1,1 @@
+//! Scene files: the YAML format, its loader and the parametric head model.
