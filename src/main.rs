@@ -1,1 +1,44 @@
-fn main() {}
+//! `swabplan`: the command-line program of the swab-procedure planner.
+//!
+//! Exit status, for every command: 0 success, 2 invalid input or usage, 3 no solution,
+//! 1 anything else; the error is one line on stderr. Every JSON object printed carries
+//! `"schema_version"`.
+
+mod commands;
+mod exit;
+mod input;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "swabplan", version, about = "Task-level motion planner for the cruciform continuum robot")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Forward kinematics: tip, tool, section ends and cable lengths of a configuration.
+    Fk(commands::fk::Args),
+    /// Angles from measured absolute cable lengths (the inverse cable map).
+    Cables(commands::cables::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return exit::usage(e),
+    };
+    let result = match cli.command {
+        Command::Fk(args) => commands::fk::run(&args),
+        Command::Cables(args) => commands::cables::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => exit::report(&e),
+    }
+}

@@ -35,6 +35,15 @@ impl FileError {
     pub fn new(file: impl Into<PathBuf>, path: impl Into<String>, message: impl Into<String>) -> Self {
         Self { file: file.into(), location: None, path: path.into(), message: message.into() }
     }
+
+    /// Fills in the line and column of the error's field from the file's text, for checks made
+    /// after parsing (a cable naming a section that does not exist, say).
+    pub fn located_in(mut self, text: &str) -> Self {
+        if self.location.is_none() {
+            self.location = crate::yaml_locate::locate(text, &self.path);
+        }
+        self
+    }
 }
 
 /// Parses YAML text into `T`, turning any failure into a located [`FileError`] naming `file`.
@@ -42,28 +51,47 @@ pub fn parse_yaml<T: DeserializeOwned>(text: &str, file: &Path) -> Result<T, Fil
     let de = serde_yaml::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
-        let inner = e.into_inner();
-        let location = inner.location().map(|l| (l.line(), l.column()));
-        let mut message = inner.to_string();
-        // serde_yaml appends its own " at line L column C" and path prefix; keep the bare text.
-        if let Some(i) = message.find(" at line ") {
-            message.truncate(i);
-        }
         let path = if path == "." { String::new() } else { path };
-        if !path.is_empty() {
-            if let Some(rest) = message.strip_prefix(&format!("{path}: ")) {
-                message = rest.to_string();
-            }
-        }
-        FileError { file: file.to_path_buf(), location, path, message }
+        let inner = e.into_inner();
+        // The field's own position when it can be found, else wherever serde_yaml stopped.
+        let message = bare_message(&inner.to_string());
+        let found = if message.starts_with("unknown field") {
+            crate::yaml_locate::locate_key(text, &path)
+        } else {
+            crate::yaml_locate::locate(text, &path)
+        };
+        let location = found.or(inner.location().map(|l| (l.line(), l.column())));
+        FileError { file: file.to_path_buf(), location, message, path }
     })
 }
 
-/// Reads and parses a YAML file.
-pub fn load_yaml<T: DeserializeOwned>(file: &Path) -> Result<T, FileError> {
+/// serde_yaml's message without its own position suffix and path prefix, which `FileError`
+/// prints in its fixed format instead.
+fn bare_message(message: &str) -> String {
+    let mut m = message;
+    if let Some(i) = m.find(" at line ") {
+        m = &m[..i];
+    }
+    if let Some((head, rest)) = m.split_once(": ") {
+        let is_path = !head.is_empty()
+            && head.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']' | '-'));
+        if is_path {
+            m = rest;
+        }
+    }
+    m.to_string()
+}
+
+/// Reads a file as UTF-8 text.
+pub fn read_text(file: &Path) -> Result<String, FileError> {
     let bytes = std::fs::read(file).map_err(|e| FileError::new(file, "", format!("cannot read the file: {e}")))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         FileError::new(file, "", format!("the file is not UTF-8 text (byte {})", e.utf8_error().valid_up_to()))
     })?;
-    parse_yaml(&text, file)
+    Ok(text)
+}
+
+/// Reads and parses a YAML file.
+pub fn load_yaml<T: DeserializeOwned>(file: &Path) -> Result<T, FileError> {
+    parse_yaml(&read_text(file)?, file)
 }

@@ -116,19 +116,26 @@ pub fn point_jacobian(robot: &Robot, angles: &[f64], tip_from_point: &Isometry3<
     PointJacobian { base_from_point, position, axis }
 }
 
-/// Largest distance any point of the backbone, or of a body rigidly attached to the tip within
-/// `tip_reach` of the tip's origin, can move per radian of each angle: the lever arm of section
-/// j is at most the straight length from its base to the tip plus `tip_reach`.
+/// For each angle, a bound on how fast (mm per radian) any point of the robot can move: points of
+/// the body within `body radius` of the backbone, and points of anything rigidly attached to the
+/// tip within `tip_reach` of the tip's origin (tool, held swab).
 ///
-/// This is a bound, not an estimate: for a point at chain distance L past a section's base, the
-/// point's path length per radian of that section's angle cannot exceed L (the arc shape moves
-/// points by at most their arc length times the rotation) — see `tests/lever_arm_bound.rs`.
+/// Proof sketch for section j (arc length S, connector d). The sheet's end is
+/// `a(α) = ∫₀^S (sin(αt/S), 0, cos(αt/S)) dt` (rotated by φ), so `|a'(α)| ≤ ∫₀^S t/S dt = S/2`.
+/// A point distal to the sheet moves by `a'(α) + ω × (p − e)` with |ω| = 1 and `e` the sheet's end,
+/// and |p − e| is at most the backbone length from `e` to the tip (a chord is never longer than its
+/// arc) plus the point's distance from the backbone (≤ body radius) or from the tip (≤ tip_reach).
+/// A point on the sheet itself at arc length s moves by at most s²/(2S) + radius ≤ S/2 + radius.
+/// Hence `arm_j = S_j/2 + d_j + Σ_{k>j} (S_k + d_k) + max(tip_reach, body radius)`; along a
+/// straight-line motion in angle space any point moves at most `Σ_j arm_j |Δα_j|`.
+/// `tests/lever_arm_bound.rs` checks the bound against finite differences.
 pub fn lever_arms(robot: &Robot, tip_reach: f64) -> Vec<f64> {
+    let offset = tip_reach.max(robot.max_body_radius());
     let mut arms = vec![0.0; robot.dof()];
-    let mut distal = tip_reach.max(0.0);
+    let mut distal = 0.0;
     for (j, s) in robot.sections().iter().enumerate().rev() {
+        arms[j] = 0.5 * s.arc_length + s.connector + distal + offset;
         distal += s.straight_length();
-        arms[j] = distal;
     }
     arms
 }

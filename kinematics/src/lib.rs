@@ -22,6 +22,7 @@ pub mod section;
 pub mod small_angle;
 pub mod workspace;
 pub mod workspace_plot;
+pub mod yaml_locate;
 
 pub use error::{KinematicsError, ModelError};
 pub use file_error::FileError;

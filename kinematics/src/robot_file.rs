@@ -31,7 +31,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::file_error::{load_yaml, parse_yaml, FileError};
+use crate::file_error::{parse_yaml, read_text, FileError};
 use crate::file_values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive};
 use crate::pose::PoseFile;
 use crate::robot::{Cable, CableDrive, Robot, Section};
@@ -148,10 +148,10 @@ impl RobotFile {
 
 /// Parses a robot description from YAML text; `file` names it in errors.
 pub fn parse_robot(text: &str, file: &Path) -> Result<Robot, FileError> {
-    parse_yaml::<RobotFile>(text, file)?.into_robot(file)
+    parse_yaml::<RobotFile>(text, file)?.into_robot(file).map_err(|e| e.located_in(text))
 }
 
 /// Reads a robot description file.
 pub fn load_robot(file: &Path) -> Result<Robot, FileError> {
-    load_yaml::<RobotFile>(file)?.into_robot(file)
+    parse_robot(&read_text(file)?, file)
 }

@@ -1,0 +1,14 @@
+//! One module per command.
+
+pub mod cables;
+pub mod fk;
+
+use std::path::Path;
+
+use anyhow::Result;
+use kinematics::Robot;
+
+/// Loads the robot file named by `--robot`.
+pub fn load_robot(path: &Path) -> Result<Robot> {
+    Ok(kinematics::load_robot(path)?)
+}

@@ -1,0 +1,50 @@
+//! Parsing of numbers given on the command line and on standard input.
+
+use anyhow::Result;
+
+use crate::exit::InvalidInput;
+
+/// Parses `a,b,c` into numbers; `what` names the option in the error.
+pub fn numbers(text: &str, what: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .map(|p| {
+            let p = p.trim();
+            p.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| InvalidInput(format!("{what}: `{p}` is not a finite number")).into())
+        })
+        .collect()
+}
+
+/// Parses exactly `n` comma-separated numbers.
+pub fn fixed<const N: usize>(text: &str, what: &str) -> Result<[f64; N]> {
+    let v = numbers(text, what)?;
+    <[f64; N]>::try_from(v.as_slice())
+        .map_err(|_| InvalidInput(format!("{what}: expected {N} comma-separated numbers, got {}", v.len())).into())
+}
+
+/// Angles from the command line, converted from degrees when `deg` is set.
+pub fn angles(text: &str, deg: bool, what: &str) -> Result<Vec<f64>> {
+    let v = numbers(text, what)?;
+    Ok(if deg { v.into_iter().map(f64::to_radians).collect() } else { v })
+}
+
+/// Runs `each` on every non-blank line of standard input, naming the line number in errors.
+pub fn for_each_stdin_line(mut each: impl FnMut(&str) -> Result<()>) -> Result<()> {
+    use std::io::BufRead;
+    for (i, line) in std::io::stdin().lock().lines().enumerate() {
+        let line = line.map_err(|e| InvalidInput(format!("standard input line {}: {e}", i + 1)))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        each(line.trim()).map_err(|e| {
+            let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
+            match crate::exit::status(&e) {
+                crate::exit::INVALID => anyhow::Error::new(InvalidInput(format!("standard input line {}: {msg}", i + 1))),
+                _ => e.context(format!("standard input line {}", i + 1)),
+            }
+        })?;
+    }
+    Ok(())
+}

@@ -1,0 +1,35 @@
+//! JSON output: one object per line, each with `schema_version` first.
+
+use serde::Serialize;
+
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Wraps a payload so that `schema_version` leads the printed object.
+#[derive(Serialize)]
+struct Versioned<'a, T: Serialize> {
+    schema_version: u32,
+    #[serde(flatten)]
+    payload: &'a T,
+}
+
+/// Prints `payload` as one line of JSON with `schema_version`.
+pub fn print_json<T: Serialize>(payload: &T) -> anyhow::Result<()> {
+    let line = serde_json::to_string(&Versioned { schema_version: SCHEMA_VERSION, payload })?;
+    println!("{line}");
+    Ok(())
+}
+
+/// A frame's origin and z axis, as the commands print it.
+#[derive(Serialize)]
+pub struct FrameJson {
+    pub position: [f64; 3],
+    pub axis: [f64; 3],
+}
+
+impl From<&nalgebra::Isometry3<f64>> for FrameJson {
+    fn from(f: &nalgebra::Isometry3<f64>) -> Self {
+        let p = f.translation.vector;
+        let z = f.rotation * nalgebra::Vector3::z();
+        Self { position: [p.x, p.y, p.z], axis: [z.x, z.y, z.z] }
+    }
+}
