@@ -10,6 +10,7 @@ use nalgebra::DMatrix;
 use crate::error::KinematicsError;
 use crate::robot::Robot;
 use crate::section::{cable_span_derivative, cable_span_length};
+use crate::small_angle::sinc;
 
 /// Length of cable `cable` (index into `robot.cables()`) at `angles` (mm).
 #[inline]
@@ -30,8 +31,31 @@ pub fn straight_lengths(robot: &Robot) -> Vec<f64> {
 
 /// Lengths of all cables, in the robot's cable order, written into `out` (cleared first).
 pub fn cable_lengths_into(robot: &Robot, angles: &[f64], out: &mut Vec<f64>) {
+    // Each section's chord factor sinc(α/2N) is shared by every cable passing it: compute it
+    // once per section, then each cable is a sum of products.
+    const STACK: usize = 16;
+    let n = robot.dof().min(angles.len());
+    let mut stack = [0.0; STACK];
+    let mut heap = Vec::new();
+    let factors: &mut [f64] = if n <= STACK {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, 0.0);
+        &mut heap
+    };
+    for ((f, s), &a) in factors.iter_mut().zip(robot.sections()).zip(angles) {
+        *f = sinc(a / (2.0 * f64::from(s.spans)));
+    }
     out.clear();
-    out.extend((0..robot.cables().len()).map(|c| cable_length(robot, angles, c)));
+    out.extend(robot.cables().iter().enumerate().map(|(c, cable)| {
+        let last = cable.section.min(n.saturating_sub(1));
+        let mut total = 0.0;
+        for j in 0..=last {
+            let s = &robot.sections()[j];
+            total += (s.arc_length - robot.offset(c, j) * angles[j]) * factors[j] + s.connector;
+        }
+        total
+    }));
 }
 
 /// Lengths of all cables, in the robot's cable order (mm).

@@ -9,7 +9,9 @@
 use nalgebra::{Isometry3, Matrix3xX, Point3, Vector3};
 
 use crate::robot::Robot;
-use crate::section::{arc_end_derivative, arc_point, bending_axis, section_pose, start_from_arc_point};
+use crate::section::{
+    arc_end_derivative, arc_point, bending_axis, section_pose, section_pose_with, start_from_arc_point,
+};
 
 /// The frames of one section in the robot's base frame.
 #[derive(Debug, Clone, Copy)]
@@ -25,8 +27,8 @@ pub struct SectionFrames {
 /// The tip frame (distal face of the last connector) in the base frame.
 pub fn base_from_tip(robot: &Robot, angles: &[f64]) -> Isometry3<f64> {
     let mut base_from_end = Isometry3::identity();
-    for (section, &a) in robot.sections().iter().zip(angles) {
-        base_from_end *= section_pose(section, a).start_from_end;
+    for (j, (section, &a)) in robot.sections().iter().zip(angles).enumerate() {
+        base_from_end *= section_pose_with(section, robot.plane_sin_cos(j), a).start_from_end;
     }
     base_from_end
 }
@@ -40,8 +42,8 @@ pub fn base_from_tool(robot: &Robot, angles: &[f64]) -> Option<Isometry3<f64>> {
 pub fn section_frames(robot: &Robot, angles: &[f64]) -> Vec<SectionFrames> {
     let mut out = Vec::with_capacity(robot.dof());
     let mut base_from_start = Isometry3::identity();
-    for (section, &a) in robot.sections().iter().zip(angles) {
-        let pose = section_pose(section, a);
+    for (j, (section, &a)) in robot.sections().iter().zip(angles).enumerate() {
+        let pose = section_pose_with(section, robot.plane_sin_cos(j), a);
         let frames = SectionFrames {
             base_from_start,
             base_from_arc_end: base_from_start * pose.start_from_arc_end,

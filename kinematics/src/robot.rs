@@ -71,6 +71,8 @@ pub struct Robot {
     /// δ = r cos(θ − φ) of every (cable, section) pair, row-major by cable: the cable's offset
     /// toward the section's bending direction.
     offsets: Vec<f64>,
+    /// (sin φ, cos φ) of every section, so forward kinematics needs no trigonometry of φ.
+    plane_trig: Vec<(f64, f64)>,
 }
 
 impl Robot {
@@ -146,7 +148,8 @@ impl Robot {
         }
         let offsets =
             cables.iter().flat_map(|c| sections.iter().map(move |s| c.radius * (c.angle - s.plane).cos())).collect();
-        Ok(Self { name: name.into(), sections, cables, tip_from_tool, offsets })
+        let plane_trig = sections.iter().map(|s| s.plane.sin_cos()).collect();
+        Ok(Self { name: name.into(), sections, cables, tip_from_tool, offsets, plane_trig })
     }
 
     pub fn sections(&self) -> &[Section] {
@@ -171,6 +174,12 @@ impl Robot {
     #[inline]
     pub fn offset(&self, cable: usize, section: usize) -> f64 {
         self.offsets[cable * self.sections.len() + section]
+    }
+
+    /// (sin φ, cos φ) of section `section`'s bending plane.
+    #[inline]
+    pub fn plane_sin_cos(&self, section: usize) -> (f64, f64) {
+        self.plane_trig[section]
     }
 
     /// Length of the straight robot, base to tip (mm).

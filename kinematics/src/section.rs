@@ -60,10 +60,25 @@ pub fn start_from_arc_point(section: &Section, angle: f64, s: f64) -> Isometry3<
 /// The pose of a section at bending angle `angle` (rad).
 #[inline]
 pub fn section_pose(section: &Section, angle: f64) -> SectionPose {
-    let rot = arc_rotation(section, angle);
-    let arc_end = arc_point(section, angle, section.arc_length);
-    let axis = rot * Vector3::z();
-    let end = arc_end + axis * section.connector;
+    section_pose_with(section, section.plane.sin_cos(), angle)
+}
+
+/// [`section_pose`] with the plane's (sin φ, cos φ) given, as the robot caches them.
+#[inline]
+pub fn section_pose_with(section: &Section, (sp, cp): (f64, f64), angle: f64) -> SectionPose {
+    // One sin_cos of α/2 and one of φ give everything: sin α = 2 sh ch, cos α = 1 − 2 sh²,
+    // sinc α = ch · sinc(α/2), (1 − cos α)/α = (α/2) sinc²(α/2).
+    let half = 0.5 * angle;
+    let (sh, ch) = half.sin_cos();
+    let h = if half.abs() < 1e-3 { sinc(half) } else { sh / half };
+    let s = section.arc_length;
+    let radial = s * half * h * h;
+    let along = s * ch * h;
+    let (sa, ca) = (2.0 * sh * ch, 1.0 - 2.0 * sh * sh);
+    let rot = UnitQuaternion::new_unchecked(Quaternion::new(ch, -sp * sh, cp * sh, 0.0));
+    let arc_end = Vector3::new(radial * cp, radial * sp, along);
+    let d = section.connector;
+    let end = arc_end + Vector3::new(sa * cp * d, sa * sp * d, ca * d);
     SectionPose {
         start_from_arc_end: Isometry3::from_parts(Translation3::from(arc_end), rot),
         start_from_end: Isometry3::from_parts(Translation3::from(end), rot),
@@ -110,6 +125,20 @@ mod tests {
             sheet_thickness: 0.3,
             sheet_width: 10.0,
             body_radius: 21.0,
+        }
+    }
+
+    #[test]
+    fn pose_agrees_with_the_arc_point_and_rotation_forms() {
+        // section_pose uses half-angle identities; arc_point/start_from_arc_point do not.
+        for &a in &[-1.48, -0.3, -2e-4, 0.0, 7e-4, 0.9, 1.48] {
+            let s = section(30.0, 1);
+            let p = section_pose(&s, a);
+            let f = start_from_arc_point(&s, a, s.arc_length);
+            assert!((p.start_from_arc_end.translation.vector - f.translation.vector).norm() < 1e-12);
+            assert!(p.start_from_arc_end.rotation.angle_to(&f.rotation) < 1e-12);
+            let z = f.rotation * Vector3::z();
+            assert!((p.start_from_end.translation.vector - (f.translation.vector + z * s.connector)).norm() < 1e-12);
         }
     }
 
