@@ -2,4 +2,8 @@
 
 pub mod collision;
 pub mod geometry;
+pub mod sampling;
 pub mod scene;
+pub mod smoothing;
+pub mod space;
+pub mod timing;

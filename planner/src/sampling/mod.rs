@@ -1,0 +1,1 @@
+//! Sampling-based planners over the planning space: RRT-Connect, an asymptotically optimal RRT*, and a lazy PRM.

@@ -1,0 +1,1 @@
+//! Path post-processing: bounded shortcutting and QP smoothing inside certified-free convex regions.
