@@ -26,6 +26,8 @@ enum Command {
     Fk(commands::fk::Args),
     /// Angles from measured absolute cable lengths (the inverse cable map).
     Cables(commands::cables::Args),
+    /// Exact reachable bounds of the tip and cable-length ranges over the angle limits.
+    Workspace(commands::workspace::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Fk(args) => commands::fk::run(&args),
         Command::Cables(args) => commands::cables::run(&args),
+        Command::Workspace(args) => commands::workspace::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

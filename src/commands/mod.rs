@@ -2,6 +2,7 @@
 
 pub mod cables;
 pub mod fk;
+pub mod workspace;
 
 use std::path::Path;
 

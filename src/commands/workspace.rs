@@ -1,0 +1,69 @@
+//! `swabplan workspace`: exact reachable bounds of the tip and the cable-length ranges, with an
+//! optional point cloud and plot.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use kinematics::workspace;
+use serde::Serialize;
+use serde_json::{Map, Value};
+
+use crate::output::print_json;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Robot description file (YAML).
+    #[arg(long)]
+    robot: PathBuf,
+    /// Write a grid of reachable tip positions as CSV (x,y,z,alpha1..alphaN).
+    #[arg(long)]
+    points: Option<PathBuf>,
+    /// Write an SVG plot of the point cloud (x-z, y-z, x-y views) with the bounds.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Grid angles per section for the point cloud (default: about 20,000 points in all).
+    #[arg(long)]
+    per_axis: Option<usize>,
+}
+
+#[derive(Serialize)]
+struct WorkspaceJson {
+    x: [f64; 2],
+    y: [f64; 2],
+    z: [f64; 2],
+    cables: Map<String, Value>,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let robot = super::load_robot(&args.robot)?;
+    let bounds = workspace::tip_bounds(&robot);
+    if args.points.is_some() || args.plot.is_some() {
+        let per_axis = args.per_axis.unwrap_or_else(|| default_per_axis(robot.dof()));
+        let points = workspace::sample_points(&robot, per_axis)?;
+        if let Some(path) = &args.points {
+            make_parent(path)?;
+            workspace::write_points_csv(path, &points)?;
+        }
+        if let Some(path) = &args.plot {
+            make_parent(path)?;
+            kinematics::workspace_plot::write_svg(path, &points, &bounds)?;
+        }
+    }
+    let cables = bounds.cables.iter().map(|c| (c.name.clone(), serde_json::json!(c.range))).collect();
+    print_json(&WorkspaceJson { x: bounds.x, y: bounds.y, z: bounds.z, cables })
+}
+
+/// Angles per section that give about 20,000 grid points (at least 3, limits included).
+fn default_per_axis(dof: usize) -> usize {
+    let per = 20_000f64.powf(1.0 / dof.max(1) as f64).round() as usize;
+    per.clamp(3, 201)
+}
+
+fn make_parent(path: &Path) -> Result<()> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => {
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))
+        }
+        _ => Ok(()),
+    }
+}
