@@ -144,3 +144,29 @@ fn cables_round_trip_and_inconsistent_lengths() {
     let out = swabplan(&["cables", "--robot", UNIT, "--lengths", "60,60,124"], None);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn workspace_prints_bounds_and_writes_the_files() {
+    let dir = std::env::temp_dir().join(format!("swabplan-ws-{}", std::process::id()));
+    let csv = dir.join("sub/points.csv");
+    let svg = dir.join("plot.svg");
+    let out = swabplan(
+        &["workspace", "--robot", UNIT, "--points", csv.to_str().unwrap(), "--plot", svg.to_str().unwrap()],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = &json_lines(&out)[0];
+    assert_eq!(v["schema_version"], 1);
+    // Eq. (13): the straight unit is the highest tip; eq. (44) at 85° the widest y.
+    assert!((v["z"][1].as_f64().unwrap() - 124.0).abs() < 1e-9);
+    let a = 85f64.to_radians();
+    let y = 50.0 / a * (1.0 - a.cos()) + 14.0 * a.sin();
+    assert!((v["y"][1].as_f64().unwrap() - y).abs() < 1e-9);
+    assert_eq!(v["cables"].as_object().unwrap().keys().collect::<Vec<_>>(), ["l1", "l2", "l3", "l4"]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("x,y,z,alpha1,alpha2\n"));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    // No temporary file is left beside the outputs.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().contains("tmp")).collect();
+    assert!(leftovers.is_empty());
+}
