@@ -41,6 +41,13 @@ pub fn status(error: &anyhow::Error) -> u8 {
 
 /// Prints `swabplan: <cause>: <cause>...` on one line and returns the exit status.
 pub fn report(error: &anyhow::Error) -> ExitCode {
+    // The reader went away (`swabplan ... | head`): nothing to tell anyone.
+    let broken_pipe = error
+        .chain()
+        .any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe));
+    if broken_pipe {
+        return ExitCode::from(1);
+    }
     let line = error.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
     eprintln!("swabplan: {}", line.replace('\n', " "));
     ExitCode::from(status(error))
@@ -49,8 +56,11 @@ pub fn report(error: &anyhow::Error) -> ExitCode {
 /// A usage error from the argument parser: help and version go to stdout with status 0.
 pub fn usage(e: clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
-    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
-        print!("{e}");
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = crate::output::print_line(e.to_string().trim_end());
         return ExitCode::SUCCESS;
     }
     // clap's message spans several lines before its usage block; keep it on one line.

@@ -41,7 +41,9 @@ pub fn for_each_stdin_line(mut each: impl FnMut(&str) -> Result<()>) -> Result<(
         each(line.trim()).map_err(|e| {
             let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
             match crate::exit::status(&e) {
-                crate::exit::INVALID => anyhow::Error::new(InvalidInput(format!("standard input line {}: {msg}", i + 1))),
+                crate::exit::INVALID => {
+                    anyhow::Error::new(InvalidInput(format!("standard input line {}: {msg}", i + 1)))
+                }
                 _ => e.context(format!("standard input line {}", i + 1)),
             }
         })?;

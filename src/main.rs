@@ -26,6 +26,10 @@ enum Command {
     Fk(commands::fk::Args),
     /// Angles from measured absolute cable lengths (the inverse cable map).
     Cables(commands::cables::Args),
+    /// Inverse kinematics: angles that reach a tip or tool position (and axis cone).
+    Ik(commands::ik::Args),
+    /// Print the JSON Schema of scene files.
+    Schema(commands::schema::Args),
     /// Exact reachable bounds of the tip and cable-length ranges over the angle limits.
     Workspace(commands::workspace::Args),
 }
@@ -39,6 +43,8 @@ fn main() -> ExitCode {
         Command::Fk(args) => commands::fk::run(&args),
         Command::Cables(args) => commands::cables::run(&args),
         Command::Workspace(args) => commands::workspace::run(&args),
+        Command::Schema(args) => commands::schema::run(&args),
+        Command::Ik(args) => commands::ik::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,7 +15,15 @@ struct Versioned<'a, T: Serialize> {
 /// Prints `payload` as one line of JSON with `schema_version`.
 pub fn print_json<T: Serialize>(payload: &T) -> anyhow::Result<()> {
     let line = serde_json::to_string(&Versioned { schema_version: SCHEMA_VERSION, payload })?;
-    println!("{line}");
+    print_line(&line)
+}
+
+/// Writes one line to stdout; a closed pipe is an error, not a panic as with `println!`.
+pub fn print_line(line: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{line}")?;
+    out.flush()?;
     Ok(())
 }
 

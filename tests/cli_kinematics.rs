@@ -167,6 +167,49 @@ fn workspace_prints_bounds_and_writes_the_files() {
     assert!(text.starts_with("x,y,z,alpha1,alpha2\n"));
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
     // No temporary file is left beside the outputs.
-    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().contains("tmp")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("tmp"))
+        .collect();
     assert!(leftovers.is_empty());
+}
+
+#[test]
+fn ik_reaches_a_forward_kinematics_target_and_reports_unreachable_ones() {
+    // A tool pose by fk, then ik back to it with its axis inside a 5° cone.
+    let fk = swabplan(&["fk", "--robot", ROBOT, "--angles", "0.3,-0.5,0.8,0.2"], None);
+    let v = &json_lines(&fk)[0];
+    let p: Vec<String> = (0..3).map(|k| v["tool"]["position"][k].as_f64().unwrap().to_string()).collect();
+    let u: Vec<String> = (0..3).map(|k| v["tool"]["axis"][k].as_f64().unwrap().to_string()).collect();
+    let out = swabplan(
+        &["ik", "--robot", ROBOT, "--tool", "--target", &p.join(","), "--axis", &u.join(","), "--axis-tol-deg", "5"],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = &json_lines(&out)[0];
+    assert_eq!(s["schema_version"], 1);
+    assert!(s["position_error"].as_f64().unwrap() <= 1e-6);
+    assert!(s["axis_error_deg"].as_f64().unwrap() <= 5.0 + 1e-6);
+    // Check the answer with fk, independently of ik's own report.
+    let angles: Vec<String> = s["angles"].as_array().unwrap().iter().map(|a| a.as_f64().unwrap().to_string()).collect();
+    let back = &json_lines(&swabplan(&["fk", "--robot", ROBOT, "--angles", &angles.join(",")], None))[0];
+    for k in 0..3 {
+        let d = back["tool"]["position"][k].as_f64().unwrap() - v["tool"]["position"][k].as_f64().unwrap();
+        assert!(d.abs() < 1e-6);
+    }
+    // Position only: axis_error_deg is null.
+    let out = swabplan(&["ik", "--robot", ROBOT, "--target", "-40,20,200"], None);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(json_lines(&out)[0]["axis_error_deg"].is_null());
+    // Far beyond the 248 mm straight tip: unreachable, exit 3, and the distance is at least
+    // 1000 − 248 mm.
+    let out = swabplan(&["ik", "--robot", ROBOT, "--target", "0,0,1000"], None);
+    assert_eq!(out.status.code(), Some(3));
+    let err = one_line_error(&out);
+    assert!(err.contains("unreachable") && err.contains("752.0000 mm"), "{err}");
+    // No tool on the series unit; a malformed target.
+    assert_eq!(swabplan(&["ik", "--robot", UNIT, "--tool", "--target", "0,0,100"], None).status.code(), Some(2));
+    assert_eq!(swabplan(&["ik", "--robot", ROBOT, "--target", "0,0"], None).status.code(), Some(2));
+    assert_eq!(swabplan(&["ik", "--robot", ROBOT, "--target", "0,0,100", "--axis", "0,0,1"], None).status.code(), Some(2));
 }

@@ -42,4 +42,6 @@ pub enum KinematicsError {
     Unreachable { what: String, distance: f64, best_angles: Vec<f64> },
     #[error("invalid target: {0}")]
     InvalidTarget(String),
+    #[error("invalid solver options: {0}")]
+    InvalidOptions(String),
 }

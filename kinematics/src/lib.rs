@@ -12,6 +12,7 @@
 pub mod cable_map;
 pub mod error;
 pub mod file_error;
+mod file_schema;
 pub mod file_values;
 pub mod forward;
 pub mod inverse;

@@ -8,7 +8,7 @@ use crate::file_values::{Finite, Vec3};
 /// A rigid pose in a file: `position: [x, y, z]` (mm) and at most one of
 /// `rpy_deg: [roll, pitch, yaw]` (R = Rz(yaw) · Ry(pitch) · Rx(roll)) or
 /// `quaternion: [x, y, z, w]` (normalised when read; it must be within 1e-3 of unit length).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PoseFile {
     #[serde(default)]

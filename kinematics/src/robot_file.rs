@@ -36,7 +36,7 @@ use crate::file_values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive};
 use crate::pose::PoseFile;
 use crate::robot::{Cable, CableDrive, Robot, Section};
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RobotFile {
     #[serde(default)]
@@ -49,7 +49,7 @@ pub struct RobotFile {
     pub tip_from_tool: Option<PoseFile>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SectionFile {
     pub arc_length: Positive,
@@ -67,7 +67,7 @@ fn one_span() -> AtLeastOne {
     AtLeastOne(1)
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CableFile {
     pub name: String,
@@ -78,7 +78,7 @@ pub struct CableFile {
     pub drive: Option<DriveFile>,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DriveFile {
     pub max_speed: Positive,

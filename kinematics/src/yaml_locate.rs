@@ -8,8 +8,14 @@ use saphyr_parser::{Event, Parser};
 
 enum Frame {
     /// A mapping at `path`; `key` is the key whose value comes next, `None` while a key is due.
-    Map { path: String, key: Option<String> },
-    Seq { path: String, index: usize },
+    Map {
+        path: String,
+        key: Option<String>,
+    },
+    Seq {
+        path: String,
+        index: usize,
+    },
     /// A collection used as a mapping key: skipped, it has no field path.
     Key,
 }

@@ -113,17 +113,24 @@ fn lengths_asking_beyond_the_limit_are_named_so() {
     // Consistent lengths of a 95° bend of section 1: geometrically fine, but past the 85° limit.
     let unlimited = kinematics::Robot::new(
         "wide",
-        robot.sections().iter().cloned().map(|mut s| {
-            s.limit = 120f64.to_radians();
-            s
-        }).collect(),
+        robot
+            .sections()
+            .iter()
+            .cloned()
+            .map(|mut s| {
+                s.limit = 120f64.to_radians();
+                s
+            })
+            .collect(),
         robot.cables().to_vec(),
         None,
     )
     .unwrap();
     let lengths = cable_map::cable_lengths(&unlimited, &[95f64.to_radians(), 0.0]);
     match cable_map::angles_from_lengths(&robot, &lengths, 0.05) {
-        Err(KinematicsError::CablesBeyondLimit { section: 1, angle_deg, .. }) => assert!((angle_deg - 95.0).abs() < 1e-6),
+        Err(KinematicsError::CablesBeyondLimit { section: 1, angle_deg, .. }) => {
+            assert!((angle_deg - 95.0).abs() < 1e-6)
+        }
         other => panic!("expected beyond-limit, got {other:?}"),
     }
 }

@@ -23,7 +23,11 @@ fn sample_points(robot: &kinematics::Robot, q: &[f64]) -> Vec<Vector3<f64>> {
         }
     }
     let tip = forward::base_from_tip(robot, q);
-    for p in [Vector3::new(0.0, 0.0, TIP_REACH), Vector3::new(TIP_REACH * 0.6, 0.0, TIP_REACH * 0.8), Vector3::new(0.0, -TIP_REACH, 0.0)] {
+    for p in [
+        Vector3::new(0.0, 0.0, TIP_REACH),
+        Vector3::new(TIP_REACH * 0.6, 0.0, TIP_REACH * 0.8),
+        Vector3::new(0.0, -TIP_REACH, 0.0),
+    ] {
         out.push((tip * Isometry3::from_parts(Translation3::from(p), Default::default())).translation.vector);
     }
     out
@@ -53,7 +57,12 @@ fn arms_are_the_distal_lengths_worked_by_hand() {
     // Cruciform: sections 50+10, 50+14, 50+10, 50+14; arm_j = S/2 + d_j + distal + reach.
     let robot = common_robots::cruciform();
     let arms = forward::lever_arms(&robot, 100.0);
-    let expected = [25.0 + 10.0 + 64.0 + 60.0 + 64.0 + 100.0, 25.0 + 14.0 + 124.0 + 100.0, 25.0 + 10.0 + 64.0 + 100.0, 25.0 + 14.0 + 100.0];
+    let expected = [
+        25.0 + 10.0 + 64.0 + 60.0 + 64.0 + 100.0,
+        25.0 + 14.0 + 124.0 + 100.0,
+        25.0 + 10.0 + 64.0 + 100.0,
+        25.0 + 14.0 + 100.0,
+    ];
     for (a, e) in arms.iter().zip(expected) {
         assert!((a - e).abs() < 1e-12);
     }

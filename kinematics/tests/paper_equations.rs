@@ -93,7 +93,10 @@ fn straight_unit_matches_equation_13() {
     let robot = series_unit();
     let tip = forward::base_from_tip(&robot, &[0.0, 0.0]);
     assert_eq!(tip.translation.vector, nalgebra::Vector3::new(0.0, 0.0, 2.0 * S + D1 + D2));
-    assert_eq!(cable_map::cable_lengths(&robot, &[0.0, 0.0]), vec![S + D1, S + D1, 2.0 * S + D1 + D2, 2.0 * S + D1 + D2]);
+    assert_eq!(
+        cable_map::cable_lengths(&robot, &[0.0, 0.0]),
+        vec![S + D1, S + D1, 2.0 * S + D1 + D2, 2.0 * S + D1 + D2]
+    );
 }
 
 #[test]

@@ -27,9 +27,8 @@ fn shipped_robots_load_with_the_papers_numbers() {
 
 #[test]
 fn negative_value_is_located_at_the_value() {
-    let e = error_of(&format!("sections:\n  - arc_length: 50\n    connector: -10\n    plane_deg: 0\ncables: []\n"));
+    let e = error_of("sections:\n  - arc_length: 50\n    connector: -10\n    plane_deg: 0\ncables: []\n");
     assert!(e.starts_with("r.yaml:3:16: sections[0].connector: expected a number ≥ 0"), "{e}");
-    let _ = GOOD_SECTION;
 }
 
 #[test]
@@ -56,9 +55,13 @@ fn yaml_syntax_error_is_located() {
 
 #[test]
 fn cross_field_errors_are_located_too() {
-    let e = error_of(&format!("sections:\n  - {GOOD_SECTION}\ncables:\n  - {{name: a, section: 3, angle_deg: 0, radius: 15}}\n"));
+    let e = error_of(&format!(
+        "sections:\n  - {GOOD_SECTION}\ncables:\n  - {{name: a, section: 3, angle_deg: 0, radius: 15}}\n"
+    ));
     assert!(e.starts_with("r.yaml:4:5: cables[0]: cable 1 (a): section 3 does not exist"), "{e}");
-    let e = error_of(&format!("sections:\n  - {GOOD_SECTION}\ncables:\n  - {{name: a, section: 1, angle_deg: 90, radius: 15}}\n"));
+    let e = error_of(&format!(
+        "sections:\n  - {GOOD_SECTION}\ncables:\n  - {{name: a, section: 1, angle_deg: 90, radius: 15}}\n"
+    ));
     assert!(e.contains("sections[0]: section 1: no cable ends on this section off its neutral plane"), "{e}");
 }
 

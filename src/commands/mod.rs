@@ -2,6 +2,8 @@
 
 pub mod cables;
 pub mod fk;
+pub mod ik;
+pub mod schema;
 pub mod workspace;
 
 use std::path::Path;
