@@ -1,0 +1,93 @@
+//! The table the holder and rack stand on, and the discard bin the broken handle is dropped in.
+
+use nalgebra::{Isometry3, Point3};
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use kinematics::file_values::Positive;
+use kinematics::pose::PoseFile;
+
+use super::shapes::{aabb, place, triple};
+use crate::geometry::Solid;
+
+/// The `table` section: a slab (legs are left out; nothing reaches under the table).
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TableFile {
+    /// `world_from_table`: the centre of the top face, z up.
+    pub pose: PoseFile,
+    /// `[length, width, thickness]` (mm); default [800, 600, 30].
+    #[serde(default = "d_table")]
+    pub size: [Positive; 3],
+}
+
+fn d_table() -> [Positive; 3] {
+    [Positive(800.0), Positive(600.0), Positive(30.0)]
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableGeometry {
+    pub world_from_table: Isometry3<f64>,
+    pub size: [f64; 3],
+}
+
+impl TableGeometry {
+    pub fn build(f: &TableFile) -> Result<(Self, Vec<Solid>), (String, String)> {
+        let w = f.pose.to_isometry().map_err(|m| ("table.pose".to_string(), m))?;
+        let s = triple(&f.size);
+        let slab = aabb([-0.5 * s[0], -0.5 * s[1], -s[2]], [0.5 * s[0], 0.5 * s[1], 0.0]);
+        Ok((Self { world_from_table: w, size: s }, vec![place("table", "table", &w, slab)]))
+    }
+}
+
+/// The `discard_bin` section: an open box.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DiscardBinFile {
+    /// `world_from_bin`: the centre of the bin's bottom, z up.
+    pub pose: PoseFile,
+    /// Outer size `[x, y, z]` (mm); default [100, 100, 80].
+    #[serde(default = "d_bin")]
+    pub size: [Positive; 3],
+    /// Wall and bottom thickness (mm); default 3.
+    #[serde(default = "d_wall")]
+    pub wall: Positive,
+}
+
+fn d_bin() -> [Positive; 3] {
+    [Positive(100.0), Positive(100.0), Positive(80.0)]
+}
+fn d_wall() -> Positive {
+    Positive(3.0)
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiscardBinGeometry {
+    pub world_from_bin: Isometry3<f64>,
+    pub size: [f64; 3],
+    pub wall: f64,
+    /// Centre of the open top, where a released handle should be dropped from above.
+    pub opening_centre: Point3<f64>,
+}
+
+impl DiscardBinGeometry {
+    pub fn build(f: &DiscardBinFile) -> Result<(Self, Vec<Solid>), (String, String)> {
+        let w = f.pose.to_isometry().map_err(|m| ("discard_bin.pose".to_string(), m))?;
+        let s = triple(&f.size);
+        let t = f.wall.0;
+        if 2.0 * t >= s[0].min(s[1]) || t >= s[2] {
+            return Err(("discard_bin.wall".into(), "the walls leave no room inside the bin".into()));
+        }
+        let (hx, hy, h) = (0.5 * s[0], 0.5 * s[1], s[2]);
+        let parts = [
+            ("bottom", aabb([-hx, -hy, 0.0], [hx, hy, t])),
+            ("wall_x_pos", aabb([hx - t, -hy, 0.0], [hx, hy, h])),
+            ("wall_x_neg", aabb([-hx, -hy, 0.0], [-hx + t, hy, h])),
+            ("wall_y_pos", aabb([-hx, hy - t, 0.0], [hx, hy, h])),
+            ("wall_y_neg", aabb([-hx, -hy, 0.0], [hx, -hy + t, h])),
+        ];
+        let solids = parts.into_iter().map(|(n, p)| place(format!("discard_bin/{n}"), "discard_bin", &w, p)).collect();
+        let g = Self { world_from_bin: w, size: s, wall: t, opening_centre: w * Point3::new(0.0, 0.0, h) };
+        Ok((g, solids))
+    }
+}

@@ -1,0 +1,107 @@
+//! The swab holder: a block on the table with a vertical hole, the swab standing in it tip
+//! down, handle up, waiting to be picked up from above.
+
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use kinematics::file_values::Positive;
+use kinematics::pose::PoseFile;
+
+use super::shapes::{block_with_hole, place, triple};
+use super::swab::SwabGeometry;
+use crate::geometry::Solid;
+
+/// The `holder` section.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct HolderFile {
+    /// `world_from_holder`: the centre of the block's bottom face, z up along the hole.
+    pub pose: PoseFile,
+    /// Block size `[x, y, z]` (mm); default [40, 40, 80].
+    #[serde(default = "default_holder_size")]
+    pub size: [Positive; 3],
+    /// Half the side of the square hole (mm); default 4. It must leave the swab tip the margin.
+    #[serde(default = "default_hole_radius")]
+    pub hole_radius: Positive,
+    /// Depth of the hole from the top face (mm); the swab's tip end rests on its floor. Default 35.
+    #[serde(default = "default_hole_depth")]
+    pub hole_depth: Positive,
+}
+
+fn default_holder_size() -> [Positive; 3] {
+    [Positive(40.0), Positive(40.0), Positive(80.0)]
+}
+fn default_hole_radius() -> Positive {
+    Positive(4.0)
+}
+fn default_hole_depth() -> Positive {
+    Positive(35.0)
+}
+
+/// Where the holder is and where the swab stands in it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HolderGeometry {
+    pub world_from_holder: Isometry3<f64>,
+    pub size: [f64; 3],
+    pub hole_radius: f64,
+    pub hole_depth: f64,
+    /// The waiting swab's frame (origin at its handle end, z toward its tip, i.e. down the hole).
+    pub world_from_swab: Isometry3<f64>,
+    /// The hole's axis point on the top face.
+    pub hole_top: Point3<f64>,
+}
+
+impl HolderGeometry {
+    /// The geometry and its solids (group `holder`); `Err((field, message))` names the field.
+    pub fn build(f: &HolderFile, swab: &SwabGeometry, margin: f64) -> Result<(Self, Vec<Solid>), (String, String)> {
+        let world_from_holder = f.pose.to_isometry().map_err(|m| ("holder.pose".to_string(), m))?;
+        let size = triple(&f.size);
+        let (half, depth) = (f.hole_radius.0, f.hole_depth.0);
+        if 2.0 * half >= size[0].min(size[1]) {
+            return Err((
+                "holder.hole_radius".into(),
+                format!("the hole (side {}) must be narrower than the block", 2.0 * half),
+            ));
+        }
+        if depth >= size[2] {
+            return Err((
+                "holder.hole_depth".into(),
+                format!("the hole must be shallower than the block ({} mm)", size[2]),
+            ));
+        }
+        // Lifting the swab out must be possible without touching the hole's walls.
+        if half < swab.tip_radius + margin {
+            return Err((
+                "holder.hole_radius".into(),
+                format!("expected at least the swab tip radius plus the margin, {} mm", swab.tip_radius + margin),
+            ));
+        }
+        // The handle must stand out of the hole far enough to be gripped above the break point.
+        if depth >= swab.break_point {
+            return Err((
+                "holder.hole_depth".into(),
+                format!(
+                    "the hole must be shallower than the swab's break point ({} mm from the tip)",
+                    swab.break_point
+                ),
+            ));
+        }
+        let floor = size[2] - depth;
+        let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+        let holder_from_swab = Isometry3::from_parts(Vector3::new(0.0, 0.0, floor + swab.length).into(), down);
+        let solids = block_with_hole(size, half, depth)
+            .into_iter()
+            .map(|(n, p)| place(format!("holder/{n}"), "holder", &world_from_holder, p))
+            .collect();
+        let geometry = Self {
+            world_from_holder,
+            size,
+            hole_radius: half,
+            hole_depth: depth,
+            world_from_swab: world_from_holder * holder_from_swab,
+            hole_top: world_from_holder * Point3::new(0.0, 0.0, size[2]),
+        };
+        Ok((geometry, solids))
+    }
+}

@@ -1,0 +1,250 @@
+//! Reading a scene: the file's types turned into the [`Scene`] the planner uses, every check
+//! reported as a located [`FileError`].
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Translation3, Unit, Vector3};
+
+use kinematics::file_error::{parse_yaml, read_text};
+use kinematics::{FileError, Robot};
+
+use super::file::{RobotRef, SceneFile};
+use super::furniture::{DiscardBinGeometry, TableGeometry};
+use super::head::HeadModel;
+use super::holder::HolderGeometry;
+use super::paths::BaseDirGuard;
+use super::swab::SwabGeometry;
+use super::task::TaskStep;
+use super::tube::TubeGeometry;
+use crate::geometry::{Shape, Solid};
+
+/// The insertion stage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    /// Unit direction in the base frame.
+    pub direction: Unit<Vector3<f64>>,
+    /// `[min, max]` (mm).
+    pub travel: [f64; 2],
+    pub max_speed: f64,
+    pub max_accel: f64,
+}
+
+/// A loaded scene. Units: mm and radians; poses map the named frames (`world_from_base`).
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene file.
+    pub source: PathBuf,
+    pub robot: Robot,
+    /// The robot file, when the robot is not inline.
+    pub robot_source: Option<PathBuf>,
+    /// The base at stage position 0.
+    pub world_from_base: Isometry3<f64>,
+    pub stage: Option<Stage>,
+    /// Start angle of each section (rad).
+    pub start: Vec<f64>,
+    /// Start stage position (mm; 0 without a stage).
+    pub start_stage: f64,
+    pub margin: f64,
+    /// Every obstacle solid: the head's regions, holder, tube, rack, table, bin and `obstacles`.
+    pub solids: Vec<Solid>,
+    pub swab: SwabGeometry,
+    pub holder: HolderGeometry,
+    pub tube: TubeGeometry,
+    pub table: Option<TableGeometry>,
+    pub discard_bin: Option<DiscardBinGeometry>,
+    pub head: HeadModel,
+    pub task: Vec<TaskStep>,
+}
+
+impl Scene {
+    /// The base frame with the stage at `position` mm (the parked base when there is no stage).
+    pub fn world_from_base_at(&self, position: f64) -> Isometry3<f64> {
+        match &self.stage {
+            Some(s) => {
+                self.world_from_base
+                    * Isometry3::from_parts(Translation3::from(s.direction.into_inner() * position), Default::default())
+            }
+            None => self.world_from_base,
+        }
+    }
+
+    /// The solids of one group (a head region, `holder`, an obstacle's name...).
+    pub fn solids_in<'a>(&'a self, group: &'a str) -> impl Iterator<Item = &'a Solid> + 'a {
+        self.solids.iter().filter(move |s| s.group == group)
+    }
+}
+
+/// Reads a scene file.
+pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, FileError> {
+    let path = path.as_ref();
+    let text = read_text(path)?;
+    parse_scene(&text, path)
+}
+
+/// Parses scene text; `path` names the file in errors and relative paths resolve against its
+/// folder.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, FileError> {
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let file: SceneFile = {
+        let _guard = BaseDirGuard::set(&dir);
+        parse_yaml(text, path)?
+    };
+    build(file, text, path)
+}
+
+fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
+    // Post-parse checks know their field; `located_in` finds its line and column in the text.
+    let err = |field: String, message: String| FileError::new(path, field, message).located_in(text);
+    let pair = |(field, message): (String, String)| err(field, message);
+
+    let (robot, robot_source) = match f.robot {
+        RobotRef::File(file) => (kinematics::load_robot(&file.path)?, Some(file.path)),
+        RobotRef::Inline(r) => {
+            let robot = r.into_robot(path).map_err(|e| {
+                let field = if e.path.is_empty() { "robot".to_string() } else { format!("robot.{}", e.path) };
+                err(field, e.message)
+            })?;
+            (robot, None)
+        }
+    };
+    let world_from_base = f.base.to_isometry().map_err(|m| err("base".into(), m))?;
+
+    let stage = match &f.stage {
+        None => None,
+        Some(s) => {
+            let v = s.direction.map_or_else(Vector3::z, |d| d.to_vector());
+            let n = v.norm();
+            if !(n > 1e-9 && n.is_finite()) {
+                return Err(err("stage.direction".into(), "expected a non-zero direction".into()));
+            }
+            let travel = [s.travel[0].0, s.travel[1].0];
+            if travel[0] >= travel[1] {
+                return Err(err("stage.travel".into(), "expected [min, max] with min < max".into()));
+            }
+            Some(Stage {
+                direction: Unit::new_normalize(v / n),
+                travel,
+                max_speed: s.max_speed.0,
+                max_accel: s.max_accel.0,
+            })
+        }
+    };
+
+    let start = match &f.start_deg {
+        None => vec![0.0; robot.dof()],
+        Some(a) => {
+            if a.len() != robot.dof() {
+                return Err(err(
+                    "start_deg".into(),
+                    format!("expected {} angles, one per section, got {}", robot.dof(), a.len()),
+                ));
+            }
+            a.iter().map(|d| d.0.to_radians()).collect()
+        }
+    };
+    robot.check_angles(&start).map_err(|e| err("start_deg".into(), e.to_string()))?;
+    let start_stage = f.start_stage.map_or(0.0, |s| s.0);
+    match &stage {
+        Some(s) if !(s.travel[0]..=s.travel[1]).contains(&start_stage) => {
+            return Err(err(
+                "start_stage".into(),
+                format!("expected a position within the stage travel [{}, {}] mm", s.travel[0], s.travel[1]),
+            ))
+        }
+        None if start_stage != 0.0 => {
+            return Err(err("start_stage".into(), "the scene has no stage; expected 0 or nothing".into()))
+        }
+        _ => {}
+    }
+
+    let margin = f.margin.0;
+    let swab = SwabGeometry::from_file(&f.swab).map_err(pair)?;
+    let (head, mut solids) = HeadModel::build(&f.head, swab.tip_radius + margin).map_err(pair)?;
+    let (holder, s) = HolderGeometry::build(&f.holder, &swab, margin).map_err(pair)?;
+    solids.extend(s);
+    let (tube, s) = TubeGeometry::build(&f.tube, &swab, margin).map_err(pair)?;
+    solids.extend(s);
+    let table = match &f.table {
+        Some(t) => {
+            let (g, s) = TableGeometry::build(t).map_err(pair)?;
+            solids.extend(s);
+            Some(g)
+        }
+        None => None,
+    };
+    let discard_bin = match &f.discard_bin {
+        Some(b) => {
+            let (g, s) = DiscardBinGeometry::build(b).map_err(pair)?;
+            solids.extend(s);
+            Some(g)
+        }
+        None => None,
+    };
+    for (i, o) in f.obstacles.iter().enumerate() {
+        if o.name.is_empty() {
+            return Err(err(format!("obstacles[{i}].name"), "expected a non-empty name".into()));
+        }
+        if solids.iter().any(|s| s.name == o.name || s.group == o.name) {
+            return Err(err(
+                format!("obstacles[{i}].name"),
+                format!("`{}` is already the name of another solid or group of the scene", o.name),
+            ));
+        }
+        let pose = o.pose.to_isometry().map_err(|m| err(format!("obstacles[{i}].pose"), m))?;
+        let shape = o.shape.to_shape().map_err(|(field, m)| {
+            let at = if field.is_empty() {
+                format!("obstacles[{i}].shape")
+            } else {
+                format!("obstacles[{i}].shape.{field}")
+            };
+            err(at, m)
+        })?;
+        solids.push(Solid { name: o.name.clone(), group: o.name.clone(), world_from_shape: pose, shape });
+    }
+    // Absurd sizes (1e300 mm) pass the per-field checks but overflow; refuse them here rather
+    // than hand non-finite geometry to the collision model.
+    if let Some(s) = solids.iter().find(|s| !solid_is_finite(s)) {
+        return Err(err(
+            String::new(),
+            format!("solid `{}` has non-finite geometry: a size or position is far too large", s.name),
+        ));
+    }
+    for t in head.landmarks.targets() {
+        if !t.point.iter().all(|c| c.is_finite()) {
+            return Err(err("head".into(), "the head's landmarks are not finite: a size is far too large".into()));
+        }
+    }
+
+    Ok(Scene {
+        source: path.to_path_buf(),
+        robot,
+        robot_source,
+        world_from_base,
+        stage,
+        start,
+        start_stage,
+        margin,
+        solids,
+        swab,
+        holder,
+        tube,
+        table,
+        discard_bin,
+        head,
+        task: f.task,
+    })
+}
+
+fn solid_is_finite(s: &Solid) -> bool {
+    let pose = s.world_from_shape.translation.vector.iter().chain(s.world_from_shape.rotation.coords.iter());
+    let pose_ok = pose.into_iter().all(|c| c.is_finite());
+    let shape_ok = match &s.shape {
+        Shape::Cuboid { half_extents } => half_extents.iter().all(|c| c.is_finite()),
+        Shape::Ball { radius } => radius.is_finite(),
+        Shape::Cylinder { radius, half_height } => radius.is_finite() && half_height.is_finite(),
+        Shape::Capsule { radius, half_length } => radius.is_finite() && half_length.is_finite(),
+        Shape::ConvexHull { points } => points.iter().all(|p| p.iter().all(|c| c.is_finite())),
+        Shape::TriMesh { vertices, .. } => vertices.iter().all(|p| p.iter().all(|c| c.is_finite())),
+    };
+    pose_ok && shape_ok
+}
