@@ -1,1 +1,60 @@
 //! The collision model: robot body envelope, attached swab, queries and the certified motion check.
+//!
+//! Where to look:
+//! - [`envelope`]: the robot body as capsules over chords of each arc, with the proven bound;
+//! - [`parts`]: the named robot and swab parts and which pairs count as adjacent;
+//! - [`swab`]: the swab's shaft and tip capsules once it is grasped;
+//! - [`world`]: the obstacle set (the only place scene solids become parry shapes);
+//! - [`allowed`]: per-step allowed contacts and the margin;
+//! - [`queries`]: the model, states, `in_collision`, `keeps_margin` and `clearance`;
+//! - [`displacement`]: how far any robot or swab point can move between two states;
+//! - [`motion`]: the certified (clearance-stepped) motion check.
+//!
+//! Units: millimetres and radians. Public types use nalgebra `f64`; parry3d (glam `f32`) is
+//! used inside [`world`] and [`queries`] only. f32 rounding of coordinates of a few hundred mm
+//! is about 3e-5 mm, and parry's GJK/EPA tolerances are of order 1e-4 mm: the margin of
+//! [`AllowedContacts`] must cover this (any margin ≥ 0.01 mm does).
+
+pub mod allowed;
+pub mod displacement;
+pub mod envelope;
+pub mod motion;
+pub mod parts;
+pub mod queries;
+pub mod swab;
+pub mod world;
+
+pub use allowed::{AllowedContact, AllowedContacts};
+pub use displacement::DisplacementBound;
+pub use envelope::{BodyCapsule, Envelope};
+pub use motion::{FailureReason, MotionCheck, MotionFailure, MotionOptions};
+pub use parts::PartId;
+pub use queries::{Clearance, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State};
+pub use swab::Swab;
+pub use world::World;
+
+use kinematics::KinematicsError;
+use thiserror::Error;
+
+/// What is wrong with an input of the collision model.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CollisionError {
+    #[error("solid `{name}`: {what}")]
+    BadSolid { name: String, what: String },
+    #[error("two solids are named `{0}`; solid names must be unique")]
+    DuplicateSolid(String),
+    #[error("unknown part `{name}`: expected section1..section{dof}, connector1..connector{dof}, tool, swab_shaft or swab_tip")]
+    UnknownPart { name: String, dof: usize },
+    #[error("allowed contact {index} ({part}): the scene has no obstacle group `{group}`")]
+    UnknownGroup { index: usize, part: String, group: String },
+    #[error("allowed contact {index} ({part} / {group}): {what}")]
+    BadAllowance { index: usize, part: String, group: String, what: String },
+    #[error("swab: {0}")]
+    BadSwab(String),
+    #[error("{0}")]
+    BadParameter(String),
+    #[error("the stage position {stage} mm is outside its travel [{min}, {max}] mm")]
+    StageOutOfRange { stage: f64, min: f64, max: f64 },
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+}

@@ -1,0 +1,145 @@
+//! The certified motion check: is the straight-line motion between two states free?
+//!
+//! **Claim.** A state `q` whose clearance over the pairs that must keep the margin is `c`
+//! (computed on the envelope, which contains the body) certifies every state `q'` with
+//! `D(q, q') ≤ c − m` ([`DisplacementBound`]): no body point moves farther than `D`, so the
+//! real body at `q'` is still at least `m` from every obstacle. Self pairs certify
+//! `relative(q, q') ≤ c_self − m`, and an allowed pair with slack `s = allowance + d` certifies
+//! `D ≤ s` (a penetration deepens by at most the displacement). In the motion parameter
+//! `t ∈ [0, 1]` the state at `t` covers `[t − ρ, t + ρ]` with
+//! `ρ = min((c_obs − m)/D₁, (c_self − m)/R₁, s/D₁)`, `D₁`/`R₁` being the bounds over the whole
+//! motion.
+//!
+//! **Algorithm.** Check both ends; keep a stack of uncovered gaps (initially what the ends
+//! leave); take the leftmost gap, check its midpoint, and replace the gap by what that state's
+//! cover leaves on either side. The motion is free when no gap is left; it fails at the first
+//! checked state whose clearance is below the margin (or that collides, or exceeds an
+//! allowance). There is no fixed interpolation step: a state far from everything covers a long
+//! stretch, a state near an obstacle a short one. The required clearance for "free" is the
+//! margin, so every state of a free motion keeps the margin for the real body (the envelope's
+//! excess and f32 rounding are inside the margin, see [`super`]). A motion that grazes the
+//! margin needs ever more checks; past `max_checks` it is reported as not proven free.
+
+use super::allowed::AllowedContacts;
+use super::displacement::DisplacementBound;
+use super::queries::{Clearance, CollisionModel, Pair, State};
+use super::swab::Swab;
+
+/// Options of [`CollisionModel::check_motion`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionOptions {
+    /// Give up (not free, [`FailureReason::Unproven`]) after this many state checks.
+    pub max_checks: usize,
+}
+
+impl Default for MotionOptions {
+    fn default() -> Self {
+        Self { max_checks: 100_000 }
+    }
+}
+
+/// Why a motion is not free.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FailureReason {
+    /// A pair not in the table has signed distance ≤ 0.
+    Collision,
+    /// An allowed pair penetrates beyond its allowance.
+    Allowance,
+    /// No collision, but a pair is closer than the margin.
+    Margin,
+    /// The check budget ran out before every stretch was covered.
+    Unproven,
+}
+
+/// The failing state of a motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionFailure {
+    /// Motion parameter of the state (0 = start, 1 = end).
+    pub t: f64,
+    pub state: State,
+    pub reason: FailureReason,
+    /// The offending pair (none for `Unproven`).
+    pub pair: Option<Pair>,
+    /// The state's clearance (none for `Unproven`).
+    pub clearance: Option<Clearance>,
+}
+
+/// Result of [`CollisionModel::check_motion`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionCheck {
+    /// Proven free: every state keeps the margin and no allowance is exceeded.
+    pub free: bool,
+    /// Smallest clearance ([`Clearance::distance`]) over the checked states (mm).
+    pub min_clearance: f64,
+    /// Number of states checked.
+    pub checks: usize,
+    pub failure: Option<MotionFailure>,
+}
+
+impl CollisionModel {
+    /// Checks the straight-line motion from `from` to `to` (angles and stage interpolated
+    /// linearly) with the swab `attached` and the step's `allowed` contacts; see the module
+    /// documentation for the proof and the algorithm.
+    pub fn check_motion(
+        &self,
+        from: &State,
+        to: &State,
+        attached: Option<&Swab>,
+        allowed: &AllowedContacts,
+        options: &MotionOptions,
+    ) -> MotionCheck {
+        let bound = DisplacementBound::new(self, attached);
+        let (d1, r1) = (bound.between(from, to), bound.relative(from, to));
+        let m = allowed.margin();
+        let per = |slack: f64, over: f64| if over > 0.0 { slack / over } else { f64::INFINITY };
+        let mut out = MotionCheck { free: false, min_clearance: f64::INFINITY, checks: 0, failure: None };
+        // Checks the state at t: its cover radius in t, or the failure.
+        let check = |t: f64, out: &mut MotionCheck| -> Result<f64, Box<MotionFailure>> {
+            let state = State::lerp(from, to, t);
+            let c = self.clearance(&state, attached, allowed);
+            out.checks += 1;
+            out.min_clearance = out.min_clearance.min(c.distance);
+            if !c.margin_ok {
+                let (reason, pair) = if c.allowed_slack < 0.0 {
+                    (FailureReason::Allowance, c.allowed_closest.clone())
+                } else if c.distance <= 0.0 {
+                    (FailureReason::Collision, c.closest.clone())
+                } else {
+                    (FailureReason::Margin, c.closest.clone())
+                };
+                return Err(Box::new(MotionFailure { t, state, reason, pair, clearance: Some(c) }));
+            }
+            Ok(per(c.obstacle_distance - m, d1).min(per(c.self_distance - m, r1)).min(per(c.allowed_slack, d1)))
+        };
+        let run = |out: &mut MotionCheck| -> Result<(), Box<MotionFailure>> {
+            let r0 = check(0.0, out)?;
+            let r1 = check(1.0, out)?;
+            let mut gaps = vec![(r0, 1.0 - r1)];
+            while let Some((lo, hi)) = gaps.pop() {
+                if lo >= hi {
+                    continue;
+                }
+                let mid = 0.5 * (lo + hi);
+                if out.checks >= options.max_checks {
+                    return Err(Box::new(MotionFailure {
+                        t: mid,
+                        state: State::lerp(from, to, mid),
+                        reason: FailureReason::Unproven,
+                        pair: None,
+                        clearance: None,
+                    }));
+                }
+                let r = check(mid, out)?;
+                // Right first onto the stack, so the leftmost gap is taken next.
+                gaps.push((mid + r, hi));
+                gaps.push((lo, mid - r));
+            }
+            Ok(())
+        };
+        match run(&mut out) {
+            Ok(()) => out.free = true,
+            Err(f) => out.failure = Some(*f),
+        }
+        out
+    }
+}

@@ -1,0 +1,569 @@
+//! The collision model and its state queries: `in_collision`, `keeps_margin`, `clearance`.
+//!
+//! Broad phase: every solid has a world AABB (built once); each query poses the robot's
+//! capsules, their AABBs, one AABB per link and one for the whole robot. The boolean queries
+//! test a capsule against a solid only when all three boxes overlap (inflated by the margin
+//! for `keeps_margin`). `clearance` visits solids by increasing AABB lower bound and stops as
+//! soon as the bound reaches the best distance found; within a solid it prunes links, then
+//! capsules, the same way. Self-collision pairs (links two or more apart, see [`parts`]) are
+//! pruned on link and capsule boxes.
+//!
+//! [`parts`]: super::parts
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Translation3, Unit, Vector3};
+use parry3d::math::Pose;
+use parry3d::query::details::distance_segment_segment;
+use parry3d::shape::Segment;
+
+use kinematics::Robot;
+
+use super::allowed::{AllowedContact, AllowedContacts};
+use super::envelope::{BodyCapsule, Envelope};
+use super::parts::PartId;
+use super::swab::Swab;
+use super::world::{to_vec, Aabb, World};
+use super::CollisionError;
+
+/// The mobile insertion stage: it moves the robot base by `stage` mm along a fixed unit
+/// `direction` of the base frame, within `[min, max]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InsertionStage {
+    direction: Unit<Vector3<f64>>,
+    min: f64,
+    max: f64,
+}
+
+impl InsertionStage {
+    /// A stage along `direction` (base frame; normalised here) with travel `[min, max]` mm.
+    pub fn new(direction: Vector3<f64>, min: f64, max: f64) -> Result<Self, CollisionError> {
+        let n = direction.norm();
+        if !(n.is_finite() && n > 1e-9) {
+            return Err(CollisionError::BadParameter("the stage direction must be a non-zero finite vector".into()));
+        }
+        if !(min.is_finite() && max.is_finite() && min <= max) {
+            return Err(CollisionError::BadParameter(format!("the stage travel [{min}, {max}] mm is not a range")));
+        }
+        Ok(Self { direction: Unit::new_unchecked(direction / n), min, max })
+    }
+
+    /// A stage that does not move (travel [0, 0] along the base z axis).
+    pub fn fixed() -> Self {
+        Self { direction: Vector3::z_axis(), min: 0.0, max: 0.0 }
+    }
+
+    pub fn direction(&self) -> &Unit<Vector3<f64>> {
+        &self.direction
+    }
+
+    /// The travel `(min, max)` (mm).
+    pub fn range(&self) -> (f64, f64) {
+        (self.min, self.max)
+    }
+}
+
+/// Placement and envelope parameters of a [`CollisionModel`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelConfig {
+    /// The robot base (at stage position 0) in the world frame.
+    pub world_from_base: Isometry3<f64>,
+    pub stage: InsertionStage,
+    /// Radius of the tool capsule (mm), default 10.
+    pub tool_radius: f64,
+    /// Largest sagitta excess of the sheet capsules (mm), default 0.25; see [`Envelope`].
+    pub max_excess: f64,
+}
+
+impl Default for ModelConfig {
+    fn default() -> Self {
+        Self {
+            world_from_base: Isometry3::identity(),
+            stage: InsertionStage::fixed(),
+            tool_radius: Envelope::DEFAULT_TOOL_RADIUS,
+            max_excess: Envelope::DEFAULT_MAX_EXCESS,
+        }
+    }
+}
+
+/// A robot state: one bending angle per section (rad) and the stage position (mm). Built by
+/// [`CollisionModel::state`], which checks it; use it with that model only.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    angles: Vec<f64>,
+    stage: f64,
+}
+
+impl State {
+    pub fn angles(&self) -> &[f64] {
+        &self.angles
+    }
+
+    pub fn stage(&self) -> f64 {
+        self.stage
+    }
+
+    /// The state a fraction `t` of the way from `a` to `b` (straight line in angles and stage);
+    /// within limits whenever `a` and `b` are, the limits being a box.
+    pub fn lerp(a: &Self, b: &Self, t: f64) -> Self {
+        let angles = a.angles.iter().zip(&b.angles).map(|(x, y)| x + t * (y - x)).collect();
+        Self { angles, stage: a.stage + t * (b.stage - a.stage) }
+    }
+}
+
+/// What a robot or swab part is closest to.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Other {
+    /// A solid of the scene: its name and obstacle group.
+    Obstacle { solid: Arc<str>, group: Arc<str> },
+    /// Another robot or swab part (self-collision).
+    Part(PartId),
+}
+
+/// A (part, other) pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pair {
+    pub part: PartId,
+    pub other: Other,
+}
+
+/// The clearance of a state, in mm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearance {
+    /// Smallest signed distance (negative = penetration) over the pairs that must keep the
+    /// margin: parts against solids not allowed by the table, and non-adjacent part pairs.
+    /// `+∞` when there is no such pair.
+    pub distance: f64,
+    /// The pair at `distance`.
+    pub closest: Option<Pair>,
+    /// `distance ≥ margin` and no allowed pair penetrates beyond its allowance.
+    pub margin_ok: bool,
+    /// Some pair collides: `distance ≤ 0` or `allowed_slack < 0` (same as `in_collision`).
+    pub collision: bool,
+    /// The obstacle part of `distance`: parts against solids not allowed by the table.
+    pub obstacle_distance: f64,
+    /// The pair at `obstacle_distance`.
+    pub obstacle_closest: Option<Pair>,
+    /// The self-collision part of `distance`: non-adjacent parts. Even the straight
+    /// cruciform robot has only 18 mm here (links 2 and 4 are 60 mm apart along the chain,
+    /// less two 21 mm capsule caps).
+    pub self_distance: f64,
+    /// The pair at `self_distance`.
+    pub self_closest: Option<Pair>,
+    /// Smallest `allowance + signed distance` over allowed pairs (negative = penetrating
+    /// beyond the allowance); `+∞` when nothing is allowed.
+    pub allowed_slack: f64,
+    /// The allowed pair at `allowed_slack`.
+    pub allowed_closest: Option<Pair>,
+}
+
+/// One capsule of the posed robot (world frame, f32).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cap {
+    pub segment: Segment,
+    pub radius: f32,
+    /// Part row (see [`PartId::index`]).
+    pub row: u16,
+    pub aabb: Aabb,
+}
+
+/// The robot (and swab) at one state: capsules grouped by link, with boxes.
+#[derive(Debug, Clone)]
+pub(crate) struct Posed {
+    pub caps: Vec<Cap>,
+    /// Per link (0-based; the last is tool + swab): its box and capsule range.
+    pub links: Vec<(Aabb, usize, usize)>,
+    pub all: Aabb,
+}
+
+/// A node of the best-first clearance search: a lower bound and what it bounds (`level` 0, 1,
+/// 2 from coarse to exact; `a`, `b` indices whose meaning depends on the level).
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    bound: f32,
+    level: u8,
+    a: u32,
+    b: u32,
+}
+
+impl Node {
+    #[inline]
+    fn new(bound: f32, level: u8, a: usize, b: usize) -> Self {
+        Self { bound, level, a: a as u32, b: b as u32 }
+    }
+}
+
+// Ordered so that `BinaryHeap` (a max-heap) pops the smallest bound first.
+impl PartialEq for Node {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Node {}
+impl PartialOrd for Node {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Node {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.bound.total_cmp(&self.bound)
+    }
+}
+
+/// The collision model of one robot in one scene.
+#[derive(Debug, Clone)]
+pub struct CollisionModel {
+    robot: Robot,
+    envelope: Envelope,
+    config: ModelConfig,
+    world: World,
+    /// Link pairs checked for self-collision (links two or more apart).
+    self_links: Vec<(usize, usize)>,
+    /// Link (0-based) of each part row.
+    link_of_row: Vec<usize>,
+    /// Solids of each group.
+    group_solids: Vec<Vec<usize>>,
+}
+
+impl CollisionModel {
+    /// Builds the model of `robot` placed by `config` among the obstacles of `world`.
+    pub fn new(robot: Robot, config: ModelConfig, world: World) -> Result<Self, CollisionError> {
+        let envelope = Envelope::new(&robot, config.tool_radius, config.max_excess)?;
+        let t = &config.world_from_base;
+        if !(t.translation.vector.iter().all(|v| v.is_finite()) && t.rotation.coords.iter().all(|v| v.is_finite())) {
+            return Err(CollisionError::BadParameter("world_from_base must be finite".into()));
+        }
+        let dof = robot.dof();
+        let links = dof + 1;
+        let self_links = (0..links).flat_map(|a| (a + 2..links).map(move |b| (a, b))).collect::<Vec<_>>();
+        let link_of_row =
+            (0..PartId::count(dof)).map(|r| PartId::from_index(r, dof).map_or(dof, |p| p.link(dof) - 1)).collect();
+        let mut group_solids = vec![Vec::new(); world.group_count()];
+        for i in 0..world.len() {
+            group_solids[world.group_of(i)].push(i);
+        }
+        Ok(Self { robot, envelope, config, world, self_links, link_of_row, group_solids })
+    }
+
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    pub fn envelope(&self) -> &Envelope {
+        &self.envelope
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn config(&self) -> &ModelConfig {
+        &self.config
+    }
+
+    pub fn dof(&self) -> usize {
+        self.robot.dof()
+    }
+
+    /// A checked state: one finite angle per section within its limit, stage within travel.
+    pub fn state(&self, angles: &[f64], stage: f64) -> Result<State, CollisionError> {
+        self.robot.check_angles(angles)?;
+        let (min, max) = self.config.stage.range();
+        if !(stage.is_finite() && stage >= min && stage <= max) {
+            return Err(CollisionError::StageOutOfRange { stage, min, max });
+        }
+        Ok(State { angles: angles.to_vec(), stage })
+    }
+
+    /// The allowed-contact table of a step, resolved against this model's world.
+    pub fn allowed_contacts(
+        &self,
+        margin: f64,
+        entries: Vec<AllowedContact>,
+    ) -> Result<AllowedContacts, CollisionError> {
+        AllowedContacts::new(&self.world, self.dof(), margin, entries)
+    }
+
+    /// The base frame at stage position `stage`: `world_from_base · Translation(direction · stage)`.
+    pub fn world_from_base_at(&self, stage: f64) -> Isometry3<f64> {
+        self.config.world_from_base * Translation3::from(self.config.stage.direction.into_inner() * stage)
+    }
+
+    /// The capsules of the robot and the attached swab at `state`, in the world frame (f64).
+    pub fn capsules(&self, state: &State, attached: Option<&Swab>) -> Vec<BodyCapsule> {
+        let w = self.world_from_base_at(state.stage);
+        let mut out = self.envelope.capsules(&state.angles, &w);
+        if let Some(swab) = attached {
+            let tool = w * self.tip_frame_from_base(&state.angles) * self.envelope.tip_from_tool();
+            for ((a, b, radius), part) in swab.capsules_in_tool().into_iter().zip([PartId::SwabShaft, PartId::SwabTip])
+            {
+                out.push(BodyCapsule { part, a: tool * a, b: tool * b, radius });
+            }
+        }
+        out
+    }
+
+    fn tip_frame_from_base(&self, angles: &[f64]) -> Isometry3<f64> {
+        self.envelope.for_each_capsule(angles, &Isometry3::identity(), |_, _, _, _| {})
+    }
+
+    /// Poses the capsules of the robot and the swab in the world frame.
+    pub(crate) fn pose(&self, state: &State, attached: Option<&Swab>) -> Posed {
+        let dof = self.dof();
+        let n = self.envelope.capsule_count() + 2;
+        let mut caps = Vec::with_capacity(n);
+        let mut push = |part: PartId, a: Vector3<f64>, b: Vector3<f64>, r: f64| {
+            let (a, b, r) = (to_vec(&a), to_vec(&b), r as f32);
+            caps.push(Cap {
+                segment: Segment::new(a, b),
+                radius: r,
+                row: part.index(dof) as u16,
+                aabb: Aabb::of_capsule(a, b, r),
+            });
+        };
+        let w = self.world_from_base_at(state.stage);
+        let tip = self.envelope.for_each_capsule(&state.angles, &w, &mut push);
+        if let Some(swab) = attached {
+            let tool = tip * self.envelope.tip_from_tool();
+            for ((a, b, r), part) in swab.capsules_in_tool().into_iter().zip([PartId::SwabShaft, PartId::SwabTip]) {
+                push(part, (tool * a).coords, (tool * b).coords, r);
+            }
+        }
+        // Capsules come in chain order, so each link is a contiguous range.
+        let mut links = vec![(Aabb::EMPTY, 0, 0); dof + 1];
+        let mut all = Aabb::EMPTY;
+        let mut start = 0;
+        for (link, slot) in links.iter_mut().enumerate() {
+            let mut end = start;
+            let mut b = Aabb::EMPTY;
+            while end < caps.len() && self.link_of_row[caps[end].row as usize] == link {
+                b = b.union(&caps[end].aabb);
+                end += 1;
+            }
+            *slot = (b, start, end);
+            all = all.union(&b);
+            start = end;
+        }
+        Posed { caps, links, all }
+    }
+
+    /// Whether any pair collides at `state`: a pair not in `allowed` with signed distance ≤ 0
+    /// (robot or swab part against a solid, or two non-adjacent parts), or an allowed pair
+    /// penetrating beyond its allowance.
+    pub fn in_collision(&self, state: &State, attached: Option<&Swab>, allowed: &AllowedContacts) -> bool {
+        debug_assert!(allowed.belongs_to(&self.world), "allowed contacts resolved against another world");
+        let posed = self.pose(state, attached);
+        self.violates(&posed, allowed, 0.0, false)
+    }
+
+    /// Whether every pair not in `allowed` keeps the margin (signed distance ≥ margin) and no
+    /// allowed pair penetrates beyond its allowance.
+    pub fn keeps_margin(&self, state: &State, attached: Option<&Swab>, allowed: &AllowedContacts) -> bool {
+        debug_assert!(allowed.belongs_to(&self.world), "allowed contacts resolved against another world");
+        let posed = self.pose(state, attached);
+        !self.violates(&posed, allowed, allowed.margin() as f32, true)
+    }
+
+    /// Some pair is closer than `gap` (`strict`: d < gap, else d ≤ gap), or an allowed pair
+    /// penetrates beyond its allowance.
+    fn violates(&self, posed: &Posed, allowed: &AllowedContacts, gap: f32, strict: bool) -> bool {
+        let hit = |d: f32, t: f32| if strict { d < t } else { d <= t };
+        let world = &self.world;
+        for o in 0..world.len() {
+            let ob = world.aabb(o);
+            if !posed.all.within(ob, gap) {
+                continue;
+            }
+            let group = world.group_of(o);
+            for &(lb, start, end) in &posed.links {
+                if !lb.within(ob, gap) {
+                    continue;
+                }
+                for cap in &posed.caps[start..end] {
+                    match allowed.allowance(cap.row as usize, group) {
+                        None => {
+                            if cap.aabb.within(ob, gap) && world.within(o, &cap.segment, cap.radius, gap, strict) {
+                                return true;
+                            }
+                        }
+                        Some(p) => {
+                            // Boxes apart: d > 0 ≥ −p, so only overlapping boxes can exceed it.
+                            if cap.aabb.within(ob, 0.0) && world.signed_distance(o, &cap.segment, cap.radius) < -p {
+                                return true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for &(la, lb) in &self.self_links {
+            let (ba, sa, ea) = posed.links[la];
+            let (bb, sb, eb) = posed.links[lb];
+            if !ba.within(&bb, gap) {
+                continue;
+            }
+            for ca in &posed.caps[sa..ea] {
+                if !ca.aabb.within(&bb, gap) {
+                    continue;
+                }
+                for cb in &posed.caps[sb..eb] {
+                    if ca.aabb.within(&cb.aabb, gap)
+                        && hit(
+                            distance_segment_segment(&Pose::IDENTITY, &ca.segment, &cb.segment),
+                            ca.radius + cb.radius + gap,
+                        )
+                    {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// The clearance of `state` (see [`Clearance`] and [`AllowedContacts`] for which pairs
+    /// count). Distances are exact for the capsule model against convex solids, to f32 and
+    /// parry's GJK/EPA precision (≈ 1e-4 mm).
+    pub fn clearance(&self, state: &State, attached: Option<&Swab>, allowed: &AllowedContacts) -> Clearance {
+        debug_assert!(allowed.belongs_to(&self.world), "allowed contacts resolved against another world");
+        let posed = self.pose(state, attached);
+        self.clearance_of(&posed, allowed)
+    }
+
+    pub(crate) fn clearance_of(&self, posed: &Posed, allowed: &AllowedContacts) -> Clearance {
+        let world = &self.world;
+        let caps = &posed.caps;
+        // Obstacles, best first: solids by the lower bound to the whole robot's box, then
+        // (solid, link), then (solid, capsule), each expanded only while its bound is below
+        // the best distance found; the first bound at or above it ends the search.
+        let mut heap: BinaryHeap<Node> =
+            (0..world.len()).map(|o| Node::new(posed.all.signed_lower_bound(world.aabb(o)), 0, o, 0)).collect();
+        let mut obs = (f32::INFINITY, usize::MAX, usize::MAX);
+        while let Some(n) = heap.pop() {
+            if n.bound >= obs.0 {
+                break;
+            }
+            let (o, i) = (n.a as usize, n.b as usize);
+            let ob = world.aabb(o);
+            match n.level {
+                0 => {
+                    for (l, (lb, start, end)) in posed.links.iter().enumerate() {
+                        if start < end {
+                            let b = lb.signed_lower_bound(ob);
+                            if b < obs.0 {
+                                heap.push(Node::new(b, 1, o, l));
+                            }
+                        }
+                    }
+                }
+                1 => {
+                    let (_, start, end) = posed.links[i];
+                    let group = world.group_of(o);
+                    for (c, cap) in caps.iter().enumerate().take(end).skip(start) {
+                        if allowed.allowance(cap.row as usize, group).is_none() {
+                            let b = cap.aabb.signed_lower_bound(ob);
+                            if b < obs.0 {
+                                heap.push(Node::new(b, 2, o, c));
+                            }
+                        }
+                    }
+                }
+                _ => {
+                    let cap = &caps[i];
+                    let d = world.signed_distance(o, &cap.segment, cap.radius);
+                    if d < obs.0 {
+                        obs = (d, i, o);
+                    }
+                }
+            }
+        }
+        // Self-collision pairs, best first the same way: (link, link), (capsule, link),
+        // (capsule, capsule).
+        heap.clear();
+        heap.extend(
+            self.self_links
+                .iter()
+                .map(|&(la, lb)| Node::new(posed.links[la].0.signed_lower_bound(&posed.links[lb].0), 0, la, lb)),
+        );
+        let mut own = (f32::INFINITY, usize::MAX, usize::MAX);
+        while let Some(n) = heap.pop() {
+            if n.bound >= own.0 {
+                break;
+            }
+            let (i, j) = (n.a as usize, n.b as usize);
+            match n.level {
+                0 => {
+                    let (_, sa, ea) = posed.links[i];
+                    let bb = &posed.links[j].0;
+                    for (a, ca) in caps.iter().enumerate().take(ea).skip(sa) {
+                        let b = ca.aabb.signed_lower_bound(bb);
+                        if b < own.0 {
+                            heap.push(Node::new(b, 1, a, j));
+                        }
+                    }
+                }
+                1 => {
+                    let (_, sb, eb) = posed.links[j];
+                    let ca = &caps[i];
+                    for (b, cb) in caps.iter().enumerate().take(eb).skip(sb) {
+                        let bound = ca.aabb.signed_lower_bound(&cb.aabb);
+                        if bound < own.0 {
+                            heap.push(Node::new(bound, 2, i, b));
+                        }
+                    }
+                }
+                _ => {
+                    let (ca, cb) = (&caps[i], &caps[j]);
+                    let d = distance_segment_segment(&Pose::IDENTITY, &ca.segment, &cb.segment) - ca.radius - cb.radius;
+                    if d < own.0 {
+                        own = (d, i, j);
+                    }
+                }
+            }
+        }
+        // Allowed pairs: slack = allowance + signed distance.
+        let mut slack = (f32::INFINITY, usize::MAX, usize::MAX);
+        if !allowed.is_empty() {
+            for (c, cap) in caps.iter().enumerate() {
+                for &(g, p) in allowed.of_part(cap.row as usize) {
+                    for &o in &self.group_solids[g] {
+                        if cap.aabb.signed_lower_bound(world.aabb(o)) + p >= slack.0 {
+                            continue;
+                        }
+                        let s = world.signed_distance(o, &cap.segment, cap.radius) + p;
+                        if s < slack.0 {
+                            slack = (s, c, o);
+                        }
+                    }
+                }
+            }
+        }
+        let dof = self.dof();
+        let part = |c: usize| PartId::from_index(caps[c].row as usize, dof).unwrap_or(PartId::Tool);
+        let obstacle_pair = |c: usize, o: usize| {
+            let (solid, group) = world.names(o);
+            Pair { part: part(c), other: Other::Obstacle { solid, group } }
+        };
+        let obstacle_closest = (obs.1 != usize::MAX).then(|| obstacle_pair(obs.1, obs.2));
+        let self_closest = (own.1 != usize::MAX).then(|| Pair { part: part(own.1), other: Other::Part(part(own.2)) });
+        let (distance, closest) =
+            if obs.0 <= own.0 { (obs.0, obstacle_closest.clone()) } else { (own.0, self_closest.clone()) };
+        let allowed_closest = (slack.1 != usize::MAX).then(|| obstacle_pair(slack.1, slack.2));
+        let (distance, allowed_slack) = (f64::from(distance), f64::from(slack.0));
+        Clearance {
+            distance,
+            closest,
+            margin_ok: distance >= allowed.margin() && allowed_slack >= 0.0,
+            collision: distance <= 0.0 || allowed_slack < 0.0,
+            obstacle_distance: f64::from(obs.0),
+            obstacle_closest,
+            self_distance: f64::from(own.0),
+            self_closest,
+            allowed_slack,
+            allowed_closest,
+        }
+    }
+}

@@ -1,0 +1,411 @@
+//! The obstacle set: scene solids converted to parry3d shapes (f32), with their bounding boxes.
+//!
+//! This is the only place scene geometry meets parry. Every solid is solid: a convex solid's
+//! signed distance to a robot capsule is negative when they overlap (EPA penetration depth); a
+//! closed triangle mesh, hollow in parry, gets a containment test so that a capsule wholly
+//! inside it collides.
+//!
+//! Robot parts arrive as capsules `(segment, radius)`; each distance is computed between the
+//! segment and the obstacle's *core* (a ball's centre, a capsule's segment, the polytope or
+//! cylinder itself), minus the radii. For convex shapes this is exact, penetration included,
+//! because a capsule is its segment swept by a ball (signed distance of `A ⊕ B(r)` to `O` is
+//! that of `A` minus `r`).
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+use parry3d::math::{Pose, Vector};
+use parry3d::query::details::{
+    contact_support_map_support_map, distance_segment_segment, distance_support_map_support_map,
+};
+use parry3d::query::PointQuery;
+use parry3d::shape::{ConvexPolyhedron, Cuboid, Cylinder, Segment, Shape as _, TriMesh, TriMeshFlags};
+
+use crate::geometry::{Shape, Solid};
+
+use super::CollisionError;
+
+/// An axis-aligned box in f32 (world frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Aabb {
+    pub min: Vector,
+    pub max: Vector,
+}
+
+impl Aabb {
+    pub const EMPTY: Self = Self { min: Vector::splat(f32::INFINITY), max: Vector::splat(f32::NEG_INFINITY) };
+
+    #[inline]
+    pub fn of_capsule(a: Vector, b: Vector, r: f32) -> Self {
+        Self { min: a.min(b) - Vector::splat(r), max: a.max(b) + Vector::splat(r) }
+    }
+
+    #[inline]
+    pub fn union(&self, o: &Self) -> Self {
+        Self { min: self.min.min(o.min), max: self.max.max(o.max) }
+    }
+
+    /// Whether the boxes come within `gap` of each other (overlap when `gap` = 0).
+    #[inline]
+    pub fn within(&self, o: &Self, gap: f32) -> bool {
+        let g = Vector::splat(gap);
+        (self.min - g).cmple(o.max).all() && (o.min - g).cmple(self.max).all()
+    }
+
+    /// A lower bound of the signed distance between any convex sets inside the two boxes: the
+    /// gap between separated boxes, or minus the smallest overlap width (separating the boxes
+    /// separates the sets, so no penetration depth exceeds it).
+    #[inline]
+    pub fn signed_lower_bound(&self, o: &Self) -> f32 {
+        let gap = (self.min - o.max).max(o.min - self.max);
+        if gap.cmpgt(Vector::ZERO).any() {
+            gap.max(Vector::ZERO).length()
+        } else {
+            gap.max_element()
+        }
+    }
+}
+
+/// The parry form of one solid.
+#[derive(Debug, Clone)]
+enum Core {
+    /// A ball: centre and radius.
+    Point { centre: Vector, radius: f32 },
+    /// A capsule: segment in the world frame and radius.
+    Segment { segment: Segment, radius: f32 },
+    /// A convex polytope or cylinder, queried in its own frame.
+    Convex { local_from_world: Pose, shape: Convex },
+    /// A closed triangle mesh (outward-oriented), queried in its own frame.
+    Mesh { local_from_world: Pose, mesh: Box<TriMesh> },
+}
+
+#[derive(Debug, Clone)]
+enum Convex {
+    Cuboid(Cuboid),
+    Cylinder(Cylinder),
+    Hull(Box<ConvexPolyhedron>),
+}
+
+#[derive(Debug, Clone)]
+struct Entry {
+    name: Arc<str>,
+    group: usize,
+    aabb: Aabb,
+    core: Core,
+}
+
+/// The static obstacles of a scene, ready for queries.
+#[derive(Debug, Clone)]
+pub struct World {
+    solids: Vec<Entry>,
+    groups: Vec<Arc<str>>,
+    id: u64,
+}
+
+static NEXT_WORLD_ID: AtomicU64 = AtomicU64::new(1);
+
+impl World {
+    /// Converts the scene's solids (world frame, mm). Names must be unique; every shape must
+    /// have positive finite dimensions; a mesh must be closed (each edge shared by exactly two
+    /// triangles, in opposite directions).
+    pub fn new(solids: &[Solid]) -> Result<Self, CollisionError> {
+        let mut groups: Vec<Arc<str>> = Vec::new();
+        let mut entries = Vec::with_capacity(solids.len());
+        let mut names = std::collections::HashSet::new();
+        for s in solids {
+            if !names.insert(s.name.as_str()) {
+                return Err(CollisionError::DuplicateSolid(s.name.clone()));
+            }
+            let group = match groups.iter().position(|g| **g == *s.group) {
+                Some(g) => g,
+                None => {
+                    groups.push(s.group.as_str().into());
+                    groups.len() - 1
+                }
+            };
+            let (core, aabb) = convert(s)?;
+            entries.push(Entry { name: s.name.as_str().into(), group, aabb, core });
+        }
+        Ok(Self { solids: entries, groups, id: NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed) })
+    }
+
+    /// A world without obstacles (self-collision only).
+    pub fn empty() -> Self {
+        Self { solids: Vec::new(), groups: Vec::new(), id: NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed) }
+    }
+
+    /// Number of solids.
+    pub fn len(&self) -> usize {
+        self.solids.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.solids.is_empty()
+    }
+
+    /// The obstacle groups, in order of first appearance.
+    pub fn groups(&self) -> impl Iterator<Item = &str> {
+        self.groups.iter().map(|g| &**g)
+    }
+
+    /// Index of a group by name.
+    pub fn group_index(&self, group: &str) -> Option<usize> {
+        self.groups.iter().position(|g| **g == *group)
+    }
+
+    /// Name of solid `i`.
+    pub fn solid_name(&self, i: usize) -> Option<&str> {
+        self.solids.get(i).map(|e| &*e.name)
+    }
+
+    /// Group of solid `i`.
+    pub fn solid_group(&self, i: usize) -> Option<&str> {
+        self.solids.get(i).map(|e| &*self.groups[e.group])
+    }
+
+    pub(crate) fn id(&self) -> u64 {
+        self.id
+    }
+
+    pub(crate) fn group_count(&self) -> usize {
+        self.groups.len()
+    }
+
+    #[inline]
+    pub(crate) fn aabb(&self, i: usize) -> &Aabb {
+        &self.solids[i].aabb
+    }
+
+    #[inline]
+    pub(crate) fn group_of(&self, i: usize) -> usize {
+        self.solids[i].group
+    }
+
+    pub(crate) fn names(&self, i: usize) -> (Arc<str>, Arc<str>) {
+        let e = &self.solids[i];
+        (e.name.clone(), self.groups[e.group].clone())
+    }
+
+    /// Whether the capsule `(segment, r)` comes within `gap` ≥ 0 of solid `i`: signed distance
+    /// ≤ `gap`, or < `gap` when `strict`. Needs no penetration depth: with `gap` ≥ 0 the
+    /// answer follows from the distance between the segment and the core.
+    #[inline]
+    pub(crate) fn within(&self, i: usize, segment: &Segment, r: f32, gap: f32, strict: bool) -> bool {
+        let hit = |d: f32, t: f32| if strict { d < t } else { d <= t };
+        match &self.solids[i].core {
+            Core::Point { centre, radius } => hit(segment.distance_to_local_point(*centre, true), r + radius + gap),
+            Core::Segment { segment: s, radius } => {
+                hit(distance_segment_segment(&Pose::IDENTITY, segment, s), r + radius + gap)
+            }
+            Core::Convex { local_from_world, shape } => {
+                let local = transform(local_from_world, segment);
+                hit(convex_distance(&local, shape), r + gap)
+            }
+            Core::Mesh { local_from_world, mesh } => {
+                let local = transform(local_from_world, segment);
+                mesh.contains_local_point(local.a) || hit(mesh_distance(&local, mesh), r + gap)
+            }
+        }
+    }
+
+    /// Signed distance (mm, f32) between the capsule `(segment, r)` and solid `i`: negative when
+    /// they overlap. Exact for convex solids up to parry's tolerances; for a mesh, the distance
+    /// to its surface minus `r`, and when the segment's start lies inside, `−(r + distance of
+    /// the segment to the surface)` (a penetration no deeper than the true one).
+    pub(crate) fn signed_distance(&self, i: usize, segment: &Segment, r: f32) -> f32 {
+        match &self.solids[i].core {
+            Core::Point { centre, radius } => segment.distance_to_local_point(*centre, true) - r - radius,
+            Core::Segment { segment: s, radius } => distance_segment_segment(&Pose::IDENTITY, segment, s) - r - radius,
+            Core::Convex { local_from_world, shape } => {
+                let local = transform(local_from_world, segment);
+                let d = convex_distance(&local, shape);
+                if d > 0.0 {
+                    d - r
+                } else {
+                    convex_depth(&local, shape) - r
+                }
+            }
+            Core::Mesh { local_from_world, mesh } => {
+                let local = transform(local_from_world, segment);
+                let d = mesh_distance(&local, mesh);
+                if mesh.contains_local_point(local.a) {
+                    -(r + d)
+                } else {
+                    d - r
+                }
+            }
+        }
+    }
+}
+
+#[inline]
+fn transform(pose: &Pose, s: &Segment) -> Segment {
+    Segment::new(pose.transform_point(s.a), pose.transform_point(s.b))
+}
+
+#[inline]
+fn convex_distance(local: &Segment, shape: &Convex) -> f32 {
+    let id = Pose::IDENTITY;
+    match shape {
+        Convex::Cuboid(c) => distance_support_map_support_map(&id, local, c),
+        Convex::Cylinder(c) => distance_support_map_support_map(&id, local, c),
+        Convex::Hull(c) => distance_support_map_support_map(&id, local, &**c),
+    }
+}
+
+/// Signed distance (≤ 0) of a segment that touches a convex shape: minus the penetration depth.
+fn convex_depth(local: &Segment, shape: &Convex) -> f32 {
+    let id = Pose::IDENTITY;
+    let c = match shape {
+        Convex::Cuboid(c) => contact_support_map_support_map(&id, local, c, 0.0),
+        Convex::Cylinder(c) => contact_support_map_support_map(&id, local, c, 0.0),
+        Convex::Hull(c) => contact_support_map_support_map(&id, local, &**c, 0.0),
+    };
+    // No contact from EPA on a touching pair means a zero-depth touch.
+    c.map_or(0.0, |c| c.dist.min(0.0))
+}
+
+fn mesh_distance(local: &Segment, mesh: &TriMesh) -> f32 {
+    // An unsupported pair cannot happen (segment vs mesh is supported); 0 is the safe answer.
+    parry3d::query::distance(&Pose::IDENTITY, local, &Pose::IDENTITY, mesh).map_or(0.0, |d| d.distance)
+}
+
+fn to_pose(iso: &Isometry3<f64>) -> Pose {
+    let t = iso.translation.vector;
+    let q = iso.rotation.coords; // (i, j, k, w)
+    Pose::from_parts(
+        Vector::new(t.x as f32, t.y as f32, t.z as f32),
+        parry3d::math::Rot3::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32).normalize(),
+    )
+}
+
+#[inline]
+pub(crate) fn to_vec(v: &nalgebra::Vector3<f64>) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+fn convert(s: &Solid) -> Result<(Core, Aabb), CollisionError> {
+    let bad = |what: &str| CollisionError::BadSolid { name: s.name.clone(), what: what.to_string() };
+    let iso = &s.world_from_shape;
+    if !(iso.translation.vector.iter().all(|v| v.is_finite()) && iso.rotation.coords.iter().all(|v| v.is_finite())) {
+        return Err(bad("world_from_shape must be finite"));
+    }
+    let positive = |v: f64, what: &str| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v as f32)
+        } else {
+            Err(bad(&format!("{what} must be a positive number of mm, got {v}")))
+        }
+    };
+    let pose = to_pose(iso);
+    let core = match &s.shape {
+        Shape::Ball { radius } => Core::Point { centre: pose.translation, radius: positive(*radius, "radius")? },
+        Shape::Capsule { radius, half_length } => {
+            let r = positive(*radius, "radius")?;
+            if !(half_length.is_finite() && *half_length >= 0.0) {
+                return Err(bad("half_length must be ≥ 0 mm"));
+            }
+            let h = *half_length as f32;
+            let segment = Segment::new(pose * Vector::new(0.0, 0.0, -h), pose * Vector::new(0.0, 0.0, h));
+            Core::Segment { segment, radius: r }
+        }
+        Shape::Cuboid { half_extents } => {
+            let h = half_extents;
+            let c = Cuboid::new(Vector::new(
+                positive(h.x, "half_extents.x")?,
+                positive(h.y, "half_extents.y")?,
+                positive(h.z, "half_extents.z")?,
+            ));
+            Core::Convex { local_from_world: pose.inverse(), shape: Convex::Cuboid(c) }
+        }
+        Shape::Cylinder { radius, half_height } => {
+            let c = Cylinder::new(positive(*half_height, "half_height")?, positive(*radius, "radius")?);
+            // parry's cylinder runs along y, the scene's along z: rotate y onto z.
+            let world_from_cyl =
+                pose * Pose::from_rotation(parry3d::math::Rot3::from_rotation_x(std::f32::consts::FRAC_PI_2));
+            Core::Convex { local_from_world: world_from_cyl.inverse(), shape: Convex::Cylinder(c) }
+        }
+        Shape::ConvexHull { points } => {
+            if points.iter().any(|p| !p.coords.iter().all(|v| v.is_finite())) {
+                return Err(bad("hull points must be finite"));
+            }
+            let pts: Vec<Vector> = points.iter().map(|p| to_vec(&p.coords)).collect();
+            let hull = ConvexPolyhedron::from_convex_hull(&pts)
+                .ok_or_else(|| bad("the hull points are degenerate (need 4 points not in one plane)"))?;
+            Core::Convex { local_from_world: pose.inverse(), shape: Convex::Hull(Box::new(hull)) }
+        }
+        Shape::TriMesh { vertices, triangles } => {
+            let mesh = convert_mesh(vertices, triangles).map_err(|w| bad(&w))?;
+            Core::Mesh { local_from_world: pose.inverse(), mesh: Box::new(mesh) }
+        }
+    };
+    let aabb = match &core {
+        Core::Point { centre, radius } => Aabb::of_capsule(*centre, *centre, *radius),
+        Core::Segment { segment, radius } => Aabb::of_capsule(segment.a, segment.b, *radius),
+        Core::Convex { local_from_world, shape } => {
+            let world_from_local = local_from_world.inverse();
+            let a = match shape {
+                Convex::Cuboid(c) => c.compute_aabb(&world_from_local),
+                Convex::Cylinder(c) => c.compute_aabb(&world_from_local),
+                Convex::Hull(c) => c.compute_aabb(&world_from_local),
+            };
+            Aabb { min: a.mins, max: a.maxs }
+        }
+        Core::Mesh { local_from_world, mesh } => {
+            let a = mesh.compute_aabb(&local_from_world.inverse());
+            Aabb { min: a.mins, max: a.maxs }
+        }
+    };
+    // f32 rounding of the pose: widen the box by a few ulps of its coordinates.
+    let pad = Vector::splat(1e-5 * (1.0 + aabb.min.abs().max(aabb.max.abs()).max_element()));
+    Ok((core, Aabb { min: aabb.min - pad, max: aabb.max + pad }))
+}
+
+fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> Result<TriMesh, String> {
+    if triangles.is_empty() {
+        return Err("the mesh has no triangles".into());
+    }
+    if vertices.iter().any(|p| !p.coords.iter().all(|v| v.is_finite())) {
+        return Err("mesh vertices must be finite".into());
+    }
+    if let Some(t) = triangles.iter().find(|t| t.iter().any(|&i| i as usize >= vertices.len())) {
+        return Err(format!("triangle {t:?} refers to a vertex beyond the {} given", vertices.len()));
+    }
+    // Closed: every directed edge appears once and its reverse once.
+    let mut edges: HashMap<(u32, u32), usize> = HashMap::new();
+    for t in triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *edges.entry((a, b)).or_default() += 1;
+        }
+    }
+    for (&(a, b), &n) in &edges {
+        if n != 1 || edges.get(&(b, a)) != Some(&1) {
+            return Err(format!(
+                "the mesh is not closed and consistently oriented (edge {a}-{b}); a solid needs a closed surface"
+            ));
+        }
+    }
+    let verts: Vec<Vector> = vertices.iter().map(|p| to_vec(&p.coords)).collect();
+    // Signed volume: positive for outward normals, which parry's inside test assumes.
+    let volume: f32 = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| verts[i as usize]);
+            a.dot(b.cross(c)) / 6.0
+        })
+        .sum();
+    if volume == 0.0 {
+        return Err("the mesh encloses no volume".into());
+    }
+    let mut tris = triangles.to_vec();
+    if volume < 0.0 {
+        for t in &mut tris {
+            t.swap(1, 2);
+        }
+    }
+    let mut mesh = TriMesh::new(verts, tris).map_err(|e| format!("parry rejected the mesh: {e:?}"))?;
+    mesh.set_flags(TriMeshFlags::ORIENTED).map_err(|e| format!("parry rejected the mesh topology: {e:?}"))?;
+    Ok(mesh)
+}

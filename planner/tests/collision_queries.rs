@@ -1,0 +1,293 @@
+//! State queries against geometry worked by hand. The straight robot stands at the origin along
+//! +z: body capsules of radius 21 mm from z = 0 to 248 mm, the tool capsule (radius 10) from
+//! z = 248 to 263, and a swab along the tool axis from z = 263 to 413.
+
+use std::path::Path;
+
+use kinematics::Robot;
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use planner::collision::{AllowedContact, CollisionModel, ModelConfig, Other, PartId, Swab, World};
+use planner::geometry::{Shape, Solid};
+use rand::{RngExt, SeedableRng};
+
+fn cruciform() -> Robot {
+    kinematics::load_robot(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/robots/cruciform.yaml")).unwrap()
+}
+
+fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+    Isometry3::translation(x, y, z)
+}
+
+fn solid(name: &str, group: &str, pose: Isometry3<f64>, shape: Shape) -> Solid {
+    Solid { name: name.into(), group: group.into(), world_from_shape: pose, shape }
+}
+
+fn ball(name: &str, group: &str, c: [f64; 3], radius: f64) -> Solid {
+    solid(name, group, at(c[0], c[1], c[2]), Shape::Ball { radius })
+}
+
+fn cuboid(name: &str, group: &str, pose: Isometry3<f64>, h: [f64; 3]) -> Solid {
+    solid(name, group, pose, Shape::Cuboid { half_extents: Vector3::new(h[0], h[1], h[2]) })
+}
+
+fn model(solids: Vec<Solid>) -> CollisionModel {
+    CollisionModel::new(cruciform(), ModelConfig::default(), World::new(&solids).unwrap()).unwrap()
+}
+
+fn swab() -> Swab {
+    Swab::new(Isometry3::identity(), 150.0, 1.0, 1.5, 20.0).unwrap()
+}
+
+const F32: f64 = 1e-3;
+
+#[test]
+fn sphere_beside_the_straight_robot() {
+    let m = model(vec![ball("s", "thing", [100.0, 0.0, 100.0], 10.0)]);
+    let none = m.allowed_contacts(2.0, vec![]).unwrap();
+    let s = m.state(&[0.0; 4], 0.0).unwrap();
+    let c = m.clearance(&s, None, &none);
+    assert!((c.obstacle_distance - 69.0).abs() < F32, "{}", c.obstacle_distance);
+    // Self: links 2 and 4 of the straight robot are 60 mm apart (link 3), less two 21 mm caps.
+    assert!((c.self_distance - 18.0).abs() < F32, "{}", c.self_distance);
+    assert_eq!(c.distance, c.self_distance);
+    assert!(c.margin_ok && !c.collision);
+    let pair = c.obstacle_closest.unwrap();
+    assert!(matches!(pair.part, PartId::Section(_)));
+    assert_eq!(pair.other, Other::Obstacle { solid: "s".into(), group: "thing".into() });
+    assert!(!m.in_collision(&s, None, &none) && m.keeps_margin(&s, None, &none));
+    // Penetrating by 1 mm: signed distance −1.
+    let m = model(vec![ball("s", "thing", [30.0, 0.0, 100.0], 10.0)]);
+    let none = m.allowed_contacts(2.0, vec![]).unwrap();
+    let c = m.clearance(&s, None, &none);
+    assert!((c.obstacle_distance + 1.0).abs() < F32, "{}", c.obstacle_distance);
+    assert!(c.collision && !c.margin_ok && m.in_collision(&s, None, &none));
+}
+
+#[test]
+fn boxes_beside_and_above_the_straight_robot() {
+    // Face at x = 55: 55 − 21 = 34 mm from the body.
+    let side = cuboid("side", "wall", at(60.0, 0.0, 120.0), [5.0, 50.0, 50.0]);
+    // Bottom face at z = 300, tool capsule ends at 263 + 10 = 273: 27 mm; the swab tip ends at
+    // 413, so a box with its bottom at 450 is 37 mm from the swab.
+    let top = cuboid("top", "ceiling", at(0.0, 0.0, 310.0), [30.0, 30.0, 10.0]);
+    let m = model(vec![side.clone(), top]);
+    let none = m.allowed_contacts(1.0, vec![]).unwrap();
+    let s = m.state(&[0.0; 4], 0.0).unwrap();
+    let c = m.clearance(&s, None, &none);
+    assert!((c.obstacle_distance - 27.0).abs() < F32, "{}", c.obstacle_distance);
+    assert_eq!(c.obstacle_closest.as_ref().unwrap().part, PartId::Tool);
+    let m = model(vec![side, cuboid("top", "ceiling", at(0.0, 0.0, 460.0), [30.0, 30.0, 10.0])]);
+    let none = m.allowed_contacts(1.0, vec![]).unwrap();
+    let c = m.clearance(&s, Some(&swab()), &none);
+    assert!((c.obstacle_distance - 34.0).abs() < F32, "{}", c.obstacle_distance);
+    // A rotated box: 45° about z, corner toward the robot at x = 60 − 10·√2·… (edge at 45°):
+    // half extents 10 × 10, centre at x = 60 → nearest edge at x = 60 − 10√2.
+    let rot = Isometry3::from_parts(
+        Translation3::new(60.0, 0.0, 120.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.25 * std::f64::consts::PI),
+    );
+    let m = model(vec![cuboid("diamond", "wall", rot, [10.0, 10.0, 50.0])]);
+    let none = m.allowed_contacts(1.0, vec![]).unwrap();
+    let c = m.clearance(&s, None, &none);
+    assert!((c.obstacle_distance - (60.0 - 10.0 * 2f64.sqrt() - 21.0)).abs() < F32, "{}", c.obstacle_distance);
+    // Penetration into a box: face at x = 15 → −6 mm.
+    let m = model(vec![cuboid("deep", "wall", at(20.0, 0.0, 120.0), [5.0, 50.0, 50.0])]);
+    let none = m.allowed_contacts(1.0, vec![]).unwrap();
+    let c = m.clearance(&s, None, &none);
+    assert!((c.obstacle_distance + 6.0).abs() < 1e-2, "{}", c.obstacle_distance);
+    assert!(m.in_collision(&s, None, &none));
+}
+
+#[test]
+fn capsule_and_cylinder_obstacles() {
+    // A vertical capsule of radius 5 at x = 80: 80 − 5 − 21 = 54. A cylinder along z of
+    // radius 4 at y = −70: 70 − 4 − 21 = 45.
+    let m = model(vec![
+        solid("rod", "a", at(80.0, 0.0, 100.0), Shape::Capsule { radius: 5.0, half_length: 40.0 }),
+        solid("can", "b", at(0.0, -70.0, 100.0), Shape::Cylinder { radius: 4.0, half_height: 40.0 }),
+    ]);
+    let none = m.allowed_contacts(1.0, vec![]).unwrap();
+    let s = m.state(&[0.0; 4], 0.0).unwrap();
+    let c = m.clearance(&s, None, &none);
+    assert!((c.obstacle_distance - 45.0).abs() < 1e-2, "{}", c.obstacle_distance);
+    assert_eq!(c.obstacle_closest.unwrap().other, Other::Obstacle { solid: "can".into(), group: "b".into() });
+    // The cylinder lies along z (not parry's y): 40 mm above the tool end it is still far.
+    let m = model(vec![solid("lid", "b", at(0.0, 0.0, 300.0), Shape::Cylinder { radius: 30.0, half_height: 5.0 })]);
+    let none = m.allowed_contacts(1.0, vec![]).unwrap();
+    let c = m.clearance(&s, None, &none);
+    assert!((c.obstacle_distance - (295.0 - 273.0)).abs() < 1e-2, "{}", c.obstacle_distance);
+}
+
+#[test]
+fn swab_inside_a_tongue_is_a_collision() {
+    // A tongue-like ball that swallows the swab tip (z 393..413) whole; the shaft's touch is
+    // allowed, so the tip alone must report the collision.
+    let tongue = ball("tongue", "tongue", [0.0, 0.0, 400.0], 30.0);
+    let m = model(vec![tongue]);
+    let s = m.state(&[0.0; 4], 0.0).unwrap();
+    let rules = m.allowed_contacts(1.0, vec![AllowedContact::new(PartId::SwabShaft, "tongue", 1000.0)]).unwrap();
+    assert!(m.in_collision(&s, Some(&swab()), &rules));
+    let c = m.clearance(&s, Some(&swab()), &rules);
+    assert!(c.collision && c.obstacle_distance < -20.0, "{}", c.obstacle_distance);
+    assert_eq!(c.obstacle_closest.unwrap().part, PartId::SwabTip);
+    // Without the swab the robot is clear of it.
+    assert!(!m.in_collision(&s, None, &rules));
+}
+
+/// A closed, outward-oriented box mesh.
+fn box_mesh(c: [f64; 3], h: f64, inward: bool) -> Shape {
+    let mut vertices = Vec::new();
+    for i in 0..8 {
+        let s = |b: usize| if i >> b & 1 == 1 { h } else { -h };
+        vertices.push(Point3::new(c[0] + s(0), c[1] + s(1), c[2] + s(2)));
+    }
+    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let mut triangles = Vec::new();
+    for q in quads {
+        let (a, b) = ([q[0], q[1], q[2]], [q[0], q[2], q[3]]);
+        for mut t in [a, b] {
+            if inward {
+                t.swap(1, 2);
+            }
+            triangles.push(t);
+        }
+    }
+    Shape::TriMesh { vertices, triangles }
+}
+
+#[test]
+fn a_body_wholly_inside_a_closed_mesh_collides() {
+    let s_ = Isometry3::identity();
+    for inward in [false, true] {
+        // A 30 mm cube around the swab tip: no surface crossing by the tip, yet a collision.
+        let m = model(vec![solid("blob", "tongue", s_, box_mesh([0.0, 0.0, 403.0], 15.0, inward))]);
+        let s = m.state(&[0.0; 4], 0.0).unwrap();
+        let rules = m.allowed_contacts(1.0, vec![AllowedContact::new(PartId::SwabShaft, "tongue", 1000.0)]).unwrap();
+        assert!(m.in_collision(&s, Some(&swab()), &rules), "inward = {inward}");
+        let c = m.clearance(&s, Some(&swab()), &rules);
+        assert!(c.obstacle_distance < 0.0 && c.obstacle_closest.unwrap().part == PartId::SwabTip);
+        // A room around everything: the robot is inside a closed mesh, so it collides.
+        let m = model(vec![solid("room", "room", s_, box_mesh([0.0, 0.0, 0.0], 1000.0, inward))]);
+        let none = m.allowed_contacts(1.0, vec![]).unwrap();
+        assert!(m.in_collision(&s, Some(&swab()), &none));
+        // A mesh beside the robot: 60 − 10 − 21 = 29 mm, as the convex box would give.
+        let m = model(vec![solid("cube", "wall", s_, box_mesh([60.0, 0.0, 100.0], 10.0, inward))]);
+        let none = m.allowed_contacts(1.0, vec![]).unwrap();
+        let c = m.clearance(&s, None, &none);
+        assert!((c.obstacle_distance - 29.0).abs() < F32, "{}", c.obstacle_distance);
+        assert!(!m.in_collision(&s, None, &none));
+    }
+    // An open mesh is refused: it encloses nothing.
+    let Shape::TriMesh { vertices, mut triangles } = box_mesh([0.0; 3], 1.0, false) else { unreachable!() };
+    triangles.pop();
+    assert!(World::new(&[solid("open", "x", s_, Shape::TriMesh { vertices, triangles })]).is_err());
+}
+
+#[test]
+fn allowed_contacts_hold_for_the_named_region_only() {
+    // Two walls level with the swab tip's end (z = 413), in different groups; the tip presses
+    // 0.5 mm into whichever is placed at z = 412.5 (bottom face).
+    let wall = |group: &str, z_face: f64| cuboid(group, group, at(0.0, 0.0, z_face + 5.0), [20.0, 20.0, 5.0]);
+    let s = |m: &CollisionModel| m.state(&[0.0; 4], 0.0).unwrap();
+    let table = |m: &CollisionModel| {
+        m.allowed_contacts(2.0, vec![AllowedContact::new(PartId::SwabTip, "posterior_wall", 1.0)]).unwrap()
+    };
+    // Into the posterior wall: allowed, and it does not count toward the clearance.
+    let m = model(vec![wall("posterior_wall", 412.5), ball("far", "cheek", [200.0, 0.0, 100.0], 10.0)]);
+    let rules = table(&m);
+    assert!(!m.in_collision(&s(&m), Some(&swab()), &rules));
+    let c = m.clearance(&s(&m), Some(&swab()), &rules);
+    assert!(c.margin_ok && !c.collision, "{c:?}");
+    // The closest pair that counts is the (not allowed) shaft: it ends at 393 + 1 mm, 18.5 mm
+    // below the wall; the cheek ball is 200 − 10 − 21 = 169 mm away.
+    assert!((c.obstacle_distance - 18.5).abs() < F32, "{}", c.obstacle_distance);
+    assert_eq!(c.obstacle_closest.as_ref().unwrap().part, PartId::SwabShaft);
+    assert!((c.allowed_slack - 0.5).abs() < F32, "{}", c.allowed_slack);
+    assert_eq!(c.allowed_closest.as_ref().unwrap().part, PartId::SwabTip);
+    assert!(m.keeps_margin(&s(&m), Some(&swab()), &rules));
+    // The same penetration into the tongue: a collision.
+    let m = model(vec![wall("tongue", 412.5), wall("posterior_wall", 600.0)]);
+    let rules = table(&m);
+    assert!(m.in_collision(&s(&m), Some(&swab()), &rules));
+    let c = m.clearance(&s(&m), Some(&swab()), &rules);
+    assert!(c.collision && (c.obstacle_distance + 0.5).abs() < F32);
+    assert_eq!(c.obstacle_closest.unwrap().other, Other::Obstacle { solid: "tongue".into(), group: "tongue".into() });
+    // Beyond the allowance (1.5 mm into the posterior wall): a collision.
+    let m = model(vec![wall("posterior_wall", 411.5)]);
+    let rules = table(&m);
+    assert!(m.in_collision(&s(&m), Some(&swab()), &rules));
+    let c = m.clearance(&s(&m), Some(&swab()), &rules);
+    assert!(c.collision && !c.margin_ok && (c.allowed_slack + 0.5).abs() < F32);
+    // Unknown group: refused, not silently ignored.
+    assert!(m.allowed_contacts(2.0, vec![AllowedContact::new(PartId::SwabTip, "posterior-wall", 1.0)]).is_err());
+}
+
+#[test]
+fn boolean_queries_agree_with_clearance_on_random_states() {
+    let robot = cruciform();
+    let mut solids = Vec::new();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for i in 0..25 {
+        let c = [rng.random_range(-200.0..200.0), rng.random_range(-200.0..200.0), rng.random_range(0.0..400.0)];
+        let shape = match i % 3 {
+            0 => Shape::Ball { radius: rng.random_range(5.0..30.0) },
+            1 => Shape::Cuboid { half_extents: Vector3::new(10.0, 20.0, rng.random_range(2.0..30.0)) },
+            _ => Shape::Capsule { radius: 6.0, half_length: 20.0 },
+        };
+        let pose = Isometry3::from_parts(
+            Translation3::new(c[0], c[1], c[2]),
+            UnitQuaternion::from_euler_angles(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), 0.0),
+        );
+        solids.push(solid(&format!("s{i}"), &format!("g{}", i % 4), pose, shape));
+    }
+    let m = CollisionModel::new(robot.clone(), ModelConfig::default(), World::new(&solids).unwrap()).unwrap();
+    let rules = m.allowed_contacts(3.0, vec![AllowedContact::new(PartId::SwabTip, "g1", 2.0)]).unwrap();
+    let (mut hits, mut margins) = (0, 0);
+    for _ in 0..3000 {
+        let a: Vec<f64> = robot.sections().iter().map(|s| rng.random_range(-s.limit..=s.limit)).collect();
+        let s = m.state(&a, 0.0).unwrap();
+        let c = m.clearance(&s, Some(&swab()), &rules);
+        // Skip states within f32 noise of a boundary.
+        if c.distance.abs() < 1e-3 || (c.distance - 3.0).abs() < 1e-3 || c.allowed_slack.abs() < 1e-3 {
+            continue;
+        }
+        assert_eq!(m.in_collision(&s, Some(&swab()), &rules), c.collision, "{a:?} {c:?}");
+        assert_eq!(m.keeps_margin(&s, Some(&swab()), &rules), c.margin_ok, "{a:?} {c:?}");
+        hits += usize::from(c.collision);
+        margins += usize::from(!c.margin_ok);
+    }
+    assert!(hits > 100 && margins > hits, "{hits} {margins}");
+}
+
+#[test]
+fn pruned_clearance_equals_the_brute_force_minimum() {
+    // Brute force over every capsule and solid with the f64 capsules and exact ball distances.
+    let robot = cruciform();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+    let balls: Vec<([f64; 3], f64)> = (0..30)
+        .map(|_| {
+            (
+                [rng.random_range(-250.0..250.0), rng.random_range(-250.0..250.0), rng.random_range(-50.0..450.0)],
+                rng.random_range(3.0..25.0),
+            )
+        })
+        .collect();
+    let solids: Vec<Solid> = balls.iter().enumerate().map(|(i, (c, r))| ball(&format!("b{i}"), "g", *c, *r)).collect();
+    let m = CollisionModel::new(robot.clone(), ModelConfig::default(), World::new(&solids).unwrap()).unwrap();
+    let none = m.allowed_contacts(0.0, vec![]).unwrap();
+    for _ in 0..500 {
+        let a: Vec<f64> = robot.sections().iter().map(|s| rng.random_range(-s.limit..=s.limit)).collect();
+        let s = m.state(&a, 0.0).unwrap();
+        let c = m.clearance(&s, Some(&swab()), &none);
+        let mut brute = f64::INFINITY;
+        for cap in m.capsules(&s, Some(&swab())) {
+            for (centre, r) in &balls {
+                let p = Point3::from(*centre);
+                let u = cap.b - cap.a;
+                let t = ((p - cap.a).dot(&u) / u.norm_squared().max(1e-12)).clamp(0.0, 1.0);
+                brute = brute.min((p - (cap.a + u * t)).norm() - cap.radius - r);
+            }
+        }
+        assert!((c.obstacle_distance - brute).abs() < 2e-3, "{} vs {brute}", c.obstacle_distance);
+    }
+}
