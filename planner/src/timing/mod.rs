@@ -1,1 +1,23 @@
 //! Time scaling: timestamps that respect cable, stage and swab-tip speed and acceleration limits.
+//!
+//! Where to look:
+//! - [`limits`]: the cable drives (from the robot), the stage, the tip speed cap in zones;
+//! - [`scaling`]: the grid pass (TOPP-RA style) along the piecewise-linear path, sampling at the
+//!   control period, repair of what the samples still exceed;
+//! - [`trajectory`]: the sampled trajectory and resampling at another period;
+//! - [`report`]: peaks of every limit measured on the samples.
+//!
+//! Units: mm, rad, s. The geometric path is never changed: samples lie on its straight pieces.
+
+pub mod error;
+mod grid;
+pub mod limits;
+pub mod report;
+pub mod scaling;
+pub mod trajectory;
+
+pub use error::TimingError;
+pub use limits::{DriveLimit, StageLimits, TimingLimits, TipSpeedLimit, ZoneCap, DEFAULT_MOUTH_TIP_SPEED};
+pub use report::{evaluate, Peak, TrajectoryReport};
+pub use scaling::{time_scale, TimedTrajectory, TimingSettings};
+pub use trajectory::Trajectory;

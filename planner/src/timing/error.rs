@@ -1,0 +1,26 @@
+//! Errors of time scaling.
+
+use thiserror::Error;
+
+/// Why a path could not be time-scaled.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum TimingError {
+    #[error("the path has no configurations")]
+    EmptyPath,
+    #[error("configuration {index} has {got} coordinates, expected {expected} (angles, then the stage if any)")]
+    Dimension { index: usize, expected: usize, got: usize },
+    #[error("configuration {index} has a non-finite coordinate")]
+    NonFinite { index: usize },
+    #[error("cable {cable} has no drive limits in the robot model")]
+    NoDrive { cable: String },
+    #[error("bad limit: {0}")]
+    BadLimit(String),
+    #[error("bad timing settings: {0}")]
+    BadSettings(String),
+    #[error("bad trajectory: {0}")]
+    BadTrajectory(String),
+    #[error("the path speed is zero at grid node {node} and the next one: the limits allow no motion there")]
+    Stalled { node: usize },
+    #[error("the sampled trajectory still exceeds a limit by a factor {ratio:.4} after every repair")]
+    LimitsNotMet { ratio: f64 },
+}

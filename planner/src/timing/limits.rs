@@ -1,0 +1,175 @@
+//! What the time scaling must respect: each cable drive's speed and acceleration, the insertion
+//! stage's, and a speed cap for a point fixed to the tip inside named zones.
+
+use kinematics::forward::base_from_tip;
+use kinematics::Robot;
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use super::TimingError;
+
+/// Default speed cap of the swab tip inside the mouth (mm/s).
+pub const DEFAULT_MOUTH_TIP_SPEED: f64 = 20.0;
+
+/// Speed and acceleration limit of one drive (a cable's motor or the stage).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveLimit {
+    /// mm/s.
+    pub max_speed: f64,
+    /// mm/s².
+    pub max_accel: f64,
+}
+
+impl DriveLimit {
+    fn check(&self, what: &str) -> Result<(), TimingError> {
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if ok(self.max_speed) && ok(self.max_accel) {
+            Ok(())
+        } else {
+            Err(TimingError::BadLimit(format!("{what}: speed and acceleration limits must be positive and finite")))
+        }
+    }
+}
+
+/// The insertion stage: which coordinate of a configuration it is, its drive limits, and the
+/// direction (world frame, unit) in which a positive stage motion moves the robot's base.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageLimits {
+    pub index: usize,
+    pub limit: DriveLimit,
+    pub axis: Vector3<f64>,
+}
+
+/// Speed cap in zones: the callback gets the point's world position (mm) and the configuration and
+/// returns the cap (mm/s) when the point is in a capped zone, `None` elsewhere.
+pub type ZoneCap<'a> = &'a (dyn Fn(&Point3<f64>, &[f64]) -> Option<f64> + Sync);
+
+/// A point fixed to the tip (e.g. the swab's end) whose speed is capped inside zones.
+#[derive(Clone, Copy)]
+pub struct TipSpeedLimit<'a> {
+    /// The point's frame in the tip frame (only its origin matters).
+    pub tip_from_point: Isometry3<f64>,
+    /// The robot's base frame in the world at stage position 0.
+    pub world_from_base: Isometry3<f64>,
+    pub zone_cap: ZoneCap<'a>,
+}
+
+impl std::fmt::Debug for TipSpeedLimit<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TipSpeedLimit")
+            .field("tip_from_point", &self.tip_from_point)
+            .field("world_from_base", &self.world_from_base)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Everything the time scaling respects.
+#[derive(Debug, Clone)]
+pub struct TimingLimits<'a> {
+    pub robot: &'a Robot,
+    /// One per cable, in the robot's cable order.
+    pub cables: Vec<DriveLimit>,
+    pub stage: Option<StageLimits>,
+    pub tip: Option<TipSpeedLimit<'a>>,
+}
+
+impl<'a> TimingLimits<'a> {
+    /// Cable limits from the robot's drives; no stage, no tip cap. Fails when a cable has no
+    /// drive or a non-positive limit.
+    pub fn from_robot(robot: &'a Robot) -> Result<Self, TimingError> {
+        let cables = robot
+            .cables()
+            .iter()
+            .map(|c| {
+                let drive = c.drive.ok_or_else(|| TimingError::NoDrive { cable: c.name.clone() })?;
+                let limit = DriveLimit { max_speed: drive.max_speed, max_accel: drive.max_accel };
+                limit.check(&format!("cable {}", c.name))?;
+                Ok(limit)
+            })
+            .collect::<Result<Vec<_>, TimingError>>()?;
+        Ok(Self { robot, cables, stage: None, tip: None })
+    }
+
+    /// With an insertion stage.
+    pub fn with_stage(mut self, stage: StageLimits) -> Self {
+        self.stage = Some(stage);
+        self
+    }
+
+    /// With a tip speed cap in zones.
+    pub fn with_tip(mut self, tip: TipSpeedLimit<'a>) -> Self {
+        self.tip = Some(tip);
+        self
+    }
+
+    /// Length of a configuration: the robot's angles plus the stage if any.
+    pub fn config_len(&self) -> usize {
+        self.robot.dof() + usize::from(self.stage.is_some())
+    }
+
+    /// Checks the limits against the robot and themselves.
+    pub fn validate(&self) -> Result<(), TimingError> {
+        if self.cables.len() != self.robot.cables().len() {
+            return Err(TimingError::BadLimit(format!(
+                "{} cable limits for {} cables",
+                self.cables.len(),
+                self.robot.cables().len()
+            )));
+        }
+        for (limit, cable) in self.cables.iter().zip(self.robot.cables()) {
+            limit.check(&format!("cable {}", cable.name))?;
+        }
+        if let Some(stage) = &self.stage {
+            stage.limit.check("stage")?;
+            if stage.index >= self.config_len() {
+                return Err(TimingError::BadLimit(format!("stage index {} beyond the configuration", stage.index)));
+            }
+            let norm = stage.axis.norm();
+            if !(norm.is_finite() && (norm - 1.0).abs() < 1e-6) {
+                return Err(TimingError::BadLimit("stage axis must be a unit vector".into()));
+            }
+        }
+        Ok(())
+    }
+
+    /// The bending angles of a configuration (every coordinate but the stage).
+    pub(crate) fn angles(&self, q: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        let skip = self.stage.map(|s| s.index);
+        out.extend(q.iter().enumerate().filter(|(j, _)| Some(*j) != skip).map(|(_, v)| *v));
+    }
+
+    /// Number of drive channels: the cables, then the stage.
+    pub(crate) fn channel_count(&self) -> usize {
+        self.cables.len() + usize::from(self.stage.is_some())
+    }
+
+    /// Limit and name of channel `c`.
+    pub(crate) fn channel(&self, c: usize) -> (DriveLimit, String) {
+        match self.cables.get(c) {
+            Some(limit) => (*limit, self.robot.cables()[c].name.clone()),
+            None => {
+                (self.stage.map(|s| s.limit).unwrap_or(DriveLimit { max_speed: 1.0, max_accel: 1.0 }), "stage".into())
+            }
+        }
+    }
+
+    /// Values of every channel at `q`: cable lengths (mm), then the stage position (mm).
+    pub(crate) fn channel_values(&self, q: &[f64], angles: &mut Vec<f64>, out: &mut Vec<f64>) {
+        self.angles(q, angles);
+        kinematics::cable_map::cable_lengths_into(self.robot, angles, out);
+        if let Some(stage) = &self.stage {
+            out.push(q[stage.index]);
+        }
+    }
+
+    /// World position of the capped point and its cap at `q` (None when there is no tip limit).
+    pub(crate) fn tip_point(&self, q: &[f64], angles: &mut Vec<f64>) -> Option<(Point3<f64>, Option<f64>)> {
+        let tip = self.tip.as_ref()?;
+        self.angles(q, angles);
+        let base = (base_from_tip(self.robot, angles) * tip.tip_from_point).translation.vector;
+        let stage = self.stage.map_or(Vector3::zeros(), |s| s.axis * q[s.index]);
+        let p = tip.world_from_base * Point3::from(base) + stage;
+        let cap = (tip.zone_cap)(&p, q);
+        Some((p, cap))
+    }
+}

@@ -1,0 +1,169 @@
+//! Evaluation of a sampled trajectory against the limits, by finite differences of the samples
+//! (what a controller stepping through the samples commands): per interval, each drive's rate
+//! `(f_{k+1} − f_k)/h_k` and the capped point's chord speed; per sample, each drive's
+//! acceleration `(v_k − v_{k−1}) / ((h_{k−1} + h_k)/2)` with the robot at rest before the first
+//! and after the last sample (so starting and stopping count too).
+
+use nalgebra::Point3;
+
+use super::limits::TimingLimits;
+use super::trajectory::Trajectory;
+use super::TimingError;
+
+/// The largest use of one kind of limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Peak {
+    /// Largest |rate| (mm/s or mm/s²), on the drive or zone that uses its limit the most.
+    pub value: f64,
+    /// That drive's limit (or the zone's cap).
+    pub limit: f64,
+    /// Which drive (cable name, "stage", or "tip").
+    pub name: String,
+    /// When (s): the start of the sample interval for a speed, the sample for an acceleration.
+    pub time: f64,
+}
+
+impl Peak {
+    /// value / limit: ≤ 1 when the limit holds.
+    pub fn ratio(&self) -> f64 {
+        self.value / self.limit
+    }
+}
+
+/// Per-trajectory summary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryReport {
+    /// Duration (s).
+    pub duration: f64,
+    pub samples: usize,
+    /// Cable with the largest speed relative to its limit.
+    pub peak_cable_speed: Option<Peak>,
+    /// Cable with the largest acceleration relative to its limit.
+    pub peak_cable_accel: Option<Peak>,
+    pub peak_stage_speed: Option<Peak>,
+    pub peak_stage_accel: Option<Peak>,
+    /// Largest tip speed relative to the zone cap over intervals touching a capped zone.
+    pub peak_tip_speed_in_zones: Option<Peak>,
+}
+
+impl TrajectoryReport {
+    /// The largest ratio of any peak (≤ 1 when every limit holds).
+    pub fn worst_ratio(&self) -> f64 {
+        [
+            &self.peak_cable_speed,
+            &self.peak_cable_accel,
+            &self.peak_stage_speed,
+            &self.peak_stage_accel,
+            &self.peak_tip_speed_in_zones,
+        ]
+        .into_iter()
+        .flatten()
+        .map(Peak::ratio)
+        .fold(0.0, f64::max)
+    }
+}
+
+/// A limit exceeded between `start` and `end` (s) by `ratio` (> 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Violation {
+    pub start: f64,
+    pub end: f64,
+    pub ratio: f64,
+    pub accel: bool,
+}
+
+fn keep_peak(slot: &mut Option<Peak>, value: f64, limit: f64, name: &str, time: f64) {
+    let better = slot.as_ref().is_none_or(|p| value / limit > p.ratio());
+    if better {
+        *slot = Some(Peak { value, limit, name: name.to_string(), time });
+    }
+}
+
+/// Evaluates `trajectory` against `limits` (see the module documentation for the differences).
+pub fn evaluate(trajectory: &Trajectory, limits: &TimingLimits) -> Result<TrajectoryReport, TimingError> {
+    Ok(analyse(trajectory, limits, 1.0)?.0)
+}
+
+/// The report and every violation above `tolerance` (ratio).
+pub(crate) fn analyse(
+    trajectory: &Trajectory,
+    limits: &TimingLimits,
+    tolerance: f64,
+) -> Result<(TrajectoryReport, Vec<Violation>), TimingError> {
+    limits.validate()?;
+    let n = trajectory.configs.len();
+    let expected = limits.config_len();
+    if let Some(index) = trajectory.configs.iter().position(|q| q.len() != expected) {
+        return Err(TimingError::Dimension { index, expected, got: trajectory.configs[index].len() });
+    }
+    let channels = limits.channel_count();
+    let (mut angles, mut row) = (Vec::new(), Vec::new());
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(n);
+    let mut tips: Vec<Option<(Point3<f64>, Option<f64>)>> = Vec::with_capacity(n);
+    for q in &trajectory.configs {
+        limits.channel_values(q, &mut angles, &mut row);
+        values.push(row.clone());
+        tips.push(limits.tip_point(q, &mut angles));
+    }
+    let t = &trajectory.times;
+    let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let mut report = TrajectoryReport {
+        duration: trajectory.duration(),
+        samples: n,
+        peak_cable_speed: None,
+        peak_cable_accel: None,
+        peak_stage_speed: None,
+        peak_stage_accel: None,
+        peak_tip_speed_in_zones: None,
+    };
+    let mut violations = Vec::new();
+    for c in 0..channels {
+        let (limit, name) = limits.channel(c);
+        let is_stage = c >= limits.cables.len();
+        let v: Vec<f64> = values.windows(2).zip(&h).map(|(w, h)| (w[1][c] - w[0][c]) / h).collect();
+        for (k, rate) in v.iter().enumerate() {
+            let slot = if is_stage { &mut report.peak_stage_speed } else { &mut report.peak_cable_speed };
+            keep_peak(slot, rate.abs(), limit.max_speed, &name, t[k]);
+            let ratio = rate.abs() / limit.max_speed;
+            if ratio > tolerance {
+                violations.push(Violation { start: t[k], end: t[k + 1], ratio, accel: false });
+            }
+        }
+        if v.is_empty() {
+            continue;
+        }
+        // Accelerations at every sample, at rest outside the trajectory.
+        for k in 0..n {
+            let before = if k == 0 { 0.0 } else { v[k - 1] };
+            let after = v.get(k).copied().unwrap_or(0.0);
+            let h_before = if k == 0 { h[0] } else { h[k - 1] };
+            let h_after = h.get(k).copied().unwrap_or(h[n - 2]);
+            let accel = (after - before) / (0.5 * (h_before + h_after));
+            let slot = if is_stage { &mut report.peak_stage_accel } else { &mut report.peak_cable_accel };
+            keep_peak(slot, accel.abs(), limit.max_accel, &name, t[k]);
+            let ratio = accel.abs() / limit.max_accel;
+            if ratio > tolerance {
+                violations.push(Violation { start: t[k] - h_before, end: t[k] + h_after, ratio, accel: true });
+            }
+        }
+    }
+    for k in 0..n.saturating_sub(1) {
+        let (Some((pa, ca)), Some((pb, cb))) = (&tips[k], &tips[k + 1]) else {
+            continue;
+        };
+        let cap = match (ca, cb) {
+            (Some(a), Some(b)) => a.min(*b),
+            (Some(a), None) | (None, Some(a)) => *a,
+            (None, None) => continue,
+        };
+        if !(cap.is_finite() && cap > 0.0) {
+            return Err(TimingError::BadLimit(format!("zone speed cap {cap} is not positive and finite")));
+        }
+        let speed = (pb - pa).norm() / h[k];
+        keep_peak(&mut report.peak_tip_speed_in_zones, speed, cap, "tip", t[k]);
+        if speed / cap > tolerance {
+            violations.push(Violation { start: t[k], end: t[k + 1], ratio: speed / cap, accel: false });
+        }
+    }
+    Ok((report, violations))
+}

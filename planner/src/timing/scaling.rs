@@ -1,0 +1,412 @@
+//! Time scaling along a fixed geometric path: the path stays piecewise linear in configuration
+//! space (the collision certificate covers exactly those straight pieces), and only the timing
+//! s(t) along its metric arc length is chosen.
+//!
+//! Algorithm (TOPP-RA style, on the grid of [`super::grid`]): with `x = ṡ²` at each node and a
+//! constant `u = s̈` on each interval (`x_{i+1} = x_i + 2 Δs_i u_i`), every drive f gives
+//! `|f'·ṡ| ≤ v` and `|f''·x + f'·u| ≤ a`, where f' and f'' are finite differences of f along
+//! the grid (they include the corners and the curvature of the cable map); the capped point gives
+//! `|p'|·ṡ ≤ cap`. A backward pass computes the largest controllable `x` at each node (ending at
+//! rest), a forward pass from rest takes the largest feasible `u`. Both solve their 1-D problems
+//! by bisection on an interval known to contain 0, so they never step outside the constraints.
+//!
+//! The result is sampled exactly (s(t) quadratic on each interval) at the control period, its
+//! duration rounded up to whole periods, and the samples are checked by [`super::report`]. Where
+//! a sampled rate still exceeds a limit (discretisation), the limits of the nodes nearby are
+//! tightened and the pass repeated; as a last resort time is stretched uniformly. So the returned
+//! trajectory satisfies every limit as its samples' finite differences measure it, or it is an
+//! error.
+
+use super::grid::{build_grid, Grid};
+use super::limits::TimingLimits;
+use super::report::{analyse, TrajectoryReport, Violation};
+use super::trajectory::Trajectory;
+use super::TimingError;
+use crate::space::{Config, PlanningSpace};
+
+/// Settings of [`time_scale`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimingSettings {
+    /// Control period the trajectory is sampled at (s).
+    pub period: f64,
+    /// Largest grid spacing along the path (metric mm).
+    pub max_step: f64,
+    /// Fraction of every limit the grid pass plans with, in (0, 1]: room for the difference
+    /// between the grid's and the samples' finite differences.
+    pub safety: f64,
+    /// Local repairs before falling back to a uniform stretch.
+    pub max_repairs: usize,
+}
+
+impl Default for TimingSettings {
+    fn default() -> Self {
+        Self { period: 0.01, max_step: 0.5, safety: 0.95, max_repairs: 12 }
+    }
+}
+
+impl TimingSettings {
+    fn validate(&self) -> Result<(), TimingError> {
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !positive(self.period) || !positive(self.max_step) {
+            return Err(TimingError::BadSettings("period and max_step must be positive and finite".into()));
+        }
+        if !(self.safety > 0.0 && self.safety <= 1.0) {
+            return Err(TimingError::BadSettings("safety must be in (0, 1]".into()));
+        }
+        Ok(())
+    }
+}
+
+/// The time-scaled trajectory and how it was obtained.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedTrajectory {
+    /// Samples every `period`, from rest to rest; on the geometric path.
+    pub trajectory: Trajectory,
+    pub report: TrajectoryReport,
+    /// Local repair rounds used.
+    pub repairs: usize,
+    /// Uniform stretch applied after the repairs (1 when none was needed).
+    pub stretch: f64,
+    /// Grid nodes along the path.
+    pub grid_nodes: usize,
+}
+
+/// Finite differences of every drive and of the capped point along the grid.
+struct Profile {
+    /// Δs of each interval.
+    ds: Vec<f64>,
+    /// [channel][interval]: chord slope df/ds.
+    chord: Vec<Vec<f64>>,
+    /// [channel][node]: f' and f'' at the node.
+    first: Vec<Vec<f64>>,
+    second: Vec<Vec<f64>>,
+    /// [interval]: |Δp|/Δs of the capped point.
+    tip_chord: Vec<f64>,
+    /// [node]: cap at the node, tightened to its neighbours' (a zone edge between two nodes).
+    tip_cap: Vec<Option<f64>>,
+    /// Limits of each channel.
+    speed: Vec<f64>,
+    accel: Vec<f64>,
+}
+
+fn profile(grid: &Grid, limits: &TimingLimits) -> Result<Profile, TimingError> {
+    let n = grid.s.len();
+    let channels = limits.channel_count();
+    let ds: Vec<f64> = grid.s.windows(2).map(|w| w[1] - w[0]).collect();
+    let (mut angles, mut row) = (Vec::new(), Vec::new());
+    let mut values = vec![Vec::with_capacity(n); channels];
+    let mut tips = Vec::with_capacity(n);
+    for q in &grid.q {
+        limits.channel_values(q, &mut angles, &mut row);
+        for (c, v) in row.iter().enumerate() {
+            values[c].push(*v);
+        }
+        tips.push(limits.tip_point(q, &mut angles));
+    }
+    let mut chord = vec![vec![0.0; n.saturating_sub(1)]; channels];
+    let mut first = vec![vec![0.0; n]; channels];
+    let mut second = vec![vec![0.0; n]; channels];
+    for c in 0..channels {
+        for i in 0..n.saturating_sub(1) {
+            chord[c][i] = (values[c][i + 1] - values[c][i]) / ds[i];
+        }
+        for i in 0..n {
+            if n < 2 {
+                break;
+            }
+            if i == 0 || i + 1 == n {
+                // At rest at both ends (x = 0): only f' matters there.
+                first[c][i] = chord[c][i.min(n - 2)];
+            } else {
+                let span = ds[i - 1] + ds[i];
+                first[c][i] = (values[c][i + 1] - values[c][i - 1]) / span;
+                second[c][i] = 2.0 * (chord[c][i] - chord[c][i - 1]) / span;
+            }
+        }
+    }
+    let mut tip_chord = vec![0.0; n.saturating_sub(1)];
+    let mut caps = vec![None; n];
+    for i in 0..n {
+        if let Some((p, cap)) = &tips[i] {
+            if let Some(cap) = cap {
+                if !(cap.is_finite() && *cap > 0.0) {
+                    return Err(TimingError::BadLimit(format!("zone speed cap {cap} is not positive and finite")));
+                }
+            }
+            caps[i] = *cap;
+            if let Some(Some((next, _))) = tips.get(i + 1) {
+                tip_chord[i] = (next - p).norm() / ds[i];
+            }
+        }
+    }
+    let tip_cap =
+        (0..n).map(|i| caps[i.saturating_sub(1)..(i + 2).min(n)].iter().flatten().copied().reduce(f64::min)).collect();
+    let (speed, accel) = (0..channels).map(|c| limits.channel(c).0).map(|l| (l.max_speed, l.max_accel)).unzip();
+    Ok(Profile { ds, chord, first, second, tip_chord, tip_cap, speed, accel })
+}
+
+/// Per-node multipliers of the limits (tightened by the repairs).
+struct Scales {
+    speed: Vec<f64>,
+    accel: Vec<f64>,
+}
+
+/// Largest x = ṡ² at node i from the speed limits.
+fn max_x(p: &Profile, i: usize, safety: f64, scales: &Scales) -> f64 {
+    let n = p.first.first().map_or(p.tip_cap.len(), Vec::len);
+    let mut bound = f64::INFINITY;
+    let adjacent = |v: &[f64]| {
+        let before = if i > 0 { v[i - 1].abs() } else { 0.0 };
+        let after = if i + 1 < n { v[i].abs() } else { 0.0 };
+        before.max(after)
+    };
+    for (c, chord) in p.chord.iter().enumerate() {
+        let slope = adjacent(chord);
+        if slope > 0.0 {
+            bound = bound.min((scales.speed[i] * safety * p.speed[c] / slope).powi(2));
+        }
+    }
+    if let Some(cap) = p.tip_cap[i] {
+        let slope = adjacent(&p.tip_chord);
+        if slope > 0.0 {
+            bound = bound.min((scales.speed[i] * safety * cap / slope).powi(2));
+        }
+    }
+    bound
+}
+
+/// The u = s̈ allowed at node i for x = ṡ² by the acceleration limits: [lo, hi], empty if lo > hi.
+fn u_range(p: &Profile, i: usize, x: f64, safety: f64, scales: &Scales) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for c in 0..p.first.len() {
+        let a = scales.accel[i] * safety * p.accel[c];
+        let (f1, f2x) = (p.first[c][i], p.second[c][i] * x);
+        if f1 != 0.0 {
+            let (l, h) = ((-a - f2x) / f1, (a - f2x) / f1);
+            lo = lo.max(l.min(h));
+            hi = hi.min(l.max(h));
+        } else if f2x.abs() > a {
+            return (f64::INFINITY, f64::NEG_INFINITY);
+        }
+    }
+    (lo, hi)
+}
+
+/// The u range at node i that also lands x_{i+1} in [0, next_max].
+fn step_range(p: &Profile, i: usize, x: f64, next_max: f64, safety: f64, scales: &Scales) -> (f64, f64) {
+    let (lo, hi) = u_range(p, i, x, safety, scales);
+    let two_ds = 2.0 * p.ds[i];
+    (lo.max(-x / two_ds), hi.min((next_max - x) / two_ds))
+}
+
+/// ṡ² at every node: backward (controllable sets) then forward (greedy) pass.
+fn topp(p: &Profile, safety: f64, scales: &Scales) -> Vec<f64> {
+    let n = p.tip_cap.len();
+    let mut x = vec![0.0; n];
+    if n < 2 {
+        return x;
+    }
+    // Backward: beta[i] = largest x at node i from which rest at the end stays reachable. The
+    // feasible x form an interval containing 0 (x = 0, u = 0 is always feasible; the
+    // constraints are linear in (x, u)), so bisection finds its upper end.
+    let mut beta = vec![0.0; n];
+    for i in (0..n - 1).rev() {
+        let feasible = |x: f64| {
+            let (lo, hi) = step_range(p, i, x, beta[i + 1], safety, scales);
+            lo <= hi
+        };
+        let top = max_x(p, i, safety, scales);
+        beta[i] = if top.is_finite() && feasible(top) {
+            top
+        } else {
+            // An infinite speed bound (a node where nothing moves) is capped by what the
+            // acceleration allows; 1e12 mm²/s² is far beyond any drive.
+            let (mut lo, mut hi) = (0.0, top.min(1e12));
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if feasible(mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo
+        };
+    }
+    // Forward: from rest, the largest u that keeps the next node controllable.
+    for i in 0..n - 1 {
+        let (lo, hi) = step_range(p, i, x[i], beta[i + 1], safety, scales);
+        let u = if hi >= lo { hi } else { lo.min(hi.max(-x[i] / (2.0 * p.ds[i]))) };
+        x[i + 1] = (x[i] + 2.0 * p.ds[i] * u).clamp(0.0, beta[i + 1]);
+    }
+    x[n - 1] = 0.0;
+    x
+}
+
+/// Node times and path speeds of a profile x = ṡ².
+struct Timed {
+    t: Vec<f64>,
+    sdot: Vec<f64>,
+    /// s̈ on each interval.
+    u: Vec<f64>,
+}
+
+fn timed(p: &Profile, x: &[f64]) -> Result<Timed, TimingError> {
+    let n = x.len();
+    let sdot: Vec<f64> = x.iter().map(|v| v.max(0.0).sqrt()).collect();
+    let mut t = vec![0.0; n];
+    let mut u = vec![0.0; n.saturating_sub(1)];
+    for i in 0..n.saturating_sub(1) {
+        let speed = sdot[i] + sdot[i + 1];
+        if speed.is_nan() || speed <= 0.0 {
+            return Err(TimingError::Stalled { node: i });
+        }
+        t[i + 1] = t[i] + 2.0 * p.ds[i] / speed;
+        u[i] = (x[i + 1] - x[i]) / (2.0 * p.ds[i]);
+    }
+    Ok(Timed { t, sdot, u })
+}
+
+/// Samples the timed grid at every `period` with time scaled by `stretch` (≥ 1), the duration
+/// rounded up to whole periods.
+fn sample(space: &PlanningSpace, grid: &Grid, timed: &Timed, period: f64, stretch: f64) -> Trajectory {
+    let n = grid.s.len();
+    let duration = timed.t[n - 1] * stretch;
+    if n < 2 || duration <= 0.0 {
+        return Trajectory { times: vec![0.0], configs: vec![grid.q[0].clone()] };
+    }
+    // Rounding up to whole periods is a further uniform stretch (≥ 1: slower, never faster).
+    let periods = (duration / period - 1e-9).ceil().max(1.0) as usize;
+    let k = periods as f64 * period / timed.t[n - 1];
+    let mut times = Vec::with_capacity(periods + 1);
+    let mut configs: Vec<Config> = Vec::with_capacity(periods + 1);
+    let mut i = 0;
+    for m in 0..=periods {
+        let time = m as f64 * period;
+        if m == periods {
+            times.push(time);
+            configs.push(grid.q[n - 1].clone());
+            break;
+        }
+        // Unscaled time: t = time / k.
+        let tu = time / k;
+        while i + 2 < n && timed.t[i + 1] <= tu {
+            i += 1;
+        }
+        let tau = (tu - timed.t[i]).max(0.0);
+        let ds = grid.s[i + 1] - grid.s[i];
+        let along = (timed.sdot[i] * tau + 0.5 * timed.u[i] * tau * tau).clamp(0.0, ds);
+        times.push(time);
+        configs.push(space.interpolate(&grid.q[i], &grid.q[i + 1], along / ds));
+    }
+    Trajectory { times, configs }
+}
+
+/// Times `path` (at rest at both ends) so that every limit holds; see the module documentation.
+/// `space` gives the metric of the arc length; configurations are the robot's angles with the
+/// stage coordinate (if `limits.stage`) at its index.
+pub fn time_scale(
+    space: &PlanningSpace,
+    path: &[Config],
+    limits: &TimingLimits,
+    settings: &TimingSettings,
+) -> Result<TimedTrajectory, TimingError> {
+    settings.validate()?;
+    limits.validate()?;
+    check_path(space, path, limits)?;
+    let grid = build_grid(space, path, limits, settings);
+    let nodes = grid.s.len();
+    let prof = profile(&grid, limits)?;
+    let mut scales = Scales { speed: vec![1.0; nodes], accel: vec![1.0; nodes] };
+    // Ratios within this of 1 count as met: the samples' differences are exact to rounding.
+    const TOLERANCE: f64 = 1.0 + 1e-9;
+    let mut repairs = 0;
+    loop {
+        let x = topp(&prof, settings.safety, &scales);
+        let timing = timed(&prof, &x)?;
+        let trajectory = sample(space, &grid, &timing, settings.period, 1.0);
+        let (report, violations) = analyse(&trajectory, limits, TOLERANCE)?;
+        if violations.is_empty() {
+            return Ok(TimedTrajectory { trajectory, report, repairs, stretch: 1.0, grid_nodes: nodes });
+        }
+        if repairs >= settings.max_repairs {
+            return stretch_until_met(space, &grid, &timing, limits, settings, repairs, nodes);
+        }
+        repairs += 1;
+        let k = trajectory.duration() / timing.t[nodes - 1].max(f64::MIN_POSITIVE);
+        tighten(&mut scales, &timing.t, k, &violations, settings.period);
+    }
+}
+
+/// Tightens the limits of the grid nodes whose (scaled) time is near a violation, by the worst
+/// excess seen near each node (once per round, relative to the current scale).
+fn tighten(scales: &mut Scales, t: &[f64], k: f64, violations: &[Violation], period: f64) {
+    let n = t.len();
+    let (mut speed, mut accel) = (vec![1.0f64; n], vec![1.0f64; n]);
+    for v in violations {
+        let (start, end) = ((v.start - period) / k, (v.end + period) / k);
+        let from = t.partition_point(|&x| x < start).saturating_sub(1);
+        let to = t.partition_point(|&x| x <= end).min(n);
+        let worst = if v.accel { &mut accel } else { &mut speed };
+        for w in &mut worst[from..to] {
+            *w = w.max(v.ratio);
+        }
+    }
+    for i in 0..n {
+        // 2% beyond the measured excess. An acceleration spike at a corner scales with the square
+        // root of the budget, hence the square for accelerations.
+        scales.speed[i] *= (0.98 / speed[i]).min(1.0);
+        scales.accel[i] *= (0.98 / accel[i]).min(1.0).powi(2);
+    }
+}
+
+/// Last resort: stretch time uniformly until the samples meet every limit.
+fn stretch_until_met(
+    space: &PlanningSpace,
+    grid: &Grid,
+    timing: &Timed,
+    limits: &TimingLimits,
+    settings: &TimingSettings,
+    repairs: usize,
+    nodes: usize,
+) -> Result<TimedTrajectory, TimingError> {
+    let mut stretch = 1.0;
+    let mut worst = f64::INFINITY;
+    for _ in 0..30 {
+        let trajectory = sample(space, grid, timing, settings.period, stretch);
+        let (report, violations) = analyse(&trajectory, limits, 1.0 + 1e-9)?;
+        worst = violations.iter().map(|v| v.ratio).fold(1.0, f64::max);
+        if violations.is_empty() {
+            return Ok(TimedTrajectory { trajectory, report, repairs, stretch, grid_nodes: nodes });
+        }
+        // Speeds scale with 1/stretch, accelerations with 1/stretch² (1/stretch for a corner
+        // spike): stretching by the worst ratio is enough for both, a little more for sampling.
+        stretch *= worst * 1.01;
+    }
+    Err(TimingError::LimitsNotMet { ratio: worst })
+}
+
+fn check_path(space: &PlanningSpace, path: &[Config], limits: &TimingLimits) -> Result<(), TimingError> {
+    if path.is_empty() {
+        return Err(TimingError::EmptyPath);
+    }
+    let expected = limits.config_len();
+    if space.dim() != expected || space.weights.len() != expected {
+        return Err(TimingError::BadSettings(format!(
+            "the space has {} coordinates, the limits describe {expected}",
+            space.dim()
+        )));
+    }
+    if space.weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+        return Err(TimingError::BadSettings("the space's weights must be positive and finite".into()));
+    }
+    for (index, q) in path.iter().enumerate() {
+        if q.len() != expected {
+            return Err(TimingError::Dimension { index, expected, got: q.len() });
+        }
+        if q.iter().any(|v| !v.is_finite()) {
+            return Err(TimingError::NonFinite { index });
+        }
+    }
+    Ok(())
+}
