@@ -211,5 +211,8 @@ fn ik_reaches_a_forward_kinematics_target_and_reports_unreachable_ones() {
     // No tool on the series unit; a malformed target.
     assert_eq!(swabplan(&["ik", "--robot", UNIT, "--tool", "--target", "0,0,100"], None).status.code(), Some(2));
     assert_eq!(swabplan(&["ik", "--robot", ROBOT, "--target", "0,0"], None).status.code(), Some(2));
-    assert_eq!(swabplan(&["ik", "--robot", ROBOT, "--target", "0,0,100", "--axis", "0,0,1"], None).status.code(), Some(2));
+    assert_eq!(
+        swabplan(&["ik", "--robot", ROBOT, "--target", "0,0,100", "--axis", "0,0,1"], None).status.code(),
+        Some(2)
+    );
 }
