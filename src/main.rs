@@ -28,6 +28,10 @@ enum Command {
     Cables(commands::cables::Args),
     /// Inverse kinematics: angles that reach a tip or tool position (and axis cone).
     Ik(commands::ik::Args),
+    /// Validate a scene file and summarise it (objects, head regions, margin, start state).
+    Check(commands::check::Args),
+    /// Signed clearance of configurations against a scene, with the closest pair.
+    Clearance(commands::clearance::Args),
     /// Print the JSON Schema of scene files.
     Schema(commands::schema::Args),
     /// Exact reachable bounds of the tip and cable-length ranges over the angle limits.
@@ -45,6 +49,8 @@ fn main() -> ExitCode {
         Command::Workspace(args) => commands::workspace::run(&args),
         Command::Schema(args) => commands::schema::run(&args),
         Command::Ik(args) => commands::ik::run(&args),
+        Command::Check(args) => commands::check::run(&args),
+        Command::Clearance(args) => commands::clearance::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -59,14 +59,11 @@ obstacles:
     shape: { box: { size: [240, 420, 360] } }
 
 task:
-  - { kind: pick, from: holder }
-  - { kind: approach, to: mouth }
-  - { kind: insert, along: corridor }
-  - { kind: sample, target: posterior_wall, strokes: 3 }
-  - { kind: sample, target: tonsil_left, strokes: 3 }
-  - { kind: sample, target: tonsil_right, strokes: 3 }
-  - { kind: retract, along: corridor }
-  - { kind: place, into: tube }
-  - { kind: break, at: tube_rim }
-  - { kind: release, into: discard_bin }
+  - { kind: grasp }
+  - { kind: insert }
+  - { kind: sample, regions: [posterior_wall, tonsil_left, tonsil_right], strokes: 3 }
+  - { kind: retract }
+  - { kind: tube }
+  - { kind: break, angle_deg: 30 }
+  - { kind: release }
   - { kind: park }

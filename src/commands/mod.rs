@@ -1,8 +1,11 @@
 //! One module per command.
 
 pub mod cables;
+pub mod check;
+pub mod clearance;
 pub mod fk;
 pub mod ik;
+pub mod scene;
 pub mod schema;
 pub mod workspace;
 

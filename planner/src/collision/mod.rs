@@ -8,7 +8,8 @@
 //! - [`allowed`]: per-step allowed contacts and the margin;
 //! - [`queries`]: the model, states, `in_collision`, `keeps_margin` and `clearance`;
 //! - [`displacement`]: how far any robot or swab point can move between two states;
-//! - [`motion`]: the certified (clearance-stepped) motion check.
+//! - [`motion`]: the certified (clearance-stepped) motion check;
+//! - [`scene_model`]: the model of a loaded scene.
 //!
 //! Units: millimetres and radians. Public types use nalgebra `f64`; parry3d (glam `f32`) is
 //! used inside [`world`] and [`queries`] only. f32 rounding of coordinates of a few hundred mm
@@ -21,6 +22,7 @@ pub mod envelope;
 pub mod motion;
 pub mod parts;
 pub mod queries;
+pub mod scene_model;
 pub mod swab;
 pub mod world;
 
@@ -30,6 +32,7 @@ pub use envelope::{BodyCapsule, Envelope};
 pub use motion::{FailureReason, MotionCheck, MotionFailure, MotionOptions};
 pub use parts::PartId;
 pub use queries::{Clearance, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State};
+pub use scene_model::{pair_names, SceneCollision};
 pub use swab::Swab;
 pub use world::World;
 

@@ -10,7 +10,7 @@ use serde::Deserialize;
 /// One step of the task.
 #[derive(Debug, Clone, PartialEq, Deserialize, JsonSchema)]
 pub struct TaskStep {
-    /// What the step does (`pick`, `insert`, `sample`, `retract`, `place`, `break`, `release`, ...).
+    /// What the step does (`grasp`, `insert`, `sample`, `retract`, `tube`, `break`, `release`, `park`, `move`, `dwell`).
     pub kind: String,
     /// Every other key of the step, unchecked for now.
     #[serde(flatten)]

@@ -1,0 +1,52 @@
+//! The collision model of a loaded scene: its solids, the robot placed on its platform and
+//! stage, the swab it may hold, and the scene's margin with no contact allowed.
+
+use super::{
+    AllowedContacts, CollisionError, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State, Swab, World,
+};
+use crate::scene::Scene;
+
+/// Everything needed to ask collision questions about one scene.
+#[derive(Debug, Clone)]
+pub struct SceneCollision {
+    pub model: CollisionModel,
+    /// The swab as it hangs from the tool once grasped.
+    pub swab: Swab,
+    /// The scene's margin for every pair: the rule for every motion that touches nothing.
+    pub touch_nothing: AllowedContacts,
+}
+
+impl SceneCollision {
+    pub fn new(scene: &Scene) -> Result<Self, CollisionError> {
+        let stage = match &scene.stage {
+            Some(s) => InsertionStage::new(s.direction.into_inner(), s.travel[0], s.travel[1])?,
+            None => InsertionStage::fixed(),
+        };
+        let config = ModelConfig { world_from_base: scene.world_from_base, stage, ..ModelConfig::default() };
+        let model = CollisionModel::new(scene.robot.clone(), config, World::new(&scene.solids)?)?;
+        let s = &scene.swab;
+        let swab = Swab::new(s.tool_from_swab, s.length, s.shaft_radius, s.tip_radius, s.tip_length)?;
+        let touch_nothing = model.allowed_contacts(scene.margin, Vec::new())?;
+        Ok(Self { model, swab, touch_nothing })
+    }
+
+    /// The scene's start (park) state.
+    pub fn start_state(&self, scene: &Scene) -> Result<State, CollisionError> {
+        self.model.state(&scene.start, scene.start_stage)
+    }
+
+    /// The swab when `attached`, else nothing.
+    pub fn held(&self, attached: bool) -> Option<&Swab> {
+        attached.then_some(&self.swab)
+    }
+}
+
+/// The two names of a pair as tools print them: the robot part, then the obstacle group (head
+/// region or obstacle name) or the other robot part.
+pub fn pair_names(pair: &Pair) -> [String; 2] {
+    let other = match &pair.other {
+        Other::Obstacle { group, .. } => group.to_string(),
+        Other::Part(p) => p.to_string(),
+    };
+    [pair.part.to_string(), other]
+}
