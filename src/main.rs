@@ -32,6 +32,12 @@ enum Command {
     Check(commands::check::Args),
     /// Signed clearance of configurations against a scene, with the closest pair.
     Clearance(commands::clearance::Args),
+    /// Plan one motion: sampling planner, smoothing, time scaling, cable-length schedule.
+    Plan(commands::plan::Args),
+    /// Check a cable-length schedule against the scene and the robot's limits.
+    Validate(commands::validate::Args),
+    /// Benchmark the planners on a scene.
+    Bench(commands::bench::Args),
     /// Print the JSON Schema of scene files.
     Schema(commands::schema::Args),
     /// Exact reachable bounds of the tip and cable-length ranges over the angle limits.
@@ -50,6 +56,9 @@ fn main() -> ExitCode {
         Command::Schema(args) => commands::schema::run(&args),
         Command::Ik(args) => commands::ik::run(&args),
         Command::Check(args) => commands::check::run(&args),
+        Command::Plan(args) => commands::plan::run(&args),
+        Command::Validate(args) => commands::validate::run(&args),
+        Command::Bench(args) => commands::bench::run(&args),
         Command::Clearance(args) => commands::clearance::run(&args),
     };
     match result {

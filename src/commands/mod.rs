@@ -1,12 +1,15 @@
 //! One module per command.
 
+pub mod bench;
 pub mod cables;
 pub mod check;
 pub mod clearance;
 pub mod fk;
 pub mod ik;
+pub mod plan;
 pub mod scene;
 pub mod schema;
+pub mod validate;
 pub mod workspace;
 
 use std::path::Path;

@@ -1,1 +1,3 @@
-pub mod placeholder {}
+//! Task model, sequencer, schedules, MCAP export and dry runs of the swab procedure.
+
+pub mod schedule;

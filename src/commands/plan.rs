@@ -1,0 +1,10 @@
+//! `swabplan plan` (being written).
+
+use anyhow::Result;
+
+#[derive(clap::Args)]
+pub struct Args {}
+
+pub fn run(_args: &Args) -> Result<()> {
+    Err(crate::exit::InvalidInput("`plan` is not available yet".into()).into())
+}

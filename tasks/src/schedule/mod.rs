@@ -1,0 +1,29 @@
+//! Cable-length schedules: what the motor controller runs. A time-stamped table of the bending
+//! angles, every cable's length and the stage position, written as CSV and JSON.
+
+/// One row of a schedule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScheduleRow {
+    /// Time from the start (s).
+    pub t: f64,
+    /// The procedure step this row belongs to, when the schedule comes from the sequencer.
+    pub step: Option<String>,
+    /// One bending angle per section (rad).
+    pub angles: Vec<f64>,
+    /// One length per cable, in the robot file's cable order (mm).
+    pub cables: Vec<f64>,
+    /// The insertion stage position (mm), when the scene has a stage.
+    pub stage: Option<f64>,
+}
+
+/// A schedule: column names and rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    /// Cable names, in the robot file's order (the CSV's cable columns).
+    pub cable_names: Vec<String>,
+    /// Whether rows carry a `stage` column.
+    pub has_stage: bool,
+    /// Whether rows carry a `step` column (after `t`).
+    pub has_step: bool,
+    pub rows: Vec<ScheduleRow>,
+}
