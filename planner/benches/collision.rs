@@ -150,5 +150,35 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// The shipped default scene: full robot + held swab against every solid of clinic.yaml.
+fn bench_clinic(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/clinic.yaml");
+    let scene = planner::scene::load_scene(&path).expect("clinic.yaml");
+    let sc = planner::collision::SceneCollision::new(&scene).expect("collision model");
+    let (model, swab, rules) = (&sc.model, Some(&sc.swab), &sc.touch_nothing);
+    // Park; the swab tip 10 mm before the lips; 60 mm deep in the mouth (clinic.yaml's comments:
+    // the tip reaches the opening at stage 100); and a bent pose over the table.
+    let states: Vec<(&str, State)> = vec![
+        ("park", model.state(&scene.start, 0.0).expect("state")),
+        ("before_mouth", model.state(&[0.0; 4], 90.0).expect("state")),
+        ("in_mouth", model.state(&[0.0; 4], 160.0).expect("state")),
+        ("bent", model.state(&[0.6, 0.2, 0.5, -0.3], 60.0).expect("state")),
+    ];
+    for (name, s) in &states {
+        let cl = model.clearance(s, swab, rules);
+        eprintln!(
+            "clinic/{name}: clearance {:.2} mm closest {:?}",
+            cl.distance,
+            cl.closest.as_ref().map(planner::collision::pair_names)
+        );
+        c.bench_function(&format!("clinic/in_collision/{name}"), |b| {
+            b.iter(|| model.in_collision(black_box(s), swab, rules))
+        });
+        c.bench_function(&format!("clinic/clearance/{name}"), |b| {
+            b.iter(|| model.clearance(black_box(s), swab, rules))
+        });
+    }
+}
+
+criterion_group!(benches, bench, bench_clinic);
 criterion_main!(benches);
