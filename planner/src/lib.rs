@@ -2,8 +2,10 @@
 
 pub mod collision;
 pub mod geometry;
+pub mod pipeline;
 pub mod sampling;
 pub mod scene;
 pub mod smoothing;
 pub mod space;
 pub mod timing;
+pub mod validity;

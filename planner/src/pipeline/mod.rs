@@ -1,0 +1,441 @@
+//! Single-motion planning: resolve the start and the goal, plan (RRT-Connect, RRT* or a lazy
+//! PRM), smooth (shortcut + QP in certified boxes), time-scale (cable, stage and swab-tip
+//! limits), and prove the sampled trajectory collision-free segment by segment.
+//!
+//! Where to look:
+//! - [`endpoints`]: start (configuration, scene start, cable lengths) and goal (configuration
+//!   or tool region through the inverse kinematics at a few stage positions);
+//! - [`zone`]: the mouth zone where the swab tip is slowed;
+//! - [`failure`]: the failure kinds.
+//!
+//! Determinism: nothing but the time limit depends on the clock; the same scene, request, seed
+//! and iteration limit give the same trajectory bit for bit.
+
+pub mod endpoints;
+pub mod failure;
+pub mod queries;
+pub mod zone;
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use kinematics::Robot;
+use nalgebra::{Isometry3, Point3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
+pub use failure::PlanFailure;
+pub use queries::{bench_queries, mouth_approach, NamedQuery, APPROACH_STANDOFF};
+pub use zone::MouthZone;
+
+use crate::collision::SceneCollision;
+use crate::sampling::{
+    rrt_connect, rrt_star, Goal, LazyPrm, Limits, Plan, PlanError, PlanStats, PrmOptions, Query, RrtConnectOptions,
+    RrtStarOptions,
+};
+use crate::scene::Scene;
+use crate::smoothing::{smooth_path, SmoothingOutcome, SmoothingReport, SmoothingSettings};
+use crate::space::{Config, PlanningSpace};
+use crate::timing::{
+    time_scale, DriveLimit, StageLimits, TimedTrajectory, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory,
+    DEFAULT_MOUTH_TIP_SPEED,
+};
+use crate::validity::{CheckCounts, CollisionValidity};
+
+/// Which sampling planner runs.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum PlannerChoice {
+    #[default]
+    RrtConnect,
+    RrtStar,
+    /// A lazy PRM, loaded from `roadmap` when the file exists (its cached checks are kept only
+    /// for the same world key) and saved back there afterwards.
+    Prm {
+        roadmap: Option<PathBuf>,
+    },
+}
+
+impl PlannerChoice {
+    /// The name the command line uses.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlannerChoice::RrtConnect => "rrt-connect",
+            PlannerChoice::RrtStar => "rrt-star",
+            PlannerChoice::Prm { .. } => "prm",
+        }
+    }
+}
+
+/// Settings of every stage after the planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineSettings {
+    pub goal: GoalSettings,
+    pub smoothing: SmoothingSettings,
+    /// Control period (s).
+    pub period: f64,
+    /// Swab-tip (or, without the swab, tool) speed cap inside the mouth zone (mm/s).
+    pub tip_speed_cap: f64,
+    /// The time-scaling grid: the path is cut into about this many steps, the step kept
+    /// within `[min_grid_step, max_grid_step]` mm (metric).
+    pub grid_steps: f64,
+    pub min_grid_step: f64,
+    pub max_grid_step: f64,
+    /// Safety factor of the time scaling (fraction of every limit planned with).
+    pub timing_safety: f64,
+}
+
+impl Default for PipelineSettings {
+    fn default() -> Self {
+        let smoothing = SmoothingSettings {
+            // The planner proved every segment of its raw path; re-proving it is wasted work.
+            verify_input: false,
+            // Fewer knots: the time scaling's grid is refined around every knot (corner), and
+            // its cost grows with them; 24 knots still give a smooth path for one motion.
+            knot_count: 24,
+            ..SmoothingSettings::default()
+        };
+        Self {
+            goal: GoalSettings::default(),
+            smoothing,
+            period: 0.01,
+            tip_speed_cap: DEFAULT_MOUTH_TIP_SPEED,
+            grid_steps: 120.0,
+            min_grid_step: 0.5,
+            max_grid_step: 4.0,
+            timing_safety: 0.95,
+        }
+    }
+}
+
+/// One motion to plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionRequest {
+    pub start: StartSpec,
+    pub goal: GoalSpec,
+    /// The robot holds the swab.
+    pub attached: bool,
+    pub planner: PlannerChoice,
+    pub seed: u64,
+    pub iterations: usize,
+    /// Wall-clock limit of the planner (from the start of the request; the goal resolution
+    /// counts against it).
+    pub time_limit: Option<Duration>,
+    /// Key of the world the PRM's cached checks belong to (e.g. a hash of the scene file);
+    /// `None`: the scene file's path and the swab flag.
+    pub world_key: Option<String>,
+    pub settings: PipelineSettings,
+}
+
+impl MotionRequest {
+    /// A request with the default planner, seed 0, 10 000 iterations and no time limit.
+    pub fn new(start: StartSpec, goal: GoalSpec) -> Self {
+        Self {
+            start,
+            goal,
+            attached: false,
+            planner: PlannerChoice::RrtConnect,
+            seed: 0,
+            iterations: 10_000,
+            time_limit: None,
+            world_key: None,
+            settings: PipelineSettings::default(),
+        }
+    }
+}
+
+/// Wall-clock time of each stage (ms).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    /// Start and goal resolution (inverse kinematics).
+    pub resolve_ms: f64,
+    pub planning_ms: f64,
+    pub smoothing_ms: f64,
+    pub timing_ms: f64,
+    pub verify_ms: f64,
+}
+
+/// A planned, smoothed, time-scaled and verified motion.
+#[derive(Debug, Clone)]
+pub struct MotionPlan {
+    pub planner: &'static str,
+    pub seed: u64,
+    pub start: Config,
+    /// The goal candidates handed to the planner, and which one was reached.
+    pub goals: Vec<Config>,
+    pub goal_index: usize,
+    /// The planner's raw path.
+    pub raw_path: Vec<Config>,
+    pub planner_stats: PlanStats,
+    pub smoothing: SmoothingReport,
+    /// The final geometric path (metric length `path_length`, mm).
+    pub path: Vec<Config>,
+    pub path_length: f64,
+    pub timed: TimedTrajectory,
+    /// Smallest clearance (mm) over the certified checks of the trajectory's sample segments.
+    pub min_clearance: f64,
+    /// Sample segments proven.
+    pub verified_segments: usize,
+    /// Checks made over the whole request.
+    pub checks: CheckCounts,
+    pub times: StageTimes,
+}
+
+impl MotionPlan {
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.timed.trajectory
+    }
+
+    /// Duration of the trajectory (s).
+    pub fn duration(&self) -> f64 {
+        self.timed.trajectory.duration()
+    }
+
+    /// Largest cable speed on the samples (mm/s).
+    pub fn max_cable_speed(&self) -> f64 {
+        self.timed.report.peak_cable_speed.as_ref().map_or(0.0, |p| p.value)
+    }
+
+    /// Whether the QP result was used (not the shortcut path as a fall-back).
+    pub fn qp_smoothed(&self) -> bool {
+        matches!(self.smoothing.smoothing.outcome, SmoothingOutcome::Smoothed { .. })
+    }
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Plans one motion in `scene` (see the module documentation).
+pub fn plan_motion(
+    scene: &Scene,
+    collision: &SceneCollision,
+    request: &MotionRequest,
+) -> Result<MotionPlan, PlanFailure> {
+    let began = Instant::now();
+    let world = CollisionValidity::new(
+        &collision.model,
+        collision.held(request.attached),
+        &collision.touch_nothing,
+        scene.stage.is_some(),
+    );
+    let start = resolve_start(scene, &world, &request.start)?;
+    let goals = resolve_goal(scene, &world, &request.goal, &start, &request.settings.goal)?;
+    let resolve_ms = ms(began.elapsed());
+    let time_limit = match request.time_limit {
+        Some(limit) => match limit.checked_sub(began.elapsed()) {
+            Some(rest) => Some(rest),
+            None => {
+                return Err(PlanFailure::TimeLimit {
+                    iterations: 0,
+                    closest: closest_goal(world.space(), &start, &goals),
+                    limit_ms: limit.as_millis(),
+                })
+            }
+        },
+        None => None,
+    };
+    let key =
+        request.world_key.clone().unwrap_or_else(|| format!("{}#swab={}", scene.source.display(), request.attached));
+    let mut plan = plan_between(scene, &world, start, goals, request, time_limit, &key)?;
+    plan.times.resolve_ms = resolve_ms;
+    Ok(plan)
+}
+
+fn closest_goal(space: &PlanningSpace, start: &[f64], goals: &[Config]) -> f64 {
+    goals.iter().map(|g| space.distance(start, g)).fold(f64::INFINITY, f64::min)
+}
+
+/// Everything after the start and goal resolution: plan, smooth, time-scale, verify. `goals`
+/// must be valid configurations of `world` (as [`resolve_goal`] returns them).
+pub fn plan_between(
+    scene: &Scene,
+    world: &CollisionValidity<'_>,
+    start: Config,
+    goals: Vec<Config>,
+    request: &MotionRequest,
+    time_limit: Option<Duration>,
+    world_key: &str,
+) -> Result<MotionPlan, PlanFailure> {
+    let space = world.space().clone();
+    let mut limits = Limits::iterations(request.iterations);
+    if let Some(t) = time_limit {
+        limits = limits.with_time_limit(t);
+    }
+    let query = Query::new(start.clone(), Goal::any_of(goals.clone())).with_limits(limits);
+    let original_limit = request.time_limit.or(time_limit);
+
+    let t0 = Instant::now();
+    let plan =
+        run_planner(&space, world, &query, request, world_key)?.map_err(|e| map_plan_error(e, original_limit))?;
+    let planning_ms = ms(t0.elapsed());
+
+    let t1 = Instant::now();
+    let mut rng = ChaCha8Rng::seed_from_u64(request.seed);
+    let smoothing = smooth_path(&space, &plan.path, world, &request.settings.smoothing, &mut rng)
+        .map_err(|e| PlanFailure::Internal(format!("smoothing: {e}")))?;
+    let smoothing_ms = ms(t1.elapsed());
+    let path = smoothing.path.clone();
+    let path_length = crate::sampling::path_length(&space, &path);
+
+    let t2 = Instant::now();
+    let timed = time_scale_path(scene, world, &space, &path, path_length, request)?;
+    let timing_ms = ms(t2.elapsed());
+
+    let t3 = Instant::now();
+    let (min_clearance, verified_segments) = verify_trajectory(world, &timed.trajectory)?;
+    let verify_ms = ms(t3.elapsed());
+
+    Ok(MotionPlan {
+        planner: request.planner.name(),
+        seed: request.seed,
+        start,
+        goals,
+        goal_index: plan.goal_index,
+        raw_path: plan.path,
+        planner_stats: plan.stats,
+        smoothing,
+        path,
+        path_length,
+        timed,
+        min_clearance,
+        verified_segments,
+        checks: world.counts(),
+        times: StageTimes { resolve_ms: 0.0, planning_ms, smoothing_ms, timing_ms, verify_ms },
+    })
+}
+
+fn map_plan_error(e: PlanError, limit: Option<Duration>) -> PlanFailure {
+    match e {
+        PlanError::StartInvalid { reason } => {
+            PlanFailure::StartInCollision { pair: None, clearance: f64::NAN }.with_note(reason)
+        }
+        PlanError::GoalInvalid { reason } => {
+            PlanFailure::GoalInCollision { candidates: 0, pair: None, clearance: f64::NAN }.with_note(reason)
+        }
+        PlanError::NoPath { iterations, closest } => PlanFailure::NoPath { iterations, closest },
+        PlanError::TimeLimit { iterations, closest } => {
+            PlanFailure::TimeLimit { iterations, closest, limit_ms: limit.map_or(0, |d| d.as_millis()) }
+        }
+        PlanError::BadQuery(what) => PlanFailure::InvalidRequest(what),
+    }
+}
+
+impl PlanFailure {
+    // The pipeline checks start and goals itself, so these only arise if a planner disagrees;
+    // keep its note rather than lose it.
+    fn with_note(self, note: Option<String>) -> Self {
+        match note {
+            Some(n) => PlanFailure::Internal(format!("{self} ({n})")),
+            None => self,
+        }
+    }
+}
+
+/// Runs the chosen planner; the outer error is a roadmap file problem.
+fn run_planner(
+    space: &PlanningSpace,
+    world: &CollisionValidity<'_>,
+    query: &Query,
+    request: &MotionRequest,
+    world_key: &str,
+) -> Result<Result<Plan, PlanError>, PlanFailure> {
+    Ok(match &request.planner {
+        PlannerChoice::RrtConnect => {
+            rrt_connect(space, world, query, &RrtConnectOptions { seed: request.seed, ..Default::default() })
+        }
+        PlannerChoice::RrtStar => {
+            rrt_star(space, world, query, &RrtStarOptions { seed: request.seed, ..Default::default() })
+        }
+        PlannerChoice::Prm { roadmap } => {
+            let mut prm = match roadmap {
+                Some(path) if path.exists() => LazyPrm::load_file(path, space, world_key)
+                    .map_err(|e| PlanFailure::InvalidRequest(format!("{}: {e}", path.display())))?,
+                _ => {
+                    let mut p = LazyPrm::new(space.clone(), PrmOptions { seed: request.seed, ..Default::default() });
+                    p.set_world(world_key);
+                    p
+                }
+            };
+            let result = prm.query(world, query);
+            if let Some(path) = roadmap {
+                save_roadmap(&prm, path)?;
+            }
+            result
+        }
+    })
+}
+
+/// Saves through a temporary file and a rename, so a crash never leaves half a roadmap.
+fn save_roadmap(prm: &LazyPrm, path: &std::path::Path) -> Result<(), PlanFailure> {
+    let fail = |e: &dyn std::fmt::Display| PlanFailure::Internal(format!("saving the roadmap {}: {e}", path.display()));
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    let file = std::fs::File::create(&tmp).map_err(|e| fail(&e))?;
+    prm.save(std::io::BufWriter::new(file)).map_err(|e| fail(&e))?;
+    std::fs::rename(&tmp, path).map_err(|e| fail(&e))
+}
+
+/// The time scaling's limits for this scene and swab, and its settings for this path.
+fn time_scale_path(
+    scene: &Scene,
+    world: &CollisionValidity<'_>,
+    space: &PlanningSpace,
+    path: &[Config],
+    length: f64,
+    request: &MotionRequest,
+) -> Result<TimedTrajectory, PlanFailure> {
+    let fail = |e: &dyn std::fmt::Display| PlanFailure::Internal(format!("time scaling: {e}"));
+    let robot: &Robot = &scene.robot;
+    let mut limits = TimingLimits::from_robot(robot).map_err(|e| fail(&e))?;
+    if let Some(stage) = &scene.stage {
+        limits = limits.with_stage(StageLimits {
+            index: robot.dof(),
+            limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
+            axis: scene.world_from_base.rotation * stage.direction.into_inner(),
+        });
+    }
+    let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
+    // The swab's far end when it is held, else the tool's origin.
+    let tip_from_point = match world.swab() {
+        Some(swab) => tip_from_tool * swab.tool_from_swab() * Isometry3::translation(0.0, 0.0, swab.length()),
+        None => tip_from_tool,
+    };
+    let zone = MouthZone::from_landmarks(&scene.head.landmarks);
+    let cap = request.settings.tip_speed_cap;
+    let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+    let limits =
+        limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: scene.world_from_base, zone_cap: &zone_cap });
+    let s = &request.settings;
+    // A short path needs no fine grid: its cost grows with the node count, and the corner
+    // refinement keeps the corners exact whatever the base step.
+    let max_step = (length / s.grid_steps).clamp(s.min_grid_step, s.max_grid_step);
+    let settings = TimingSettings { period: s.period, max_step, safety: s.timing_safety, ..TimingSettings::default() };
+    time_scale(space, path, &limits, &settings).map_err(|e| fail(&e))
+}
+
+/// Proves every segment between consecutive samples (the controller interpolates linearly
+/// between them, which cuts the corners the samples straddle); returns the smallest clearance.
+fn verify_trajectory(world: &CollisionValidity<'_>, trajectory: &Trajectory) -> Result<(f64, usize), PlanFailure> {
+    let mut min_clearance = f64::INFINITY;
+    let configs = &trajectory.configs;
+    if configs.len() == 1 {
+        let c =
+            world.clearance(&configs[0]).ok_or_else(|| PlanFailure::Internal("sample 0 is out of limits".into()))?;
+        return Ok((c.distance, 0));
+    }
+    for (k, w) in configs.windows(2).enumerate() {
+        let check = world.check_motion(&w[0], &w[1]).ok_or_else(|| {
+            PlanFailure::Internal(format!("trajectory sample {k} or {} is outside the limits", k + 1))
+        })?;
+        if !check.free {
+            return Err(PlanFailure::Internal(format!(
+                "trajectory segment {k} (t = {:.3} s) fails the certified motion check",
+                trajectory.times[k]
+            )));
+        }
+        min_clearance = min_clearance.min(check.min_clearance);
+    }
+    Ok((min_clearance, configs.len() - 1))
+}

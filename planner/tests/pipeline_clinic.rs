@@ -1,0 +1,81 @@
+//! The clinic scene's park → in-front-of-the-mouth query through the whole pipeline. The scene's
+//! comments: the straight robot on its stage carries the swab along the corridor, its tip 100 mm
+//! before the mouth centre at stage 0, so the approach pose (tip 30 mm before the centre, swab on
+//! the corridor axis) is the straight robot at stage 70.
+
+use std::path::Path;
+
+use planner::collision::SceneCollision;
+use planner::pipeline::{
+    bench_queries, mouth_approach, plan_motion, GoalSpec, MotionRequest, PlannerChoice, StartSpec, APPROACH_STANDOFF,
+};
+use planner::scene::load_scene;
+use planner::space::Validity;
+use planner::validity::CollisionValidity;
+
+fn clinic() -> planner::scene::Scene {
+    load_scene(Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/clinic.yaml")).expect("clinic scene")
+}
+
+#[test]
+fn park_to_the_mouth_with_the_swab_on_the_corridor_axis() {
+    let scene = clinic();
+    let collision = SceneCollision::new(&scene).expect("collision model");
+    let region = mouth_approach(&scene, APPROACH_STANDOFF);
+    let mut request = MotionRequest::new(StartSpec::SceneStart, GoalSpec::Tool(region));
+    request.attached = true;
+    let world = CollisionValidity::new(&collision.model, Some(&collision.swab), &collision.touch_nothing, true);
+    for seed in 0..10 {
+        request.seed = seed;
+        let plan = plan_motion(&scene, &collision, &request).expect("plan");
+        let end = plan.trajectory().configs.last().unwrap();
+        // The straight robot at stage 70 is among the goals and is what the approach reaches.
+        let straight = &plan.goals[plan.goal_index];
+        assert!(straight[..4].iter().all(|a| a.abs() < 0.02), "{straight:?}");
+        assert!((straight[4] - 70.0).abs() < 1.5, "{straight:?}");
+        assert_eq!(end, straight);
+        // The swab tip on the axis, 30 mm before the mouth centre.
+        let tool =
+            scene.world_from_base_at(end[4]) * kinematics::forward::base_from_tool(&scene.robot, &end[..4]).unwrap();
+        let tip = tool * scene.swab.tool_from_swab * nalgebra::Point3::new(0.0, 0.0, scene.swab.length);
+        let lm = &scene.head.landmarks;
+        let want = lm.corridor_point(-APPROACH_STANDOFF);
+        assert!((tip - want).norm() < 1.5, "tip {tip} want {want}");
+        for w in plan.trajectory().configs.windows(2) {
+            assert!(world.motion_is_valid(&w[0], &w[1]));
+        }
+        assert!(plan.timed.report.worst_ratio() <= 1.0 + 1e-9);
+    }
+}
+
+#[test]
+fn the_bench_queries_solve_with_every_planner() {
+    let scene = clinic();
+    let collision = SceneCollision::new(&scene).expect("collision model");
+    for q in bench_queries(&scene) {
+        for planner in [PlannerChoice::RrtConnect, PlannerChoice::RrtStar, PlannerChoice::Prm { roadmap: None }] {
+            let mut r = MotionRequest::new(q.start.clone(), q.goal.clone());
+            r.attached = q.attached;
+            r.planner = planner.clone();
+            r.iterations = 3000;
+            let plan = plan_motion(&scene, &collision, &r);
+            assert!(plan.is_ok(), "{} with {}: {:?}", q.name, planner.name(), plan.err());
+        }
+    }
+}
+
+#[test]
+fn the_tip_is_slowed_inside_the_mouth_zone() {
+    // Straight robot, swab held, from the approach pose 40 mm along the corridor: the tip enters
+    // the zone, so the stage (40 mm/s) must slow to the 20 mm/s cap.
+    let scene = clinic();
+    let collision = SceneCollision::new(&scene).expect("collision model");
+    let mut r = MotionRequest::new(
+        StartSpec::Config(vec![0.0, 0.0, 0.0, 0.0, 70.0]),
+        GoalSpec::Config(vec![0.0, 0.0, 0.0, 0.0, 110.0]),
+    );
+    r.attached = true;
+    let plan = plan_motion(&scene, &collision, &r).expect("plan");
+    let peak = plan.timed.report.peak_tip_speed_in_zones.clone().expect("the tip enters the zone");
+    assert!(peak.value <= 20.0 + 1e-6 && peak.value > 15.0, "{peak:?}");
+}
