@@ -1,5 +1,28 @@
 //! Cable-length schedules: what the motor controller runs. A time-stamped table of the bending
 //! angles, every cable's length and the stage position, written as CSV and JSON.
+//!
+//! Where to look:
+//! - [`build`]: a schedule from a trajectory, resampled at the control period;
+//! - [`layout`]: the column order shared by both file forms;
+//! - [`csv`]: the CSV writer; [`read`]: the strict CSV reader;
+//! - [`json`]: the JSON form;
+//! - [`steps`]: motor steps per cable and their sign convention;
+//! - [`error`]: what can go wrong.
+
+mod atomic;
+pub mod build;
+pub mod csv;
+pub mod error;
+pub mod json;
+pub mod layout;
+pub mod read;
+pub mod steps;
+
+pub use build::DEFAULT_PERIOD;
+pub use csv::WriteOptions;
+pub use error::ScheduleError;
+pub use read::{parse_csv, ReadOptions, ScheduleFile};
+pub use steps::MotorSteps;
 
 /// One row of a schedule.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,165 @@
+//! Certified clearance along the whole schedule: the motion between every two consecutive rows
+//! (straight in angles and stage, as the controller interpolates) goes to the collision model's
+//! certified check, with the margin of the scene and the allowed contacts of the row's step.
+//!
+//! The motion from row k to row k+1 belongs to row k+1's step (a row names the motion that ends
+//! at it); rows without a step name touch nothing. Consecutive failing motions of the same kind
+//! and pair are merged into one violation spanning them.
+
+use planner::collision::{pair_names, AllowedContacts, FailureReason, MotionFailure, SceneCollision, State};
+
+use super::report::{MinClearance, Violation, ViolationKind};
+use super::{ValidateError, ValidateOptions};
+use crate::schedule::Schedule;
+
+/// What the clearance pass found besides violations.
+pub(crate) struct ClearanceStats {
+    pub motions: usize,
+    pub checks: usize,
+    pub min: Option<MinClearance>,
+}
+
+/// The allowed contacts and attachment of one step, asked of the hooks once per run of rows.
+struct StepRules {
+    step: Option<String>,
+    allowed: AllowedContacts,
+    attached: bool,
+}
+
+pub(crate) fn check_clearance(
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    row_ok: &[bool],
+    options: &ValidateOptions,
+    out: &mut Vec<Violation>,
+) -> Result<ClearanceStats, ValidateError> {
+    let model = &collision.model;
+    let mut stats = ClearanceStats { motions: 0, checks: 0, min: None };
+    // Rows outside the limits were reported already; they cannot become states.
+    let states: Vec<Option<State>> = schedule
+        .rows
+        .iter()
+        .zip(row_ok)
+        .map(|(r, &ok)| {
+            let state = ok.then(|| model.state(&r.angles, r.stage.unwrap_or(0.0)));
+            match state {
+                Some(Ok(s)) => Some(s),
+                Some(Err(e)) => {
+                    out.push(unchecked(r.t, format!("the model refuses the row: {e}")));
+                    None
+                }
+                None => {
+                    out.push(unchecked(r.t, "the row is outside the angle or stage limits".into()));
+                    None
+                }
+            }
+        })
+        .collect();
+    let mut rules: Option<StepRules> = None;
+    let mut open: Option<Violation> = None;
+    for k in 0..schedule.rows.len().saturating_sub(1) {
+        let (Some(from), Some(to)) = (&states[k], &states[k + 1]) else {
+            flush(&mut open, out);
+            continue;
+        };
+        let step = schedule.rows[k + 1].step.as_deref().filter(|_| schedule.has_step);
+        if rules.as_ref().is_none_or(|r| r.step.as_deref() != step) {
+            rules = Some(step_rules(collision, step, options)?);
+        }
+        let Some(r) = rules.as_ref() else { continue };
+        let check = model.check_motion(from, to, collision.held(r.attached), &r.allowed, &options.motion);
+        stats.motions += 1;
+        stats.checks += check.checks;
+        let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
+        if stats.min.as_ref().is_none_or(|m| check.min_clearance < m.mm) {
+            stats.min = Some(MinClearance { mm: check.min_clearance, t: t0, t_end: t1, pair: None });
+        }
+        match &check.failure {
+            None => flush(&mut open, out),
+            Some(f) => {
+                let v = failure_violation(f, t0, t1, r.allowed.margin());
+                let same = open.as_ref().is_some_and(|o| o.kind == v.kind && o.pair == v.pair && o.t_end == Some(t0));
+                if same {
+                    if let Some(o) = open.as_mut() {
+                        o.t_end = Some(t1);
+                        // Keep the worst value of the merged run.
+                        o.value = match (o.value, v.value) {
+                            (Some(a), Some(b)) => Some(a.min(b)),
+                            (a, b) => a.or(b),
+                        };
+                    }
+                } else {
+                    flush(&mut open, out);
+                    open = Some(v);
+                }
+            }
+        }
+    }
+    flush(&mut open, out);
+    // The closest pair at the nearer end of the tightest motion, for the summary.
+    if let Some(m) = stats.min.as_mut() {
+        let k = schedule.rows.iter().position(|r| r.t == m.t);
+        if let Some(k) = k {
+            let step = schedule.rows[k + 1].step.as_deref().filter(|_| schedule.has_step);
+            let r = step_rules(collision, step, options)?;
+            let held = collision.held(r.attached);
+            let ends = [&states[k], &states[k + 1]];
+            let nearest = ends
+                .into_iter()
+                .flatten()
+                .map(|s| model.clearance(s, held, &r.allowed))
+                .min_by(|a, b| a.distance.total_cmp(&b.distance));
+            m.pair = nearest.and_then(|c| c.closest.as_ref().map(pair_names));
+        }
+    }
+    Ok(stats)
+}
+
+fn unchecked(t: f64, what: String) -> Violation {
+    Violation { t, t_end: None, kind: ViolationKind::ClearanceUnchecked, what, value: None, limit: None, pair: None }
+}
+
+fn flush(open: &mut Option<Violation>, out: &mut Vec<Violation>) {
+    if let Some(v) = open.take() {
+        out.push(v);
+    }
+}
+
+fn step_rules(
+    collision: &SceneCollision,
+    step: Option<&str>,
+    options: &ValidateOptions,
+) -> Result<StepRules, ValidateError> {
+    let allowed = match (step, options.allowed_by_step) {
+        (Some(s), Some(hook)) => {
+            let table = hook(s);
+            // A table resolved against another world would index the wrong groups.
+            if !table.belongs_to(collision.model.world()) {
+                return Err(ValidateError::ForeignAllowedContacts { step: s.to_string() });
+            }
+            table
+        }
+        _ => collision.touch_nothing.clone(),
+    };
+    let attached = match (step, options.attached_by_step) {
+        (Some(s), Some(hook)) => hook(s),
+        _ => options.attached,
+    };
+    Ok(StepRules { step: step.map(str::to_string), allowed, attached })
+}
+
+/// The violation of a failed motion between rows at `t0` and `t1`, timed at the failing state.
+fn failure_violation(f: &MotionFailure, t0: f64, t1: f64, margin: f64) -> Violation {
+    let t = t0 + f.t * (t1 - t0);
+    let pair = f.pair.as_ref().map(pair_names);
+    let what = pair.as_ref().map_or_else(|| "motion".to_string(), |[a, b]| format!("{a} / {b}"));
+    let (kind, value, limit) = match f.reason {
+        FailureReason::Collision => (ViolationKind::Collision, f.clearance.as_ref().map(|c| c.distance), Some(margin)),
+        FailureReason::Margin => (ViolationKind::Margin, f.clearance.as_ref().map(|c| c.distance), Some(margin)),
+        FailureReason::Allowance => {
+            (ViolationKind::Allowance, f.clearance.as_ref().map(|c| c.allowed_slack), Some(0.0))
+        }
+        FailureReason::Unproven => (ViolationKind::UnprovenClearance, None, Some(margin)),
+    };
+    Violation { t, t_end: Some(t1), kind, what, value, limit, pair }
+}

@@ -1,0 +1,193 @@
+//! The trajectory validator: checks a schedule against a scene on its own, independently of the
+//! planner that made it. It uses only the robot model (angle limits, cable map, drive limits),
+//! the scene (stage travel and limits, margin) and the collision model's certified motion check;
+//! never the planner's time scaling or smoothing, so a bug there cannot hide itself here.
+//!
+//! Checks, each reported for every row or interval where it fails ([`Violation`]):
+//! - angle limits at every row ([`kinematics::Robot::check_angles`]);
+//! - stage travel at every row;
+//! - cable lengths against the cable map at the row's angles, within
+//!   [`Tolerances::cable_length`] (default 1e-6 mm); listed motor steps against the lengths;
+//! - speed and acceleration of every cable with drive limits, and of the stage, by finite
+//!   differences, at rest before the start and after the end ([`rates`]);
+//! - certified clearance of the motion between consecutive rows ([`clearance`]), with the
+//!   scene's margin and no contact allowed, or the step's table from a hook; the swab attached
+//!   by a flag or a per-step hook.
+//!
+//! Where to look: [`report`] for the output, [`rows`], [`rates`], [`clearance`] for the checks.
+
+pub mod clearance;
+pub mod rates;
+pub mod report;
+pub mod rows;
+
+use planner::collision::{AllowedContacts, CollisionError, MotionOptions, SceneCollision};
+use planner::scene::Scene;
+use thiserror::Error;
+
+pub use report::{MinClearance, Peak, Summary, ValidationReport, Violation, ViolationKind};
+
+use crate::schedule::{MotorSteps, Schedule, ScheduleError};
+
+/// Default tolerance of a listed cable length against the cable map (mm).
+pub const DEFAULT_CABLE_LENGTH_TOLERANCE: f64 = 1e-6;
+
+/// Tolerances of the checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Largest |listed − computed| cable length (mm).
+    pub cable_length: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self { cable_length: DEFAULT_CABLE_LENGTH_TOLERANCE }
+    }
+}
+
+/// How to validate.
+#[derive(Clone, Copy, Default)]
+pub struct ValidateOptions<'a> {
+    /// Whether the swab hangs from the tool (for rows without a step name, or without the hook).
+    pub attached: bool,
+    /// Per step name: whether the swab is attached during that step.
+    pub attached_by_step: Option<&'a dyn Fn(&str) -> bool>,
+    /// Per step name: the contacts allowed during that step (resolved against the scene's
+    /// collision world). Without it, or for rows without a step, nothing may be touched.
+    pub allowed_by_step: Option<&'a dyn Fn(&str) -> AllowedContacts>,
+    /// The motor steps listed per row (`<cable>_steps` columns), to check against the lengths.
+    pub motor_steps: Option<&'a [Vec<i64>]>,
+    pub tolerances: Tolerances,
+    /// Budget of the certified check, per motion.
+    pub motion: MotionOptions,
+}
+
+/// Why a schedule could not be validated at all (as opposed to violating something).
+#[derive(Debug, Error)]
+pub enum ValidateError {
+    #[error("the schedule does not fit the robot: {0}")]
+    Shape(String),
+    #[error(transparent)]
+    Schedule(#[from] ScheduleError),
+    #[error("collision model of the scene: {0}")]
+    Collision(#[from] CollisionError),
+    #[error("the allowed contacts of step `{step}` were resolved against another scene")]
+    ForeignAllowedContacts { step: String },
+}
+
+/// Validates `schedule` against `scene`, building the scene's collision model.
+pub fn validate(
+    scene: &Scene,
+    schedule: &Schedule,
+    options: &ValidateOptions,
+) -> Result<ValidationReport, ValidateError> {
+    let collision = SceneCollision::new(scene)?;
+    validate_with(scene, &collision, schedule, options)
+}
+
+/// Validates `schedule` against `scene` and its collision model `collision`.
+pub fn validate_with(
+    scene: &Scene,
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    options: &ValidateOptions,
+) -> Result<ValidationReport, ValidateError> {
+    let robot = &scene.robot;
+    check_shape(scene, schedule, options)?;
+    let mut violations = Vec::new();
+    let mut unchecked = Vec::new();
+
+    let mut row_ok = rows::check_angles(robot, schedule, &mut violations);
+    if let Some(stage) = &scene.stage {
+        let travel_ok = rows::check_travel(stage, schedule, &mut violations);
+        row_ok.iter_mut().zip(travel_ok).for_each(|(a, b)| *a &= b);
+    }
+    let max_cable_length_error = rows::check_lengths(robot, schedule, options.tolerances.cable_length, &mut violations);
+    if let Some(listed) = options.motor_steps {
+        let motor = MotorSteps::from_robot(robot)?;
+        rows::check_steps(&motor, schedule, listed, &mut violations);
+    }
+
+    let times: Vec<f64> = schedule.rows.iter().map(|r| r.t).collect();
+    let (mut cable_speed, mut cable_accel, mut stage_speed, mut stage_accel) = (None, None, None, None);
+    for (c, cable) in robot.cables().iter().enumerate() {
+        let Some(d) = &cable.drive else {
+            unchecked
+                .push(format!("{}: no drive limits in the robot file, speed and acceleration not checked", cable.name));
+            continue;
+        };
+        let values: Vec<f64> = schedule.rows.iter().map(|r| r.cables[c]).collect();
+        let drive = rates::Drive {
+            name: &cable.name,
+            max_speed: d.max_speed,
+            max_accel: d.max_accel,
+            speed_kind: ViolationKind::CableSpeed,
+            accel_kind: ViolationKind::CableAccel,
+        };
+        rates::check_rates(&times, &values, &drive, &mut cable_speed, &mut cable_accel, &mut violations);
+    }
+    if let Some(stage) = &scene.stage {
+        let values: Vec<f64> = schedule.rows.iter().map(|r| r.stage.unwrap_or(0.0)).collect();
+        let drive = rates::Drive {
+            name: "stage",
+            max_speed: stage.max_speed,
+            max_accel: stage.max_accel,
+            speed_kind: ViolationKind::StageSpeed,
+            accel_kind: ViolationKind::StageAccel,
+        };
+        rates::check_rates(&times, &values, &drive, &mut stage_speed, &mut stage_accel, &mut violations);
+    }
+
+    let stats = clearance::check_clearance(collision, schedule, &row_ok, options, &mut violations)?;
+
+    let summary = Summary {
+        duration: schedule.duration(),
+        rows: schedule.rows.len(),
+        motions_checked: stats.motions,
+        clearance_checks: stats.checks,
+        margin: collision.touch_nothing.margin(),
+        min_clearance: stats.min,
+        peak_cable_speed: cable_speed,
+        peak_cable_accel: cable_accel,
+        peak_stage_speed: stage_speed,
+        peak_stage_accel: stage_accel,
+        max_cable_length_error,
+        unchecked,
+    };
+    Ok(ValidationReport { valid: violations.is_empty(), violations, summary })
+}
+
+/// What every check relies on: the schedule's columns are this robot's and this scene's, rows
+/// consistent and finite, times strictly increasing from 0.
+fn check_shape(scene: &Scene, schedule: &Schedule, options: &ValidateOptions) -> Result<(), ValidateError> {
+    let robot = &scene.robot;
+    let names: Vec<&str> = robot.cables().iter().map(|c| c.name.as_str()).collect();
+    let given: Vec<&str> = schedule.cable_names.iter().map(String::as_str).collect();
+    if names != given {
+        return Err(ValidateError::Shape(format!("cables {given:?}, the robot has {names:?}")));
+    }
+    if schedule.rows.is_empty() {
+        return Err(ValidateError::Shape("the schedule has no rows".into()));
+    }
+    if schedule.dof() != robot.dof() {
+        return Err(ValidateError::Shape(format!(
+            "{} angles per row, the robot has {} sections",
+            schedule.dof(),
+            robot.dof()
+        )));
+    }
+    if schedule.has_stage != scene.stage.is_some() {
+        return Err(ValidateError::Shape(if schedule.has_stage {
+            "the schedule has a stage column, the scene has no stage".into()
+        } else {
+            "the scene has a stage, the schedule has no stage column".into()
+        }));
+    }
+    if let Some(steps) = options.motor_steps {
+        if steps.len() != schedule.rows.len() || steps.iter().any(|s| s.len() != names.len()) {
+            return Err(ValidateError::Shape("the motor steps do not have one count per cable and row".into()));
+        }
+    }
+    schedule.check_writable(None)?;
+    Ok(())
+}

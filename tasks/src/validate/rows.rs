@@ -1,0 +1,94 @@
+//! Checks of each row on its own: angle limits, stage travel, cable lengths against the angles,
+//! motor steps against the cable lengths.
+
+use kinematics::{cable_map, Robot};
+use planner::scene::Stage;
+
+use super::report::{Violation, ViolationKind};
+use crate::schedule::{MotorSteps, Schedule};
+
+/// Slack on an angle limit (rad), as [`Robot::check_angles`] allows it.
+const ANGLE_SLACK: f64 = 1e-12;
+
+fn row_violation(t: f64, kind: ViolationKind, what: String, value: f64, limit: f64) -> Violation {
+    Violation { t, t_end: None, kind, what, value: Some(value), limit: Some(limit), pair: None }
+}
+
+/// Angle limits of every section at every row. `Robot::check_angles` decides; it stops at the
+/// first bad section, so each section of a failing row is then measured to report them all.
+pub(crate) fn check_angles(robot: &Robot, schedule: &Schedule, out: &mut Vec<Violation>) -> Vec<bool> {
+    let mut ok = Vec::with_capacity(schedule.rows.len());
+    for r in &schedule.rows {
+        let fine = robot.check_angles(&r.angles).is_ok();
+        if !fine {
+            for (i, (&a, s)) in r.angles.iter().zip(robot.sections()).enumerate() {
+                if !(a.is_finite() && a.abs() <= s.limit + ANGLE_SLACK) {
+                    out.push(row_violation(
+                        r.t,
+                        ViolationKind::AngleLimit,
+                        format!("alpha{}", i + 1),
+                        a.abs(),
+                        s.limit,
+                    ));
+                }
+            }
+        }
+        ok.push(fine);
+    }
+    ok
+}
+
+/// Stage travel at every row.
+pub(crate) fn check_travel(stage: &Stage, schedule: &Schedule, out: &mut Vec<Violation>) -> Vec<bool> {
+    let [min, max] = stage.travel;
+    schedule
+        .rows
+        .iter()
+        .map(|r| {
+            let x = r.stage.unwrap_or(0.0);
+            let bound = if x < min {
+                Some(min)
+            } else if x > max {
+                Some(max)
+            } else {
+                None
+            };
+            if let Some(b) = bound {
+                out.push(row_violation(r.t, ViolationKind::StageTravel, "stage".into(), x, b));
+            }
+            bound.is_none()
+        })
+        .collect()
+}
+
+/// Every listed cable length against the cable map at the row's angles; returns the largest
+/// difference (mm).
+pub(crate) fn check_lengths(robot: &Robot, schedule: &Schedule, tolerance: f64, out: &mut Vec<Violation>) -> f64 {
+    let mut worst: f64 = 0.0;
+    let mut expected = Vec::with_capacity(robot.cables().len());
+    for r in &schedule.rows {
+        cable_map::cable_lengths_into(robot, &r.angles, &mut expected);
+        for ((name, &listed), &computed) in schedule.cable_names.iter().zip(&r.cables).zip(&expected) {
+            let error = (listed - computed).abs();
+            // A NaN counts as wrong, not as "no error".
+            worst = if error.is_nan() { f64::INFINITY } else { worst.max(error) };
+            if error.is_nan() || error > tolerance {
+                out.push(row_violation(r.t, ViolationKind::CableLength, name.clone(), error, tolerance));
+            }
+        }
+    }
+    worst
+}
+
+/// Listed motor steps against those the listed cable lengths give.
+pub(crate) fn check_steps(motor: &MotorSteps, schedule: &Schedule, listed: &[Vec<i64>], out: &mut Vec<Violation>) {
+    for (r, counts) in schedule.rows.iter().zip(listed) {
+        for (i, (&l, &got)) in r.cables.iter().zip(counts).enumerate() {
+            let want = motor.steps(i, l);
+            if got != want {
+                let what = format!("{}_steps", schedule.cable_names[i]);
+                out.push(row_violation(r.t, ViolationKind::MotorSteps, what, got as f64, want as f64));
+            }
+        }
+    }
+}
