@@ -1,0 +1,87 @@
+//! Where the swab is at each schedule row, from the suction and break events.
+//!
+//! Before the first `suction_on` it stands in the holder; from `suction_on` to `suction_off`
+//! it hangs from the tool (the attached interval); a `break` while attached leaves the piece
+//! beyond the break point where it was (in the tube) and the handle on the tool; after
+//! `suction_off` the handle stays at the release point. An event takes effect at the first
+//! row at or after its time, and the pose it freezes is the one of the last row at or before
+//! its time (rows are a control period apart, and the robot is still at these events).
+
+use nalgebra::Isometry3;
+
+use super::{Event, BREAK, SUCTION_OFF, SUCTION_ON};
+
+/// The swab's state at one row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SwabPhase {
+    /// Standing in the holder, not yet picked.
+    InHolder,
+    /// On the tool. `broken`: the world pose of the swab frame when it broke; the tip piece
+    /// stays there.
+    Held { broken: Option<Isometry3<f64>> },
+    /// Let go at `world_from_swab`.
+    Released { world_from_swab: Isometry3<f64>, broken: Option<Isometry3<f64>> },
+}
+
+impl SwabPhase {
+    pub fn attached(&self) -> bool {
+        matches!(self, Self::Held { .. })
+    }
+
+    pub fn broken(&self) -> Option<&Isometry3<f64>> {
+        match self {
+            Self::InHolder => None,
+            Self::Held { broken } | Self::Released { broken, .. } => broken.as_ref(),
+        }
+    }
+}
+
+/// The swab's phase at every row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwabTimeline {
+    phases: Vec<SwabPhase>,
+}
+
+impl SwabTimeline {
+    /// `row_times` non-decreasing; `world_from_held_swab[i]` is where the swab frame is at row
+    /// `i` when on the tool; `events` in time order. Event names other than the three swab
+    /// events are ignored here, as are events that do not fit the phase (a `break` while not
+    /// attached, a second `suction_off`).
+    pub fn new(row_times: &[f64], world_from_held_swab: &[Isometry3<f64>], events: &[Event]) -> Self {
+        let pose_at = |t: f64| {
+            let i = row_times.partition_point(|&r| r <= t).saturating_sub(1);
+            world_from_held_swab.get(i).copied().unwrap_or_else(Isometry3::identity)
+        };
+        let mut phase = SwabPhase::InHolder;
+        let mut next = 0;
+        let mut phases = Vec::with_capacity(row_times.len());
+        for &t in row_times {
+            while let Some(e) = events.get(next).filter(|e| e.t <= t) {
+                phase = apply(phase, e, pose_at(e.t));
+                next += 1;
+            }
+            phases.push(phase);
+        }
+        Self { phases }
+    }
+
+    /// The phase at row `row`.
+    pub fn phase(&self, row: usize) -> Option<&SwabPhase> {
+        self.phases.get(row)
+    }
+
+    pub fn phases(&self) -> &[SwabPhase] {
+        &self.phases
+    }
+}
+
+fn apply(phase: SwabPhase, e: &Event, pose: Isometry3<f64>) -> SwabPhase {
+    match (e.name.as_str(), phase) {
+        // A re-grasp after a release picks the handle up again where it lies.
+        (SUCTION_ON, SwabPhase::InHolder) => SwabPhase::Held { broken: None },
+        (SUCTION_ON, SwabPhase::Released { broken, .. }) => SwabPhase::Held { broken },
+        (BREAK, SwabPhase::Held { broken: None }) => SwabPhase::Held { broken: Some(pose) },
+        (SUCTION_OFF, SwabPhase::Held { broken }) => SwabPhase::Released { world_from_swab: pose, broken },
+        _ => phase,
+    }
+}

@@ -1,0 +1,355 @@
+//! [`write_mcap`]: checks the inputs, then streams every message in log-time order into a
+//! temporary file beside the target and renames it over the target once the summary is
+//! written, so the target is either the whole file or untouched.
+//!
+//! Per schedule row, at the row's time: one `/tf`, one `/scene` (robot and swab; the static
+//! scene too on the first row and then every [`McapOptions::static_period`]), one `/tool`, one
+//! `/robot/angles`, one `/robot/cables`. One `/events` message per event at its time. The
+//! mcap crate's writer adds message indexes, chunk indexes, statistics and summary offsets
+//! (its defaults, kept); zstd runs single-threaded, whose output does not depend on the
+//! machine's core count.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use mcap::records::MessageHeader;
+use nalgebra::Isometry3;
+use planner::collision::{SceneCollision, State};
+use planner::scene::Scene;
+use serde::Serialize;
+
+use super::messages::{Angles, Cables, EventMessage, Pose, PoseInFrame, SceneUpdate, Time};
+use super::scene_entities::{robot_entity, static_entities, swab_entities};
+use super::schemas::{ChannelSpec, CHANNELS, MESSAGE_ENCODING, SCHEMA_ENCODING};
+use super::swab_timeline::SwabTimeline;
+use super::transforms::{base_from_tool, row_transforms, WORLD};
+use super::{Event, McapError, McapOptions, McapSummary};
+use crate::schedule::Schedule;
+
+/// Writes the MCAP file of `schedule` played in `scene`, with `events`.
+pub fn write_mcap(
+    path: &Path,
+    scene: &Scene,
+    schedule: &Schedule,
+    events: &[Event],
+    options: &McapOptions,
+) -> Result<McapSummary, McapError> {
+    check_options(options)?;
+    let rows = check_schedule(scene, schedule, options.epoch_ns)?;
+    let events = check_events(events, options.epoch_ns)?;
+    let plan = Plan::new(scene, schedule, &rows, &events)?;
+    write_atomic(path, |out| plan.write(out, options))
+}
+
+fn check_options(o: &McapOptions) -> Result<(), McapError> {
+    match o.static_period {
+        Some(p) if !(p.is_finite() && p > 0.0) => Err(McapError::BadOption {
+            option: "static_period",
+            what: format!("expected a positive number of seconds, got {p}"),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Seconds from the start to a log time (ns from 0); `None` when negative, not finite or past
+/// what the schema's u32 seconds hold.
+fn log_time(t: f64, epoch_ns: u64) -> Option<u64> {
+    if !(t.is_finite() && t >= 0.0) {
+        return None;
+    }
+    let ns = (t * 1e9).round();
+    // u32 seconds: the limit of the messages' `timestamp`.
+    if ns >= f64::from(u32::MAX) * 1e9 {
+        return None;
+    }
+    let ns = epoch_ns.checked_add(ns as u64)?;
+    Time::from_ns(ns).map(|_| ns)
+}
+
+/// Checks the rows against the scene's robot; returns their log times.
+fn check_schedule(scene: &Scene, schedule: &Schedule, epoch_ns: u64) -> Result<Vec<u64>, McapError> {
+    if schedule.rows.is_empty() {
+        return Err(McapError::EmptySchedule);
+    }
+    let robot = &scene.robot;
+    if schedule.cable_names.len() != robot.cables().len() {
+        return Err(McapError::BadRow {
+            row: 0,
+            what: format!(
+                "the schedule names {} cables, the scene's robot has {}",
+                schedule.cable_names.len(),
+                robot.cables().len()
+            ),
+        });
+    }
+    let mut times = Vec::with_capacity(schedule.rows.len());
+    for (i, r) in schedule.rows.iter().enumerate() {
+        let bad = |what: String| McapError::BadRow { row: i, what };
+        let ns = log_time(r.t, epoch_ns)
+            .ok_or_else(|| bad(format!("t = {} s: expected a finite time ≥ 0 s (and below 2^32 s)", r.t)))?;
+        if let Some(&prev) = times.last() {
+            if ns < prev {
+                return Err(bad(format!("t = {} s goes back in time from the previous row", r.t)));
+            }
+        }
+        if r.angles.len() != robot.dof() {
+            return Err(bad(format!("{} angles, expected {} (one per section)", r.angles.len(), robot.dof())));
+        }
+        if r.cables.len() != schedule.cable_names.len() {
+            return Err(bad(format!("{} cable lengths, expected {}", r.cables.len(), schedule.cable_names.len())));
+        }
+        let finite = r.angles.iter().chain(&r.cables).chain(&r.stage).all(|v| v.is_finite());
+        if !finite {
+            return Err(bad("a non-finite angle, cable length or stage position".into()));
+        }
+        times.push(ns);
+    }
+    Ok(times)
+}
+
+/// An event with its log time.
+struct TimedEvent<'a> {
+    ns: u64,
+    event: &'a Event,
+}
+
+/// Checks the events and orders them by time (stable, so same-time events keep their order).
+fn check_events(events: &[Event], epoch_ns: u64) -> Result<Vec<TimedEvent<'_>>, McapError> {
+    let mut out = Vec::with_capacity(events.len());
+    for (index, event) in events.iter().enumerate() {
+        let ns = log_time(event.t, epoch_ns).ok_or_else(|| McapError::BadEvent {
+            index,
+            name: event.name.clone(),
+            what: format!("t = {} s: expected a finite time ≥ 0 s", event.t),
+        })?;
+        out.push(TimedEvent { ns, event });
+    }
+    out.sort_by_key(|e| e.ns);
+    Ok(out)
+}
+
+/// Everything computed from the inputs before writing.
+struct Plan<'a> {
+    scene: &'a Scene,
+    schedule: &'a Schedule,
+    times: &'a [u64],
+    events: &'a [TimedEvent<'a>],
+    model: SceneCollision,
+    /// The collision model's state of each row (checked against limits and travel).
+    states: Vec<State>,
+    world_from_base: Vec<Isometry3<f64>>,
+    world_from_tool: Vec<Isometry3<f64>>,
+    world_from_held_swab: Vec<Isometry3<f64>>,
+    timeline: SwabTimeline,
+}
+
+impl<'a> Plan<'a> {
+    fn new(
+        scene: &'a Scene,
+        schedule: &'a Schedule,
+        times: &'a [u64],
+        events: &'a [TimedEvent<'a>],
+    ) -> Result<Self, McapError> {
+        let model = SceneCollision::new(scene)?;
+        let mut states = Vec::with_capacity(times.len());
+        let mut world_from_base = Vec::with_capacity(times.len());
+        let mut world_from_tool = Vec::with_capacity(times.len());
+        let mut world_from_held_swab = Vec::with_capacity(times.len());
+        for (row, r) in schedule.rows.iter().enumerate() {
+            // The model's own checks: angle limits and stage travel.
+            let state = model
+                .model
+                .state(&r.angles, r.stage.unwrap_or(0.0))
+                .map_err(|source| McapError::Robot { row, source })?;
+            states.push(state);
+            let w = scene.world_from_base_at(r.stage.unwrap_or(0.0));
+            let tool = w * base_from_tool(&scene.robot, &r.angles);
+            world_from_base.push(w);
+            world_from_tool.push(tool);
+            world_from_held_swab.push(tool * scene.swab.tool_from_swab);
+        }
+        let row_times: Vec<f64> = schedule.rows.iter().map(|r| r.t).collect();
+        let sorted: Vec<Event> = events.iter().map(|e| e.event.clone()).collect();
+        let timeline = SwabTimeline::new(&row_times, &world_from_held_swab, &sorted);
+        Ok(Self {
+            scene,
+            schedule,
+            times,
+            events,
+            model,
+            states,
+            world_from_base,
+            world_from_tool,
+            world_from_held_swab,
+            timeline,
+        })
+    }
+
+    fn write<W: Write + std::io::Seek>(&self, out: W, options: &McapOptions) -> Result<McapSummary, McapError> {
+        let mut out = Output::new(out, options)?;
+        let static_period_ns = options.static_period.map(|p| (p * 1e9).round() as u64);
+        let mut static_sent: Option<u64> = None;
+        let mut next_event = 0;
+        for (i, row) in self.schedule.rows.iter().enumerate() {
+            let ns = self.times[i];
+            while let Some(e) = self.events.get(next_event).filter(|e| e.ns < ns) {
+                out.event(e)?;
+                next_event += 1;
+            }
+            let time = stamp(ns);
+            out.write(TF, ns, &row_transforms(&self.scene.robot, &self.world_from_base[i], &row.angles, time))?;
+
+            let resend = match (static_sent, static_period_ns) {
+                (None, _) => true,
+                (Some(last), Some(period)) => ns >= last.saturating_add(period),
+                (Some(_), None) => false,
+            };
+            let mut update = SceneUpdate { deletions: Vec::new(), entities: Vec::new() };
+            if resend {
+                update.entities.extend(static_entities(&self.scene.solids, time)?);
+                static_sent = Some(ns);
+            }
+            update.entities.push(robot_entity(&self.model.model.capsules(&self.states[i], None), time));
+            if let Some(phase) = self.timeline.phase(i) {
+                let (entities, deletions) = swab_entities(
+                    &self.scene.swab,
+                    phase,
+                    &self.world_from_held_swab[i],
+                    &self.scene.holder.world_from_swab,
+                    options.hide_released_swab,
+                    time,
+                );
+                update.entities.extend(entities);
+                update.deletions.extend(deletions);
+            }
+            out.write(SCENE, ns, &update)?;
+
+            let tool =
+                PoseInFrame { timestamp: time, frame_id: WORLD.into(), pose: Pose::from_mm(&self.world_from_tool[i]) };
+            out.write(TOOL, ns, &tool)?;
+
+            let step = row.step.clone().unwrap_or_default();
+            let angles = Angles {
+                timestamp: time,
+                step: step.clone(),
+                names: (1..=row.angles.len()).map(|k| format!("section{k}")).collect(),
+                angles_rad: row.angles.clone(),
+                angles_deg: row.angles.iter().map(|a| a.to_degrees()).collect(),
+                stage_mm: row.stage.unwrap_or(0.0),
+            };
+            out.write(ANGLES, ns, &angles)?;
+            let cables = Cables {
+                timestamp: time,
+                step,
+                names: self.schedule.cable_names.clone(),
+                lengths_mm: row.cables.clone(),
+            };
+            out.write(CABLES, ns, &cables)?;
+        }
+        for e in &self.events[next_event..] {
+            out.event(e)?;
+        }
+        out.finish()
+    }
+}
+
+// Indexes into `CHANNELS`.
+const TF: usize = 0;
+const SCENE: usize = 1;
+const TOOL: usize = 2;
+const ANGLES: usize = 3;
+const CABLES: usize = 4;
+const EVENTS: usize = 5;
+
+/// The message `timestamp` of a log time that `log_time` accepted.
+fn stamp(ns: u64) -> Time {
+    Time::from_ns(ns).unwrap_or(Time { sec: u32::MAX, nsec: 0 })
+}
+
+/// The mcap writer with the channels registered and the counts kept.
+struct Output<W: Write + std::io::Seek> {
+    writer: mcap::Writer<W>,
+    channel_ids: Vec<u16>,
+    sequences: Vec<u32>,
+    counts: Vec<u64>,
+    bounds: Option<(u64, u64)>,
+}
+
+impl<W: Write + std::io::Seek> Output<W> {
+    fn new(out: W, options: &McapOptions) -> Result<Self, McapError> {
+        let compression = options.compress.then_some(mcap::Compression::Zstd);
+        let mut writer = mcap::WriteOptions::new().compression(compression).compression_threads(0).create(out)?;
+        let mut channel_ids = Vec::with_capacity(CHANNELS.len());
+        for ChannelSpec { topic, schema_name, schema } in CHANNELS {
+            let schema_id = writer.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
+            channel_ids.push(writer.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?);
+        }
+        let n = CHANNELS.len();
+        Ok(Self { writer, channel_ids, sequences: vec![0; n], counts: vec![0; n], bounds: None })
+    }
+
+    fn write<T: Serialize>(&mut self, channel: usize, ns: u64, message: &T) -> Result<(), McapError> {
+        let data = serde_json::to_vec(message)?;
+        let header = MessageHeader {
+            channel_id: self.channel_ids[channel],
+            sequence: self.sequences[channel],
+            log_time: ns,
+            publish_time: ns,
+        };
+        self.writer.write_to_known_channel(&header, &data)?;
+        self.sequences[channel] = self.sequences[channel].wrapping_add(1);
+        self.counts[channel] += 1;
+        self.bounds = Some(self.bounds.map_or((ns, ns), |(a, b)| (a.min(ns), b.max(ns))));
+        Ok(())
+    }
+
+    fn event(&mut self, e: &TimedEvent<'_>) -> Result<(), McapError> {
+        let m = EventMessage { timestamp: stamp(e.ns), name: e.event.name.clone(), detail: e.event.detail.clone() };
+        self.write(EVENTS, e.ns, &m)
+    }
+
+    fn finish(mut self) -> Result<McapSummary, McapError> {
+        self.writer.finish()?;
+        let messages = CHANNELS.iter().zip(&self.counts).map(|(c, &n)| (c.topic.to_string(), n)).collect();
+        let (start_time_ns, end_time_ns) = self.bounds.unwrap_or((0, 0));
+        Ok(McapSummary { messages, message_count: self.counts.iter().sum(), start_time_ns, end_time_ns, bytes: 0 })
+    }
+}
+
+/// Runs `write` on a temporary file beside `path`, then renames it over `path`; on any error
+/// the temporary file is removed and `path` is left as it was.
+fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<McapSummary, McapError>,
+) -> Result<McapSummary, McapError> {
+    let io = |source| McapError::Io { path: path.to_path_buf(), source };
+    let name = path
+        .file_name()
+        .ok_or_else(|| io(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file")))?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    // Same directory, so the rename stays on one file system; the pid keeps two writers apart.
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".tmp-{}", std::process::id()));
+    let tmp = dir.join(tmp_name);
+    let file = File::create(&tmp).map_err(io)?;
+    let result = (|| {
+        let mut out = BufWriter::new(file);
+        let mut summary = write(&mut out)?;
+        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        summary.bytes = file.metadata().map_err(io)?.len();
+        drop(file);
+        std::fs::rename(&tmp, path).map_err(io)?;
+        Ok(summary)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}

@@ -1,0 +1,116 @@
+//! Shared by the `mcap_*` tests: a small hand-made schedule over scenes/clinic.yaml, a unique
+//! temporary directory, and reading an exported file back.
+
+#![allow(dead_code)] // each test file uses a different part
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use kinematics::cable_map::cable_lengths;
+use planner::scene::{load_scene, Scene};
+use tasks::mcap_export::Event;
+use tasks::schedule::{Schedule, ScheduleRow};
+
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+pub fn clinic() -> Scene {
+    load_scene(repo_root().join("scenes/clinic.yaml")).expect("scenes/clinic.yaml loads")
+}
+
+/// Row times (s): 0, 0.5, ..., 2.5.
+pub const TIMES: [f64; 6] = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5];
+
+/// The angles of row `i` (rad): a slow bend of every section, well inside the limits.
+pub fn angles(i: usize) -> Vec<f64> {
+    let k = i as f64 / 5.0;
+    vec![0.3 * k, -0.2 * k, 0.25 * k, 0.1 * k]
+}
+
+/// Six rows, stage 0, cable lengths from the cable map.
+pub fn schedule(scene: &Scene) -> Schedule {
+    let robot = &scene.robot;
+    let rows = TIMES
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| {
+            let a = angles(i);
+            ScheduleRow {
+                t,
+                step: Some(if t < 1.0 { "grasp".to_string() } else { "insert".to_string() }),
+                cables: cable_lengths(robot, &a),
+                angles: a,
+                stage: Some(0.0),
+            }
+        })
+        .collect();
+    Schedule {
+        cable_names: robot.cables().iter().map(|c| c.name.clone()).collect(),
+        has_stage: true,
+        has_step: true,
+        rows,
+    }
+}
+
+/// suction_on at 0.5 s, break at 1.5 s, suction_off at 2.0 s (given out of order on purpose).
+pub fn events() -> Vec<Event> {
+    vec![
+        Event::new(1.5, "break", "at the tube's rim"),
+        Event::new(0.5, "suction_on", "swab gripped"),
+        Event::new(2.0, "suction_off", "handle released"),
+    ]
+}
+
+/// A fresh, empty directory under the system temp dir.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let d = std::env::temp_dir().join(format!(
+        "swabplan-mcap-{tag}-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+/// One message read back.
+pub struct Read {
+    pub topic: String,
+    pub schema_name: String,
+    pub schema_encoding: String,
+    pub message_encoding: String,
+    pub schema: Vec<u8>,
+    pub log_time: u64,
+    pub publish_time: u64,
+    pub sequence: u32,
+    pub json: serde_json::Value,
+}
+
+/// Every message of the file, in file order.
+pub fn read_messages(bytes: &[u8]) -> Vec<Read> {
+    mcap::MessageStream::new(bytes)
+        .expect("an MCAP file")
+        .map(|m| {
+            let m = m.expect("a readable message");
+            let schema = m.channel.schema.as_ref().expect("every channel has a schema");
+            Read {
+                topic: m.channel.topic.clone(),
+                schema_name: schema.name.clone(),
+                schema_encoding: schema.encoding.clone(),
+                message_encoding: m.channel.message_encoding.clone(),
+                schema: schema.data.to_vec(),
+                log_time: m.log_time,
+                publish_time: m.publish_time,
+                sequence: m.sequence,
+                json: serde_json::from_slice(&m.data).expect("a JSON message"),
+            }
+        })
+        .collect()
+}
+
+/// Only the messages of `topic`.
+pub fn on<'a>(messages: &'a [Read], topic: &str) -> Vec<&'a Read> {
+    messages.iter().filter(|m| m.topic == topic).collect()
+}
