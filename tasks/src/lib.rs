@@ -1,3 +1,8 @@
 //! Task model, sequencer, schedules, MCAP export and dry runs of the swab procedure.
 
+pub mod guided;
+pub mod mcap_export;
 pub mod schedule;
+pub mod steps;
+pub mod task;
+pub mod validate;

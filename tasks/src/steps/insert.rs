@@ -1,0 +1,57 @@
+//! `insert`: carry the held swab into the mouth along the corridor, guided, touching nothing.
+//!
+//! Geometry: the swab's axis on the corridor's direction, its tip end on the corridor's axis.
+//! Entry: the tip `standoff` mm before the mouth centre. Segment: the tip end along the axis to
+//! the sampling depth, [`WALL_GAP`] mm plus the margin short of the posterior wall. With a
+//! stage this is (nearly) a pure stage motion; without one, bending only, and the step fails
+//! where the corridor cannot be followed within the axis tolerance.
+
+use super::{Context, Holding, Progress, StepFailure, StepPlan};
+use crate::guided::{line, AxisRule, Waypoint};
+use crate::task::{InsertParams, Step};
+
+/// Gap beyond the margin between the inserted tip end and the posterior wall (mm).
+pub const WALL_GAP: f64 = 2.0;
+
+pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &InsertParams) -> Result<StepPlan, StepFailure> {
+    if p.holding != Holding::Swab {
+        return Err(StepFailure::Precondition("the tool holds no swab to insert; grasp one first".into()));
+    }
+    let lm = &ctx.scene.head.landmarks;
+    let axis = lm.corridor_direction;
+    let depth = lm.corridor_length - ctx.scene.margin - WALL_GAP;
+    if depth <= 0.0 {
+        return Err(StepFailure::Geometry(format!(
+            "the corridor ({:.1} mm) is too short to insert into",
+            lm.corridor_length
+        )));
+    }
+    let pre = lm.corridor_point(-params.standoff);
+    let tip = ctx.swab_tip();
+    let entry =
+        ctx.pose(&tip, &Waypoint { point: pre, axis }, &p.state, Holding::Swab).map_err(StepFailure::guided(
+            format!("the pre-insertion pose ({} mm before the mouth on the corridor) is out of reach", params.standoff),
+        ))?;
+    let corridor = ctx.segment(
+        "insert along the corridor",
+        &tip,
+        &entry,
+        &line(pre, lm.corridor_point(depth), AxisRule::Fixed(axis), ctx.guide.options.step),
+        Holding::Swab,
+        ctx.allowed(Vec::new())?,
+    )?;
+    let end = super::last_state(std::slice::from_ref(&corridor), &entry);
+    p.insertion = Some(corridor.states.clone());
+    let plan = StepPlan {
+        index,
+        step: Step::Insert(params.clone()),
+        entry: Some(entry),
+        segments: vec![corridor],
+        end: end.clone(),
+        holding_before: Holding::Swab,
+        holding_after: Holding::Swab,
+        left_in_tube: None,
+    };
+    p.state = end;
+    Ok(plan)
+}

@@ -1,0 +1,51 @@
+//! `release`: let go of what the tool holds, over the discard bin when the scene has one.
+//!
+//! Geometry: the held part hanging straight down (the bin's z axis reversed), its lower end
+//! (the break point of a handle part, the tip end of a whole swab) above the centre of the
+//! bin's opening: the lowest reachable of the margin + [`ABOVE_BIN`] mm, then every
+//! [`HEIGHT_STEP`] mm up to [`MAX_ABOVE_BIN`] mm (the lower, the less the part can bounce out). That pose is the step's entry (a
+//! free motion reaches it); the release itself does not move. Without a bin the part is
+//! released where the tool is.
+
+use nalgebra::{Unit, Vector3};
+
+use super::{simple, Context, Holding, Progress, StepFailure, StepPlan};
+use crate::guided::Waypoint;
+use crate::task::Step;
+
+/// Least height of the held part's lower end above the bin's opening, beyond the margin (mm).
+pub const ABOVE_BIN: f64 = 10.0;
+/// Greatest height tried (mm).
+pub const MAX_ABOVE_BIN: f64 = 250.0;
+/// Step between the heights tried (mm).
+pub const HEIGHT_STEP: f64 = 10.0;
+
+pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, StepFailure> {
+    let handle = match p.holding {
+        Holding::Nothing => return Err(StepFailure::Precondition("the tool holds nothing to release".into())),
+        Holding::Handle => ctx.break_point(),
+        Holding::Swab => ctx.swab_tip(),
+    };
+    let Some(bin) = &ctx.scene.discard_bin else {
+        return Ok(simple(index, Step::Release, p, None, Holding::Nothing));
+    };
+    let up = bin.world_from_bin.rotation * Vector3::z();
+    let axis = Unit::new_normalize(-up);
+    let mut height = ctx.scene.margin + ABOVE_BIN;
+    let entry = loop {
+        let wp = Waypoint { point: bin.opening_centre + up * height, axis };
+        match ctx.pose(&handle, &wp, &p.state, p.holding) {
+            Ok(s) => break s,
+            Err(e) if height + HEIGHT_STEP > MAX_ABOVE_BIN => {
+                return Err(StepFailure::Guided {
+                    what: format!(
+                        "the discard bin is out of reach (the held part above its opening, at every height up to {MAX_ABOVE_BIN} mm)"
+                    ),
+                    source: Box::new(e),
+                })
+            }
+            Err(_) => height += HEIGHT_STEP,
+        }
+    };
+    Ok(simple(index, Step::Release, p, Some(entry), Holding::Nothing))
+}

@@ -1,0 +1,125 @@
+//! The task model: the clinic's task parses with its defaults, and bad entries give errors that
+//! name the step and the field.
+
+use planner::scene::{load_scene, TaskStep};
+use tasks::task::{parse_task, BreakParams, InsertParams, MoveTarget, Region, SampleParams, Step, TaskError};
+
+fn steps(yaml: &str) -> Vec<TaskStep> {
+    serde_yaml::from_str(yaml).expect("test YAML is a list of steps")
+}
+
+fn error(yaml: &str) -> TaskError {
+    parse_task(&steps(yaml)).expect_err("the task should be refused")
+}
+
+#[test]
+fn clinic_task_parses_with_defaults() {
+    let scene = load_scene(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml")).expect("clinic loads");
+    let task = parse_task(&scene.task).expect("clinic task parses");
+    let kinds: Vec<_> = task.iter().map(Step::kind).collect();
+    assert_eq!(kinds, ["grasp", "insert", "sample", "retract", "tube", "break", "release", "park"]);
+    assert_eq!(task[1], Step::Insert(InsertParams { standoff: 30.0 }));
+    assert_eq!(
+        task[2],
+        Step::Sample(SampleParams {
+            regions: vec![Region::PosteriorWall, Region::TonsilLeft, Region::TonsilRight],
+            strokes: 3,
+            stroke_length: 10.0,
+            press_depth: 1.0
+        })
+    );
+    match &task[5] {
+        Step::Break(b) => {
+            assert!((b.angle - 30f64.to_radians()).abs() < 1e-12);
+            assert_eq!(b.direction, None);
+        }
+        other => panic!("expected a break, got {other:?}"),
+    }
+}
+
+#[test]
+fn every_kind_and_its_defaults() {
+    let task = parse_task(&steps(
+        "- { kind: sample }\n- { kind: break }\n- { kind: dwell, seconds: 1.5 }\n\
+         - { kind: move, to: { angles_deg: [10, 0, -10, 0], stage: 20 } }\n\
+         - { kind: move, to: { position: [300, 0, 1100], axis: [0, 0, -1] } }\n\
+         - { kind: sample, regions: [tonsil_right], strokes: 5, stroke_length: 8, press_depth: 0.5 }\n\
+         - { kind: break, angle_deg: 25, direction: [0, 2, 0] }\n- { kind: insert, standoff: 40 }",
+    ))
+    .expect("parses");
+    assert_eq!(task[0], Step::Sample(SampleParams::default()));
+    assert_eq!(task[1], Step::Break(BreakParams::default()));
+    assert_eq!(task[2], Step::Dwell { seconds: 1.5 });
+    match &task[3] {
+        Step::Move(MoveTarget::Angles { angles, stage }) => {
+            assert!((angles[0] - 10f64.to_radians()).abs() < 1e-12 && *stage == Some(20.0));
+        }
+        other => panic!("{other:?}"),
+    }
+    match &task[4] {
+        Step::Move(MoveTarget::ToolPose { position, axis: Some((a, tol)) }) => {
+            assert_eq!(position.z, 1100.0);
+            assert!((a.z + 1.0).abs() < 1e-12 && (tol - 5f64.to_radians()).abs() < 1e-12);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(
+        task[5],
+        Step::Sample(SampleParams {
+            regions: vec![Region::TonsilRight],
+            strokes: 5,
+            stroke_length: 8.0,
+            press_depth: 0.5
+        })
+    );
+    match &task[6] {
+        Step::Break(b) => assert_eq!(b.direction, Some(nalgebra::Vector3::new(0.0, 1.0, 0.0))),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(task[7], Step::Insert(InsertParams { standoff: 40.0 }));
+}
+
+#[test]
+fn bad_entries_name_the_step_and_the_field() {
+    let cases: &[(&str, &[&str])] = &[
+        ("- { kind: grasp }\n- { kind: wave }", &["task step 2", "unknown kind `wave`", "grasp"]),
+        ("- { kind: grasp, speed: 3 }", &["task step 1", "`grasp`", "unknown parameter `speed`", "no parameters"]),
+        (
+            "- { kind: park }\n- { kind: sample, stroke: 3 }",
+            &["task step 2", "unknown parameter `stroke`", "`strokes`"],
+        ),
+        ("- { kind: sample, strokes: 0 }", &["task step 1", "`strokes`", "whole number"]),
+        ("- { kind: sample, strokes: 2.5 }", &["`strokes`", "whole number"]),
+        ("- { kind: sample, regions: [posterior_wall, nose] }", &["`regions[1]`", "unknown region `nose`"]),
+        ("- { kind: sample, regions: [tonsil_left, tonsil_left] }", &["`regions[1]`", "twice"]),
+        ("- { kind: sample, regions: [] }", &["`regions`", "at least one"]),
+        ("- { kind: sample, press_depth: -1 }", &["`press_depth`", "≥ 0"]),
+        ("- { kind: sample, stroke_length: abc }", &["`stroke_length`", "finite number"]),
+        ("- { kind: break, angle_deg: 120 }", &["`angle_deg`", "(0, 90)"]),
+        ("- { kind: break, direction: [0, 0, 0] }", &["`direction`", "non-zero"]),
+        ("- { kind: break, direction: [1, 0] }", &["`direction`", "3 numbers"]),
+        ("- { kind: dwell }", &["task step 1", "missing parameter `seconds`"]),
+        ("- { kind: dwell, seconds: -2 }", &["`seconds`", "≥ 0"]),
+        ("- { kind: move }", &["missing parameter `to`"]),
+        ("- { kind: move, to: { angles_deg: [0, 0, 0, 0], position: [0, 0, 0] } }", &["`to`", "not both"]),
+        ("- { kind: move, to: { position: [0, 0, 0], speed: 1 } }", &["`to.speed`", "unknown field"]),
+        ("- { kind: move, to: {} }", &["`to`", "angles_deg"]),
+        ("- { kind: insert, standoff: 0 }", &["`standoff`", "> 0"]),
+    ];
+    for (yaml, wants) in cases {
+        let msg = error(yaml).to_string();
+        for w in *wants {
+            assert!(msg.contains(w), "for {yaml:?} the error {msg:?} should contain {w:?}");
+        }
+    }
+}
+
+#[test]
+fn errors_carry_the_index() {
+    match error("- { kind: grasp }\n- { kind: insert }\n- { kind: sample, strokes: -1 }") {
+        TaskError::BadParam { index, kind, field, .. } => {
+            assert_eq!((index, kind, field.as_str()), (3, "sample", "strokes"));
+        }
+        other => panic!("{other:?}"),
+    }
+}
