@@ -30,7 +30,12 @@ fn ball_scene(ball: &str) -> PathBuf {
         robot.display()
     );
     let file = dir.join(format!("ball-{}.yaml", ball.replace([',', ' ', '[', ']'], "_")));
-    std::fs::write(&file, text).unwrap();
+    // Tests run in parallel and may ask for the same scene: write aside, then rename, so no
+    // reader sees a half-written file.
+    let tmp =
+        dir.join(format!("{}.tmp-{:?}", file.file_name().unwrap().to_string_lossy(), std::thread::current().id()));
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, &file).unwrap();
     file
 }
 

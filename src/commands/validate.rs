@@ -1,10 +1,145 @@
-//! `swabplan validate` (being written).
+//! `swabplan validate SCENE SCHEDULE.csv [--attached] [--json]`: checks a cable-length schedule
+//! (written by `swabplan plan` or by hand) against the scene and the robot's limits, with the
+//! validator of `tasks::validate`, which shares no code with the planner's time scaling.
+//!
+//! The schedule is read strictly (see `tasks::schedule::read`): its header must be this robot's
+//! (`t`, optional `step`, `alpha1..alphaN`, the cable names in order, `stage` exactly when the
+//! scene has a stage, optional `<cable>_steps`); a bad file is exit 2 with `FILE:LINE:COLUMN`.
+//!
+//! With `--json`, one line of JSON:
+//!
+//! ```text
+//! {"schema_version":1,"scene":..,"schedule":..,"attached":bool,"valid":bool,
+//!  "violations":[{"t":s,"t_end":s?,"kind":..,"what":..,"value":x|null,"limit":x|null,"pair":[a,b]?}],
+//!  "summary":{"duration":s,"rows":n,"motions_checked":n,"clearance_checks":n,"margin":mm,
+//!             "min_clearance":{"mm":x,"t":s,"t_end":s,"pair":[a,b]|null}|null,
+//!             "peak_cable_speed":{"what":cable,"value":x,"limit":x,"ratio":x,"t":s}|null,
+//!             "peak_cable_accel":..,"peak_stage_speed":..,"peak_stage_accel":..,
+//!             "max_cable_length_error":mm,"unchecked":[text]}}
+//! ```
+//!
+//! `kind` is one of `angle_limit`, `stage_travel`, `cable_speed`, `cable_accel`, `not_at_rest`,
+//! `stage_speed`, `stage_accel`, `cable_length`, `motor_steps`, `collision`, `margin`,
+//! `allowance`, `unproven_clearance`, `clearance_unchecked` (units and meaning of `value` and
+//! `limit` per kind in `tasks::validate::report::ViolationKind`). `t_end` is there for interval
+//! checks (speeds: the interval; clearance: the end of the last failing motion of a merged run).
+//! Without `--json`, the same as text: one line per violation, then a summary line.
+//!
+//! Exit status: 0 valid; 3 the schedule violates something (the report is still printed);
+//! 2 the scene or the schedule file is invalid.
+
+use std::path::PathBuf;
 
 use anyhow::Result;
+use serde::Serialize;
+use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
+use tasks::validate::{validate_with, ValidateError, ValidateOptions, ValidationReport, Violation};
+
+use crate::exit::{InvalidInput, NoSolution};
+use crate::output::{print_json, print_line};
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Scene file (YAML).
+    scene: PathBuf,
+    /// Schedule (CSV).
+    schedule: PathBuf,
+    /// The swab hangs from the tool for the whole schedule.
+    #[arg(long)]
+    attached: bool,
+    /// Print the report as one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
 
-pub fn run(_args: &Args) -> Result<()> {
-    Err(crate::exit::InvalidInput("`validate` is not available yet".into()).into())
+#[derive(Serialize)]
+struct ReportJson<'a> {
+    scene: String,
+    schedule: String,
+    attached: bool,
+    #[serde(flatten)]
+    report: &'a ValidationReport,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let (scene, collision) = super::scene::load(&args.scene)?;
+    let options = ReadOptions { stage: Some(scene.stage.is_some()) };
+    let file = Schedule::read_csv(&args.schedule, &scene.robot, options).map_err(invalid_schedule)?;
+    let validate = ValidateOptions {
+        attached: args.attached,
+        motor_steps: file.motor_steps.as_deref(),
+        ..ValidateOptions::default()
+    };
+    let report = validate_with(&scene, &collision, &file.schedule, &validate).map_err(|e| match e {
+        // The file read, but does not fit this robot or scene: still invalid input.
+        ValidateError::Shape(_) | ValidateError::Schedule(_) => {
+            anyhow::Error::new(InvalidInput(format!("{}: {e}", args.schedule.display())))
+        }
+        other => anyhow::Error::new(other).context("validating the schedule"),
+    })?;
+    if args.json {
+        print_json(&ReportJson {
+            scene: args.scene.display().to_string(),
+            schedule: args.schedule.display().to_string(),
+            attached: args.attached,
+            report: &report,
+        })?;
+    } else {
+        for v in &report.violations {
+            print_line(&violation_text(v))?;
+        }
+        print_line(&summary_text(&report))?;
+    }
+    if report.valid {
+        Ok(())
+    } else {
+        Err(NoSolution(format!(
+            "{}: {} violation{}",
+            args.schedule.display(),
+            report.violations.len(),
+            if report.violations.len() == 1 { "" } else { "s" }
+        ))
+        .into())
+    }
+}
+
+/// Any problem reading the schedule file is invalid input (exit 2); the message already names
+/// the file, line and column.
+fn invalid_schedule(e: ScheduleError) -> anyhow::Error {
+    let message = e.to_string();
+    anyhow::Error::new(InvalidInput(message)).context("reading the schedule")
+}
+
+fn num(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |x| format!("{x}"))
+}
+
+fn violation_text(v: &Violation) -> String {
+    let when = match v.t_end {
+        Some(e) => format!("t = {} .. {} s", v.t, e),
+        None => format!("t = {} s", v.t),
+    };
+    format!("{when}: {}: {}: value {} limit {}", v.kind.name(), v.what, num(v.value), num(v.limit))
+}
+
+fn summary_text(r: &ValidationReport) -> String {
+    let s = &r.summary;
+    let clearance = s.min_clearance.as_ref().map_or_else(
+        || "no motion checked".to_string(),
+        |m| {
+            let pair = m.pair.as_ref().map_or_else(String::new, |[a, b]| format!(" ({a} / {b})"));
+            format!("{} mm at t = {} .. {} s{pair}", m.mm, m.t, m.t_end)
+        },
+    );
+    let speed = s.peak_cable_speed.as_ref().map_or_else(
+        || "-".to_string(),
+        |p| format!("{} mm/s of {} mm/s on {} at t = {} s", p.value, p.limit, p.what, p.t),
+    );
+    format!(
+        "{}: {} violations; duration {} s, {} rows; min clearance {clearance}; peak cable speed {speed}",
+        if r.valid { "valid" } else { "invalid" },
+        r.violations.len(),
+        s.duration,
+        s.rows,
+    )
 }

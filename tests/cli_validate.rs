@@ -1,0 +1,147 @@
+//! `swabplan validate` on schedules written by hand: exit statuses, the JSON report, located
+//! file errors.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn swabplan(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swabplan"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    let text = String::from_utf8_lossy(&out.stdout);
+    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
+}
+
+fn dir() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swabplan-cli-validate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A scene with nothing near the robot: head, holder and tube far away.
+fn free_scene() -> PathBuf {
+    let robot = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/robots/cruciform.yaml");
+    let text = format!(
+        "robot: {}\nbase: {{ position: [0, 0, 0] }}\nhead: {{ pose: {{ position: [3000, 0, 0] }} }}\n\
+         holder: {{ pose: {{ position: [-3000, 0, 0] }}, size: [40, 40, 70], hole_radius: 4, hole_depth: 35 }}\n\
+         tube: {{ pose: {{ position: [0, 3000, 0] }}, inner_radius: 7, outer_radius: 8, height: 100, medium_height: 20, rack: {{ size: [60, 60, 50] }} }}\n",
+        robot.display()
+    );
+    let file = dir().join("free.yaml");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+/// The paper's chord formula for the cruciform robot when only α1 bends: cables on section 1 at
+/// θ = 0° / 180° (δ = ±15), c3/c4 on section 2 at 90°/270° (δ = 0 over section 1), c5..c8 at
+/// 45°, 225°, 135°, 315° (δ = 15 cos θ over section 1); the straight sections add S + d.
+fn lengths(alpha1: f64) -> [f64; 8] {
+    let chord = |delta: f64| {
+        if alpha1 == 0.0 {
+            60.0
+        } else {
+            2.0 * (50.0 / alpha1 - delta) * (alpha1 / 2.0).sin() + 10.0
+        }
+    };
+    let c = |theta: f64| 15.0 * theta.to_radians().cos();
+    [
+        chord(15.0),
+        chord(-15.0),
+        chord(0.0) + 64.0,
+        chord(0.0) + 64.0,
+        chord(c(45.0)) + 124.0,
+        chord(c(225.0)) + 124.0,
+        chord(c(135.0)) + 188.0,
+        chord(c(315.0)) + 188.0,
+    ]
+}
+
+/// α1 from 0 to 0.2 rad over `duration` s (smoothstep: at rest at both ends), rows every 10 ms.
+fn schedule_csv(name: &str, duration: f64) -> PathBuf {
+    let mut text = String::from("t,alpha1,alpha2,alpha3,alpha4,c1,c2,c3,c4,c5,c6,c7,c8\n");
+    let n = (duration / 0.01).round() as usize;
+    for k in 0..=n {
+        let t = if k == n { duration } else { k as f64 * 0.01 };
+        let u = t / duration;
+        let a = 0.2 * u * u * (3.0 - 2.0 * u);
+        let l: Vec<String> = lengths(a).iter().map(|x| x.to_string()).collect();
+        text.push_str(&format!("{t},{a},0,0,0,{}\n", l.join(",")));
+    }
+    let file = dir().join(name);
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+#[test]
+fn a_slow_hand_made_schedule_is_valid() {
+    let scene = free_scene();
+    let csv = schedule_csv("slow.csv", 5.0);
+    let out = swabplan(&["validate", scene.to_str().unwrap(), csv.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["valid"], true);
+    assert_eq!(v["violations"], serde_json::json!([]));
+    assert_eq!(v["summary"]["duration"], 5.0);
+    assert_eq!(v["summary"]["rows"], 501);
+    assert_eq!(v["summary"]["peak_cable_speed"]["limit"], 30.0);
+    assert!(v["summary"]["min_clearance"]["mm"].as_f64().unwrap() > 2.0);
+    // The text form says so too.
+    let out = swabplan(&["validate", scene.to_str().unwrap(), csv.to_str().unwrap(), "--attached"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("valid: 0 violations"));
+}
+
+#[test]
+fn a_too_fast_schedule_exits_3_naming_the_cable_and_time() {
+    let scene = free_scene();
+    let csv = schedule_csv("fast.csv", 0.1);
+    let out = swabplan(&["validate", scene.to_str().unwrap(), csv.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    assert_eq!(v["valid"], false);
+    let fast = v["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["kind"] == "cable_speed" && x["what"] == "c1")
+        .expect("c1 too fast");
+    let t = fast["t"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 0.1 && fast["t_end"].as_f64().unwrap() > t, "{fast}");
+    assert!(fast["value"].as_f64().unwrap() > 30.0 && fast["limit"] == 30.0);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("violation"));
+}
+
+#[test]
+fn bad_csv_files_exit_2_with_file_line_and_column() {
+    let scene = free_scene();
+    let good = std::fs::read_to_string(schedule_csv("base.csv", 0.05)).unwrap();
+    let lines: Vec<String> = good.lines().map(str::to_string).collect();
+    let cases = {
+        let mut wrong_header = lines.clone();
+        wrong_header[0] = wrong_header[0].replace("c3,c4", "c4,c3");
+        let mut not_a_number = lines.clone();
+        not_a_number[2] = not_a_number[2].replacen(',', ",x", 1);
+        let mut backwards = lines.clone();
+        backwards.swap(3, 4);
+        [("header.csv", wrong_header, 1, 37), ("number.csv", not_a_number, 3, 6), ("backwards.csv", backwards, 5, 1)]
+    };
+    for (name, text, line, column) in cases {
+        let file = dir().join(name);
+        std::fs::write(&file, text.join("\n")).unwrap();
+        let out = swabplan(&["validate", scene.to_str().unwrap(), file.to_str().unwrap(), "--json"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        let at = format!("{}:{line}:{column}: ", file.display());
+        assert!(err.contains(&at), "{name}: expected {at} in {err}");
+        assert!(out.stdout.is_empty());
+    }
+    // A missing file is invalid input as well.
+    let out = swabplan(&["validate", scene.to_str().unwrap(), "/nonexistent/s.csv"]);
+    assert_eq!(out.status.code(), Some(2));
+}
