@@ -354,3 +354,28 @@ fn bench_prints_a_table_and_json() {
     assert_eq!(out.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&out.stdout).contains("rrt-connect"));
 }
+
+#[test]
+fn the_plan_around_the_ball_passes_the_independent_validator() {
+    // The planner's schedule, checked by `swabplan validate` (kinematics, limits and the
+    // certified clearance of every row-to-row motion, none of the planner's own code).
+    let out_file = temp_dir().join("validated.csv");
+    let out = plan_to(&out_file, "3");
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let scene = ball_scene();
+    let check = swabplan(&["validate", scene.to_str().unwrap(), out_file.to_str().unwrap(), "--json"]);
+    assert_eq!(check.status.code(), Some(0), "{}", String::from_utf8_lossy(&check.stdout));
+    let v = json(&check);
+    assert_eq!(v["valid"], true);
+    assert!(v["violations"].as_array().unwrap().is_empty());
+    // And the same schedule is not valid in a scene where the ball sits on its path.
+    let blocked = scene_with_ball_on_the_way();
+    let check = swabplan(&["validate", blocked.to_str().unwrap(), out_file.to_str().unwrap(), "--json"]);
+    assert_eq!(check.status.code(), Some(3), "{}", String::from_utf8_lossy(&check.stdout));
+}
+
+/// A big ball around the straight tool position, which every motion from START to GOAL passes
+/// near: the schedule planned around the small ball must hit it.
+fn scene_with_ball_on_the_way() -> PathBuf {
+    scene("ball-big", &["{ name: ball, pose: { position: [0, 0, 275] }, shape: { sphere: { radius: 60 } } }".into()])
+}
