@@ -79,3 +79,30 @@ fn the_tip_is_slowed_inside_the_mouth_zone() {
     let peak = plan.timed.report.peak_tip_speed_in_zones.clone().expect("the tip enters the zone");
     assert!(peak.value <= 20.0 + 1e-6 && peak.value > 15.0, "{peak:?}");
 }
+
+#[test]
+fn a_goal_for_the_held_swab_tip_is_reached_through_the_inverse_kinematics() {
+    // The swab tip 50 mm before the mouth centre on the corridor axis, the swab along the
+    // corridor: checked by forward kinematics of the plan's last configuration, not by the
+    // pipeline's own report.
+    let scene = clinic();
+    let collision = SceneCollision::new(&scene).expect("collision model");
+    let lm = &scene.head.landmarks;
+    let want = lm.corridor_point(-50.0);
+    let region = planner::pipeline::ToolRegion {
+        position: want,
+        axis: Some(lm.corridor_direction.into_inner()),
+        position_tolerance: 0.5,
+        axis_tolerance: 3f64.to_radians(),
+    };
+    let mut request = MotionRequest::new(StartSpec::SceneStart, GoalSpec::SwabTip(region));
+    request.attached = true;
+    let plan = plan_motion(&scene, &collision, &request).expect("plan");
+    let end = plan.trajectory().configs.last().unwrap().clone();
+    let tool = scene.world_from_base_at(end[4]) * kinematics::forward::base_from_tool(&scene.robot, &end[..4]).unwrap();
+    let swab = tool * scene.swab.tool_from_swab;
+    let tip = swab * nalgebra::Point3::new(0.0, 0.0, scene.swab.length);
+    assert!((tip - want).norm() <= 0.5 + 1e-6, "tip {tip} want {want}");
+    let axis = swab.rotation * nalgebra::Vector3::z();
+    assert!(axis.angle(&lm.corridor_direction) <= 3f64.to_radians() + 1e-9);
+}

@@ -1,11 +1,12 @@
 //! Start and goal resolution: configurations as given, the scene's start, measured cable lengths
-//! (inverse cable map), and tool regions (inverse kinematics at a few stage positions).
+//! (inverse cable map), and tool or held-swab-tip regions (inverse kinematics at a few stage
+//! positions).
 
 use kinematics::cable_map::angles_from_lengths;
 use kinematics::forward::base_from_tool;
 use kinematics::inverse::{solve_all, IkFrame, IkOptions, IkTarget};
-use kinematics::KinematicsError;
-use nalgebra::{Point3, Vector3};
+use kinematics::{KinematicsError, Robot};
+use nalgebra::{Point3, Translation3, Vector3};
 
 use super::failure::PlanFailure;
 use crate::collision::pair_names;
@@ -42,6 +43,9 @@ pub enum GoalSpec {
     Config(Config),
     /// Any configuration that puts the tool in the region.
     Tool(ToolRegion),
+    /// Any configuration that puts the held swab's tip end in the region (the axis being the
+    /// swab's axis, from handle to tip).
+    SwabTip(ToolRegion),
 }
 
 /// Settings of the goal resolution.
@@ -127,7 +131,12 @@ pub fn resolve_goal(
             let stage = if world.has_stage() { start[dof] } else { 0.0 };
             vec![full_config(world, v, stage, "goal")?]
         }
-        GoalSpec::Tool(region) => tool_goals(scene, world, region, start, settings)?,
+        GoalSpec::Tool(region) => tool_goals(scene, &scene.robot, world, region, start, settings)?,
+        GoalSpec::SwabTip(region) => {
+            let robot =
+                swab_tip_robot(scene).map_err(|e| PlanFailure::InvalidRequest(format!("swab tip goal: {e}")))?;
+            tool_goals(scene, &robot, world, region, start, settings)?
+        }
     };
     let mut valid = Vec::new();
     let mut best: Option<(f64, crate::collision::Clearance)> = None;
@@ -159,11 +168,17 @@ pub fn resolve_goal(
 /// The stage positions tried for a tool goal: the one that puts the straight robot's tool
 /// nearest the target along the stage axis, a few just beyond it (a bent robot reaches less far),
 /// then an even spread over the travel; duplicates within 1 mm dropped.
-fn stage_positions(scene: &Scene, world: &CollisionValidity<'_>, target: &Point3<f64>, spread: usize) -> Vec<f64> {
+fn stage_positions(
+    scene: &Scene,
+    robot: &Robot,
+    world: &CollisionValidity<'_>,
+    target: &Point3<f64>,
+    spread: usize,
+) -> Vec<f64> {
     let Some(stage) = &scene.stage else { return vec![0.0] };
     let (min, max) = world.model().config().stage.range();
-    let straight = vec![0.0; scene.robot.dof()];
-    let tool0 = base_from_tool(&scene.robot, &straight)
+    let straight = vec![0.0; robot.dof()];
+    let tool0 = base_from_tool(robot, &straight)
         .map(|t| scene.world_from_base * Point3::from(t.translation.vector))
         .unwrap_or_else(|| scene.world_from_base * Point3::origin());
     let d = scene.world_from_base.rotation * stage.direction.into_inner();
@@ -185,8 +200,24 @@ fn stage_positions(scene: &Scene, world: &CollisionValidity<'_>, target: &Point3
     out
 }
 
+/// The scene's robot with its "tool" moved to the held swab's tip end, so that the inverse
+/// kinematics of a tool target solves for the swab tip.
+fn swab_tip_robot(scene: &Scene) -> Result<Robot, String> {
+    let tip_from_tool = scene.robot.tip_from_tool().copied().ok_or("the robot defines no tool to hold the swab")?;
+    let swab = &scene.swab;
+    let tool_from_tip_end = swab.tool_from_swab * Translation3::new(0.0, 0.0, swab.length);
+    Robot::new(
+        scene.robot.name.clone(),
+        scene.robot.sections().to_vec(),
+        scene.robot.cables().to_vec(),
+        Some(tip_from_tool * tool_from_tip_end),
+    )
+    .map_err(|e| e.to_string())
+}
+
 fn tool_goals(
     scene: &Scene,
+    robot: &Robot,
     world: &CollisionValidity<'_>,
     region: &ToolRegion,
     start: &[f64],
@@ -206,13 +237,13 @@ fn tool_goals(
     };
     let mut out: Vec<Config> = Vec::new();
     let mut closest: Option<(f64, String)> = None;
-    for s in stage_positions(scene, world, &region.position, settings.stage_samples) {
+    for s in stage_positions(scene, robot, world, &region.position, settings.stage_samples) {
         let base_from_world = world.model().world_from_base_at(s).inverse();
         let mut target = IkTarget::position((base_from_world * region.position).coords, IkFrame::Tool);
         if let Some(axis) = region.axis {
             target = target.with_axis(base_from_world.rotation * axis, region.axis_tolerance);
         }
-        match solve_all(&scene.robot, &target, &options) {
+        match solve_all(robot, &target, &options) {
             Ok(solutions) => out.extend(solutions.into_iter().map(|sol| world.config(&sol.angles, s))),
             Err(KinematicsError::Unreachable { what, distance, .. }) => {
                 if closest.as_ref().is_none_or(|(d, _)| distance < *d) {
