@@ -14,7 +14,10 @@
 #   inserting along the corridor is a pure stage motion with the robot straight: the straight
 #   robot (248 mm) + tool (15 mm) + swab (153 mm) = 416 mm, so the swab tip is 100 mm before the
 #   mouth at stage 0, at the opening at stage 100 and at the posterior wall at stage ~198.
-#   Travel 0-250 mm leaves room. The base's x axis then points (nearly) down, so sections 1 and
+#   Travel 0-400 mm: the insertion needs ~200, but the default 30 deg break does not fit in
+#   250: after `tube` the stage sits at ~210 and levering the handle away from the base drives
+#   it further out (it ran out at ~9 deg with 250; toward the base alpha1 hits 85 deg at ~22,
+#   sideways travel ran out at ~21). The base's x axis then points (nearly) down, so sections 1 and
 #   3 (bending plane 0) bend the robot downward, toward the table.
 # - Pointing the tool straight down takes alpha1 + alpha3 = 90 - 13.47 = 76.53 deg. Shifting the
 #   split between alpha1 and alpha3 at that sum keeps the tool vertical while moving it down
@@ -41,7 +44,7 @@ base:
   rpy_deg: [0, 103.47, 0]
 
 stage:
-  travel: [0, 250]   # mm along base z
+  travel: [0, 400]   # mm along base z
   max_speed: 40      # mm/s: slow, near a face
   max_accel: 200     # mm/s^2
 

@@ -42,6 +42,10 @@ enum Command {
     Schema(commands::schema::Args),
     /// Exact reachable bounds of the tip and cable-length ranges over the angle limits.
     Workspace(commands::workspace::Args),
+    /// Plan the scene's whole procedure and write the MCAP, schedules, report and plot.
+    Run(commands::run::Args),
+    /// Plan the scene's whole procedure, write nothing, print the report per step.
+    DryRun(commands::dry_run::Args),
 }
 
 fn main() -> ExitCode {
@@ -60,6 +64,8 @@ fn main() -> ExitCode {
         Command::Validate(args) => commands::validate::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Clearance(args) => commands::clearance::run(&args),
+        Command::Run(args) => commands::run::run(&args),
+        Command::DryRun(args) => commands::dry_run::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -121,7 +121,7 @@ fn post_parse_checks_are_located_too() {
     let (text, line) = edited("start_deg:", "start_deg: [0, 0, 0]");
     expect_error(&text, line, "start_deg", "expected 4 angles");
     // A stage start outside the travel.
-    let (text, line) = edited("start_stage:", "start_stage: 300");
+    let (text, line) = edited("start_stage:", "start_stage: 500");
     expect_error(&text, line, "start_stage", "within the stage travel");
 }
 

@@ -1,5 +1,5 @@
 # Variant of ../clinic.yaml (same layout, same robot file): a deep oral cavity: 100 mm from the incisors to the posterior wall (men's mean
-# 91.2 + 2 sd). The stage still reaches the wall (about stage 210 of 250).
+# 91.2 + 2 sd). The stage still reaches the wall (about stage 210).
 # Everything else, and how the layout was chosen, is as in ../clinic.yaml.
 robot: ../robots/cruciform.yaml
 
@@ -8,7 +8,7 @@ base:
   rpy_deg: [0, 103.47, 0]
 
 stage:
-  travel: [0, 250]   # mm along base z
+  travel: [0, 400]   # mm along base z (see ../clinic.yaml: room for the 30° break)
   max_speed: 40      # mm/s: slow, near a face
   max_accel: 200     # mm/s^2
 

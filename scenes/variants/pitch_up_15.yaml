@@ -8,7 +8,7 @@ base:
   rpy_deg: [0, 103.47, 0]
 
 stage:
-  travel: [0, 250]   # mm along base z
+  travel: [0, 400]   # mm along base z (see ../clinic.yaml: room for the 30° break)
   max_speed: 40      # mm/s: slow, near a face
   max_accel: 200     # mm/s^2
 

@@ -24,7 +24,7 @@ pub enum PlannerName {
 
 #[derive(clap::Args)]
 #[command(group = clap::ArgGroup::new("from_group").required(true).args(["from", "from_start", "from_cables"]))]
-#[command(group = clap::ArgGroup::new("to_group").required(true).args(["to", "to_tool"]))]
+#[command(group = clap::ArgGroup::new("to_group").required(true).args(["to", "to_tool", "to_swab_tip"]))]
 pub struct Args {
     /// Scene file (YAML).
     scene: PathBuf,
@@ -47,6 +47,10 @@ pub struct Args {
     /// optionally the direction of its axis.
     #[arg(long, allow_hyphen_values = true)]
     to_tool: Option<String>,
+    /// Goal for the held swab's tip end X,Y,Z[,UX,UY,UZ] in world coordinates (mm), optionally
+    /// with the swab's axis (handle to tip); implies --attached. Tolerances as for --to-tool.
+    #[arg(long, allow_hyphen_values = true)]
+    to_swab_tip: Option<String>,
     /// Position tolerance of --to-tool (mm).
     #[arg(long, default_value_t = 1.0)]
     tool_tol: f64,
@@ -143,27 +147,34 @@ fn request(args: &Args, dof: usize) -> Result<MotionRequest> {
     };
     let goal = if let Some(t) = &args.to {
         GoalSpec::Config(config(t, args.deg, dof, "to")?)
-    } else if let Some(t) = &args.to_tool {
-        let v = input::numbers(t, "to-tool")?;
+    } else if let Some((t, what)) =
+        args.to_tool.as_ref().map(|t| (t, "to-tool")).or(args.to_swab_tip.as_ref().map(|t| (t, "to-swab-tip")))
+    {
+        let v = input::numbers(t, what)?;
         let axis = match v.len() {
             3 => None,
             6 => Some(Vector3::new(v[3], v[4], v[5])),
-            n => return Err(InvalidInput(format!("to-tool: expected 3 or 6 comma-separated numbers, got {n}")).into()),
+            n => return Err(InvalidInput(format!("{what}: expected 3 or 6 comma-separated numbers, got {n}")).into()),
         };
         if axis.is_some_and(|a| a.norm().is_nan() || a.norm() <= 1e-12) {
-            return Err(InvalidInput("to-tool: the axis must be a non-zero vector".into()).into());
+            return Err(InvalidInput(format!("{what}: the axis must be a non-zero vector")).into());
         }
         if !(args.axis_tol_deg.is_finite() && args.axis_tol_deg >= 0.0) {
             return Err(InvalidInput(format!("--axis-tol-deg must be an angle ≥ 0, got {}", args.axis_tol_deg)).into());
         }
-        GoalSpec::Tool(ToolRegion {
+        let region = ToolRegion {
             position: Point3::new(v[0], v[1], v[2]),
             axis,
             position_tolerance: args.tool_tol,
             axis_tolerance: args.axis_tol_deg.to_radians(),
-        })
+        };
+        if args.to_tool.is_some() {
+            GoalSpec::Tool(region)
+        } else {
+            GoalSpec::SwabTip(region)
+        }
     } else {
-        return Err(InvalidInput("one of --to and --to-tool is required".into()).into());
+        return Err(InvalidInput("one of --to, --to-tool and --to-swab-tip is required".into()).into());
     };
     if args.iterations == 0 {
         return Err(InvalidInput("--iterations must be at least 1".into()).into());
@@ -177,12 +188,12 @@ fn request(args: &Args, dof: usize) -> Result<MotionRequest> {
         PlannerName::Prm => PlannerChoice::Prm { roadmap: args.roadmap.clone() },
     };
     let mut r = MotionRequest::new(start, goal);
-    r.attached = args.attached;
+    r.attached = args.attached || args.to_swab_tip.is_some();
     r.planner = planner;
     r.seed = args.seed;
     r.iterations = args.iterations;
     r.time_limit = args.time_limit_ms.map(Duration::from_millis);
-    r.world_key = Some(world_key(&args.scene, args.attached)?);
+    r.world_key = Some(world_key(&args.scene, r.attached)?);
     Ok(r)
 }
 

@@ -2,7 +2,9 @@
 
 pub mod guided;
 pub mod mcap_export;
+pub mod plot;
 pub mod schedule;
+pub mod sequencer;
 pub mod steps;
 pub mod task;
 pub mod validate;

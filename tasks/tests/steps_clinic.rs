@@ -186,7 +186,7 @@ fn tube_puts_the_break_point_at_the_rim_with_the_tip_inside() {
 fn break_bends_at_the_break_point_and_leaves_the_tip_in_the_tube() {
     let scene = clinic();
     let col = SceneCollision::new(&scene).expect("collision model");
-    // 20°: the clinic's layout leaves no room for 30° (see the next test).
+    // 20°, a smaller bend than the default 30° (which has its own test below).
     let plans = plan_upto(&scene, &col, 6, 20.0);
     let ctx = Context::new(&scene, &col, GuideOptions::default()).expect("context");
     let br = &plans[5];
@@ -216,18 +216,29 @@ fn break_bends_at_the_break_point_and_leaves_the_tip_in_the_tube() {
 }
 
 #[test]
-fn clinic_layout_has_no_room_for_a_30_degree_break() {
+fn clinic_layout_has_room_for_the_default_30_degree_break() {
+    // The stage's 400 mm travel leaves room for the lever (see the scene's comments).
+    let scene = clinic();
+    let col = SceneCollision::new(&scene).expect("collision model");
+    let plans = plan_upto(&scene, &col, 6, 30.0);
+    assert_eq!(plans[5].holding_after, Holding::Handle);
+}
+
+#[test]
+fn a_60_degree_break_is_beyond_the_robot_and_says_why() {
     let scene = clinic();
     let col = SceneCollision::new(&scene).expect("collision model");
     let ctx = Context::new(&scene, &col, GuideOptions::default()).expect("context");
-    let steps = parse_task(&scene.task).expect("task");
-    let err = plan_steps(&ctx, &steps).expect_err("30° is beyond the robot here");
+    let mut steps = parse_task(&scene.task).expect("task");
+    for s in &mut steps {
+        if let Step::Break(b) = s {
+            b.angle = 60f64.to_radians();
+        }
+    }
+    let err = plan_steps(&ctx, &steps).expect_err("60° is beyond the robot here");
     assert_eq!((err.index, err.kind), (6, "break"));
     let msg = err.to_string();
-    assert!(
-        msg.contains("no lever direction works") && msg.contains("at its limit") && msg.contains("travel"),
-        "{msg}"
-    );
+    assert!(msg.contains("no lever direction works") && msg.contains("at its limit"), "{msg}");
 }
 
 #[test]

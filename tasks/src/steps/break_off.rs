@@ -9,9 +9,9 @@
 //! the tip's radius stays within the modelled bore and above the inner bottom). The bend is
 //! certified with the handle part only (the collision model's swab is rigid; the shaft bends).
 //! d: the `direction` parameter; by default away from the robot's base, else toward it, else
-//! to either side, whichever works first. In the clinic's layout no direction allows 30°: away
-//! from the base the stage runs out of travel (~9°), toward it section 1 reaches its 85° limit
-//! (~22°); 20° works.
+//! to either side, whichever works first. The lever needs stage travel: with the clinic's earlier
+//! 250 mm travel no direction allowed 30° (away from the base the stage ran out at ~9°, toward it
+//! section 1 reached its 85° limit at ~22°), hence its 400 mm travel now.
 
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
 use planner::collision::{AllowedContact, PartId};

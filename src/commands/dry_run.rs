@@ -1,0 +1,91 @@
+//! `swabplan dry-run`: plans the scene's whole procedure, writes nothing, and prints the
+//! report per step (a table, or JSON with --json); exit 3 when a step fails.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use serde::Serialize;
+use tasks::sequencer::{step_reports, StepReport};
+
+use crate::output::{print_json, print_line};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (YAML).
+    scene: PathBuf,
+    /// One JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Seed of the free-motion planner.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+#[derive(Serialize)]
+struct DryRun<'a> {
+    success: bool,
+    scene: String,
+    seed: u64,
+    duration_s: f64,
+    steps: &'a [StepReport],
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let (scene, collision) = super::scene::load(&args.scene)?;
+    let (reports, error) = match super::run::plan(&scene, &collision, args.seed) {
+        Ok(p) => (step_reports(&scene, &collision, &p.steps, &[], None), None),
+        Err((e, f)) => (step_reports(&scene, &collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
+    };
+    let duration: f64 = reports.iter().map(|r| r.duration_s).sum();
+    if args.json {
+        print_json(&DryRun {
+            success: error.is_none(),
+            scene: args.scene.display().to_string(),
+            seed: args.seed,
+            duration_s: duration,
+            steps: &reports,
+        })?;
+    } else {
+        table(&reports)?;
+    }
+    error.map_or(Ok(()), Err)
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "-".into(), |x| format!("{x:.digits$}"))
+}
+
+fn table(reports: &[StepReport]) -> Result<()> {
+    print_line(&format!(
+        "{:>2}  {:<8} {:>8} {:>9} {:>9}  {:<28} {:>14}  {:<32} result",
+        "#", "step", "time s", "path mm", "clear mm", "closest", "cable mm/s", "contacts (mm)"
+    ))?;
+    for r in reports {
+        let closest = r.closest.as_ref().map_or_else(|| "-".into(), |[a, b]| format!("{a}/{b}"));
+        let cable = match (r.peak_cable_speed, r.cable_speed_limit) {
+            (Some(v), Some(l)) => format!("{v:.1}/{l:.0}"),
+            _ => "-".into(),
+        };
+        let contacts = if r.contacts.is_empty() {
+            "-".to_string()
+        } else {
+            r.contacts.iter().map(|c| format!("{}:{} {:.2}", c.part, c.region, c.depth)).collect::<Vec<_>>().join(", ")
+        };
+        let result = match &r.reason {
+            Some(why) => format!("{}: {why}", r.result),
+            None => r.result.to_string(),
+        };
+        print_line(&format!(
+            "{:>2}  {:<8} {:>8.2} {:>9.1} {:>9}  {:<28} {:>14}  {:<32} {result}",
+            r.index,
+            r.step,
+            r.duration_s,
+            r.path_length,
+            opt(r.min_clearance, 2),
+            closest,
+            cable,
+            contacts
+        ))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,140 @@
+//! `swabplan run`: plans the scene's whole procedure and writes it: procedure.mcap,
+//! schedule.csv, schedule.json, report.json and schedule.svg, all or none.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+use tasks::mcap_export::{write_mcap, McapOptions};
+use tasks::schedule::WriteOptions;
+use tasks::sequencer::{plan_procedure, step_reports, Procedure, SequenceOptions, StepReport};
+
+use crate::output::print_json;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (YAML).
+    scene: PathBuf,
+    /// Output directory (created when missing).
+    #[arg(long)]
+    out: PathBuf,
+    /// Seed of the free-motion planner.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+/// The output files, in the order they are written.
+pub const FILES: [&str; 5] = ["procedure.mcap", "schedule.csv", "schedule.json", "report.json", "schedule.svg"];
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    success: bool,
+    scene: String,
+    seed: u64,
+    steps: usize,
+    duration_s: f64,
+    rows: usize,
+    events: Vec<(&'a str, f64)>,
+    mcap_messages: u64,
+    out: String,
+    files: Vec<&'static str>,
+}
+
+#[derive(Serialize)]
+struct ReportFile<'a> {
+    schema_version: u32,
+    scene: String,
+    seed: u64,
+    success: bool,
+    steps: &'a [StepReport],
+}
+
+/// Progress on stderr: plain lines (no cursor control, so a log or pipe stays readable).
+pub fn progress(i: usize, n: usize, kind: &str) {
+    eprintln!("swabplan: [{i}/{n}] planning `{kind}`");
+}
+
+/// Plans the scene's procedure; a failed step is a "no solution" error naming it.
+pub fn plan(
+    scene: &planner::scene::Scene,
+    collision: &planner::collision::SceneCollision,
+    seed: u64,
+) -> Result<Procedure, (anyhow::Error, Box<tasks::sequencer::ProcedureFailure>)> {
+    let options = SequenceOptions { seed, ..SequenceOptions::default() };
+    plan_procedure(scene, collision, &options, &mut progress).map_err(|f| {
+        let e: anyhow::Error = match &f.error {
+            tasks::sequencer::SequenceError::Task(t) => crate::exit::InvalidInput(t.to_string()).into(),
+            tasks::sequencer::SequenceError::Step { .. } => crate::exit::NoSolution(f.error.to_string()).into(),
+            other => anyhow::anyhow!("{other}"),
+        };
+        (e, f)
+    })
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let (scene, collision) = super::scene::load(&args.scene)?;
+    let procedure = match plan(&scene, &collision, args.seed) {
+        Ok(p) => p,
+        Err((e, f)) => {
+            print_json(&serde_json::json!({ "success": false, "reason": f.error.to_string() }))?;
+            return Err(e);
+        }
+    };
+    let reports = step_reports(&scene, &collision, &procedure.steps, &[], None);
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let tmp = |name: &str| args.out.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = write_all(args, &scene, &procedure, &reports, &tmp);
+    let mcap_messages = match result {
+        Ok(n) => n,
+        Err(e) => {
+            for f in FILES {
+                let _ = std::fs::remove_file(tmp(f));
+            }
+            return Err(e);
+        }
+    };
+    for f in FILES {
+        std::fs::rename(tmp(f), args.out.join(f)).with_context(|| format!("writing {}", args.out.join(f).display()))?;
+    }
+    print_json(&Summary {
+        success: true,
+        scene: args.scene.display().to_string(),
+        seed: args.seed,
+        steps: procedure.steps.len(),
+        duration_s: procedure.schedule.duration(),
+        rows: procedure.schedule.rows.len(),
+        events: procedure.events.iter().map(|e| (e.name.as_str(), e.t)).collect(),
+        mcap_messages,
+        out: args.out.display().to_string(),
+        files: FILES.to_vec(),
+    })
+}
+
+/// Writes every file under its temporary name; returns the MCAP message count.
+fn write_all(
+    args: &Args,
+    scene: &planner::scene::Scene,
+    p: &Procedure,
+    reports: &[StepReport],
+    tmp: &dyn Fn(&str) -> PathBuf,
+) -> Result<u64> {
+    let write = |path: &Path, bytes: &[u8]| std::fs::write(path, bytes).with_context(|| format!("{}", path.display()));
+    let summary = write_mcap(&tmp(FILES[0]), scene, &p.schedule, &p.events, &McapOptions::default())?;
+    p.schedule.write_csv(&tmp(FILES[1]))?;
+    p.schedule.write_json(&tmp(FILES[2]), &WriteOptions::default())?;
+    let report = ReportFile {
+        schema_version: crate::output::SCHEMA_VERSION,
+        scene: args.scene.display().to_string(),
+        seed: args.seed,
+        success: true,
+        steps: reports,
+    };
+    write(&tmp(FILES[3]), serde_json::to_string_pretty(&report)?.as_bytes())?;
+    let starts: Vec<(f64, String)> = p
+        .steps
+        .iter()
+        .filter_map(|m| Some((p.step_interval(m.plan.index)?.0, m.plan.step.kind().to_string())))
+        .collect();
+    write(&tmp(FILES[4]), tasks::plot::render_schedule_svg(&p.schedule, &starts, &p.events).as_bytes())?;
+    Ok(summary.message_count)
+}

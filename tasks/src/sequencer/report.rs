@@ -1,0 +1,153 @@
+//! The dry-run report, one entry per step: duration, path length, smallest clearance with its
+//! closest pair (the pairs the step may touch left out), peak cable speed against its drive's
+//! limit, the contacts made (part, region, deepest penetration) and the result.
+//!
+//! Measured on the timed samples themselves, not taken from the planner's own reports, so that
+//! a guided segment and a free motion are measured alike.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use kinematics::cable_map;
+use planner::collision::{pair_names, SceneCollision};
+use planner::scene::Scene;
+
+use super::sequence::{SequenceError, StepMotion};
+use crate::guided::GuideOptions;
+use crate::steps::Context;
+
+/// A contact made during a step (penetration > 0 with the margin disregarded).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Contact {
+    pub part: String,
+    pub region: String,
+    /// Deepest penetration (mm).
+    pub depth: f64,
+}
+
+/// The report of one step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepReport {
+    /// 1-based.
+    pub index: usize,
+    pub step: String,
+    /// `ok`, `failed`, or `not_planned` (after a failed step).
+    pub result: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    pub duration_s: f64,
+    /// Metric path length of its motions (mm).
+    pub path_length: f64,
+    /// Smallest clearance over its samples (mm), the step's allowed pairs left out.
+    pub min_clearance: Option<f64>,
+    pub closest: Option<[String; 2]>,
+    /// Largest cable speed between samples (mm/s), on the cable nearest its limit.
+    pub peak_cable_speed: Option<f64>,
+    pub peak_cable: Option<String>,
+    pub cable_speed_limit: Option<f64>,
+    pub contacts: Vec<Contact>,
+}
+
+/// The reports of `steps` (planned in order), then the failing step and those not planned.
+pub fn step_reports(
+    scene: &Scene,
+    collision: &SceneCollision,
+    steps: &[StepMotion],
+    kinds: &[&'static str],
+    failure: Option<&SequenceError>,
+) -> Vec<StepReport> {
+    let ctx = Context::new(scene, collision, GuideOptions::default()).ok();
+    let mut out: Vec<StepReport> = steps.iter().map(|m| measure(scene, collision, ctx.as_ref(), m)).collect();
+    let blank = |index: usize, step: &str, result, reason| StepReport {
+        index,
+        step: step.to_string(),
+        result,
+        reason,
+        duration_s: 0.0,
+        path_length: 0.0,
+        min_clearance: None,
+        closest: None,
+        peak_cable_speed: None,
+        peak_cable: None,
+        cable_speed_limit: None,
+        contacts: Vec::new(),
+    };
+    if let Some(f) = failure {
+        let (index, kind) = match f {
+            SequenceError::Step { index, kind, .. } => (*index, kind.to_string()),
+            _ => (steps.len() + 1, kinds.get(steps.len()).map_or("task", |k| k).to_string()),
+        };
+        let reason = match f {
+            SequenceError::Step { reason, .. } => reason.clone(),
+            other => other.to_string(),
+        };
+        out.push(blank(index, &kind, "failed", Some(reason)));
+        for (i, k) in kinds.iter().enumerate().skip(index) {
+            out.push(blank(i + 1, k, "not_planned", None));
+        }
+    }
+    out
+}
+
+fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: &StepMotion) -> StepReport {
+    let model = &collision.model;
+    let robot = &scene.robot;
+    let dof = robot.dof();
+    let mut min: Option<(f64, Option<[String; 2]>)> = None;
+    let mut contacts: BTreeMap<(String, String), f64> = BTreeMap::new();
+    let mut peak: Option<(f64, f64, String)> = None; // (ratio, speed, cable)
+    let (mut lengths, mut prev): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    for p in &m.pieces {
+        let held = ctx.and_then(|c| c.attached(p.holding));
+        let tr = &p.trajectory;
+        for (k, q) in tr.configs.iter().enumerate() {
+            let stage = if scene.stage.is_some() { q.get(dof).copied().unwrap_or(0.0) } else { 0.0 };
+            let Some(angles) = q.get(..dof) else { continue };
+            if let Ok(s) = model.state(angles, stage) {
+                let c = model.clearance(&s, held, &p.allowed);
+                if min.as_ref().is_none_or(|(d, _)| c.distance < *d) {
+                    min = Some((c.distance, c.closest.as_ref().map(pair_names)));
+                }
+                let bare = model.clearance(&s, held, &collision.touch_nothing);
+                if bare.distance < 0.0 {
+                    if let Some(pair) = bare.closest.as_ref() {
+                        let [a, b] = pair_names(pair);
+                        let d = contacts.entry((a, b)).or_insert(0.0);
+                        *d = d.max(-bare.distance);
+                    }
+                }
+            }
+            cable_map::cable_lengths_into(robot, angles, &mut lengths);
+            if k > 0 {
+                let dt = tr.times[k] - tr.times[k - 1];
+                for (c, cable) in robot.cables().iter().enumerate() {
+                    let (Some(l), Some(l0)) = (lengths.get(c), prev.get(c)) else { continue };
+                    let v = (l - l0).abs() / dt;
+                    let limit = cable.drive.map_or(f64::INFINITY, |d| d.max_speed);
+                    let ratio = v / limit;
+                    if peak.as_ref().is_none_or(|(r, ..)| ratio > *r) {
+                        peak = Some((ratio, v, cable.name.clone()));
+                    }
+                }
+            }
+            std::mem::swap(&mut prev, &mut lengths);
+        }
+    }
+    let limit_of =
+        |name: &str| robot.cables().iter().find(|c| c.name == name).and_then(|c| c.drive).map(|d| d.max_speed);
+    StepReport {
+        index: m.plan.index,
+        step: m.plan.step.kind().to_string(),
+        result: "ok",
+        reason: None,
+        duration_s: m.duration(),
+        path_length: m.pieces.iter().map(|p| p.length).sum(),
+        min_clearance: min.as_ref().map(|(d, _)| *d).filter(|d| d.is_finite()),
+        closest: min.and_then(|(_, p)| p),
+        peak_cable_speed: peak.as_ref().map(|(_, v, _)| *v),
+        cable_speed_limit: peak.as_ref().and_then(|(_, _, n)| limit_of(n)),
+        peak_cable: peak.map(|(_, _, n)| n),
+        contacts: contacts.into_iter().map(|((part, region), depth)| Contact { part, region, depth }).collect(),
+    }
+}

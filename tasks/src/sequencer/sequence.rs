@@ -1,0 +1,453 @@
+//! Plans each step from the end state of the one before, carrying what the tool holds: the free
+//! motion to the step's entry (RRT-Connect, smoothing, time scaling and the final certified
+//! check of `planner::pipeline`), then the step's guided segments, each time-scaled with the
+//! same limits (cables, stage, and the swab tip's speed cap in the mouth zone).
+//!
+//! Where a step's entry is an inverse-kinematics pose, the free motion is first planned to the
+//! entry the step chose; when that fails, the step is re-planned from other seeds (the park
+//! pose, the straight robot at the ends and middle of the stage travel), and the free motion
+//! may reach any of the distinct entries found, before the step is declared failed.
+//!
+//! After `break` the handle part is levered on the rim, inside the margin, where no free
+//! motion can start; the break therefore ends with a guided lift of the handle part off the
+//! rim along the tube's axis ([`DEPART`] mm beyond the margin), with the bend's contacts.
+
+use nalgebra::{Isometry3, Point3};
+use thiserror::Error;
+
+use planner::collision::{AllowedContact, AllowedContacts, SceneCollision, State};
+use planner::pipeline::{plan_between, GoalSpec, MotionRequest, MouthZone, PipelineSettings, StartSpec};
+use planner::scene::Scene;
+use planner::space::{Config, PlanningSpace};
+use planner::timing::{
+    time_scale, DriveLimit, StageLimits, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory,
+    DEFAULT_MOUTH_TIP_SPEED,
+};
+use planner::validity::CollisionValidity;
+
+use crate::guided::{line, AxisRule, GuideOptions};
+use crate::steps::{plan_step, Context, Holding, Progress, StepFailure, StepPlan};
+use crate::task::{parse_task, Step, TaskError};
+
+/// Lift of the handle part off the rim after the bend, beyond the margin (mm).
+pub const DEPART: f64 = 10.0;
+
+/// How the sequencer plans.
+#[derive(Debug, Clone)]
+pub struct SequenceOptions {
+    /// Seed of every free motion (step `i` uses `seed + i`).
+    pub seed: u64,
+    /// Iteration limit of each free motion.
+    pub iterations: usize,
+    pub guide: GuideOptions,
+    /// Control period (s).
+    pub period: f64,
+    /// Swab-tip speed cap inside the mouth zone (mm/s).
+    pub tip_speed_cap: f64,
+}
+
+impl Default for SequenceOptions {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            iterations: 10_000,
+            guide: GuideOptions::default(),
+            period: 0.01,
+            tip_speed_cap: DEFAULT_MOUTH_TIP_SPEED,
+        }
+    }
+}
+
+/// Why the procedure could not be planned.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SequenceError {
+    /// The task list is malformed (invalid input, not a planning failure).
+    #[error(transparent)]
+    Task(#[from] TaskError),
+    /// A step has no plan: its index (1-based; 0 for the start), kind and reason.
+    #[error("step {index} (`{kind}`): {reason}")]
+    Step { index: usize, kind: &'static str, reason: String },
+    /// Something that should not fail did (the time scaling of a certified segment, say).
+    #[error("internal: {0}")]
+    Internal(String),
+}
+
+/// One timed motion of a step.
+#[derive(Debug, Clone)]
+pub struct Piece {
+    /// What it is ("free motion", or the guided segment's label).
+    pub label: String,
+    /// The schedule's step name for its rows (see [`phase_name`]).
+    pub phase: String,
+    pub holding: Holding,
+    pub allowed: AllowedContacts,
+    /// From t = 0, at rest at both ends.
+    pub trajectory: Trajectory,
+    /// Metric path length (mm).
+    pub length: f64,
+    /// Peak cable speed the time scaling measured, and its limit (mm/s).
+    pub peak_cable_speed: Option<(f64, f64)>,
+}
+
+/// A step with its timed motions.
+#[derive(Debug, Clone)]
+pub struct StepMotion {
+    pub plan: StepPlan,
+    pub pieces: Vec<Piece>,
+}
+
+impl StepMotion {
+    pub fn duration(&self) -> f64 {
+        self.pieces.iter().map(|p| p.trajectory.duration()).sum()
+    }
+}
+
+/// The steps planned, and the failure that stopped the sequence, if any.
+#[derive(Debug, Clone)]
+pub struct Sequenced {
+    pub steps: Vec<StepMotion>,
+    pub failure: Option<SequenceError>,
+    /// The kinds of every step of the task, in order.
+    pub kinds: Vec<&'static str>,
+}
+
+/// The schedule's step name of a motion: the step's kind, qualified where the held object is
+/// not the step's own (so that the validator's per-step hooks see one attachment per name):
+/// `grasp_lift` once the swab is gripped, `<kind>_handle` while only the handle part is held.
+pub fn phase_name(kind: &str, holding: Holding) -> String {
+    match (kind, holding) {
+        ("grasp", Holding::Swab) => "grasp_lift".into(),
+        (k, Holding::Handle) => format!("{k}_handle"),
+        (k, _) => k.into(),
+    }
+}
+
+/// Plans the scene's task, step by step; stops at the first failure.
+pub fn sequence(
+    scene: &Scene,
+    collision: &SceneCollision,
+    options: &SequenceOptions,
+    on_step: &mut dyn FnMut(usize, usize, &str),
+) -> Sequenced {
+    let mut out = Sequenced { steps: Vec::new(), failure: None, kinds: Vec::new() };
+    let steps = match parse_task(&scene.task) {
+        Ok(s) => s,
+        Err(e) => {
+            out.failure = Some(e.into());
+            return out;
+        }
+    };
+    out.kinds = steps.iter().map(Step::kind).collect();
+    let ctx = match Context::new(scene, collision, options.guide) {
+        Ok(c) => c,
+        Err(e) => {
+            out.failure = Some(SequenceError::Step { index: 0, kind: "start", reason: e.to_string() });
+            return out;
+        }
+    };
+    let start = match collision.start_state(scene) {
+        Ok(s) => s,
+        Err(e) => {
+            out.failure = Some(SequenceError::Step { index: 0, kind: "start", reason: e.to_string() });
+            return out;
+        }
+    };
+    let seq = Sequencer { ctx: &ctx, scene, collision, options, start: start.clone() };
+    let mut progress = Progress { state: start, holding: Holding::Nothing, insertion: None };
+    for (i, step) in steps.iter().enumerate() {
+        on_step(i + 1, steps.len(), step.kind());
+        match seq.step(&mut progress, i + 1, step) {
+            Ok(m) => out.steps.push(m),
+            Err(e) => {
+                out.failure = Some(e);
+                break;
+            }
+        }
+    }
+    out
+}
+
+struct Sequencer<'a> {
+    ctx: &'a Context<'a>,
+    scene: &'a Scene,
+    collision: &'a SceneCollision,
+    options: &'a SequenceOptions,
+    start: State,
+}
+
+impl Sequencer<'_> {
+    fn fail(index: usize, step: &Step, reason: impl std::fmt::Display) -> SequenceError {
+        SequenceError::Step { index, kind: step.kind(), reason: reason.to_string() }
+    }
+
+    fn world(&self, holding: Holding) -> CollisionValidity<'_> {
+        CollisionValidity::new(
+            &self.collision.model,
+            self.ctx.attached(holding),
+            &self.collision.touch_nothing,
+            self.scene.stage.is_some(),
+        )
+    }
+
+    fn config(&self, s: &State) -> Config {
+        let mut q = s.angles().to_vec();
+        if self.scene.stage.is_some() {
+            q.push(s.stage());
+        }
+        q
+    }
+
+    fn step(&self, progress: &mut Progress, index: usize, step: &Step) -> Result<StepMotion, SequenceError> {
+        let mut trial = progress.clone();
+        let plan = plan_step(self.ctx, &mut trial, index, step).map_err(|e| Self::fail(index, step, e.reason))?;
+        let kind = step.kind();
+        let mut pieces = Vec::new();
+        let (plan, trial) = match &plan.entry {
+            None => (plan, trial),
+            Some(entry) => {
+                match self.free_motion(&progress.state, std::slice::from_ref(entry), plan.holding_before, index) {
+                    Ok((piece, _)) => {
+                        pieces.extend(piece.map(|p| self.named(p, kind, plan.holding_before)));
+                        (plan, trial)
+                    }
+                    Err(first) => {
+                        // Other inverse-kinematics solutions of the entry, from other seeds.
+                        let (alternatives, piece) = self.alternatives(progress, index, step, &plan).map_err(|e| {
+                            Self::fail(index, step, format!("free motion to the step's entry: {first}; {e}"))
+                        })?;
+                        let Some((plan, trial)) = alternatives else {
+                            return Err(Self::fail(index, step, format!("free motion to the step's entry: {first}")));
+                        };
+                        pieces.extend(piece.map(|p| self.named(p, kind, plan.holding_before)));
+                        (plan, trial)
+                    }
+                }
+            }
+        };
+        for seg in &plan.segments {
+            let piece = self
+                .timed(&seg.label, &seg.states, seg.holding, seg.allowed.clone())
+                .map_err(|e| Self::fail(index, step, format!("{}: {e}", seg.label)))?;
+            pieces.extend(piece.map(|p| self.named(p, kind, seg.holding)));
+        }
+        let mut plan = plan;
+        let mut trial = trial;
+        if matches!(step, Step::Break(_)) {
+            if let Some(last) = plan.segments.last().cloned() {
+                let depart = self.depart(&plan.end, last.allowed).map_err(|e| Self::fail(index, step, e))?;
+                let piece = self
+                    .timed(&depart.label, &depart.states, depart.holding, depart.allowed.clone())
+                    .map_err(|e| Self::fail(index, step, format!("{}: {e}", depart.label)))?;
+                pieces.extend(piece.map(|p| self.named(p, kind, Holding::Handle)));
+                if let Some(s) = depart.states.last() {
+                    plan.end = s.clone();
+                    trial.state = s.clone();
+                }
+                plan.segments.push(depart);
+            }
+        }
+        if let Step::Dwell { seconds } = step {
+            pieces.push(self.dwell(&plan.end, *seconds, kind, trial.holding)?);
+        }
+        *progress = trial;
+        Ok(StepMotion { plan, pieces })
+    }
+
+    fn named(&self, mut p: Piece, kind: &str, holding: Holding) -> Piece {
+        p.phase = phase_name(kind, holding);
+        p
+    }
+
+    /// Re-plans the step from other seeds; the free motion may reach any distinct entry.
+    #[allow(clippy::type_complexity)]
+    fn alternatives(
+        &self,
+        progress: &Progress,
+        index: usize,
+        step: &Step,
+        first: &StepPlan,
+    ) -> Result<(Option<(StepPlan, Progress)>, Option<Piece>), String> {
+        let mut seeds = vec![self.start.clone()];
+        if let Some(stage) = &self.scene.stage {
+            let zeros = vec![0.0; self.scene.robot.dof()];
+            let [lo, hi] = [stage.travel[0], stage.travel[1]];
+            for s in [lo, 0.5 * (lo + hi), hi] {
+                if let Ok(st) = self.collision.model.state(&zeros, s) {
+                    seeds.push(st);
+                }
+            }
+        }
+        let mut candidates: Vec<(StepPlan, Progress)> = Vec::new();
+        for seed in seeds {
+            let mut trial = Progress { state: seed, ..progress.clone() };
+            let Ok(plan) = plan_step(self.ctx, &mut trial, index, step) else { continue };
+            let Some(entry) = &plan.entry else { continue };
+            let distinct = std::iter::once(first)
+                .chain(candidates.iter().map(|(p, _)| p))
+                .filter_map(|p| p.entry.as_ref())
+                .all(|e| self.world(Holding::Nothing).space().distance(&self.config(e), &self.config(entry)) > 1e-3);
+            if distinct {
+                candidates.push((plan, trial));
+            }
+        }
+        if candidates.is_empty() {
+            return Ok((None, None));
+        }
+        let entries: Vec<State> = candidates.iter().filter_map(|(p, _)| p.entry.clone()).collect();
+        let (piece, reached) = self.free_motion(&progress.state, &entries, first.holding_before, index)?;
+        // The seed only steered the entry's pose: the step's plan starts at its entry.
+        let chosen = candidates.swap_remove(reached.min(candidates.len() - 1));
+        Ok((Some(chosen), piece))
+    }
+
+    /// The free motion from `from` to any of `goals`; `None` when already there. Returns the
+    /// index of the goal reached.
+    fn free_motion(
+        &self,
+        from: &State,
+        goals: &[State],
+        holding: Holding,
+        index: usize,
+    ) -> Result<(Option<Piece>, usize), String> {
+        let world = self.world(holding);
+        let start = self.config(from);
+        let configs: Vec<Config> = goals.iter().map(|g| self.config(g)).collect();
+        if let Some(i) = configs.iter().position(|g| world.space().distance(&start, g) < 1e-9) {
+            return Ok((None, i));
+        }
+        let mut request = MotionRequest::new(StartSpec::Config(start.clone()), GoalSpec::Config(configs[0].clone()));
+        request.attached = holding != Holding::Nothing;
+        request.seed = self.options.seed.wrapping_add(index as u64);
+        request.iterations = self.options.iterations;
+        request.settings = PipelineSettings {
+            period: self.options.period,
+            tip_speed_cap: self.options.tip_speed_cap,
+            ..PipelineSettings::default()
+        };
+        let key = format!("{}#holding={holding:?}", self.scene.source.display());
+        let plan = plan_between(self.scene, &world, start, configs, &request, None, &key).map_err(|e| e.to_string())?;
+        let peak = plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
+        let piece = Piece {
+            label: "free motion".into(),
+            phase: String::new(),
+            holding,
+            allowed: self.collision.touch_nothing.clone(),
+            trajectory: plan.trajectory().clone(),
+            length: plan.path_length,
+            peak_cable_speed: peak,
+        };
+        Ok((Some(piece), plan.goal_index))
+    }
+
+    /// The time scaling's limits for `holding` (the capped point: the held part's far end, or
+    /// the tool's origin).
+    fn limits<'z>(
+        &'z self,
+        holding: Holding,
+        zone_cap: planner::timing::ZoneCap<'z>,
+    ) -> Result<TimingLimits<'z>, String> {
+        let robot = &self.scene.robot;
+        let mut limits = TimingLimits::from_robot(robot).map_err(|e| e.to_string())?;
+        if let Some(stage) = &self.scene.stage {
+            limits = limits.with_stage(StageLimits {
+                index: robot.dof(),
+                limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
+                axis: self.scene.world_from_base.rotation * stage.direction.into_inner(),
+            });
+        }
+        let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
+        let tip_from_point = match self.ctx.attached(holding) {
+            Some(s) => tip_from_tool * s.tool_from_swab() * Isometry3::translation(0.0, 0.0, s.length()),
+            None => tip_from_tool,
+        };
+        Ok(limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: self.scene.world_from_base, zone_cap }))
+    }
+
+    /// A guided segment's states, time-scaled; `None` when it does not move.
+    fn timed(
+        &self,
+        label: &str,
+        states: &[State],
+        holding: Holding,
+        allowed: AllowedContacts,
+    ) -> Result<Option<Piece>, String> {
+        let world = self.world(holding);
+        let space: &PlanningSpace = world.space();
+        let mut path: Vec<Config> = Vec::with_capacity(states.len());
+        for s in states {
+            let q = self.config(s);
+            // The time scaling needs distinct consecutive configurations.
+            if path.last().is_none_or(|p| space.distance(p, &q) > 1e-9) {
+                path.push(q);
+            }
+        }
+        if path.len() < 2 {
+            return Ok(None);
+        }
+        let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
+        let cap = self.options.tip_speed_cap;
+        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+        let limits = self.limits(holding, &zone_cap)?;
+        let defaults = PipelineSettings::default();
+        let settings = TimingSettings {
+            period: self.options.period,
+            max_step: (length / defaults.grid_steps).clamp(defaults.min_grid_step, defaults.max_grid_step),
+            safety: defaults.timing_safety,
+            ..TimingSettings::default()
+        };
+        let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("time scaling: {e}"))?;
+        let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
+        Ok(Some(Piece {
+            label: label.into(),
+            phase: String::new(),
+            holding,
+            allowed,
+            trajectory: timed.trajectory,
+            length,
+            peak_cable_speed: peak,
+        }))
+    }
+
+    /// The handle part lifted off the rim along the tube's axis.
+    fn depart(&self, from: &State, allowed: AllowedContacts) -> Result<crate::steps::Segment, String> {
+        let bp = self.ctx.break_point();
+        let here = self.ctx.here(&bp, from);
+        let up = self.scene.tube.axis.into_inner();
+        let to = here.point + up * (self.scene.margin + DEPART);
+        let entries: Vec<AllowedContact> = allowed.entries().to_vec();
+        let allowed = self.ctx.allowed(entries).map_err(|e| e.to_string())?;
+        let waypoints = line(here.point, to, AxisRule::Fixed(here.axis), self.ctx.guide.options.step);
+        let seg = self
+            .ctx
+            .segment("lift off the rim", &bp, from, &waypoints, Holding::Handle, allowed)
+            .map_err(|e: StepFailure| e.to_string())?;
+        let end = seg.states.last().ok_or("lift off the rim: no states")?;
+        if !self.ctx.free(end, Holding::Handle) {
+            return Err(format!(
+                "the handle part is still within the margin {} mm above the rim",
+                self.scene.margin + DEPART
+            ));
+        }
+        Ok(seg)
+    }
+
+    /// Holding still for `seconds`.
+    fn dwell(&self, at: &State, seconds: f64, kind: &str, holding: Holding) -> Result<Piece, SequenceError> {
+        let q = self.config(at);
+        let n = (seconds / self.options.period).ceil().max(1.0) as usize;
+        let times: Vec<f64> =
+            (0..=n).map(|k| (k as f64 * self.options.period).min(seconds.max(self.options.period))).collect();
+        let configs = vec![q; times.len()];
+        let trajectory = Trajectory::new(times, configs).map_err(|e| SequenceError::Internal(e.to_string()))?;
+        Ok(Piece {
+            label: "dwell".into(),
+            phase: phase_name(kind, holding),
+            holding,
+            allowed: self.collision.touch_nothing.clone(),
+            trajectory,
+            length: 0.0,
+            peak_cable_speed: None,
+        })
+    }
+}

@@ -1,0 +1,133 @@
+//! The whole clinic procedure, planned once for this test binary: it passes the independent
+//! validator, touches only what each step may, breaks the swab at the break point with the
+//! tip part in the tube, and exports to MCAP.
+
+use std::sync::OnceLock;
+
+use planner::collision::{AllowedContacts, SceneCollision};
+use planner::scene::{load_scene, Scene};
+use tasks::mcap_export::{write_mcap, McapOptions, BREAK, SUCTION_OFF, SUCTION_ON};
+use tasks::sequencer::{plan_procedure, step_reports, Procedure, SequenceOptions};
+use tasks::steps::break_off::tip_part_inside;
+use tasks::steps::Holding;
+use tasks::validate::{validate_with, ValidateOptions};
+
+const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
+
+struct Planned {
+    scene: Scene,
+    collision: SceneCollision,
+    procedure: Procedure,
+}
+
+fn planned() -> &'static Planned {
+    static P: OnceLock<Planned> = OnceLock::new();
+    P.get_or_init(|| {
+        let scene = load_scene(CLINIC).unwrap_or_else(|e| panic!("{e}"));
+        let collision = SceneCollision::new(&scene).expect("collision model");
+        let procedure = plan_procedure(&scene, &collision, &SequenceOptions::default(), &mut |_, _, _| {})
+            .unwrap_or_else(|f| panic!("{}", f.error));
+        Planned { scene, collision, procedure }
+    })
+}
+
+#[test]
+fn clinic_procedure_passes_the_independent_validator() {
+    let p = planned();
+    let kinds: Vec<&str> = p.procedure.steps.iter().map(|m| m.plan.step.kind()).collect();
+    assert_eq!(kinds, ["grasp", "insert", "sample", "retract", "tube", "break", "release", "park"]);
+    let phases = &p.procedure.phases;
+    let allowed = |name: &str| -> AllowedContacts {
+        phases.get(name).map_or_else(|| p.collision.touch_nothing.clone(), |(_, a)| a.clone())
+    };
+    // The validator knows only the whole swab: the handle part's motions are checked without it.
+    let attached = |name: &str| phases.get(name).is_some_and(|(h, _)| *h == Holding::Swab);
+    let options =
+        ValidateOptions { attached_by_step: Some(&attached), allowed_by_step: Some(&allowed), ..Default::default() };
+    let report = validate_with(&p.scene, &p.collision, &p.procedure.schedule, &options).expect("validates");
+    assert!(report.valid, "{:#?}", &report.violations[..report.violations.len().min(5)]);
+    assert!(p.procedure.schedule.rows.iter().all(|r| r.step.is_some()));
+}
+
+#[test]
+fn the_tip_touches_only_targets_in_sample_and_the_shaft_no_oral_structure() {
+    let p = planned();
+    let reports = step_reports(&p.scene, &p.collision, &p.procedure.steps, &[], None);
+    let targets = ["posterior_wall", "tonsil_left", "tonsil_right"];
+    let forbidden =
+        ["lip_upper", "lip_lower", "teeth_upper", "teeth_lower", "tongue", "hard_palate", "soft_palate", "uvula"];
+    let mut touched = std::collections::BTreeSet::new();
+    for r in &reports {
+        assert_eq!(r.result, "ok");
+        for c in &r.contacts {
+            if c.part == "swab_tip" && targets.contains(&c.region.as_str()) {
+                assert_eq!(r.step, "sample", "the tip touches {} in `{}`", c.region, r.step);
+                touched.insert(c.region.clone());
+            }
+            if c.part == "swab_shaft" {
+                assert!(!forbidden.contains(&c.region.as_str()), "the shaft touches {} in `{}`", c.region, r.step);
+            }
+            assert!(
+                forbidden.iter().chain(&["cheek_left", "cheek_right", "face"]).all(|f| *f != c.region),
+                "{c:?} in `{}`",
+                r.step
+            );
+        }
+        if r.step == "sample" {
+            assert!(r.contacts.iter().all(|c| c.part == "swab_tip" && targets.contains(&c.region.as_str())), "{r:?}");
+        }
+        if let (Some(v), Some(l)) = (r.peak_cable_speed, r.cable_speed_limit) {
+            assert!(v <= l * (1.0 + 1e-6), "{}: cable speed {v} over {l}", r.step);
+        }
+    }
+    assert_eq!(touched.len(), 3, "{touched:?}");
+}
+
+#[test]
+fn the_break_bends_at_the_break_point_with_the_tip_part_in_the_tube() {
+    let p = planned();
+    let br = p.procedure.steps.iter().find(|m| m.plan.step.kind() == "break").expect("break");
+    let (b, e) = br.plan.left_in_tube.expect("tip part");
+    let (t, s) = (&p.scene.tube, &p.scene.swab);
+    tip_part_inside(t, &b, &e, s.shaft_radius, s.tip_radius, s.tip_length).expect("inside the tube");
+    let bend = br.plan.segments.iter().find(|g| g.label == "bend at the break point").expect("bend");
+    let ctx = tasks::steps::Context::new(&p.scene, &p.collision, Default::default()).expect("context");
+    let bp = ctx.break_point();
+    for st in &bend.states {
+        assert!((ctx.guide.pose_at(&bp, st).0 - b).norm() < 0.06, "the bend turns about the break point");
+    }
+    let (_, a0) = ctx.guide.pose_at(&bp, &bend.states[0]);
+    let (_, a1) = ctx.guide.pose_at(&bp, bend.states.last().expect("states"));
+    assert!((a0.angle(&a1).to_degrees() - 30.0).abs() < 0.3, "the default 30° break");
+    let names: Vec<&str> = p.procedure.events.iter().map(|e| e.name.as_str()).collect();
+    assert_eq!(names, [SUCTION_ON, BREAK, SUCTION_OFF]);
+    let (t0, t1) = p.procedure.step_interval(br.plan.index).expect("interval");
+    assert!(p.procedure.events[1].t > t0 && p.procedure.events[1].t <= t1);
+}
+
+#[test]
+fn mcap_reads_back_with_every_channel_in_time_order() {
+    let p = planned();
+    let dir = std::env::temp_dir().join(format!("swabplan-seq-mcap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("procedure.mcap");
+    let summary =
+        write_mcap(&path, &p.scene, &p.procedure.schedule, &p.procedure.events, &McapOptions::default()).expect("mcap");
+    let bytes = std::fs::read(&path).expect("read");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut counts = std::collections::BTreeMap::<String, u64>::new();
+    let mut last = 0;
+    for m in mcap::MessageStream::new(&bytes).expect("stream") {
+        let m = m.expect("message");
+        assert!(m.log_time >= last, "messages in time order");
+        last = m.log_time;
+        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+    }
+    let rows = p.procedure.schedule.rows.len() as u64;
+    for topic in ["/tf", "/tool", "/robot/angles", "/robot/cables"] {
+        assert_eq!(counts.get(topic), Some(&rows), "{topic}: {counts:?}");
+    }
+    assert_eq!(counts.get("/events"), Some(&3));
+    assert!(counts.get("/scene").is_some_and(|n| *n >= 1));
+    assert_eq!(counts, summary.messages);
+}

@@ -1,0 +1,129 @@
+//! `swabplan run` and `swabplan dry-run`: the files a run writes, their determinism, a failing
+//! step's exit status, and the dry run on every head variant.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn swabplan(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swabplan"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    let text = String::from_utf8_lossy(&out.stdout);
+    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swabplan-cli-run-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+const FILES: [&str; 5] = ["procedure.mcap", "schedule.csv", "schedule.json", "report.json", "schedule.svg"];
+
+fn run_into(dir: &Path, seed: &str) -> Output {
+    let out = dir.to_str().expect("utf-8 path");
+    swabplan(&["run", "scenes/clinic.yaml", "--out", out, "--seed", seed])
+}
+
+#[test]
+fn run_writes_every_file_and_the_same_seed_gives_the_same_bytes() {
+    let (a, b) = (temp_dir("a"), temp_dir("b"));
+    let out = run_into(&a, "7");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["success"], true);
+    assert_eq!(v["steps"], 8);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("[6/8] planning `break`") && !stderr.contains('\u{1b}'), "{stderr}");
+    for f in FILES {
+        assert!(a.join(f).is_file(), "{f} written");
+    }
+    let names: Vec<String> =
+        std::fs::read_dir(&a).expect("dir").map(|e| e.expect("entry").file_name().to_string_lossy().into()).collect();
+    assert_eq!(names.len(), FILES.len(), "no temporary files left: {names:?}");
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("report.json")).expect("report")).expect("JSON");
+    assert_eq!(report["steps"].as_array().map(Vec::len), Some(8));
+    assert!(std::fs::read_to_string(a.join("schedule.svg")).expect("svg").contains("suction_on"));
+    assert!(run_into(&b, "7").status.success());
+    for f in ["schedule.csv", "procedure.mcap"] {
+        assert!(std::fs::read(a.join(f)).expect("a") == std::fs::read(b.join(f)).expect("b"), "{f} differs");
+    }
+    let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
+}
+
+#[test]
+fn a_tube_out_of_reach_fails_at_the_tube_step_with_status_3_and_no_files() {
+    let clinic = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/clinic.yaml");
+    let text = std::fs::read_to_string(&clinic).expect("clinic");
+    let moved =
+        text.replace("pose: { position: [491.8, 0, 868.4] }", "pose: { position: [491.8, 700, 868.4] }").replace(
+            "robot: robots/cruciform.yaml",
+            &format!("robot: {}/scenes/robots/cruciform.yaml", env!("CARGO_MANIFEST_DIR")),
+        );
+    assert_ne!(moved, text);
+    let dir = temp_dir("tube");
+    let scene = dir.join("far_tube.yaml");
+    std::fs::write(&scene, moved).expect("scene");
+    let out_dir = dir.join("out");
+    let out = swabplan(&["run", scene.to_str().expect("path"), "--out", out_dir.to_str().expect("path")]);
+    assert_eq!(out.status.code(), Some(3));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("step 5 (`tube`)") && stderr.contains("tube is out of reach"), "{stderr}");
+    assert!(!out_dir.exists() || std::fs::read_dir(&out_dir).expect("dir").next().is_none(), "no partial outputs");
+    let dry = swabplan(&["dry-run", scene.to_str().expect("path"), "--json"]);
+    assert_eq!(dry.status.code(), Some(3));
+    let v = json(&dry);
+    assert_eq!((v["schema_version"].clone(), v["success"].clone()), (1.into(), false.into()));
+    assert_eq!(v["steps"][4]["result"], "failed");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
+    let variants: [(&str, Option<(&str, &str)>); 7] = [
+        ("depth_78", None),
+        ("depth_100", None),
+        ("mouth_36", None),
+        ("mouth_70", None),
+        ("pitch_up_15", None),
+        // Chin down: the corridor rises against the base's axis; no pose holds the swab on it.
+        (
+            "pitch_down_15",
+            Some(("insert", "pre-insertion pose (30 mm before the mouth on the corridor) is out of reach")),
+        ),
+        // No stage: the base parked for the mouth leaves the holder out of reach of bending alone.
+        ("no_stage", Some(("grasp", "out of reach without a stage"))),
+    ];
+    for (name, want) in variants {
+        let path = format!("scenes/variants/{name}.yaml");
+        let out = swabplan(&["dry-run", &path, "--json"]);
+        let v = json(&out);
+        assert_eq!(v["schema_version"], 1);
+        match want {
+            None => assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr)),
+            Some((step, reason)) => {
+                assert_eq!(out.status.code(), Some(3), "{name}");
+                let failed = v["steps"]
+                    .as_array()
+                    .and_then(|s| s.iter().find(|s| s["result"] == "failed"))
+                    .expect("a failed step");
+                assert_eq!(failed["step"], step, "{name}");
+                assert!(failed["reason"].as_str().is_some_and(|r| r.contains(reason)), "{name}: {failed}");
+            }
+        }
+    }
+    // The table form, once.
+    let out = swabplan(&["dry-run", "scenes/clinic.yaml"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.lines().count(), 9, "{text}");
+    assert!(text.lines().skip(1).all(|l| l.trim_end().ends_with("ok")), "{text}");
+}
