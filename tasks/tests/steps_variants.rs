@@ -37,10 +37,11 @@ fn every_variant_succeeds_or_names_its_reason() {
         ("mouth_36", None),
         ("mouth_70", None),
         ("pitch_up_15", None),
-        // Chin down: the corridor rises 25° against the base's axis; bending cannot hold the swab
-        // on it in front of the mouth.
-        ("pitch_down_15", Some(&["step 2 (`insert`)", "pre-insertion pose", "out of reach"])),
-        // No stage: the straight robot already holds the tip 50 mm inside the mouth.
+        // Chin down: the scene's base is re-aimed along this head's corridor (rising 11.53°).
+        ("pitch_down_15", None),
+        // No stage: the straight robot already holds the tip 50 mm inside the mouth, and with the
+        // base fixed no bending holds the swab on the corridor at another depth (4 bending angles
+        // against 4 constraints: tip on the line, axis along it), so no layout can insert.
         ("no_stage", Some(&["step 2 (`insert`)", "out of reach without a stage"])),
     ];
     let mut report = Vec::new();
