@@ -46,6 +46,8 @@ enum Command {
     Run(commands::run::Args),
     /// Plan the scene's whole procedure, write nothing, print the report per step.
     DryRun(commands::dry_run::Args),
+    /// Plan a certified retreat to park from a procedure's schedule at a given time.
+    Abort(commands::abort::Args),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +68,7 @@ fn main() -> ExitCode {
         Command::Clearance(args) => commands::clearance::run(&args),
         Command::Run(args) => commands::run::run(&args),
         Command::DryRun(args) => commands::dry_run::run(&args),
+        Command::Abort(args) => commands::abort::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -94,11 +94,8 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
         ("mouth_36", None),
         ("mouth_70", None),
         ("pitch_up_15", None),
-        // Chin down: the corridor rises against the base's axis; no pose holds the swab on it.
-        (
-            "pitch_down_15",
-            Some(("insert", "pre-insertion pose (30 mm before the mouth on the corridor) is out of reach")),
-        ),
+        // Chin down: the scene's base is aimed along this head's corridor, the tube turned with it.
+        ("pitch_down_15", None),
         // No stage: the base parked for the mouth leaves the holder out of reach of bending alone.
         ("no_stage", Some(("grasp", "out of reach without a stage"))),
     ];

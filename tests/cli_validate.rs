@@ -33,7 +33,7 @@ fn free_scene() -> PathBuf {
         robot.display()
     );
     let file = dir().join("free.yaml");
-    std::fs::write(&file, text).unwrap();
+    write_whole(&file, text.as_bytes());
     file
 }
 
@@ -73,8 +73,18 @@ fn schedule_csv(name: &str, duration: f64) -> PathBuf {
         text.push_str(&format!("{t},{a},0,0,0,{}\n", l.join(",")));
     }
     let file = dir().join(name);
-    std::fs::write(&file, text).unwrap();
+    write_whole(&file, text.as_bytes());
     file
+}
+
+/// Tests run in parallel and rewrite the same files: write aside, then rename, so that no
+/// reader ever sees a half-written file.
+fn write_whole(file: &std::path::Path, bytes: &[u8]) {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = file.with_extension(format!("{n}.tmp"));
+    std::fs::write(&tmp, bytes).unwrap();
+    std::fs::rename(&tmp, file).unwrap();
 }
 
 #[test]

@@ -33,7 +33,12 @@ struct DryRun<'a> {
 pub fn run(args: &Args) -> Result<()> {
     let (scene, collision) = super::scene::load(&args.scene)?;
     let (reports, error) = match super::run::plan(&scene, &collision, args.seed) {
-        Ok(p) => (step_reports(&scene, &collision, &p.steps, &[], None), None),
+        Ok(p) => {
+            let mut reports = step_reports(&scene, &collision, &p.steps, &[], None);
+            let options = tasks::sequencer::SequenceOptions { seed: args.seed, ..Default::default() };
+            tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &p, &options);
+            (reports, None)
+        }
         Err((e, f)) => (step_reports(&scene, &collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
     };
     let duration: f64 = reports.iter().map(|r| r.duration_s).sum();

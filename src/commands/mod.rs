@@ -1,5 +1,6 @@
 //! One module per command.
 
+pub mod abort;
 pub mod bench;
 pub mod cables;
 pub mod check;

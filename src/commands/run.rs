@@ -80,7 +80,9 @@ pub fn run(args: &Args) -> Result<()> {
             return Err(e);
         }
     };
-    let reports = step_reports(&scene, &collision, &procedure.steps, &[], None);
+    let mut reports = step_reports(&scene, &collision, &procedure.steps, &[], None);
+    let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
+    tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &procedure, &options);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let tmp = |name: &str| args.out.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = write_all(args, &scene, &procedure, &reports, &tmp);

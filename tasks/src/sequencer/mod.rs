@@ -11,5 +11,5 @@ pub mod report;
 pub mod sequence;
 
 pub use procedure::{plan_procedure, Procedure, ProcedureFailure};
-pub use report::{step_reports, StepReport};
+pub use report::{add_retreats, step_reports, RetreatReport, StepReport};
 pub use sequence::{sequence, Piece, SequenceError, SequenceOptions, Sequenced, StepMotion};

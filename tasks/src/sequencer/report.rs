@@ -47,6 +47,63 @@ pub struct StepReport {
     pub peak_cable: Option<String>,
     pub cable_speed_limit: Option<f64>,
     pub contacts: Vec<Contact>,
+    /// For a step inside the mouth: how long an abort's retreat to park takes (see
+    /// [`add_retreats`]); absent for the other steps and until filled in.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub retreat: Option<RetreatReport>,
+}
+
+/// The retreat from a step inside the mouth, over [`RETREAT_SAMPLES`] evenly spaced times.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RetreatReport {
+    /// The longest retreat (s), over the times from which one was found.
+    pub worst_s: Option<f64>,
+    /// The time of the procedure it starts from (s).
+    pub worst_at: Option<f64>,
+    /// Times tried, and from how many no retreat was found (the first reason kept).
+    pub samples: usize,
+    pub failures: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+/// Times per step from which the retreat is planned.
+pub const RETREAT_SAMPLES: usize = 5;
+
+/// The steps whose retreat starts inside the mouth.
+pub const MOUTH_STEPS: [&str; 3] = ["insert", "sample", "retract"];
+
+/// Fills in the retreat of each step inside the mouth (see [`crate::abort`]): planned from
+/// [`RETREAT_SAMPLES`] times evenly spaced inside the step (the middles of equal parts).
+pub fn add_retreats(
+    reports: &mut [StepReport],
+    scene: &Scene,
+    collision: &SceneCollision,
+    procedure: &super::Procedure,
+    options: &super::SequenceOptions,
+) {
+    for r in reports.iter_mut().filter(|r| r.result == "ok" && MOUTH_STEPS.contains(&r.step.as_str())) {
+        let Some((t0, t1)) = procedure.step_interval(r.index) else { continue };
+        let mut out = RetreatReport { worst_s: None, worst_at: None, samples: 0, failures: 0, failure: None };
+        for k in 0..RETREAT_SAMPLES {
+            let at = t0 + (t1 - t0) * (k as f64 + 0.5) / RETREAT_SAMPLES as f64;
+            out.samples += 1;
+            match crate::abort::plan_abort(scene, collision, &procedure.schedule, at, options) {
+                Ok(retreat) => {
+                    let d = retreat.duration();
+                    if out.worst_s.is_none_or(|w| d > w) {
+                        out.worst_s = Some(d);
+                        out.worst_at = Some(at);
+                    }
+                }
+                Err(e) => {
+                    out.failures += 1;
+                    out.failure.get_or_insert_with(|| e.to_string());
+                }
+            }
+        }
+        r.retreat = Some(out);
+    }
 }
 
 /// The reports of `steps` (planned in order), then the failing step and those not planned.
@@ -72,6 +129,7 @@ pub fn step_reports(
         peak_cable: None,
         cable_speed_limit: None,
         contacts: Vec::new(),
+        retreat: None,
     };
     if let Some(f) = failure {
         let (index, kind) = match f {
@@ -149,5 +207,6 @@ fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: 
         cable_speed_limit: peak.as_ref().and_then(|(_, _, n)| limit_of(n)),
         peak_cable: peak.map(|(_, _, n)| n),
         contacts: contacts.into_iter().map(|((part, region), depth)| Contact { part, region, depth }).collect(),
+        retreat: None,
     }
 }

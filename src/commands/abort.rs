@@ -1,0 +1,95 @@
+//! `swabplan abort SCENE SCHEDULE.csv --at T [--seed N] [--out FILE.csv]`: a certified retreat
+//! from the schedule's state at time T out of the mouth (or the tube) to park (see
+//! `tasks::abort`). Prints `{"success", "from_step", "at", "holding", "duration_s",
+//! "min_clearance", "legs", "rows"}`; exit 2 for a time outside the schedule or a bad file,
+//! 3 when no retreat is found (naming why).
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+use tasks::abort::{plan_abort, AbortError};
+use tasks::schedule::{ReadOptions, Schedule};
+use tasks::sequencer::SequenceOptions;
+
+use crate::exit::{InvalidInput, NoSolution};
+use crate::output::print_json;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (YAML).
+    scene: PathBuf,
+    /// The procedure's schedule (CSV, with its `step` column).
+    schedule: PathBuf,
+    /// Time of the abort (s from the schedule's start).
+    #[arg(long)]
+    at: f64,
+    /// Seed of the free motion to park.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Write the retreat's schedule here (CSV).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct Leg {
+    label: String,
+    step: String,
+    duration_s: f64,
+    path_length: f64,
+}
+
+#[derive(Serialize)]
+struct Summary {
+    success: bool,
+    from_step: String,
+    at: f64,
+    holding: String,
+    duration_s: f64,
+    min_clearance: f64,
+    legs: Vec<Leg>,
+    rows: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    out: Option<String>,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let (scene, collision) = super::scene::load(&args.scene)?;
+    let file = Schedule::read_csv(&args.schedule, &scene.robot, ReadOptions { stage: Some(scene.stage.is_some()) })
+        .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
+        .context("reading the schedule")?;
+    let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
+    let retreat = match plan_abort(&scene, &collision, &file.schedule, args.at, &options) {
+        Ok(r) => r,
+        Err(e @ AbortError::Invalid(_)) => return Err(InvalidInput(e.to_string()).into()),
+        Err(e @ AbortError::NoRetreat { .. }) => {
+            print_json(&serde_json::json!({ "success": false, "kind": "no_retreat", "reason": e.to_string() }))?;
+            return Err(NoSolution(e.to_string()).into());
+        }
+        Err(e) => return Err(anyhow::anyhow!("{e}")),
+    };
+    if let Some(out) = &args.out {
+        retreat.schedule.write_csv(out).with_context(|| format!("writing {}", out.display()))?;
+    }
+    print_json(&Summary {
+        success: true,
+        from_step: retreat.from_step.clone(),
+        at: retreat.at,
+        holding: format!("{:?}", retreat.holding).to_lowercase(),
+        duration_s: retreat.duration(),
+        min_clearance: retreat.min_clearance,
+        legs: retreat
+            .pieces
+            .iter()
+            .map(|p| Leg {
+                label: p.label.clone(),
+                step: p.phase.clone(),
+                duration_s: p.trajectory.duration(),
+                path_length: p.length,
+            })
+            .collect(),
+        rows: retreat.schedule.rows.len(),
+        out: args.out.as_ref().map(|p| p.display().to_string()),
+    })
+}

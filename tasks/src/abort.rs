@@ -1,0 +1,545 @@
+//! Abort: a certified retreat from the state a procedure's schedule is in at time `t` to park.
+//!
+//! The state is the schedule's rows interpolated at `t`; the step name of the row ending the
+//! motion that contains `t` says what is held and where the swab is:
+//! - in the mouth (`insert`, `sample`, `retract`): from a sampling position the tip is first
+//!   lifted off the nearest target along its normal (with the sampling contacts), then brought
+//!   back to the corridor's end turning about the mouth centre as the strokes do, touching
+//!   nothing; then, with the tip on the corridor's axis and the swab along it, straight out
+//!   along the corridor to the pre-insertion pose, touching nothing;
+//! - in the tube (`tube`, `break`, `break_handle`): straight up the tube's axis until the swab
+//!   tip (the break point, for the handle part) is clear of the rim, with the step's contacts;
+//! - then a free motion to the park (start) configuration through `planner::pipeline`.
+//!
+//! Every guided leg is certified pair by pair ([`Context::segment`]); the free motion by the
+//! pipeline's final check. Each leg is time-scaled from rest to rest with the sequencer's limits
+//! (cables, stage, the swab-tip cap in the mouth zone). The retreat starts at rest: the robot is
+//! assumed to have stopped at `t`.
+
+use nalgebra::{Isometry3, Point3, Unit};
+use thiserror::Error;
+
+use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision, State};
+use planner::pipeline::{plan_between, GoalSpec, MotionRequest, MouthZone, PipelineSettings, StartSpec};
+use planner::scene::Scene;
+use planner::space::{Config, PlanningSpace};
+use planner::timing::{time_scale, DriveLimit, StageLimits, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory};
+use planner::validity::CollisionValidity;
+
+use crate::guided::{line, AxisRule, Waypoint};
+use crate::schedule::Schedule;
+use crate::sequencer::sequence::DEPART;
+use crate::sequencer::{Piece, SequenceOptions};
+use crate::steps::sample::LIFT_GAP;
+use crate::steps::tube::ABOVE_RIM;
+use crate::steps::{Context, Holding, Segment, PRESS_TOLERANCE, RIM_CONTACT};
+use crate::task::{parse_task, Step};
+
+/// Step name of the retreat's guided rows, and of its free motion's.
+pub const RETREAT: &str = "retreat";
+pub const RETREAT_PARK: &str = "retreat_park";
+
+/// How far from the corridor's axis (mm) and its direction (rad) the tip may be to back out
+/// along it.
+const ON_AXIS: f64 = 0.5;
+const ON_AXIS_ANGLE: f64 = 0.02;
+/// Extra lifts beyond the approach's height tried in turn (mm).
+const LIFT_EXTRA: [f64; 7] = [0.0, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0];
+
+/// Why there is no retreat.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum AbortError {
+    /// The request is wrong (a time outside the schedule, a schedule without step names).
+    #[error("{0}")]
+    Invalid(String),
+    /// No retreat found.
+    #[error("no retreat from `{step}` at {at} s: {reason}")]
+    NoRetreat { step: String, at: f64, reason: String },
+    #[error("internal: {0}")]
+    Internal(String),
+}
+
+/// A planned retreat.
+#[derive(Debug, Clone)]
+pub struct Retreat {
+    /// The schedule's step name at `at`.
+    pub from_step: String,
+    pub at: f64,
+    pub holding: Holding,
+    /// Where it starts (the schedule at `at`).
+    pub start: State,
+    /// The timed legs in order: guided legs named [`RETREAT`], the free motion [`RETREAT_PARK`].
+    pub pieces: Vec<Piece>,
+    pub trajectory: Trajectory,
+    /// Resampled at the control period, rows named by their leg's step name.
+    pub schedule: Schedule,
+    /// Smallest certified clearance over the legs (mm).
+    pub min_clearance: f64,
+}
+
+impl Retreat {
+    pub fn duration(&self) -> f64 {
+        self.trajectory.duration()
+    }
+}
+
+/// Where the retreat starts: the schedule's state at `at` and its step name.
+pub fn state_at(schedule: &Schedule, at: f64) -> Result<(Config, String), AbortError> {
+    let rows = &schedule.rows;
+    let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
+        return Err(AbortError::Invalid("the schedule has no rows".into()));
+    };
+    if !at.is_finite() || at < first.t || at > last.t {
+        return Err(AbortError::Invalid(format!("time {at} s is outside the schedule ({} to {} s)", first.t, last.t)));
+    }
+    // The first row at or after `at`: it names the motion that contains `at`.
+    let j = rows.iter().position(|r| r.t >= at).unwrap_or(rows.len() - 1);
+    let row = &rows[j];
+    let Some(step) = row.step.clone() else {
+        return Err(AbortError::Invalid("the schedule has no `step` column: what is held is not known".into()));
+    };
+    let config = |r: &crate::schedule::ScheduleRow| {
+        let mut q = r.angles.clone();
+        q.extend(r.stage);
+        q
+    };
+    let q = if j == 0 || row.t == at {
+        config(row)
+    } else {
+        let prev = &rows[j - 1];
+        let s = (at - prev.t) / (row.t - prev.t);
+        config(prev).iter().zip(config(row)).map(|(a, b)| a + (b - a) * s).collect()
+    };
+    Ok((q, step))
+}
+
+/// What the tool holds in a step named `phase` (see `sequencer::sequence::phase_name`);
+/// `None` where the name does not say (`park`, `move`, `dwell` with or without the swab).
+fn holding_of(phase: &str) -> Option<Holding> {
+    if phase.ends_with("_handle") {
+        return Some(Holding::Handle);
+    }
+    match phase {
+        "grasp" => Some(Holding::Nothing),
+        "grasp_lift" | "insert" | "sample" | "retract" | "tube" | "break" | "release" => Some(Holding::Swab),
+        _ => None,
+    }
+}
+
+/// Plans the retreat from the schedule's state at `at` (see the module documentation).
+pub fn plan_abort(
+    scene: &Scene,
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    at: f64,
+    options: &SequenceOptions,
+) -> Result<Retreat, AbortError> {
+    let (q, step) = state_at(schedule, at)?;
+    let dof = scene.robot.dof();
+    if q.len() != dof + usize::from(scene.stage.is_some()) {
+        return Err(AbortError::Invalid("the schedule does not fit the scene's robot and stage".into()));
+    }
+    let stage = if scene.stage.is_some() { q[dof] } else { scene.start_stage };
+    let start = collision.model.state(&q[..dof], stage).map_err(|e| AbortError::Invalid(e.to_string()))?;
+    let ctx = Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(e.to_string()))?;
+    let no = |reason: String| AbortError::NoRetreat { step: step.clone(), at, reason };
+    let holding = holding_of(&step).unwrap_or_else(|| {
+        if ctx.free(&start, Holding::Swab) {
+            Holding::Swab
+        } else {
+            Holding::Nothing
+        }
+    });
+    let planner = Planner { ctx: &ctx, scene, collision, options };
+    let segments = match step.as_str() {
+        "insert" | "sample" | "retract" => planner.out_of_mouth(&start, step == "sample").map_err(no)?,
+        "tube" | "break" | "break_handle" => planner.up_the_tube(&start, holding, &step).map_err(no)?,
+        _ => Vec::new(),
+    };
+    let mut pieces = Vec::new();
+    let mut min_clearance = f64::INFINITY;
+    let mut here = start.clone();
+    for seg in &segments {
+        min_clearance = min_clearance.min(seg.certificate.min_clearance);
+        if let Some(p) = planner.timed(&seg.label, &seg.states, seg.holding, seg.allowed.clone()).map_err(no)? {
+            pieces.push(p);
+        }
+        if let Some(s) = seg.states.last() {
+            here = s.clone();
+        }
+    }
+    let park = collision.start_state(scene).map_err(|e| AbortError::Internal(e.to_string()))?;
+    if !ctx.free(&here, holding) {
+        let c = collision.model.clearance(&here, ctx.attached(holding), &collision.touch_nothing);
+        let pair = c.closest.as_ref().map(planner::collision::pair_names);
+        return Err(no(format!(
+            "the retreat's {} does not keep the margin ({:.3} mm{}): no free motion can start there",
+            if segments.is_empty() { "start" } else { "guided end" },
+            c.distance,
+            pair.map_or_else(String::new, |[a, b]| format!(", {a} against {b}"))
+        )));
+    }
+    if let Some((p, clearance)) =
+        planner.free_motion(&here, &park, holding).map_err(|e| no(format!("free motion to park: {e}")))?
+    {
+        min_clearance = min_clearance.min(clearance);
+        pieces.push(p);
+    }
+    let mut first = start.angles().to_vec();
+    if scene.stage.is_some() {
+        first.push(start.stage());
+    }
+    let (mut times, mut configs) = (vec![0.0], vec![first]);
+    let mut spans = Vec::new();
+    let mut t = 0.0;
+    for p in &pieces {
+        let tr = &p.trajectory;
+        for (&dt, c) in tr.times.iter().zip(&tr.configs).skip(1) {
+            times.push(t + dt);
+            configs.push(c.clone());
+        }
+        t += tr.duration();
+        spans.push((t, p.phase.clone()));
+    }
+    if times.len() < 2 {
+        // Already parked: hold still for one control period.
+        times.push(options.period);
+        configs.push(configs[0].clone());
+        spans.push((options.period, RETREAT_PARK.to_string()));
+    }
+    let trajectory = Trajectory::new(times, configs).map_err(|e| AbortError::Internal(e.to_string()))?;
+    let mut out = Schedule::from_trajectory(&scene.robot, &trajectory, scene.stage.is_some(), options.period)
+        .map_err(|e| AbortError::Internal(e.to_string()))?;
+    let mut j = 0;
+    for row in &mut out.rows {
+        while j + 1 < spans.len() && row.t > spans[j].0 + 1e-6 {
+            j += 1;
+        }
+        row.step = spans.get(j).map(|s| s.1.clone());
+    }
+    out.has_step = true;
+    Ok(Retreat { from_step: step, at, holding, start, pieces, trajectory, schedule: out, min_clearance })
+}
+
+struct Planner<'a> {
+    ctx: &'a Context<'a>,
+    scene: &'a Scene,
+    collision: &'a SceneCollision,
+    options: &'a SequenceOptions,
+}
+
+impl Planner<'_> {
+    fn none(&self) -> Result<AllowedContacts, String> {
+        self.ctx.allowed(Vec::new()).map_err(|e| e.to_string())
+    }
+
+    /// The sampling contacts of the task (every sample step's regions, their press depth).
+    fn sample_contacts(&self) -> Result<AllowedContacts, String> {
+        let steps = parse_task(&self.scene.task).map_err(|e| e.to_string())?;
+        let mut entries: Vec<AllowedContact> = Vec::new();
+        for s in &steps {
+            if let Step::Sample(p) = s {
+                for r in &p.regions {
+                    entries.push(AllowedContact::new(PartId::SwabTip, r.name(), p.press_depth + PRESS_TOLERANCE));
+                }
+            }
+        }
+        entries.sort_by(|a, b| a.group.cmp(&b.group).then(b.max_penetration.total_cmp(&a.max_penetration)));
+        entries.dedup_by(|a, b| a.group == b.group);
+        self.ctx.allowed(entries).map_err(|e| e.to_string())
+    }
+
+    fn standoff(&self) -> f64 {
+        let steps = parse_task(&self.scene.task).unwrap_or_default();
+        steps
+            .iter()
+            .find_map(|s| if let Step::Insert(p) = s { Some(p.standoff) } else { None })
+            .unwrap_or_else(|| crate::task::InsertParams::default().standoff)
+    }
+
+    fn segment(
+        &self,
+        label: &str,
+        handle: &crate::guided::Handle,
+        from: &State,
+        waypoints: &[Waypoint],
+        holding: Holding,
+        allowed: AllowedContacts,
+    ) -> Result<Segment, String> {
+        self.ctx.segment(label, handle, from, waypoints, holding, allowed).map_err(|e| e.to_string())
+    }
+
+    /// Out of the mouth (see the module documentation).
+    fn out_of_mouth(&self, start: &State, sampling: bool) -> Result<Vec<Segment>, String> {
+        let scene = self.scene;
+        let lm = &scene.head.landmarks;
+        let tip = self.ctx.swab_tip();
+        let step = self.ctx.guide.options.step;
+        let depth = lm.corridor_length - scene.margin - crate::steps::insert::WALL_GAP;
+        let mut segs = Vec::new();
+        let mut state = start.clone();
+        if sampling {
+            let r = scene.swab.tip_radius;
+            let pivot = lm.mouth_centre;
+            let centres = |from: Point3<f64>, to: Point3<f64>| -> Vec<Waypoint> {
+                let n = ((to - from).norm() / step).ceil().max(1.0) as usize;
+                (0..=n)
+                    .map(|i| {
+                        let c = from + (to - from) * (i as f64 / n as f64);
+                        let axis = Unit::new_normalize(c - pivot);
+                        Waypoint { point: c + axis.into_inner() * r, axis }
+                    })
+                    .collect()
+            };
+            let here = self.ctx.here(&tip, &state);
+            let centre = here.point - here.axis.into_inner() * r;
+            // The target touched (the closest region when within the margin), else the nearest:
+            // lift off it along its normal when nearer than the approach.
+            let off = r + scene.margin + LIFT_GAP;
+            let targets = [
+                ("posterior_wall", &lm.posterior_wall),
+                ("tonsil_left", &lm.tonsil_left),
+                ("tonsil_right", &lm.tonsil_right),
+            ];
+            let c0 =
+                self.collision.model.clearance(&state, self.ctx.attached(Holding::Swab), &self.collision.touch_nothing);
+            let touched = c0
+                .closest
+                .as_ref()
+                .map(planner::collision::pair_names)
+                .and_then(|[a, b]| targets.iter().find(|(n, _)| *n == a || *n == b).map(|(_, t)| *t));
+            let nearest = touched.filter(|_| c0.distance < scene.margin).or_else(|| {
+                targets
+                    .iter()
+                    .map(|(_, t)| *t)
+                    .min_by(|a, b| (a.point - centre).norm().total_cmp(&(b.point - centre).norm()))
+            });
+            let mut c = centre;
+            if let Some(t) = nearest {
+                let n = t.normal.into_inner();
+                let height = (centre - t.point).dot(&n);
+                // In contact only where the step was (press, strokes, lift-off): clear of
+                // everything at `t` (approach, return), nothing is allowed.
+                let free = self.ctx.free(&state, Holding::Swab);
+                let allowed = if free { self.none()? } else { self.sample_contacts()? };
+                let base = (off - height).max(0.0);
+                // Up to the approach's height above the target's plane; where the surface
+                // curves nearer than that (a stroke's end), on until the margin is kept.
+                let mut lifted = None;
+                let mut last_error = None;
+                for extra in LIFT_EXTRA {
+                    let d = base + extra;
+                    if d < 0.05 && free {
+                        break;
+                    }
+                    let to = centre + n * d;
+                    match self.segment(
+                        "lift off the target",
+                        &tip,
+                        &state,
+                        &centres(centre, to),
+                        Holding::Swab,
+                        allowed.clone(),
+                    ) {
+                        Ok(seg) => match seg.states.last() {
+                            Some(end) if self.ctx.free(end, Holding::Swab) => {
+                                lifted = Some((seg, to));
+                                break;
+                            }
+                            _ => last_error = Some(format!("lifted {d:.1} mm, still within the margin")),
+                        },
+                        Err(e) => last_error = Some(e),
+                    }
+                }
+                match (lifted, last_error) {
+                    (Some((seg, to)), _) => {
+                        state = seg.states.last().cloned().unwrap_or(state);
+                        segs.push(seg);
+                        c = to;
+                    }
+                    (None, Some(e)) if !free => return Err(format!("lift off the target: {e}")),
+                    _ => {}
+                }
+            }
+            let home = lm.corridor_point(depth);
+            let home_centre = home - lm.corridor_direction.into_inner() * r;
+            let seg = self.segment(
+                "back to the corridor",
+                &tip,
+                &state,
+                &centres(c, home_centre),
+                Holding::Swab,
+                self.none()?,
+            )?;
+            state = seg.states.last().cloned().unwrap_or(state);
+            segs.push(seg);
+        }
+        let here = self.ctx.here(&tip, &state);
+        let out = lm.corridor_point(-self.standoff());
+        // Not on the corridor (the free motion to the pre-insertion pose, named `insert` too),
+        // or not past the pre-insertion pose: nothing to back out of.
+        let rel = here.point - lm.mouth_centre;
+        let along = rel.dot(&lm.corridor_direction);
+        let off_axis = (rel - lm.corridor_direction.into_inner() * along).norm();
+        let on_axis = off_axis <= ON_AXIS && here.axis.angle(&lm.corridor_direction) <= ON_AXIS_ANGLE;
+        if !sampling && (!on_axis || along <= -self.standoff() + 1e-6) {
+            return Ok(segs);
+        }
+        let seg = self.segment(
+            "out along the corridor",
+            &tip,
+            &state,
+            &line(here.point, out, AxisRule::Fixed(lm.corridor_direction), step),
+            Holding::Swab,
+            self.none()?,
+        )?;
+        segs.push(seg);
+        Ok(segs)
+    }
+
+    /// Up the tube's axis (see the module documentation).
+    fn up_the_tube(&self, start: &State, holding: Holding, phase: &str) -> Result<Vec<Segment>, String> {
+        let scene = self.scene;
+        let tube = &scene.tube;
+        let up = tube.axis.into_inner();
+        let (handle, above) = match holding {
+            Holding::Handle => (self.ctx.break_point(), scene.margin + DEPART),
+            _ => (self.ctx.swab_tip(), scene.margin + ABOVE_RIM),
+        };
+        let here = self.ctx.here(&handle, start);
+        let height = (here.point - tube.rim_centre).dot(&up);
+        if height >= above {
+            return Ok(Vec::new());
+        }
+        let to = here.point + up * (above - height);
+        let allowed = if phase == "tube" {
+            self.none()?
+        } else {
+            self.ctx
+                .allowed(vec![
+                    AllowedContact::new(PartId::SwabShaft, "tube", RIM_CONTACT),
+                    AllowedContact::new(PartId::SwabTip, "tube", RIM_CONTACT),
+                ])
+                .map_err(|e| e.to_string())?
+        };
+        let seg = self.segment(
+            "up the tube's axis",
+            &handle,
+            start,
+            &line(here.point, to, AxisRule::Fixed(here.axis), self.ctx.guide.options.step),
+            holding,
+            allowed,
+        )?;
+        Ok(vec![seg])
+    }
+
+    fn world(&self, holding: Holding) -> CollisionValidity<'_> {
+        CollisionValidity::new(
+            &self.collision.model,
+            self.ctx.attached(holding),
+            &self.collision.touch_nothing,
+            self.scene.stage.is_some(),
+        )
+    }
+
+    fn config(&self, s: &State) -> Config {
+        let mut q = s.angles().to_vec();
+        if self.scene.stage.is_some() {
+            q.push(s.stage());
+        }
+        q
+    }
+
+    /// The free motion to `goal` with its smallest clearance; `None` when already there.
+    fn free_motion(&self, from: &State, goal: &State, holding: Holding) -> Result<Option<(Piece, f64)>, String> {
+        let world = self.world(holding);
+        let (start, goal) = (self.config(from), self.config(goal));
+        if world.space().distance(&start, &goal) < 1e-9 {
+            return Ok(None);
+        }
+        let mut request = MotionRequest::new(StartSpec::Config(start.clone()), GoalSpec::Config(goal.clone()));
+        request.attached = holding != Holding::Nothing;
+        request.seed = self.options.seed;
+        request.iterations = self.options.iterations;
+        request.settings = PipelineSettings {
+            period: self.options.period,
+            tip_speed_cap: self.options.tip_speed_cap,
+            ..PipelineSettings::default()
+        };
+        let key = format!("{}#holding={holding:?}", self.scene.source.display());
+        let plan =
+            plan_between(self.scene, &world, start, vec![goal], &request, None, &key).map_err(|e| e.to_string())?;
+        let piece = Piece {
+            label: "free motion to park".into(),
+            phase: RETREAT_PARK.into(),
+            holding,
+            allowed: self.collision.touch_nothing.clone(),
+            trajectory: plan.trajectory().clone(),
+            length: plan.path_length,
+            peak_cable_speed: plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
+        };
+        Ok(Some((piece, plan.min_clearance)))
+    }
+
+    /// A guided leg's states time-scaled like the sequencer's; `None` when it does not move.
+    fn timed(
+        &self,
+        label: &str,
+        states: &[State],
+        holding: Holding,
+        allowed: AllowedContacts,
+    ) -> Result<Option<Piece>, String> {
+        let world = self.world(holding);
+        let space: &PlanningSpace = world.space();
+        let mut path: Vec<Config> = Vec::with_capacity(states.len());
+        for s in states {
+            let q = self.config(s);
+            if path.last().is_none_or(|p| space.distance(p, &q) > 1e-9) {
+                path.push(q);
+            }
+        }
+        if path.len() < 2 {
+            return Ok(None);
+        }
+        let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+        let robot = &self.scene.robot;
+        let mut limits = TimingLimits::from_robot(robot).map_err(|e| e.to_string())?;
+        if let Some(stage) = &self.scene.stage {
+            limits = limits.with_stage(StageLimits {
+                index: robot.dof(),
+                limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
+                axis: self.scene.world_from_base.rotation * stage.direction.into_inner(),
+            });
+        }
+        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
+        let cap = self.options.tip_speed_cap;
+        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+        let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
+        let tip_from_point = match self.ctx.attached(holding) {
+            Some(s) => tip_from_tool * s.tool_from_swab() * Isometry3::translation(0.0, 0.0, s.length()),
+            None => tip_from_tool,
+        };
+        let limits = limits.with_tip(TipSpeedLimit {
+            tip_from_point,
+            world_from_base: self.scene.world_from_base,
+            zone_cap: &zone_cap,
+        });
+        let defaults = PipelineSettings::default();
+        let settings = TimingSettings {
+            period: self.options.period,
+            max_step: (length / defaults.grid_steps).clamp(defaults.min_grid_step, defaults.max_grid_step),
+            safety: defaults.timing_safety,
+            ..TimingSettings::default()
+        };
+        let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("{label}: time scaling: {e}"))?;
+        Ok(Some(Piece {
+            label: label.into(),
+            phase: RETREAT.into(),
+            holding,
+            allowed,
+            trajectory: timed.trajectory,
+            length,
+            peak_cable_speed: timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
+        }))
+    }
+}

@@ -1,0 +1,186 @@
+//! `swabplan abort`: the retreat from inside `sample` (back to the corridor, out along it, to
+//! park, every motion certified), from inside `tube` (up the tube's axis), and a time outside
+//! the schedule (exit 2). The clinic procedure is planned once through the sequencer.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+use planner::collision::{MotionOptions, SceneCollision};
+use planner::scene::{load_scene, Scene};
+use tasks::abort::{plan_abort, Retreat, RETREAT_PARK};
+use tasks::schedule::{ReadOptions, Schedule};
+use tasks::sequencer::{plan_procedure, SequenceOptions};
+use tasks::steps::{Context, Holding};
+
+struct Planned {
+    scene: Scene,
+    collision: SceneCollision,
+    schedule: PathBuf,
+    /// (start, end) of `sample` and of `tube`.
+    sample: (f64, f64),
+    tube: (f64, f64),
+    duration: f64,
+}
+
+fn planned() -> &'static Planned {
+    static P: OnceLock<Planned> = OnceLock::new();
+    P.get_or_init(|| {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/clinic.yaml");
+        let scene = load_scene(&path).expect("scene");
+        let collision = SceneCollision::new(&scene).expect("collision");
+        let p = plan_procedure(&scene, &collision, &SequenceOptions::default(), &mut |_, _, _| {}).expect("planned");
+        let interval = |kind: &str| {
+            let m = p.steps.iter().find(|m| m.plan.step.kind() == kind).expect("step");
+            p.step_interval(m.plan.index).expect("interval")
+        };
+        let dir = std::env::temp_dir().join(format!("swabplan-cli-abort-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let schedule = dir.join("schedule.csv");
+        p.schedule.write_csv(&schedule).expect("written");
+        let (sample, tube, duration) = (interval("sample"), interval("tube"), p.schedule.duration());
+        Planned { scene, collision, schedule, sample, tube, duration }
+    })
+}
+
+fn swabplan(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swabplan"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn retreat(at: f64) -> Retreat {
+    let p = planned();
+    let file = Schedule::read_csv(&p.schedule, &p.scene.robot, ReadOptions::default()).expect("read");
+    plan_abort(&p.scene, &p.collision, &file.schedule, at, &SequenceOptions::default()).expect("a retreat")
+}
+
+/// Every consecutive pair of every leg's timed samples passes the certified check.
+fn certified(r: &Retreat) {
+    let p = planned();
+    let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
+    let dof = p.scene.robot.dof();
+    for piece in &r.pieces {
+        let held = ctx.attached(piece.holding);
+        let states: Vec<_> = piece
+            .trajectory
+            .configs
+            .iter()
+            .map(|q| p.collision.model.state(&q[..dof], q[dof]).expect("state"))
+            .collect();
+        for (k, w) in states.windows(2).enumerate() {
+            let c = p.collision.model.check_motion(&w[0], &w[1], held, &piece.allowed, &MotionOptions::default());
+            assert!(c.free, "{}: motion {k} not certified: {:?}", piece.label, c.failure);
+        }
+    }
+    // Ends at park.
+    let last = r.trajectory.configs.last().expect("configs");
+    let park = p.collision.start_state(&p.scene).expect("park");
+    assert!(last[..dof].iter().zip(park.angles()).all(|(a, b)| (a - b).abs() < 1e-6), "{last:?}");
+    assert!((last[dof] - park.stage()).abs() < 1e-6);
+    assert_eq!(r.pieces.last().map(|x| x.phase.as_str()), Some(RETREAT_PARK));
+}
+
+#[test]
+fn from_inside_sample_the_swab_backs_out_along_the_corridor_to_park() {
+    let p = planned();
+    let at = 0.5 * (p.sample.0 + p.sample.1);
+    let r = retreat(at);
+    assert_eq!(r.from_step, "sample");
+    assert_eq!(r.holding, Holding::Swab);
+    certified(&r);
+    let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
+    let lm = &p.scene.head.landmarks;
+    let out = r.pieces.iter().find(|x| x.label == "out along the corridor").expect("the corridor leg");
+    let dof = p.scene.robot.dof();
+    let mut along = Vec::new();
+    for q in &out.trajectory.configs {
+        let s = p.collision.model.state(&q[..dof], q[dof]).expect("state");
+        let tip = ctx.here(&ctx.swab_tip(), &s);
+        let rel = tip.point - lm.mouth_centre;
+        let a = rel.dot(&lm.corridor_direction);
+        assert!((rel - lm.corridor_direction.into_inner() * a).norm() < 0.2, "tip off the corridor's axis");
+        assert!(tip.axis.angle(&lm.corridor_direction) < 0.02);
+        along.push(a);
+    }
+    assert!(along.windows(2).all(|w| w[1] <= w[0] + 1e-6), "the tip only moves out");
+    assert!(along.first().is_some_and(|a| *a > 0.0) && along.last().is_some_and(|a| *a < 0.0), "{along:?}");
+
+    // The command line agrees and writes a schedule that ends at park.
+    let dir = p.schedule.parent().expect("dir");
+    let csv = dir.join("retreat-sample.csv");
+    let o = swabplan(&[
+        "abort",
+        "scenes/clinic.yaml",
+        p.schedule.to_str().expect("utf-8"),
+        "--at",
+        &at.to_string(),
+        "--out",
+        csv.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["success"], true);
+    assert_eq!(v["from_step"], "sample");
+    assert!(v["duration_s"].as_f64().is_some_and(|d| d > 0.0));
+    assert!(v["min_clearance"].as_f64().is_some());
+    let file = Schedule::read_csv(&csv, &p.scene.robot, ReadOptions::default()).expect("the retreat's schedule");
+    assert_eq!(file.schedule.rows.last().and_then(|r| r.step.as_deref()), Some(RETREAT_PARK));
+}
+
+#[test]
+fn from_inside_tube_the_swab_leaves_the_tube_upward() {
+    let p = planned();
+    let at = p.tube.1 - 0.3;
+    let r = retreat(at);
+    assert_eq!(r.from_step, "tube");
+    certified(&r);
+    let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
+    let up = p.scene.tube.axis.into_inner();
+    let leg = r.pieces.iter().find(|x| x.label == "up the tube's axis").expect("the tube leg");
+    let dof = p.scene.robot.dof();
+    let heights: Vec<f64> = leg
+        .trajectory
+        .configs
+        .iter()
+        .map(|q| {
+            let s = p.collision.model.state(&q[..dof], q[dof]).expect("state");
+            let tip = ctx.here(&ctx.swab_tip(), &s).point - p.scene.tube.rim_centre;
+            let h = tip.dot(&up);
+            assert!((tip - up * h).norm() < 0.2, "the tip leaves the tube's axis");
+            h
+        })
+        .collect();
+    assert!(heights.windows(2).all(|w| w[1] >= w[0] - 1e-6), "the tip only moves up");
+    assert!(heights.first().is_some_and(|h| *h < 0.0), "starts inside: {heights:?}");
+    assert!(heights.last().is_some_and(|h| *h > p.scene.margin), "ends above the rim: {heights:?}");
+}
+
+#[test]
+fn a_time_outside_the_schedule_is_invalid_input() {
+    let p = planned();
+    let at = (p.duration + 10.0).to_string();
+    let o = swabplan(&["abort", "scenes/clinic.yaml", p.schedule.to_str().expect("utf-8"), "--at", &at]);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("outside the schedule"));
+}
+
+#[test]
+fn the_dry_run_reports_the_retreat_of_every_step_inside_the_mouth() {
+    let o = swabplan(&["dry-run", "scenes/clinic.yaml", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    for s in v["steps"].as_array().expect("steps") {
+        let retreat = &s["retreat"];
+        if ["insert", "sample", "retract"].contains(&s["step"].as_str().expect("step")) {
+            assert_eq!(retreat["samples"], 5, "{s}");
+            assert_eq!(retreat["failures"], 0, "{s}");
+            assert!(retreat["worst_s"].as_f64().is_some_and(|d| d > 0.0), "{s}");
+        } else {
+            assert!(retreat.is_null(), "{s}");
+        }
+    }
+}
