@@ -16,19 +16,19 @@
 //! (cables, stage, the swab-tip cap in the mouth zone). The retreat starts at rest: the robot is
 //! assumed to have stopped at `t`.
 
-use nalgebra::{Isometry3, Point3, Unit};
+use nalgebra::{Point3, Unit};
 use thiserror::Error;
 
 use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision, State};
-use planner::pipeline::{plan_between, GoalSpec, MotionRequest, MouthZone, PipelineSettings, StartSpec};
+use planner::pipeline::{plan_between, GoalSpec, MotionRequest, PipelineSettings, StartSpec};
 use planner::scene::Scene;
-use planner::space::{Config, PlanningSpace};
-use planner::timing::{time_scale, DriveLimit, StageLimits, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory};
+use planner::space::Config;
+use planner::timing::Trajectory;
 use planner::validity::CollisionValidity;
 
 use crate::guided::{line, AxisRule, Waypoint};
 use crate::schedule::Schedule;
-use crate::sequencer::sequence::DEPART;
+use crate::sequencer::sequence::{SegmentTiming, DEPART};
 use crate::sequencer::{Piece, SequenceOptions};
 use crate::steps::sample::LIFT_GAP;
 use crate::steps::tube::ABOVE_RIM;
@@ -481,7 +481,8 @@ impl Planner<'_> {
         Ok(Some((piece, plan.min_clearance)))
     }
 
-    /// A guided leg's states time-scaled like the sequencer's; `None` when it does not move.
+    /// A guided leg's states time-scaled as the sequencer times its segments; `None` when it does
+    /// not move.
     fn timed(
         &self,
         label: &str,
@@ -489,57 +490,9 @@ impl Planner<'_> {
         holding: Holding,
         allowed: AllowedContacts,
     ) -> Result<Option<Piece>, String> {
-        let world = self.world(holding);
-        let space: &PlanningSpace = world.space();
-        let mut path: Vec<Config> = Vec::with_capacity(states.len());
-        for s in states {
-            let q = self.config(s);
-            if path.last().is_none_or(|p| space.distance(p, &q) > 1e-9) {
-                path.push(q);
-            }
-        }
-        if path.len() < 2 {
-            return Ok(None);
-        }
-        let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
-        let robot = &self.scene.robot;
-        let mut limits = TimingLimits::from_robot(robot).map_err(|e| e.to_string())?;
-        if let Some(stage) = &self.scene.stage {
-            limits = limits.with_stage(StageLimits {
-                index: robot.dof(),
-                limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
-                axis: self.scene.world_from_base.rotation * stage.direction.into_inner(),
-            });
-        }
-        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
-        let cap = self.options.tip_speed_cap;
-        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
-        let tip_from_point = match self.ctx.attached(holding) {
-            Some(s) => tip_from_tool * s.tool_from_swab() * Isometry3::translation(0.0, 0.0, s.length()),
-            None => tip_from_tool,
-        };
-        let limits = limits.with_tip(TipSpeedLimit {
-            tip_from_point,
-            world_from_base: self.scene.world_from_base,
-            zone_cap: &zone_cap,
-        });
-        let defaults = PipelineSettings::default();
-        let settings = TimingSettings {
-            period: self.options.period,
-            max_step: (length / defaults.grid_steps).clamp(defaults.min_grid_step, defaults.max_grid_step),
-            safety: defaults.timing_safety,
-            ..TimingSettings::default()
-        };
-        let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("{label}: time scaling: {e}"))?;
-        Ok(Some(Piece {
-            label: label.into(),
-            phase: RETREAT.into(),
-            holding,
-            allowed,
-            trajectory: timed.trajectory,
-            length,
-            peak_cable_speed: timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
-        }))
+        let timing =
+            SegmentTiming { ctx: self.ctx, scene: self.scene, collision: self.collision, options: self.options };
+        let piece = timing.timed(label, states, holding, allowed).map_err(|e| format!("{label}: {e}"))?;
+        Ok(piece.map(|p| Piece { phase: RETREAT.into(), ..p }))
     }
 }

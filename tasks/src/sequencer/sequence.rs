@@ -339,30 +339,6 @@ impl Sequencer<'_> {
         Ok((Some(piece), plan.goal_index))
     }
 
-    /// The time scaling's limits for `holding` (the capped point: the held part's far end, or
-    /// the tool's origin).
-    fn limits<'z>(
-        &'z self,
-        holding: Holding,
-        zone_cap: planner::timing::ZoneCap<'z>,
-    ) -> Result<TimingLimits<'z>, String> {
-        let robot = &self.scene.robot;
-        let mut limits = TimingLimits::from_robot(robot).map_err(|e| e.to_string())?;
-        if let Some(stage) = &self.scene.stage {
-            limits = limits.with_stage(StageLimits {
-                index: robot.dof(),
-                limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
-                axis: self.scene.world_from_base.rotation * stage.direction.into_inner(),
-            });
-        }
-        let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
-        let tip_from_point = match self.ctx.attached(holding) {
-            Some(s) => tip_from_tool * s.tool_from_swab() * Isometry3::translation(0.0, 0.0, s.length()),
-            None => tip_from_tool,
-        };
-        Ok(limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: self.scene.world_from_base, zone_cap }))
-    }
-
     /// A guided segment's states, time-scaled; `None` when it does not move.
     fn timed(
         &self,
@@ -371,42 +347,9 @@ impl Sequencer<'_> {
         holding: Holding,
         allowed: AllowedContacts,
     ) -> Result<Option<Piece>, String> {
-        let world = self.world(holding);
-        let space: &PlanningSpace = world.space();
-        let mut path: Vec<Config> = Vec::with_capacity(states.len());
-        for s in states {
-            let q = self.config(s);
-            // The time scaling needs distinct consecutive configurations.
-            if path.last().is_none_or(|p| space.distance(p, &q) > 1e-9) {
-                path.push(q);
-            }
-        }
-        if path.len() < 2 {
-            return Ok(None);
-        }
-        let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
-        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
-        let cap = self.options.tip_speed_cap;
-        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let limits = self.limits(holding, &zone_cap)?;
-        let defaults = PipelineSettings::default();
-        let settings = TimingSettings {
-            period: self.options.period,
-            max_step: (length / defaults.grid_steps).clamp(defaults.min_grid_step, defaults.max_grid_step),
-            safety: defaults.timing_safety,
-            ..TimingSettings::default()
-        };
-        let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("time scaling: {e}"))?;
-        let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
-        Ok(Some(Piece {
-            label: label.into(),
-            phase: String::new(),
-            holding,
-            allowed,
-            trajectory: timed.trajectory,
-            length,
-            peak_cable_speed: peak,
-        }))
+        let timing =
+            SegmentTiming { ctx: self.ctx, scene: self.scene, collision: self.collision, options: self.options };
+        timing.timed(label, states, holding, allowed)
     }
 
     /// The handle part lifted off the rim along the tube's axis.
@@ -449,5 +392,104 @@ impl Sequencer<'_> {
             length: 0.0,
             peak_cable_speed: None,
         })
+    }
+}
+
+/// The time scaling of a guided segment's states, shared by the sequencer and the abort planner
+/// so that both time a segment the same way.
+pub(crate) struct SegmentTiming<'a> {
+    pub ctx: &'a Context<'a>,
+    pub scene: &'a Scene,
+    pub collision: &'a SceneCollision,
+    pub options: &'a SequenceOptions,
+}
+
+impl SegmentTiming<'_> {
+    fn world(&self, holding: Holding) -> CollisionValidity<'_> {
+        CollisionValidity::new(
+            &self.collision.model,
+            self.ctx.attached(holding),
+            &self.collision.touch_nothing,
+            self.scene.stage.is_some(),
+        )
+    }
+
+    fn config(&self, s: &State) -> Config {
+        let mut q = s.angles().to_vec();
+        if self.scene.stage.is_some() {
+            q.push(s.stage());
+        }
+        q
+    }
+
+    /// The time scaling's limits for `holding` (the capped point: the held part's far end, or
+    /// the tool's origin).
+    fn limits<'z>(
+        &'z self,
+        holding: Holding,
+        zone_cap: planner::timing::ZoneCap<'z>,
+    ) -> Result<TimingLimits<'z>, String> {
+        let robot = &self.scene.robot;
+        let mut limits = TimingLimits::from_robot(robot).map_err(|e| e.to_string())?;
+        if let Some(stage) = &self.scene.stage {
+            limits = limits.with_stage(StageLimits {
+                index: robot.dof(),
+                limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
+                axis: self.scene.world_from_base.rotation * stage.direction.into_inner(),
+            });
+        }
+        let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
+        let tip_from_point = match self.ctx.attached(holding) {
+            Some(s) => tip_from_tool * s.tool_from_swab() * Isometry3::translation(0.0, 0.0, s.length()),
+            None => tip_from_tool,
+        };
+        Ok(limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: self.scene.world_from_base, zone_cap }))
+    }
+
+    /// A guided segment's states, time-scaled (stage, cable and mouth-zone tip limits); `None`
+    /// when they do not move.
+    pub(crate) fn timed(
+        &self,
+        label: &str,
+        states: &[State],
+        holding: Holding,
+        allowed: AllowedContacts,
+    ) -> Result<Option<Piece>, String> {
+        let world = self.world(holding);
+        let space: &PlanningSpace = world.space();
+        let mut path: Vec<Config> = Vec::with_capacity(states.len());
+        for s in states {
+            let q = self.config(s);
+            // The time scaling needs distinct consecutive configurations.
+            if path.last().is_none_or(|p| space.distance(p, &q) > 1e-9) {
+                path.push(q);
+            }
+        }
+        if path.len() < 2 {
+            return Ok(None);
+        }
+        let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
+        let cap = self.options.tip_speed_cap;
+        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+        let limits = self.limits(holding, &zone_cap)?;
+        let defaults = PipelineSettings::default();
+        let settings = TimingSettings {
+            period: self.options.period,
+            max_step: (length / defaults.grid_steps).clamp(defaults.min_grid_step, defaults.max_grid_step),
+            safety: defaults.timing_safety,
+            ..TimingSettings::default()
+        };
+        let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("time scaling: {e}"))?;
+        let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
+        Ok(Some(Piece {
+            label: label.into(),
+            phase: String::new(),
+            holding,
+            allowed,
+            trajectory: timed.trajectory,
+            length,
+            peak_cable_speed: peak,
+        }))
     }
 }
