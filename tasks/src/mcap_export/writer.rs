@@ -12,7 +12,7 @@
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use mcap::records::MessageHeader;
 use nalgebra::Isometry3;
@@ -325,18 +325,7 @@ fn write_atomic(
     write: impl FnOnce(&mut BufWriter<File>) -> Result<McapSummary, McapError>,
 ) -> Result<McapSummary, McapError> {
     let io = |source| McapError::Io { path: path.to_path_buf(), source };
-    let name = path
-        .file_name()
-        .ok_or_else(|| io(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file")))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    // Same directory, so the rename stays on one file system; the pid keeps two writers apart.
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = dir.join(tmp_name);
+    let tmp = crate::atomic_file::temp_sibling(path).map_err(io)?;
     let file = File::create(&tmp).map_err(io)?;
     let result = (|| {
         let mut out = BufWriter::new(file);

@@ -2,25 +2,14 @@
 //! rename over the target (atomic on one file system), so a reader never sees partial output.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::ScheduleError;
 
 /// Writes `contents` to `path` via a temporary sibling and a rename.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), ScheduleError> {
     let io = |source| ScheduleError::Io { path: path.to_path_buf(), source };
-    let name = path
-        .file_name()
-        .ok_or_else(|| io(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file")))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    // Same directory, so the rename never crosses file systems; the pid keeps two writers apart.
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = dir.join(tmp_name);
+    let tmp = crate::atomic_file::temp_sibling(path).map_err(io)?;
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(contents)?;
