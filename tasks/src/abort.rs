@@ -434,20 +434,15 @@ impl Planner<'_> {
     }
 
     fn world(&self, holding: Holding) -> CollisionValidity<'_> {
-        CollisionValidity::new(
-            &self.collision.model,
-            self.ctx.attached(holding),
-            &self.collision.touch_nothing,
-            self.scene.stage.is_some(),
-        )
+        self.timing().world(holding)
     }
 
     fn config(&self, s: &State) -> Config {
-        let mut q = s.angles().to_vec();
-        if self.scene.stage.is_some() {
-            q.push(s.stage());
-        }
-        q
+        self.timing().config(s)
+    }
+
+    fn timing(&self) -> SegmentTiming<'_> {
+        SegmentTiming { ctx: self.ctx, scene: self.scene, collision: self.collision, options: self.options }
     }
 
     /// The free motion to `goal` with its smallest clearance; `None` when already there.

@@ -181,20 +181,15 @@ impl Sequencer<'_> {
     }
 
     fn world(&self, holding: Holding) -> CollisionValidity<'_> {
-        CollisionValidity::new(
-            &self.collision.model,
-            self.ctx.attached(holding),
-            &self.collision.touch_nothing,
-            self.scene.stage.is_some(),
-        )
+        self.timing().world(holding)
     }
 
     fn config(&self, s: &State) -> Config {
-        let mut q = s.angles().to_vec();
-        if self.scene.stage.is_some() {
-            q.push(s.stage());
-        }
-        q
+        self.timing().config(s)
+    }
+
+    fn timing(&self) -> SegmentTiming<'_> {
+        SegmentTiming { ctx: self.ctx, scene: self.scene, collision: self.collision, options: self.options }
     }
 
     fn step(&self, progress: &mut Progress, index: usize, step: &Step) -> Result<StepMotion, SequenceError> {
@@ -404,8 +399,9 @@ pub(crate) struct SegmentTiming<'a> {
     pub options: &'a SequenceOptions,
 }
 
-impl SegmentTiming<'_> {
-    fn world(&self, holding: Holding) -> CollisionValidity<'_> {
+impl<'a> SegmentTiming<'a> {
+    /// The planners' view of the collision model with what `holding` attaches.
+    pub(crate) fn world(&self, holding: Holding) -> CollisionValidity<'a> {
         CollisionValidity::new(
             &self.collision.model,
             self.ctx.attached(holding),
@@ -414,7 +410,8 @@ impl SegmentTiming<'_> {
         )
     }
 
-    fn config(&self, s: &State) -> Config {
+    /// The planning configuration of a state: its angles, then the stage when there is one.
+    pub(crate) fn config(&self, s: &State) -> Config {
         let mut q = s.angles().to_vec();
         if self.scene.stage.is_some() {
             q.push(s.stage());
