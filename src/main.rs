@@ -48,6 +48,10 @@ enum Command {
     DryRun(commands::dry_run::Args),
     /// Plan a certified retreat to park from a procedure's schedule at a given time.
     Abort(commands::abort::Args),
+    /// Run the procedure over sampled patients (anatomy and head pose) for several margins.
+    Sweep(commands::sweep::Args),
+    /// Run a directory of regression scenes and compare each with its stated expectation.
+    Suite(commands::suite::Args),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +73,8 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(&args),
         Command::DryRun(args) => commands::dry_run::run(&args),
         Command::Abort(args) => commands::abort::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Suite(args) => commands::suite::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

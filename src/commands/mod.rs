@@ -12,6 +12,8 @@ pub mod plan;
 pub mod run;
 pub mod scene;
 pub mod schema;
+pub mod suite;
+pub mod sweep;
 pub mod validate;
 pub mod workspace;
 

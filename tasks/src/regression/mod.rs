@@ -1,0 +1,1 @@
+//! Regression scenes with expectations (stub: being built).

@@ -1,0 +1,1 @@
+//! Patient-variation sweeps (stub: being built).
