@@ -184,3 +184,36 @@ fn the_dry_run_reports_the_retreat_of_every_step_inside_the_mouth() {
         }
     }
 }
+
+/// Start and end time of the schedule's rows named `step`.
+fn rows_named(step: &str) -> (f64, f64) {
+    let p = planned();
+    let file = Schedule::read_csv(&p.schedule, &p.scene.robot, ReadOptions::default()).expect("read");
+    let times: Vec<f64> = file.schedule.rows.iter().filter(|r| r.step.as_deref() == Some(step)).map(|r| r.t).collect();
+    (*times.first().expect("rows"), *times.last().expect("rows"))
+}
+
+#[test]
+fn from_the_holder_the_tool_backs_off_along_the_holes_axis() {
+    // Pins the gap of session 1: during the lift (the swab's tip still in the holder's hole)
+    // no retreat was found, because the free motion cannot start inside the hole.
+    for (step, holding) in [("grasp", Holding::Nothing), ("grasp_lift", Holding::Swab)] {
+        let (t0, t1) = rows_named(step);
+        for at in [t0 + 0.25 * (t1 - t0), t0 + 0.5 * (t1 - t0), t1 - 0.02] {
+            let r = retreat(at);
+            assert_eq!(r.from_step, step);
+            assert_eq!(r.holding, holding);
+            certified(&r);
+        }
+    }
+}
+
+#[test]
+fn from_every_second_of_the_clinic_procedure_a_certified_retreat_reaches_park() {
+    let p = planned();
+    let mut at = 0.5;
+    while at < p.duration {
+        certified(&retreat(at));
+        at += 1.0;
+    }
+}

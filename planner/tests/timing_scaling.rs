@@ -255,3 +255,19 @@ fn resampling_interpolates_linearly_and_ends_at_the_goal() {
     assert!(Trajectory::new(vec![0.0, 0.0], vec![vec![0.0], vec![1.0]]).is_err());
     assert!(traj.resample(0.0).is_err());
 }
+
+#[test]
+fn a_path_shorter_than_one_grid_step_is_timed_not_stalled() {
+    // Pins the abort from the end of the grasp's lift: the lift's last hundredth of a
+    // millimetre was a two-node grid, both nodes at rest, and the time scaling reported
+    // "the path speed is zero at grid node 0".
+    let robot = robot();
+    let space = space(&robot, false);
+    let limits = TimingLimits::from_robot(&robot).expect("limits");
+    let path = vec![vec![0.1, 0.0, 0.0, 0.0], vec![0.1 + 1e-5, 0.0, 0.0, 0.0]];
+    assert!(space.distance(&path[0], &path[1]) < TimingSettings::default().max_step);
+    let out = time_scale(&space, &path, &limits, &TimingSettings::default()).expect("timed");
+    assert!(out.trajectory.duration() > 0.0);
+    assert_eq!(out.trajectory.configs.last(), path.last());
+    check_cables(&robot, &out.trajectory, 0.01, |q| q.to_vec());
+}

@@ -9,6 +9,9 @@
 //!   along the corridor to the pre-insertion pose, touching nothing;
 //! - in the tube (`tube`, `break`, `break_handle`): straight up the tube's axis until the swab
 //!   tip (the break point, for the handle part) is clear of the rim, with the step's contacts;
+//! - at the swab holder (`grasp`, `grasp_lift`): along the hole's axis, back up to the grasp's
+//!   approach height empty-handed, or on with the lift until the swab's tip end is clear of the
+//!   holder (its tip may rest on the hole's floor, as in the lift);
 //! - then a free motion to the park (start) configuration through `planner::pipeline`.
 //!
 //! Every guided leg is certified pair by pair ([`Context::segment`]); the free motion by the
@@ -154,6 +157,7 @@ pub fn plan_abort(
     let segments = match step.as_str() {
         "insert" | "sample" | "retract" => planner.out_of_mouth(&start, step == "sample").map_err(no)?,
         "tube" | "break" | "break_handle" => planner.up_the_tube(&start, holding, &step).map_err(no)?,
+        "grasp" | "grasp_lift" => planner.off_the_holder(&start, holding).map_err(no)?,
         _ => Vec::new(),
     };
     let mut pieces = Vec::new();
@@ -395,6 +399,42 @@ impl Planner<'_> {
         )?;
         segs.push(seg);
         Ok(segs)
+    }
+
+    /// Away from the swab holder along its hole's axis (see the module documentation): back up
+    /// to the grasp's approach height empty-handed, or on with the lift until the swab's tip
+    /// end is clear of the holder, the tip allowed to rest on the hole's floor as in the lift.
+    fn off_the_holder(&self, start: &State, holding: Holding) -> Result<Vec<Segment>, String> {
+        let scene = self.scene;
+        let world_from_tool = scene.holder.world_from_swab * scene.swab.tool_from_swab.inverse();
+        let down = Unit::new_normalize(world_from_tool.rotation * nalgebra::Vector3::z());
+        let grip = Point3::from(world_from_tool.translation.vector);
+        let tool = self.ctx.tool();
+        let here = self.ctx.here(&tool, start);
+        // How far the tool is above the grip, along the hole's axis.
+        let raised = (grip - here.point).dot(&down);
+        let (want, allowed) = match holding {
+            Holding::Nothing => (crate::steps::grasp::APPROACH, self.none()?),
+            _ => (
+                scene.holder.hole_depth + scene.margin + crate::steps::grasp::LIFT_CLEARANCE,
+                self.ctx
+                    .allowed(vec![AllowedContact::new(PartId::SwabTip, "holder", crate::steps::HOLDER_REST)])
+                    .map_err(|e| e.to_string())?,
+            ),
+        };
+        if raised >= want {
+            return Ok(Vec::new());
+        }
+        let to = here.point - down.into_inner() * (want - raised);
+        let seg = self.segment(
+            "up the holder's axis",
+            &tool,
+            start,
+            &line(here.point, to, AxisRule::Fixed(here.axis), self.ctx.guide.options.step),
+            holding,
+            allowed,
+        )?;
+        Ok(vec![seg])
     }
 
     /// Up the tube's axis (see the module documentation).

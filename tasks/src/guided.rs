@@ -209,6 +209,10 @@ struct Where {
 /// Axis residual weight (mm/rad): a radian of axis weighs about as much as the reach it moves.
 const AXIS_WEIGHT: f64 = 150.0;
 
+/// [`Guide::find_pose`] skips stage positions closer to a miss than this fraction of the
+/// miss distance.
+const SKIP_FRACTION: f64 = 0.5;
+
 /// Guided paths in one scene's collision model.
 #[derive(Debug, Clone)]
 pub struct Guide<'a> {
@@ -341,6 +345,23 @@ impl<'a> Guide<'a> {
         f.position_error <= self.options.position_tolerance && f.axis_error <= self.options.axis_tolerance
     }
 
+    /// The warm start of [`Guide::find_pose`] alone: [`Guide::refine`] from `seed`, if it fits
+    /// and `accept`s; no search (microseconds, where a search takes milliseconds).
+    pub fn pose_near(
+        &self,
+        h: &Handle,
+        wp: &Waypoint,
+        seed: &State,
+        accept: &dyn Fn(&State) -> bool,
+    ) -> Result<Option<State>, GuidedError> {
+        let direct = self.refine(h, wp, seed.angles(), seed.stage());
+        if !self.fits(&direct) {
+            return Ok(None);
+        }
+        let st = self.model.state(&direct.angles, direct.stage)?;
+        Ok(accept(&st).then_some(st))
+    }
+
     /// A configuration that puts the controlled point on `wp`, found globally: IK
     /// (`solve_from`, tool position + axis cone, seeded with `seed`) at stage positions over
     /// the travel, nearest to `seed`'s stage first, each polished by [`Guide::refine`]. Among the
@@ -359,12 +380,8 @@ impl<'a> Guide<'a> {
             why,
         };
         // The warm start first: a guided continuation needs no search.
-        let direct = self.refine(h, wp, seed.angles(), seed.stage());
-        if self.fits(&direct) {
-            let st = self.model.state(&direct.angles, direct.stage)?;
-            if accept(&st) {
-                return Ok(st);
-            }
+        if let Some(st) = self.pose_near(h, wp, seed, accept)? {
+            return Ok(st);
         }
         let (lo, hi) = self.model.config().stage.range();
         let mut stages = vec![seed.stage()];
@@ -378,7 +395,17 @@ impl<'a> Guide<'a> {
         let mut best: Option<(f64, State)> = None;
         let (mut closest, mut rejected) = (f64::INFINITY, 0usize);
         let tool_point = wp.point - wp.axis.into_inner() * h.offset();
+        // Stage positions whose IK missed the target by `distance`: the stage translates the
+        // base along a unit direction, so the reachable set at stage s' is the one at s moved
+        // by |s' − s|, and its distance to the target is at least distance − |s' − s|. A
+        // position within half that of a miss is skipped (half: the multi-start distance is
+        // an estimate, not a proven minimum). Only a search shortcut: what is returned is
+        // still checked by `accept` and certified by the caller.
+        let mut misses: Vec<(f64, f64)> = Vec::new();
         for &s in &stages {
+            if misses.iter().any(|&(s0, d0)| (s - s0).abs() < SKIP_FRACTION * d0) {
+                continue;
+            }
             let base_from_world = self.model.world_from_base_at(s).inverse();
             let target = IkTarget::position((base_from_world * tool_point).coords, IkFrame::Tool)
                 .with_axis(base_from_world.rotation * wp.axis.into_inner(), 2.0 * self.options.axis_tolerance);
@@ -386,6 +413,7 @@ impl<'a> Guide<'a> {
                 Ok(sol) => sol.angles,
                 Err(kinematics::KinematicsError::Unreachable { distance, best_angles, .. }) => {
                     closest = closest.min(distance);
+                    misses.push((s, distance));
                     best_angles
                 }
                 Err(e) => return Err(GuidedError::Collision(CollisionError::Kinematics(e))),

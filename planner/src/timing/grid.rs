@@ -120,5 +120,11 @@ pub(crate) fn build_grid(
         grid.s.push(s0);
         grid.q.push(b.clone());
     }
+    // Two nodes, both at rest, allow no motion: a path shorter than one grid step (the last
+    // millimetre of a lift, say) gets its midpoint as a node.
+    if grid.s.len() == 2 {
+        grid.s.insert(1, 0.5 * s0);
+        grid.q.insert(1, space.interpolate(vertices[0], vertices[1], 0.5));
+    }
     grid
 }

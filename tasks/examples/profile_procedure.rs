@@ -1,0 +1,36 @@
+//! Runs the clinic procedure repeatedly, for profilers (`perf record`), with per-step timings.
+
+use std::path::Path;
+use std::time::Instant;
+
+use planner::collision::SceneCollision;
+use tasks::sequencer::{plan_procedure, SequenceOptions};
+
+fn main() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/clinic.yaml");
+    let scene = planner::scene::load_scene(&path).expect("clinic.yaml");
+    let collision = SceneCollision::new(&scene).expect("collision model");
+    let options = SequenceOptions::default();
+    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(10);
+    let mut last = Instant::now();
+    let mut times = Vec::new();
+    for _ in 0..n {
+        let mut steps = Vec::new();
+        let t0 = Instant::now();
+        let r = plan_procedure(&scene, &collision, &options, &mut |i, _, k| {
+            let now = Instant::now();
+            steps.push((i, k.to_string(), now - last));
+            last = now;
+        });
+        times.push(t0.elapsed());
+        assert!(r.is_ok());
+        if times.len() == 1 {
+            for (i, k, d) in &steps {
+                eprintln!("before step {i} {k}: {d:?}");
+            }
+        }
+        last = Instant::now();
+    }
+    times.sort();
+    eprintln!("median {:?}", times[times.len() / 2]);
+}
