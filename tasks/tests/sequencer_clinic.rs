@@ -40,8 +40,8 @@ fn clinic_procedure_passes_the_independent_validator() {
     let allowed = |name: &str| -> AllowedContacts {
         phases.get(name).map_or_else(|| p.collision.touch_nothing.clone(), |(_, a)| a.clone())
     };
-    // The validator knows only the whole swab: the handle part's motions are checked without it.
-    let attached = |name: &str| phases.get(name).is_some_and(|(h, _)| *h == Holding::Swab);
+    // What the tool holds per step name: the whole swab, the handle part after the break.
+    let attached = |name: &str| phases.get(name).map_or(Holding::Nothing, |(h, _)| *h);
     let options =
         ValidateOptions { attached_by_step: Some(&attached), allowed_by_step: Some(&allowed), ..Default::default() };
     let report = validate_with(&p.scene, &p.collision, &p.procedure.schedule, &options).expect("validates");

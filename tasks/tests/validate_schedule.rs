@@ -238,7 +238,7 @@ fn per_step_hooks_choose_the_allowed_contacts_and_the_swab() {
     let attached_asked = Cell::new(0);
     let attached = |_: &str| {
         attached_asked.set(attached_asked.get() + 1);
-        false
+        tasks::steps::Holding::Nothing
     };
     let options = ValidateOptions {
         allowed_by_step: Some(&allowed),
@@ -275,4 +275,47 @@ fn stage_travel_and_speed_are_checked() {
     s.has_stage = false;
     s.rows.iter_mut().for_each(|r| r.stage = None);
     assert!(validate_with(&scene, &collision, &s, &ValidateOptions::default()).is_err());
+}
+
+/// A 2 mm ball on the straight robot's held swab, `from_tool` mm along it from the tool (the
+/// swab's frame: z from the handle end at the tool, 0, to the tip end, `length`).
+fn ball_on_the_swab(name: &str, from_tool: impl Fn(&planner::scene::SwabGeometry) -> f64) -> Scene {
+    let free = scene(&format!("{name}-free"), "");
+    let tool = kinematics::forward::base_from_tool(&free.robot, &[0.0; 4]).expect("the robot has a tool");
+    let at =
+        free.world_from_base * tool * free.swab.tool_from_swab * nalgebra::Point3::new(0.0, 0.0, from_tool(&free.swab));
+    let ball = format!(
+        "  - {{ name: ball, pose: {{ position: [{}, {}, {}] }}, shape: {{ sphere: {{ radius: 2 }} }} }}\n",
+        at.x, at.y, at.z
+    );
+    scene(name, &ball)
+}
+
+#[test]
+fn the_handle_part_after_the_break_is_checked_as_itself() {
+    // Pins session 1's gap: the validator knew only the whole swab, so rows where just the
+    // handle part is held (after the break) were checked with nothing in the tool.
+    let still = |step: &str| {
+        let mut s = schedule(vec![row(0.0, [0.0; 4]), row(1.0, [0.0; 4])]);
+        s.has_step = true;
+        for r in &mut s.rows {
+            r.step = Some(step.into());
+        }
+        s
+    };
+    let valid = |scene: &Scene, holding: tasks::steps::Holding| {
+        let hook = move |_: &str| holding;
+        let options = ValidateOptions { attached_by_step: Some(&hook), ..ValidateOptions::default() };
+        validate(scene, &still("after"), &options).unwrap().valid
+    };
+    use tasks::steps::Holding::{Handle, Nothing, Swab};
+    // Halfway along the handle (tool to break point): the handle part and the whole swab hit it.
+    let on_handle = ball_on_the_swab("ball-handle", |s| 0.5 * (s.length - s.break_point));
+    assert!(valid(&on_handle, Nothing));
+    assert!(!valid(&on_handle, Handle));
+    assert!(!valid(&on_handle, Swab));
+    // Halfway along the tip part (break point to tip): only the whole swab reaches it.
+    let on_tip_part = ball_on_the_swab("ball-tip-part", |s| s.length - 0.5 * s.break_point);
+    assert!(valid(&on_tip_part, Handle));
+    assert!(!valid(&on_tip_part, Swab));
 }

@@ -12,6 +12,9 @@ pub struct SceneCollision {
     pub model: CollisionModel,
     /// The swab as it hangs from the tool once grasped.
     pub swab: Swab,
+    /// What the tool holds after the break: the handle above the break point, a plain shaft
+    /// (its "tip" a stub of one shaft diameter, as thin as the shaft).
+    pub handle_part: Swab,
     /// The scene's margin for every pair: the rule for every motion that touches nothing.
     pub touch_nothing: AllowedContacts,
 }
@@ -26,8 +29,11 @@ impl SceneCollision {
         let model = CollisionModel::new(scene.robot.clone(), config, World::new(&scene.solids)?)?;
         let s = &scene.swab;
         let swab = Swab::new(s.tool_from_swab, s.length, s.shaft_radius, s.tip_radius, s.tip_length)?;
+        let handle = s.length - s.break_point;
+        let stub = (2.0 * s.shaft_radius).min(handle);
+        let handle_part = Swab::new(s.tool_from_swab, handle, s.shaft_radius, s.shaft_radius, stub)?;
         let touch_nothing = model.allowed_contacts(scene.margin, Vec::new())?;
-        Ok(Self { model, swab, touch_nothing })
+        Ok(Self { model, swab, handle_part, touch_nothing })
     }
 
     /// The scene's start (park) state.

@@ -139,10 +139,7 @@ pub struct Context<'a> {
 
 impl<'a> Context<'a> {
     pub fn new(scene: &'a Scene, collision: &'a SceneCollision, options: GuideOptions) -> Result<Self, StepFailure> {
-        let s = &scene.swab;
-        let length = s.length - s.break_point;
-        let stub = (2.0 * s.shaft_radius).min(length);
-        let handle_part = Swab::new(s.tool_from_swab, length, s.shaft_radius, s.shaft_radius, stub)?;
+        let handle_part = collision.handle_part.clone();
         let guide = Guide::new(&collision.model, options).map_err(StepFailure::guided("the robot"))?;
         Ok(Self { scene, collision, guide, handle_part })
     }

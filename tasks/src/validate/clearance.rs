@@ -6,11 +6,12 @@
 //! at it); rows without a step name touch nothing. Consecutive failing motions of the same kind
 //! and pair are merged into one violation spanning them.
 
-use planner::collision::{pair_names, AllowedContacts, FailureReason, MotionFailure, SceneCollision, State};
+use planner::collision::{pair_names, AllowedContacts, FailureReason, MotionFailure, SceneCollision, State, Swab};
 
 use super::report::{MinClearance, Violation, ViolationKind};
 use super::{ValidateError, ValidateOptions};
 use crate::schedule::Schedule;
+use crate::steps::Holding;
 
 /// What the clearance pass found besides violations.
 pub(crate) struct ClearanceStats {
@@ -23,7 +24,16 @@ pub(crate) struct ClearanceStats {
 struct StepRules {
     step: Option<String>,
     allowed: AllowedContacts,
-    attached: bool,
+    holding: Holding,
+}
+
+/// The body the collision model attaches to the tool for `holding`.
+fn held(collision: &SceneCollision, holding: Holding) -> Option<&Swab> {
+    match holding {
+        Holding::Nothing => None,
+        Holding::Swab => Some(&collision.swab),
+        Holding::Handle => Some(&collision.handle_part),
+    }
 }
 
 pub(crate) fn check_clearance(
@@ -67,7 +77,7 @@ pub(crate) fn check_clearance(
             rules = Some(step_rules(collision, step, options)?);
         }
         let Some(r) = rules.as_ref() else { continue };
-        let check = model.check_motion(from, to, collision.held(r.attached), &r.allowed, &options.motion);
+        let check = model.check_motion(from, to, held(collision, r.holding), &r.allowed, &options.motion);
         stats.motions += 1;
         stats.checks += check.checks;
         let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
@@ -102,7 +112,7 @@ pub(crate) fn check_clearance(
         if let Some(k) = k {
             let step = schedule.rows[k + 1].step.as_deref().filter(|_| schedule.has_step);
             let r = step_rules(collision, step, options)?;
-            let held = collision.held(r.attached);
+            let held = held(collision, r.holding);
             let ends = [&states[k], &states[k + 1]];
             let nearest = ends
                 .into_iter()
@@ -141,11 +151,12 @@ fn step_rules(
         }
         _ => collision.touch_nothing.clone(),
     };
-    let attached = match (step, options.attached_by_step) {
+    let holding = match (step, options.attached_by_step) {
         (Some(s), Some(hook)) => hook(s),
-        _ => options.attached,
+        _ if options.attached => Holding::Swab,
+        _ => Holding::Nothing,
     };
-    Ok(StepRules { step: step.map(str::to_string), allowed, attached })
+    Ok(StepRules { step: step.map(str::to_string), allowed, holding })
 }
 
 /// The violation of a failed motion between rows at `t0` and `t1`, timed at the failing state.

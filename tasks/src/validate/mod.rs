@@ -11,8 +11,9 @@
 //! - speed and acceleration of every cable with drive limits, and of the stage, by finite
 //!   differences, at rest before the start and after the end ([`rates`]);
 //! - certified clearance of the motion between consecutive rows ([`clearance`]), with the
-//!   scene's margin and no contact allowed, or the step's table from a hook; the swab attached
-//!   by a flag or a per-step hook.
+//!   scene's margin and no contact allowed, or the step's table from a hook; what the tool
+//!   holds (the whole swab, the handle part after the break, nothing) by a flag or a per-step
+//!   hook.
 //!
 //! Where to look: [`report`] for the output, [`rows`], [`rates`], [`clearance`] for the checks.
 
@@ -28,6 +29,7 @@ use thiserror::Error;
 pub use report::{MinClearance, Peak, Summary, ValidationReport, Violation, ViolationKind};
 
 use crate::schedule::{MotorSteps, Schedule, ScheduleError};
+use crate::steps::Holding;
 
 /// Default tolerance of a listed cable length against the cable map (mm).
 pub const DEFAULT_CABLE_LENGTH_TOLERANCE: f64 = 1e-6;
@@ -48,10 +50,12 @@ impl Default for Tolerances {
 /// How to validate.
 #[derive(Clone, Copy, Default)]
 pub struct ValidateOptions<'a> {
-    /// Whether the swab hangs from the tool (for rows without a step name, or without the hook).
+    /// Whether the whole swab hangs from the tool (for rows without a step name, or without
+    /// the hook).
     pub attached: bool,
-    /// Per step name: whether the swab is attached during that step.
-    pub attached_by_step: Option<&'a dyn Fn(&str) -> bool>,
+    /// Per step name: what the tool holds during that step (the whole swab, the handle part
+    /// left after the break, or nothing).
+    pub attached_by_step: Option<&'a dyn Fn(&str) -> Holding>,
     /// Per step name: the contacts allowed during that step (resolved against the scene's
     /// collision world). Without it, or for rows without a step, nothing may be touched.
     pub allowed_by_step: Option<&'a dyn Fn(&str) -> AllowedContacts>,
