@@ -88,7 +88,7 @@ fn a_tube_out_of_reach_fails_at_the_tube_step_with_status_3_and_no_files() {
 
 #[test]
 fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
-    let variants: [(&str, Option<(&str, &str)>); 7] = [
+    let variants: [(&str, Option<(&str, &str)>); 9] = [
         ("depth_78", None),
         ("depth_100", None),
         ("mouth_36", None),
@@ -96,6 +96,9 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
         ("pitch_up_15", None),
         // Chin down: the scene's base is aimed along this head's corridor, the tube turned with it.
         ("pitch_down_15", None),
+        // Face turned 20° to either side, the layout unchanged.
+        ("yaw_left_20", None),
+        ("yaw_right_20", None),
         // No stage: the base parked for the mouth leaves the holder out of reach of bending alone.
         ("no_stage", Some(("grasp", "out of reach without a stage"))),
     ];

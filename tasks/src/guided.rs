@@ -213,6 +213,9 @@ const AXIS_WEIGHT: f64 = 150.0;
 /// miss distance.
 const SKIP_FRACTION: f64 = 0.5;
 
+/// [`Guide::find_poses`] counts two fits as one within this in every angle (rad).
+pub const SAME_POSE: f64 = 0.05;
+
 /// Guided paths in one scene's collision model.
 #[derive(Debug, Clone)]
 pub struct Guide<'a> {
@@ -362,10 +365,8 @@ impl<'a> Guide<'a> {
         Ok(accept(&st).then_some(st))
     }
 
-    /// A configuration that puts the controlled point on `wp`, found globally: IK
-    /// (`solve_from`, tool position + axis cone, seeded with `seed`) at stage positions over
-    /// the travel, nearest to `seed`'s stage first, each polished by [`Guide::refine`]. Among the
-    /// fits that `accept` (say, collision-free), the one closest to `seed` in the angles.
+    /// A configuration that puts the controlled point on `wp`: the warm start from `seed` when
+    /// it fits and is accepted, else the first of [`Guide::find_poses`].
     pub fn find_pose(
         &self,
         h: &Handle,
@@ -373,16 +374,33 @@ impl<'a> Guide<'a> {
         seed: &State,
         accept: &dyn Fn(&State) -> bool,
     ) -> Result<State, GuidedError> {
+        // The warm start first: a guided continuation needs no search.
+        if let Some(st) = self.pose_near(h, wp, seed, accept)? {
+            return Ok(st);
+        }
+        let mut all = self.find_poses(h, wp, seed, accept)?;
+        Ok(all.swap_remove(0))
+    }
+
+    /// Every distinct configuration found that puts the controlled point on `wp`, globally: IK
+    /// (`solve_from`, tool position + axis cone, seeded with `seed`) at stage positions over
+    /// the travel, nearest to `seed`'s stage first, each polished by [`Guide::refine`]. The
+    /// fits that `accept` (say, collision-free), closest to `seed` in the angles first; two
+    /// fits within [`SAME_POSE`] rad in every angle and 1 mm of stage count once. Never empty:
+    /// no fit is an error.
+    pub fn find_poses(
+        &self,
+        h: &Handle,
+        wp: &Waypoint,
+        seed: &State,
+        accept: &dyn Fn(&State) -> bool,
+    ) -> Result<Vec<State>, GuidedError> {
         let unreachable = |why: String| GuidedError::Unreachable {
             handle: h.name,
             point: [wp.point.x, wp.point.y, wp.point.z],
             axis: [wp.axis.x, wp.axis.y, wp.axis.z],
             why,
         };
-        // The warm start first: a guided continuation needs no search.
-        if let Some(st) = self.pose_near(h, wp, seed, accept)? {
-            return Ok(st);
-        }
         let (lo, hi) = self.model.config().stage.range();
         let mut stages = vec![seed.stage()];
         if hi > lo {
@@ -392,7 +410,7 @@ impl<'a> Guide<'a> {
         }
         let options = IkOptions { position_tolerance: 1e-3, starts: 16, ..IkOptions::default() };
         let robot = self.model.robot();
-        let mut best: Option<(f64, State)> = None;
+        let mut found: Vec<(f64, State)> = Vec::new();
         let (mut closest, mut rejected) = (f64::INFINITY, 0usize);
         let tool_point = wp.point - wp.axis.into_inner() * h.offset();
         // Stage positions whose IK missed the target by `distance`: the stage translates the
@@ -429,16 +447,24 @@ impl<'a> Guide<'a> {
                 continue;
             }
             let score: f64 = st.angles().iter().zip(seed.angles()).map(|(a, b)| (a - b).powi(2)).sum();
-            if best.as_ref().is_none_or(|(b, _)| score < *b) {
-                best = Some((score, st));
+            let same = |o: &State| {
+                (o.stage() - st.stage()).abs() < 1.0
+                    && o.angles().iter().zip(st.angles()).all(|(a, b)| (a - b).abs() < SAME_POSE)
+            };
+            match found.iter_mut().find(|(_, o)| same(o)) {
+                Some(entry) if score < entry.0 => *entry = (score, st),
+                Some(_) => {}
+                None => found.push((score, st)),
             }
         }
-        match best {
-            Some((_, st)) => Ok(st),
-            None if rejected > 0 => {
+        // Stable: equal scores keep the order of the stages tried.
+        found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        match found.is_empty() {
+            false => Ok(found.into_iter().map(|(_, st)| st).collect()),
+            true if rejected > 0 => {
                 Err(unreachable(format!("{rejected} configuration(s) reach it, but none is free of collision")))
             }
-            None => Err(unreachable(format!(
+            true => Err(unreachable(format!(
                 "out of reach{}; the closest found is {closest:.1} mm away",
                 if hi > lo {
                     format!(" at every stage position in [{lo}, {hi}] mm")

@@ -31,7 +31,7 @@ fn run(name: &str) -> Result<(), String> {
 
 #[test]
 fn every_variant_succeeds_or_names_its_reason() {
-    let expected: [(&str, Option<&[&str]>); 7] = [
+    let expected: [(&str, Option<&[&str]>); 9] = [
         ("depth_78", None),
         ("depth_100", None),
         ("mouth_36", None),
@@ -39,6 +39,11 @@ fn every_variant_succeeds_or_names_its_reason() {
         ("pitch_up_15", None),
         // Chin down: the scene's base is re-aimed along this head's corridor (rising 11.53°).
         ("pitch_down_15", None),
+        // Face turned 20° either way: the corridor 20° off the stage in the horizontal plane.
+        // Pins the entry-pose choice: the IK branch nearest the current state runs section 3
+        // into its limit 30 mm into the corridor; another branch follows it to the wall.
+        ("yaw_left_20", None),
+        ("yaw_right_20", None),
         // No stage: the straight robot already holds the tip 50 mm inside the mouth, and with the
         // base fixed no bending holds the swab on the corridor at another depth (4 bending angles
         // against 4 constraints: tip on the line, axis along it), so no layout can insert.

@@ -4,7 +4,9 @@
 //! Entry: the tip `standoff` mm before the mouth centre. Segment: the tip end along the axis to
 //! the sampling depth, [`WALL_GAP`] mm plus the margin short of the posterior wall. With a
 //! stage this is (nearly) a pure stage motion; without one, bending only, and the step fails
-//! where the corridor cannot be followed within the axis tolerance.
+//! where the corridor cannot be followed within the axis tolerance. Every distinct entry pose
+//! the IK search finds is tried in turn (closest to the current state first); the failure
+//! reported is the first pose's.
 
 use super::{Context, Holding, Progress, StepFailure, StepPlan};
 use crate::guided::{line, AxisRule, Waypoint};
@@ -28,18 +30,52 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &InsertParams
     }
     let pre = lm.corridor_point(-params.standoff);
     let tip = ctx.swab_tip();
-    let entry =
-        ctx.pose(&tip, &Waypoint { point: pre, axis }, &p.state, Holding::Swab).map_err(StepFailure::guided(
-            format!("the pre-insertion pose ({} mm before the mouth on the corridor) is out of reach", params.standoff),
-        ))?;
-    let corridor = ctx.segment(
-        "insert along the corridor",
-        &tip,
-        &entry,
-        &line(pre, lm.corridor_point(depth), AxisRule::Fixed(axis), ctx.guide.options.step),
-        Holding::Swab,
-        ctx.allowed(Vec::new())?,
-    )?;
+    let wp = Waypoint { point: pre, axis };
+    let out_of_reach = StepFailure::guided(format!(
+        "the pre-insertion pose ({} mm before the mouth on the corridor) is out of reach",
+        params.standoff
+    ));
+    // The entry poses to try, in turn: the warm start from the current state, then every
+    // distinct pose of the global search (the IK branches differ in how far the corridor can
+    // be followed before a section reaches its limit).
+    let free = |s: &planner::collision::State| ctx.free(s, Holding::Swab);
+    let mut entries: Vec<planner::collision::State> = ctx
+        .guide
+        .pose_near(&tip, &wp, &p.state, &free)
+        .map_err(StepFailure::guided("the pre-insertion pose"))?
+        .into_iter()
+        .collect();
+    match ctx.guide.find_poses(&tip, &wp, &p.state, &free) {
+        Ok(found) => entries.extend(found),
+        Err(e) if entries.is_empty() => return Err(out_of_reach(e)),
+        Err(_) => {}
+    }
+    let waypoints = line(pre, lm.corridor_point(depth), AxisRule::Fixed(axis), ctx.guide.options.step);
+    let mut first_failure = None;
+    let mut planned = None;
+    for entry in entries {
+        match ctx.segment(
+            "insert along the corridor",
+            &tip,
+            &entry,
+            &waypoints,
+            Holding::Swab,
+            ctx.allowed(Vec::new())?,
+        ) {
+            Ok(seg) => {
+                planned = Some((entry, seg));
+                break;
+            }
+            Err(e) => {
+                first_failure.get_or_insert(e);
+            }
+        }
+    }
+    let (entry, corridor) = match (planned, first_failure) {
+        (Some(done), _) => done,
+        (None, Some(e)) => return Err(e),
+        (None, None) => return Err(StepFailure::Geometry("no pre-insertion pose to start from".into())),
+    };
     let end = super::last_state(std::slice::from_ref(&corridor), &entry);
     p.insertion = Some(corridor.states.clone());
     let plan = StepPlan {
