@@ -56,6 +56,11 @@ pub struct SceneFile {
     /// The task's steps in order (read loosely for now).
     #[serde(default)]
     pub task: Vec<TaskStep>,
+    /// What a regression run of the scene must give (scenes/regression/README.md), kept as YAML
+    /// and read by `tasks::regression`; the planner ignores it.
+    #[serde(default)]
+    #[schemars(with = "Option<serde_json::Value>")]
+    pub expect: Option<serde_yaml::Value>,
 }
 
 fn default_margin() -> NonNegative {

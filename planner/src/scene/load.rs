@@ -54,6 +54,9 @@ pub struct Scene {
     pub discard_bin: Option<DiscardBinGeometry>,
     pub head: HeadModel,
     pub task: Vec<TaskStep>,
+    /// The file's `expect` block (a regression expectation, read by `tasks::regression`), as
+    /// YAML.
+    pub expect: Option<serde_yaml::Value>,
 }
 
 impl Scene {
@@ -232,6 +235,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         discard_bin,
         head,
         task: f.task,
+        expect: f.expect,
     })
 }
 

@@ -16,7 +16,7 @@ use nalgebra::{Isometry3, Point3};
 use thiserror::Error;
 
 use planner::collision::{AllowedContact, AllowedContacts, SceneCollision, State};
-use planner::pipeline::{plan_between, GoalSpec, MotionRequest, MouthZone, PipelineSettings, StartSpec};
+use planner::pipeline::{plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, PipelineSettings, StartSpec};
 use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
@@ -26,7 +26,7 @@ use planner::timing::{
 use planner::validity::CollisionValidity;
 
 use crate::guided::{line, AxisRule, GuideOptions};
-use crate::steps::{plan_step, Context, Holding, Progress, StepFailure, StepPlan};
+use crate::steps::{plan_step, Context, FailureKind, Holding, Progress, StepFailure, StepPlan};
 use crate::task::{parse_task, Step, TaskError};
 
 /// Lift of the handle part off the rim after the bend, beyond the margin (mm).
@@ -64,12 +64,43 @@ pub enum SequenceError {
     /// The task list is malformed (invalid input, not a planning failure).
     #[error(transparent)]
     Task(#[from] TaskError),
-    /// A step has no plan: its index (1-based; 0 for the start), kind and reason.
+    /// A step has no plan: its index (1-based; 0 for the start), kind, why in a form a program
+    /// can match (see [`FailureKind`]) and the reason.
     #[error("step {index} (`{kind}`): {reason}")]
-    Step { index: usize, kind: &'static str, reason: String },
+    Step { index: usize, kind: &'static str, failure: FailureKind, reason: String },
     /// Something that should not fail did (the time scaling of a certified segment, say).
     #[error("internal: {0}")]
     Internal(String),
+}
+
+impl SequenceError {
+    /// The machine-readable kind: the step's, `invalid_task` for a malformed task, `internal`.
+    pub fn failure_kind(&self) -> FailureKind {
+        match self {
+            SequenceError::Task(_) => FailureKind::InvalidTask,
+            SequenceError::Step { failure, .. } => *failure,
+            SequenceError::Internal(_) => FailureKind::Internal,
+        }
+    }
+}
+
+/// A failure of one part of a step: its kind and reason.
+#[derive(Debug, Clone, PartialEq)]
+struct Failed {
+    kind: FailureKind,
+    reason: String,
+}
+
+impl std::fmt::Display for Failed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.reason)
+    }
+}
+
+impl Failed {
+    fn new(kind: FailureKind, reason: impl std::fmt::Display) -> Self {
+        Self { kind, reason: reason.to_string() }
+    }
 }
 
 /// One timed motion of a step.
@@ -138,21 +169,29 @@ pub fn sequence(
         }
     };
     out.kinds = steps.iter().map(Step::kind).collect();
+    let at_start = |failure, reason: String| SequenceError::Step { index: 0, kind: "start", failure, reason };
     let ctx = match Context::new(scene, collision, options.guide) {
         Ok(c) => c,
         Err(e) => {
-            out.failure = Some(SequenceError::Step { index: 0, kind: "start", reason: e.to_string() });
+            // The swab's handle part or the guide's robot model: not the input's doing.
+            out.failure = Some(at_start(FailureKind::Internal, e.to_string()));
             return out;
         }
     };
     let start = match collision.start_state(scene) {
         Ok(s) => s,
         Err(e) => {
-            out.failure = Some(SequenceError::Step { index: 0, kind: "start", reason: e.to_string() });
+            out.failure = Some(at_start(FailureKind::Internal, e.to_string()));
             return out;
         }
     };
     let seq = Sequencer { ctx: &ctx, scene, collision, options, start: start.clone() };
+    // Checked here, as `plan` checks its start: otherwise the first free motion's planner
+    // reports the invalid start as an internal failure.
+    if let Err(e) = resolve_start(scene, &seq.world(Holding::Nothing), &StartSpec::SceneStart) {
+        out.failure = Some(at_start(FailureKind::of_plan(&e), e.to_string()));
+        return out;
+    }
     let mut progress = Progress { state: start, holding: Holding::Nothing, insertion: None };
     for (i, step) in steps.iter().enumerate() {
         on_step(i + 1, steps.len(), step.kind());
@@ -176,8 +215,8 @@ struct Sequencer<'a> {
 }
 
 impl Sequencer<'_> {
-    fn fail(index: usize, step: &Step, reason: impl std::fmt::Display) -> SequenceError {
-        SequenceError::Step { index, kind: step.kind(), reason: reason.to_string() }
+    fn fail(index: usize, step: &Step, failure: FailureKind, reason: impl std::fmt::Display) -> SequenceError {
+        SequenceError::Step { index, kind: step.kind(), failure, reason: reason.to_string() }
     }
 
     fn world(&self, holding: Holding) -> CollisionValidity<'_> {
@@ -194,7 +233,8 @@ impl Sequencer<'_> {
 
     fn step(&self, progress: &mut Progress, index: usize, step: &Step) -> Result<StepMotion, SequenceError> {
         let mut trial = progress.clone();
-        let plan = plan_step(self.ctx, &mut trial, index, step).map_err(|e| Self::fail(index, step, e.reason))?;
+        let plan = plan_step(self.ctx, &mut trial, index, step)
+            .map_err(|e| Self::fail(index, step, e.reason.kind_in(step), e.reason))?;
         let kind = step.kind();
         let mut pieces = Vec::new();
         let (plan, trial) = match &plan.entry {
@@ -207,11 +247,17 @@ impl Sequencer<'_> {
                     }
                     Err(first) => {
                         // Other inverse-kinematics solutions of the entry, from other seeds.
+                        // The kind of the last attempt, the one that had every entry to reach.
                         let (alternatives, piece) = self.alternatives(progress, index, step, &plan).map_err(|e| {
-                            Self::fail(index, step, format!("free motion to the step's entry: {first}; {e}"))
+                            Self::fail(index, step, e.kind, format!("free motion to the step's entry: {first}; {e}"))
                         })?;
                         let Some((plan, trial)) = alternatives else {
-                            return Err(Self::fail(index, step, format!("free motion to the step's entry: {first}")));
+                            return Err(Self::fail(
+                                index,
+                                step,
+                                first.kind,
+                                format!("free motion to the step's entry: {first}"),
+                            ));
                         };
                         pieces.extend(piece.map(|p| self.named(p, kind, plan.holding_before)));
                         (plan, trial)
@@ -222,17 +268,17 @@ impl Sequencer<'_> {
         for seg in &plan.segments {
             let piece = self
                 .timed(&seg.label, &seg.states, seg.holding, seg.allowed.clone())
-                .map_err(|e| Self::fail(index, step, format!("{}: {e}", seg.label)))?;
+                .map_err(|e| Self::fail(index, step, FailureKind::Internal, format!("{}: {e}", seg.label)))?;
             pieces.extend(piece.map(|p| self.named(p, kind, seg.holding)));
         }
         let mut plan = plan;
         let mut trial = trial;
         if matches!(step, Step::Break(_)) {
             if let Some(last) = plan.segments.last().cloned() {
-                let depart = self.depart(&plan.end, last.allowed).map_err(|e| Self::fail(index, step, e))?;
+                let depart = self.depart(&plan.end, last.allowed).map_err(|e| Self::fail(index, step, e.kind, e))?;
                 let piece = self
                     .timed(&depart.label, &depart.states, depart.holding, depart.allowed.clone())
-                    .map_err(|e| Self::fail(index, step, format!("{}: {e}", depart.label)))?;
+                    .map_err(|e| Self::fail(index, step, FailureKind::Internal, format!("{}: {e}", depart.label)))?;
                 pieces.extend(piece.map(|p| self.named(p, kind, Holding::Handle)));
                 if let Some(s) = depart.states.last() {
                     plan.end = s.clone();
@@ -261,7 +307,7 @@ impl Sequencer<'_> {
         index: usize,
         step: &Step,
         first: &StepPlan,
-    ) -> Result<(Option<(StepPlan, Progress)>, Option<Piece>), String> {
+    ) -> Result<(Option<(StepPlan, Progress)>, Option<Piece>), Failed> {
         let mut seeds = vec![self.start.clone()];
         if let Some(stage) = &self.scene.stage {
             let zeros = vec![0.0; self.scene.robot.dof()];
@@ -303,7 +349,7 @@ impl Sequencer<'_> {
         goals: &[State],
         holding: Holding,
         index: usize,
-    ) -> Result<(Option<Piece>, usize), String> {
+    ) -> Result<(Option<Piece>, usize), Failed> {
         let world = self.world(holding);
         let start = self.config(from);
         let configs: Vec<Config> = goals.iter().map(|g| self.config(g)).collect();
@@ -320,7 +366,8 @@ impl Sequencer<'_> {
             ..PipelineSettings::default()
         };
         let key = format!("{}#holding={holding:?}", self.scene.source.display());
-        let plan = plan_between(self.scene, &world, start, configs, &request, None, &key).map_err(|e| e.to_string())?;
+        let plan = plan_between(self.scene, &world, start, configs, &request, None, &key)
+            .map_err(|e| Failed::new(FailureKind::of_plan(&e), &e))?;
         let peak = plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
         let piece = Piece {
             label: "free motion".into(),
@@ -348,23 +395,24 @@ impl Sequencer<'_> {
     }
 
     /// The handle part lifted off the rim along the tube's axis.
-    fn depart(&self, from: &State, allowed: AllowedContacts) -> Result<crate::steps::Segment, String> {
+    fn depart(&self, from: &State, allowed: AllowedContacts) -> Result<crate::steps::Segment, Failed> {
         let bp = self.ctx.break_point();
         let here = self.ctx.here(&bp, from);
         let up = self.scene.tube.axis.into_inner();
         let to = here.point + up * (self.scene.margin + DEPART);
         let entries: Vec<AllowedContact> = allowed.entries().to_vec();
-        let allowed = self.ctx.allowed(entries).map_err(|e| e.to_string())?;
+        // The lift is part of `break`: its failures are the kinds of the break's own.
+        let step = Step::Break(Default::default());
+        let failed = |e: StepFailure| Failed::new(e.kind_in(&step), &e);
+        let allowed = self.ctx.allowed(entries).map_err(failed)?;
         let waypoints = line(here.point, to, AxisRule::Fixed(here.axis), self.ctx.guide.options.step);
-        let seg = self
-            .ctx
-            .segment("lift off the rim", &bp, from, &waypoints, Holding::Handle, allowed)
-            .map_err(|e: StepFailure| e.to_string())?;
-        let end = seg.states.last().ok_or("lift off the rim: no states")?;
+        let seg =
+            self.ctx.segment("lift off the rim", &bp, from, &waypoints, Holding::Handle, allowed).map_err(failed)?;
+        let end = seg.states.last().ok_or_else(|| Failed::new(FailureKind::Internal, "lift off the rim: no states"))?;
         if !self.ctx.free(end, Holding::Handle) {
-            return Err(format!(
-                "the handle part is still within the margin {} mm above the rim",
-                self.scene.margin + DEPART
+            return Err(Failed::new(
+                FailureKind::Infeasible,
+                format!("the handle part is still within the margin {} mm above the rim", self.scene.margin + DEPART),
             ));
         }
         Ok(seg)

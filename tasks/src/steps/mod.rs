@@ -33,7 +33,7 @@ use planner::collision::{AllowedContact, AllowedContacts, CollisionError, SceneC
 use planner::scene::Scene;
 
 use crate::guided::{Certificate, Guide, GuideOptions, GuidedError, Handle, Waypoint};
-use crate::task::Step;
+use crate::task::{MoveTarget, Step};
 
 /// How deep the resting swab tip may touch the holder's floor (mm).
 pub const HOLDER_REST: f64 = 0.5;
@@ -105,6 +105,121 @@ impl StepFailure {
     pub(crate) fn guided(what: impl Into<String>) -> impl FnOnce(GuidedError) -> StepFailure {
         let what = what.into();
         move |source| StepFailure::Guided { what, source: Box::new(source) }
+    }
+
+    /// The machine-readable kind of this failure of `step`, from its type (see [`FailureKind`]
+    /// for the mapping).
+    pub fn kind_in(&self, step: &Step) -> FailureKind {
+        match self {
+            StepFailure::Guided { source, .. } => match source.as_ref() {
+                GuidedError::Unreachable { .. } => FailureKind::Unreachable,
+                GuidedError::OffPath { .. } | GuidedError::Jump { .. } => FailureKind::OffPath,
+                GuidedError::NotFree { .. } => FailureKind::NotCertified,
+                GuidedError::Collision(_) => FailureKind::Internal,
+            },
+            StepFailure::Precondition(_) => FailureKind::Precondition,
+            // `move` to a configuration and `park` have one geometric failure each: the target
+            // does not keep the margin (move_to.rs, park.rs). `move` to a tool pose has one:
+            // no collision-free inverse-kinematics solution, which is reported as unreachable.
+            StepFailure::Geometry(_) => match step {
+                Step::Move(MoveTarget::Angles { .. }) | Step::Park => FailureKind::GoalInCollision,
+                Step::Move(MoveTarget::ToolPose { .. }) => FailureKind::Unreachable,
+                _ => FailureKind::Infeasible,
+            },
+            // Angles beyond their limits or a stage position beyond its travel come from the
+            // task's parameters (`move`); the rest cannot be caused by the input.
+            StepFailure::Collision(CollisionError::Kinematics(_) | CollisionError::StageOutOfRange { .. }) => {
+                FailureKind::InvalidTask
+            }
+            StepFailure::Collision(_) => FailureKind::Internal,
+        }
+    }
+}
+
+/// Why a step, or the procedure, has no plan, in a form a program can match (the `failure` of
+/// a regression expectation, `tasks::regression`). Derived from the typed failures, never from
+/// their text:
+/// - [`StepFailure`] ([`StepFailure::kind_in`]): a guided pose no configuration reaches →
+///   `unreachable`; a guided path that cannot be followed (off the path, or an IK branch jump)
+///   → `off_path`; a guided motion not certified free → `not_certified`; a precondition →
+///   `precondition`; the target of `move` (angles) or `park` inside the margin →
+///   `goal_in_collision`; `move` to a tool pose with no collision-free solution →
+///   `unreachable`; any other geometric failure (no lever direction, no stroke window, a
+///   corridor too short) → `infeasible`;
+/// - the free motion to a step's entry (`planner::pipeline::PlanFailure`): its own kind
+///   (`start_in_collision`, `goal_in_collision`, `unreachable`, `no_path`, `time_limit`;
+///   `invalid_request` and `internal` → `internal`);
+/// - the sequencer: a malformed task → `invalid_task`; a scene start that does not keep the
+///   margin → `start_in_collision` (step 0, `start`); the time scaling of a certified segment
+///   → `internal`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum FailureKind {
+    InvalidTask,
+    StartInCollision,
+    GoalInCollision,
+    Unreachable,
+    OffPath,
+    NotCertified,
+    NoPath,
+    TimeLimit,
+    Precondition,
+    Infeasible,
+    Internal,
+}
+
+impl FailureKind {
+    pub const ALL: [FailureKind; 11] = [
+        FailureKind::InvalidTask,
+        FailureKind::StartInCollision,
+        FailureKind::GoalInCollision,
+        FailureKind::Unreachable,
+        FailureKind::OffPath,
+        FailureKind::NotCertified,
+        FailureKind::NoPath,
+        FailureKind::TimeLimit,
+        FailureKind::Precondition,
+        FailureKind::Infeasible,
+        FailureKind::Internal,
+    ];
+
+    /// The name as written in expectations and printed (`start_in_collision`...).
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureKind::InvalidTask => "invalid_task",
+            FailureKind::StartInCollision => "start_in_collision",
+            FailureKind::GoalInCollision => "goal_in_collision",
+            FailureKind::Unreachable => "unreachable",
+            FailureKind::OffPath => "off_path",
+            FailureKind::NotCertified => "not_certified",
+            FailureKind::NoPath => "no_path",
+            FailureKind::TimeLimit => "time_limit",
+            FailureKind::Precondition => "precondition",
+            FailureKind::Infeasible => "infeasible",
+            FailureKind::Internal => "internal",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The kind of a failed single-motion plan.
+    pub fn of_plan(f: &planner::pipeline::PlanFailure) -> Self {
+        use planner::pipeline::PlanFailure as P;
+        match f {
+            P::StartInCollision { .. } => FailureKind::StartInCollision,
+            P::GoalInCollision { .. } => FailureKind::GoalInCollision,
+            P::Unreachable { .. } => FailureKind::Unreachable,
+            P::NoPath { .. } => FailureKind::NoPath,
+            P::TimeLimit { .. } => FailureKind::TimeLimit,
+            P::InvalidRequest(_) | P::Internal(_) => FailureKind::Internal,
+        }
+    }
+}
+
+impl std::fmt::Display for FailureKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
