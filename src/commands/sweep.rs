@@ -1,10 +1,202 @@
-//! `swabplan sweep` (stub: being built).
+//! `swabplan sweep`: the scene's whole procedure over sampled patients (anatomy and head pose,
+//! `tasks::sweep::patient`) at each margin asked for and the scene's own, on all cores; prints
+//! the success rate per margin, the failures grouped by step and reason and the smallest
+//! clearance's distribution, as a table or, with --json, one JSON object. Progress on stderr
+//! (a bar on a terminal, a few plain lines otherwise). Exit 0 whenever the sweep ran, failures
+//! included: they are what it measures.
+//!
+//! The JSON output depends only on the scene, the seed, the number of variants and the margins,
+//! not on the number of threads: the wall time goes to stderr.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
 
 use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use tasks::sweep::{run_sweep, summarise, Outcome, Summary, SweepError, SweepSettings};
+
+use crate::exit::InvalidInput;
+use crate::output::{print_json, print_line};
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Scene file (YAML).
+    scene: PathBuf,
+    /// Number of patients (at least 1): even-numbered ones men, odd-numbered ones women.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    variants: u64,
+    /// Seed of the patients and of every run's planner.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Margins to run at, comma-separated mm (each ≥ 0); the scene's own margin is always run,
+    /// and is the one `success_rate` reports.
+    #[arg(long, value_delimiter = ',', value_parser = parse_margin)]
+    margins: Vec<f64>,
+    /// One JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+}
 
-pub fn run(_args: &Args) -> Result<()> {
-    anyhow::bail!("`sweep` is not built yet")
+fn parse_margin(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let m: f64 = t.parse().map_err(|_| format!("`{t}` is not a number; expected margins in mm such as 1,2,3.5"))?;
+    if !(m.is_finite() && m >= 0.0) {
+        return Err(format!("`{t}`: expected a finite margin of at least 0 mm"));
+    }
+    Ok(m + 0.0) // -0 is 0
+}
+
+#[derive(Serialize)]
+struct SweepJson<'a> {
+    scene: String,
+    #[serde(flatten)]
+    summary: &'a Summary,
+}
+
+/// The progress display: a bar on a terminal, otherwise a plain line at every quarter.
+struct Progress {
+    bar: Option<ProgressBar>,
+    total: usize,
+    done: AtomicUsize,
+    ok: AtomicUsize,
+}
+
+impl Progress {
+    fn new(total: usize) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::new(total as u64);
+            if let Ok(style) = ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} runs, eta {eta} {msg}",
+            ) {
+                bar.set_style(style);
+            }
+            bar
+        });
+        Self { bar, total, done: AtomicUsize::new(0), ok: AtomicUsize::new(0) }
+    }
+
+    fn finished(&self, o: &Outcome) {
+        let ok = self.ok.fetch_add(usize::from(o.result.is_ok()), Ordering::Relaxed) + usize::from(o.result.is_ok());
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        match &self.bar {
+            Some(bar) => {
+                bar.set_message(format!("({ok} ok)"));
+                bar.inc(1);
+            }
+            None => {
+                let quarter = |k: usize| (k * self.total).div_ceil(4);
+                if (1..=4).any(|k| done == quarter(k)) {
+                    eprintln!("swabplan: sweep: {done}/{} runs done, {ok} planned", self.total);
+                }
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let (scene, _) = super::scene::load(&args.scene)?;
+    let settings = SweepSettings {
+        seed: args.seed,
+        variants: usize::try_from(args.variants).map_err(|_| InvalidInput("--variants is too large".into()))?,
+        margins: args.margins.clone(),
+    };
+    let margins = tasks::sweep::margins(scene.margin, &settings.margins).map_err(invalid)?;
+    let runs = settings.variants.saturating_mul(margins.len());
+    let progress = Progress::new(runs);
+    eprintln!(
+        "swabplan: sweep: {} patients x {} margins ({} mm) = {runs} runs on {} threads",
+        settings.variants,
+        margins.len(),
+        margins.iter().map(f64::to_string).collect::<Vec<_>>().join(", "),
+        tasks::sweep::run::threads()
+    );
+    let began = Instant::now();
+    let outcomes = run_sweep(&scene, &settings, &|o| progress.finished(o));
+    progress.finish();
+    let outcomes = outcomes.map_err(invalid)?;
+    eprintln!("swabplan: sweep: {runs} runs in {:.1} s", began.elapsed().as_secs_f64());
+    let refusals = tasks::sweep::run::loader_refusals(&scene, &margins);
+    let summary = summarise(&outcomes, settings.variants, settings.seed, scene.margin, &refusals);
+    if args.json {
+        return print_json(&SweepJson { scene: args.scene.display().to_string(), summary: &summary });
+    }
+    table(&args.scene.display().to_string(), &summary)
+}
+
+/// A sweep error is invalid input (exit status 2).
+fn invalid(e: SweepError) -> anyhow::Error {
+    InvalidInput(e.to_string()).into()
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "-".into(), |x| format!("{x:.digits$}"))
+}
+
+fn table(scene: &str, s: &Summary) -> Result<()> {
+    print_line(&format!(
+        "sweep of {scene}: {} patients ({} men, {} women), seed {}; the scene's margin {} mm",
+        s.variants, s.men, s.women, s.seed, s.margin
+    ))?;
+    print_line(&format!(
+        "{:>7} {:>6} {:>6} {:>8}   {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}",
+        "margin", "runs", "ok", "success", "clr min", "p5", "median", "p95", "max", "mean"
+    ))?;
+    for m in &s.by_margin {
+        let c = &m.clearance.stats;
+        print_line(&format!(
+            "{:>7} {:>6} {:>6} {:>7.1}%   {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}",
+            format!("{}{}", m.margin, if m.margin == s.margin { "*" } else { "" }),
+            m.runs,
+            m.successes,
+            100.0 * m.success_rate,
+            opt(c.min, 3),
+            opt(c.p5, 3),
+            opt(c.median, 3),
+            opt(c.p95, 3),
+            opt(c.max, 3),
+            opt(c.mean, 3)
+        ))?;
+    }
+    print_line("(* the scene's margin; clearance: each successful run's smallest, in mm)")?;
+    for m in &s.by_margin {
+        if let Some(why) = &m.loader_refusal {
+            print_line(&format!("the scene file would not load with margin {} mm: {why}", m.margin))?;
+        }
+    }
+    let sexes: Vec<String> = s
+        .by_sex
+        .iter()
+        .map(|x| format!("{:?} {:.1}% ({}/{})", x.sex, 100.0 * x.success_rate, x.successes, x.runs).to_lowercase())
+        .collect();
+    print_line(&format!("at {} mm: {}", s.margin, sexes.join(", ")))?;
+    let d = &s.duration_s;
+    print_line(&format!(
+        "procedure duration at {} mm: min {} s, median {} s, max {} s",
+        s.margin,
+        opt(d.min, 1),
+        opt(d.median, 1),
+        opt(d.max, 1)
+    ))?;
+    if !s.clearance.closest.is_empty() {
+        let pairs: Vec<String> =
+            s.clearance.closest.iter().map(|p| format!("{}/{} {}", p.pair[0], p.pair[1], p.count)).collect();
+        print_line(&format!("closest pairs at {} mm: {}", s.margin, pairs.join(", ")))?;
+    }
+    if s.failures.is_empty() {
+        return print_line("failures: none");
+    }
+    print_line("failures (margin, step, count: reason with its numbers as #):")?;
+    for f in &s.failures {
+        print_line(&format!("{:>7} {:>2} {:<8} {:>6}: {}", f.margin, f.index, f.step, f.count, f.reason))?;
+    }
+    Ok(())
 }

@@ -1,1 +1,20 @@
-//! Patient-variation sweeps (stub: being built).
+//! Patient-variation sweeps (`swabplan sweep`): the whole procedure over sampled patients
+//! (anatomy and head pose) at several margins, on all cores, summed up.
+//!
+//! Where to look:
+//! - [`patient`]: the population model (domain.md's numbers and their sources) and the
+//!   reproducible draw of each variant's patient;
+//! - [`variant`]: a patient applied to a loaded scene's head, and the scene at another margin;
+//! - [`run`]: every (variant, margin) run in parallel, its success, failing step and reason, or
+//!   smallest clearance;
+//! - [`summary`]: success rates, failures grouped by step and normalised reason, clearance
+//!   distribution.
+
+pub mod patient;
+pub mod run;
+pub mod summary;
+pub mod variant;
+
+pub use patient::{patients, Patient, Sex};
+pub use run::{margins, run_sweep, Failure, Outcome, Success, SweepError, SweepSettings};
+pub use summary::{normalise_reason, summarise, Summary};

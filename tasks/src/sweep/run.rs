@@ -1,0 +1,213 @@
+//! Running a sweep: every (variant, margin) pair on all cores (rayon), each the whole procedure
+//! of [`plan_procedure`] on the scene with that patient's head at that margin.
+//!
+//! A run's outcome depends on (scene, seed, variant, margin) only: the patients come from their
+//! own streams ([`super::patient`]), every run plans with the same `SequenceOptions::seed`, and
+//! the results are collected in (variant, margin) order whatever thread ran them.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use rayon::prelude::*;
+use thiserror::Error;
+
+use planner::collision::{pair_names, SceneCollision};
+use planner::scene::Scene;
+
+use super::patient::{patients, Patient, Sex};
+use super::variant;
+use crate::guided::GuideOptions;
+use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceError, SequenceOptions};
+use crate::steps::{Context, FailureKind};
+use crate::task::{parse_task, TaskError};
+
+/// The step name of a failure before any step could be planned: the head model refused the
+/// patient's head (a corridor gap too narrow for the swab tip and the margin, say), or the
+/// collision model could not be built.
+pub const SCENE_STEP: &str = "scene";
+/// The step name of a failure after the steps (the procedure's trajectory or schedule), or of
+/// a run that panicked.
+pub const PROCEDURE_STEP: &str = "procedure";
+
+/// What to sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSettings {
+    /// Seed of the patients and of every run's planner.
+    pub seed: u64,
+    /// Number of patients (at least 1).
+    pub variants: usize,
+    /// Margins to run at (mm), as asked; see [`margins`].
+    pub margins: Vec<f64>,
+}
+
+/// Why a sweep cannot run at all (invalid input, or the scene file unreadable).
+#[derive(Debug, Error)]
+pub enum SweepError {
+    #[error("the number of variants must be at least 1")]
+    NoVariants,
+    #[error("margin {0} mm: expected a finite number of mm, at least 0")]
+    BadMargin(f64),
+    #[error("the scene's head is a mesh: a sweep varies the parametric head's parameters")]
+    MeshHead,
+    #[error("the scene's task: {0}")]
+    Task(#[from] TaskError),
+}
+
+/// A run that planned the whole procedure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Success {
+    /// The smallest clearance over every timed sample of the procedure (mm), each motion's
+    /// allowed contacts left out, as the dry run measures a step's; `None` when no sample
+    /// could be measured.
+    pub min_clearance: Option<f64>,
+    /// Its pair: the robot or swab part, and the head region, obstacle or part.
+    pub closest: Option<[String; 2]>,
+    /// The procedure's duration (s).
+    pub duration_s: f64,
+}
+
+/// A run that failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// The failing step's 1-based index (0 for [`SCENE_STEP`], the start and
+    /// [`PROCEDURE_STEP`]).
+    pub index: usize,
+    /// Its kind (`grasp`, `insert`...), `start`, [`SCENE_STEP`] or [`PROCEDURE_STEP`].
+    pub step: String,
+    /// The failure's machine-readable kind ([`FailureKind::name`]): the sequencer's; a head the
+    /// head model refuses is `infeasible`, a collision model that cannot be built or a run that
+    /// panicked `internal`.
+    pub kind: &'static str,
+    /// The reason as the step gave it.
+    pub reason: String,
+}
+
+/// One run of the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    pub variant: usize,
+    pub sex: Sex,
+    pub margin: f64,
+    pub result: Result<Success, Failure>,
+}
+
+/// The number of threads a sweep runs on (rayon's global pool: `RAYON_NUM_THREADS`, else one
+/// per core).
+pub fn threads() -> usize {
+    rayon::current_num_threads()
+}
+
+/// The margins a sweep runs at: those asked for and the scene's own, ascending, each once.
+pub fn margins(scene_margin: f64, requested: &[f64]) -> Result<Vec<f64>, SweepError> {
+    if let Some(&m) = requested.iter().find(|m| !(m.is_finite() && **m >= 0.0)) {
+        return Err(SweepError::BadMargin(m));
+    }
+    let mut all: Vec<f64> = requested.iter().copied().chain(std::iter::once(scene_margin)).collect();
+    all.sort_by(f64::total_cmp);
+    all.dedup();
+    Ok(all)
+}
+
+/// Runs the sweep on `scene`; `on_done` is called once per finished run, from the thread that
+/// ran it. Returns the outcomes in (variant, margin) order, margins ascending.
+pub fn run_sweep(
+    scene: &Scene,
+    settings: &SweepSettings,
+    on_done: &(dyn Fn(&Outcome) + Sync),
+) -> Result<Vec<Outcome>, SweepError> {
+    if settings.variants == 0 {
+        return Err(SweepError::NoVariants);
+    }
+    if scene.head.params.mesh.is_some() {
+        return Err(SweepError::MeshHead);
+    }
+    parse_task(&scene.task)?;
+    let margins = margins(scene.margin, &settings.margins)?;
+    let scenes: Vec<Scene> = margins.iter().map(|&m| variant::at_margin(scene, m)).collect();
+    let people = patients(settings.seed, settings.variants);
+    let options = SequenceOptions { seed: settings.seed, ..SequenceOptions::default() };
+    let jobs: Vec<(&Patient, usize)> = people.iter().flat_map(|p| (0..margins.len()).map(move |k| (p, k))).collect();
+    let outcomes = jobs
+        .par_iter()
+        .map(|&(patient, k)| {
+            let result =
+                catch_unwind(AssertUnwindSafe(|| run_one(&scenes[k], patient, &options))).unwrap_or_else(|panic| {
+                    let what = panic
+                        .downcast_ref::<&str>()
+                        .map(|s| s.to_string())
+                        .or_else(|| panic.downcast_ref::<String>().cloned())
+                        .unwrap_or_else(|| "unknown".into());
+                    Err(Failure {
+                        index: 0,
+                        step: PROCEDURE_STEP.into(),
+                        kind: FailureKind::Internal.name(),
+                        reason: format!("panicked: {what}"),
+                    })
+                });
+            let outcome = Outcome { variant: patient.index, sex: patient.sex, margin: margins[k], result };
+            on_done(&outcome);
+            outcome
+        })
+        .collect();
+    Ok(outcomes)
+}
+
+/// For each of `margins` at which the scene's file would not load (see
+/// [`variant::loader_refusal`]), the margin and why; nothing when the file cannot be read again.
+pub fn loader_refusals(scene: &Scene, margins: &[f64]) -> Vec<(f64, String)> {
+    let Ok(text) = std::fs::read_to_string(&scene.source) else { return Vec::new() };
+    margins.iter().filter_map(|&m| variant::loader_refusal(scene, &text, m).map(|r| (m, r))).collect()
+}
+
+fn scene_failure(kind: FailureKind) -> impl FnOnce(String) -> Failure {
+    move |reason| Failure { index: 0, step: SCENE_STEP.into(), kind: kind.name(), reason }
+}
+
+/// One patient at one margin.
+fn run_one(at_margin: &Scene, patient: &Patient, options: &SequenceOptions) -> Result<Success, Failure> {
+    let scene = variant::apply(at_margin, patient).map_err(scene_failure(FailureKind::Infeasible))?;
+    let collision = SceneCollision::new(&scene)
+        .map_err(|e| scene_failure(FailureKind::Internal)(format!("building the collision model: {e}")))?;
+    let procedure = plan_procedure(&scene, &collision, options, &mut |_, _, _| {}).map_err(|f| failure_of(&f))?;
+    let (min_clearance, closest) = min_clearance(&scene, &collision, &procedure);
+    Ok(Success { min_clearance, closest, duration_s: procedure.schedule.duration() })
+}
+
+fn failure_of(f: &ProcedureFailure) -> Failure {
+    let kind = f.error.failure_kind().name();
+    match &f.error {
+        SequenceError::Step { index, kind: step, reason, .. } => {
+            Failure { index: *index, step: step.to_string(), kind, reason: reason.clone() }
+        }
+        SequenceError::Task(e) => Failure { index: 0, step: "task".into(), kind, reason: e.to_string() },
+        SequenceError::Internal(e) => Failure { index: 0, step: PROCEDURE_STEP.into(), kind, reason: e.clone() },
+    }
+}
+
+/// The smallest clearance over every timed sample of every motion, with that motion's held
+/// part and allowed contacts (the dry run's per-step measure, taken over the whole procedure).
+fn min_clearance(
+    scene: &Scene,
+    collision: &SceneCollision,
+    procedure: &Procedure,
+) -> (Option<f64>, Option<[String; 2]>) {
+    let Ok(ctx) = Context::new(scene, collision, GuideOptions::default()) else { return (None, None) };
+    let model = &collision.model;
+    let dof = scene.robot.dof();
+    let mut min: Option<(f64, Option<[String; 2]>)> = None;
+    for p in procedure.steps.iter().flat_map(|m| &m.pieces) {
+        let held = ctx.attached(p.holding);
+        for q in &p.trajectory.configs {
+            let stage = if scene.stage.is_some() { q.get(dof).copied().unwrap_or(0.0) } else { 0.0 };
+            let Some(angles) = q.get(..dof) else { continue };
+            let Ok(s) = model.state(angles, stage) else { continue };
+            let c = model.clearance(&s, held, &p.allowed);
+            if c.distance.is_finite() && min.as_ref().is_none_or(|(d, _)| c.distance < *d) {
+                min = Some((c.distance, c.closest.as_ref().map(pair_names)));
+            }
+        }
+    }
+    match min {
+        Some((d, pair)) => (Some(d), pair),
+        None => (None, None),
+    }
+}
