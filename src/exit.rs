@@ -16,6 +16,8 @@ pub struct NoSolution(pub String);
 
 pub const INVALID: u8 = 2;
 pub const NO_SOLUTION: u8 = 3;
+/// Stopped by SIGINT or SIGTERM (`crate::deadline`): "anything else".
+pub const INTERRUPTED: u8 = 1;
 
 /// The exit status an error calls for, from the typed errors in its chain.
 pub fn status(error: &anyhow::Error) -> u8 {

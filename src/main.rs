@@ -3,8 +3,13 @@
 //! Exit status, for every command: 0 success, 2 invalid input or usage, 3 no solution,
 //! 1 anything else; the error is one line on stderr. Every JSON object printed carries
 //! `"schema_version"`.
+//!
+//! Every command runs under an overall time limit (`--time-limit SECONDS`, default
+//! [`Command::default_time_limit`]); past it, or on SIGINT/SIGTERM, the program removes its
+//! temporary output files and stops (status 3, resp. 1): see [`deadline`].
 
 mod commands;
+mod deadline;
 mod exit;
 mod input;
 mod output;
@@ -18,6 +23,11 @@ use clap::{Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Overall time limit in seconds (default 600 for run, dry-run, plan, validate, bench, abort,
+    /// sweep, suite, fk and clearance; 60 for the others). Past it the command removes its
+    /// temporary files, writes nothing more and exits with status 3.
+    #[arg(long, global = true, value_name = "SECONDS", allow_hyphen_values = true, value_parser = deadline::parse_seconds)]
+    time_limit: Option<f64>,
 }
 
 #[derive(Subcommand)]
@@ -54,11 +64,58 @@ enum Command {
     Suite(commands::suite::Args),
 }
 
+impl Command {
+    /// The command's name on the command line.
+    fn name(&self) -> &'static str {
+        match self {
+            Command::Fk(_) => "fk",
+            Command::Cables(_) => "cables",
+            Command::Ik(_) => "ik",
+            Command::Check(_) => "check",
+            Command::Clearance(_) => "clearance",
+            Command::Plan(_) => "plan",
+            Command::Validate(_) => "validate",
+            Command::Bench(_) => "bench",
+            Command::Schema(_) => "schema",
+            Command::Workspace(_) => "workspace",
+            Command::Run(_) => "run",
+            Command::DryRun(_) => "dry-run",
+            Command::Abort(_) => "abort",
+            Command::Sweep(_) => "sweep",
+            Command::Suite(_) => "suite",
+        }
+    }
+
+    /// The time limit without `--time-limit` (seconds): generous but finite. Long for the
+    /// commands that plan or certify many motions and for those that read `--stdin` streams.
+    fn default_time_limit(&self) -> f64 {
+        match self {
+            Command::Run(_)
+            | Command::DryRun(_)
+            | Command::Plan(_)
+            | Command::Validate(_)
+            | Command::Bench(_)
+            | Command::Abort(_)
+            | Command::Sweep(_)
+            | Command::Suite(_)
+            | Command::Fk(_)
+            | Command::Clearance(_) => deadline::LONG_DEFAULT_S,
+            Command::Cables(_) | Command::Ik(_) | Command::Check(_) | Command::Schema(_) | Command::Workspace(_) => {
+                deadline::SHORT_DEFAULT_S
+            }
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return exit::usage(e),
     };
+    let limit = cli.time_limit.unwrap_or_else(|| cli.command.default_time_limit());
+    if let Err(e) = deadline::start(cli.command.name(), limit) {
+        return exit::report(&anyhow::Error::new(e).context("starting the time-limit watchdog"));
+    }
     let result = match cli.command {
         Command::Fk(args) => commands::fk::run(&args),
         Command::Cables(args) => commands::cables::run(&args),
@@ -76,6 +133,8 @@ fn main() -> ExitCode {
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Suite(args) => commands::suite::run(&args),
     };
+    // From here on the watchdog stays out of the way (or, if it already fired, ends the process).
+    deadline::finish();
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => exit::report(&e),

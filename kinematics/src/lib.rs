@@ -21,6 +21,7 @@ pub mod robot;
 pub mod robot_file;
 pub mod section;
 pub mod small_angle;
+pub mod temp_files;
 pub mod workspace;
 pub mod workspace_plot;
 pub mod yaml_locate;

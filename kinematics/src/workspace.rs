@@ -17,7 +17,7 @@
 //!
 //! Units: millimetres and radians.
 
-use std::fs::{self, File, OpenOptions};
+use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -670,19 +670,19 @@ pub(crate) fn write_atomically(
     let unique = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
     let tmp = dir.join(format!(".{}.{}.{unique}.tmp", name.to_string_lossy(), std::process::id()));
     let io_error = |source: io::Error| WorkspaceError::Io { path: path.to_path_buf(), source };
+    // Created and renamed through the registry of temporary files, so a program stopped early
+    // (time limit, interrupt) removes the temporary file and never renames it half written.
     let written = (|| -> io::Result<()> {
-        let file: File = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+        let file: File = crate::temp_files::create(&tmp, OpenOptions::new().write(true).create_new(true))?;
         let mut w = BufWriter::new(file);
         write(&mut w)?;
         let file = w.into_inner().map_err(io::IntoInnerError::into_error)?;
-        file.sync_all()
+        file.sync_all()?;
+        drop(file);
+        crate::temp_files::rename(&tmp, path)
     })();
-    if let Err(e) = written {
-        let _ = fs::remove_file(&tmp);
-        return Err(io_error(e));
-    }
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
+    written.map_err(|e| {
+        crate::temp_files::discard(&tmp);
         io_error(e)
     })
 }

@@ -1,9 +1,11 @@
 //! `swabplan run`: plans the scene's whole procedure and writes it: procedure.mcap,
 //! schedule.csv, schedule.json, report.json and schedule.svg, all or none.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use kinematics::temp_files;
 use serde::Serialize;
 use tasks::mcap_export::{write_mcap, McapOptions};
 use tasks::schedule::WriteOptions;
@@ -85,19 +87,28 @@ pub fn run(args: &Args) -> Result<()> {
     tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &procedure, &options);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let tmp = |name: &str| args.out.join(format!(".{name}.tmp-{}", std::process::id()));
+    // Every temporary name is registered before anything is written, so a stop (time limit,
+    // interrupt: crate::deadline) removes whichever of them exist.
+    temp_files::with_lock(|r| FILES.iter().for_each(|f| r.register(&tmp(f))));
     let result = write_all(args, &scene, &procedure, &reports, &tmp);
     let mcap_messages = match result {
         Ok(n) => n,
         Err(e) => {
-            for f in FILES {
-                let _ = std::fs::remove_file(tmp(f));
-            }
+            temp_files::with_lock(|r| FILES.iter().for_each(|f| r.discard(&tmp(f))));
             return Err(e);
         }
     };
-    for f in FILES {
-        std::fs::rename(tmp(f), args.out.join(f)).with_context(|| format!("writing {}", args.out.join(f).display()))?;
-    }
+    crate::deadline::test_pause_before_rename();
+    // All five renames under one lock of the registry: a stop sees all of them or none.
+    temp_files::with_lock(|r| {
+        for f in FILES {
+            if let Err(e) = r.rename(&tmp(f), &args.out.join(f)) {
+                FILES.iter().for_each(|f| r.discard(&tmp(f)));
+                return Err(e).with_context(|| format!("writing {}", args.out.join(f).display()));
+            }
+        }
+        Ok(())
+    })?;
     print_json(&Summary {
         success: true,
         scene: args.scene.display().to_string(),
@@ -120,7 +131,12 @@ fn write_all(
     reports: &[StepReport],
     tmp: &dyn Fn(&str) -> PathBuf,
 ) -> Result<u64> {
-    let write = |path: &Path, bytes: &[u8]| std::fs::write(path, bytes).with_context(|| format!("{}", path.display()));
+    // Created under the registry's lock (the name is registered by `run`), see kinematics::temp_files.
+    let write = |path: &Path, bytes: &[u8]| {
+        temp_files::create(path, std::fs::OpenOptions::new().write(true).create(true).truncate(true))
+            .and_then(|mut f| f.write_all(bytes))
+            .with_context(|| format!("{}", path.display()))
+    };
     let summary = write_mcap(&tmp(FILES[0]), scene, &p.schedule, &p.events, &McapOptions::default())?;
     p.schedule.write_csv(&tmp(FILES[1]))?;
     p.schedule.write_json(&tmp(FILES[2]), &WriteOptions::default())?;

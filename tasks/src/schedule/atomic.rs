@@ -6,19 +6,12 @@ use std::path::Path;
 
 use super::ScheduleError;
 
-/// Writes `contents` to `path` via a temporary sibling and a rename.
+/// Writes `contents` to `path` via a temporary sibling and a rename (registered as a temporary
+/// file meanwhile, so a program stopped early removes it: `crate::atomic_file`).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), ScheduleError> {
     let io = |source| ScheduleError::Io { path: path.to_path_buf(), source };
-    let tmp = crate::atomic_file::temp_sibling(path).map_err(io)?;
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(e));
-    }
-    Ok(())
+    crate::atomic_file::write_via_temp(path, io, |mut f| {
+        f.write_all(contents).map_err(io)?;
+        f.sync_all().map_err(io)
+    })
 }

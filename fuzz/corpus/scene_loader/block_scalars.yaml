@@ -1,0 +1,4 @@
+robot: |
+  robots/cruciform.yaml
+base: >
+  not a pose

@@ -1,0 +1,68 @@
+# Variant of ../clinic.yaml (same layout, same robot file): the head tilted back 15 deg (chin up) instead of 10: the corridor is 5 deg off
+# the robot's axis, which the robot must bend for.
+# Everything else, and how the layout was chosen, is as in ../clinic.yaml.
+robot: robots/cruciform.yaml
+
+base:
+  position: [198.2, 0, 1320.2]
+  rpy_deg: [0, 103.47, 0]
+
+stage:
+  travel: [0, 400]   # mm along base z (see ../clinic.yaml: room for the 30° break)
+  max_speed: 40      # mm/s: slow, near a face
+  max_accel: 200     # mm/s^2
+
+start_deg: [0, 0, 0, 0]
+start_stage: 0
+margin: 2
+
+head:
+  pose:
+    position: [700, 0, 1200]
+    rpy_deg: [0, 0, 180]   # head x (out of the mouth) toward -x, the robot
+  pitch_deg: 15
+
+swab: {}   # the commercial throat swab of domain.md: 153 mm, tip 3 x 20.5 mm, break at 80 mm
+
+holder:
+  pose: { position: [332.6, 0, 868.4] }
+  size: [40, 40, 76.6]
+  hole_radius: 4
+  hole_depth: 35
+
+tube:
+  pose: { position: [491.8, 0, 868.4] }
+  inner_radius: 7
+  outer_radius: 8
+  height: 100
+  medium_height: 25
+  rack: { size: [60, 60, 50] }
+
+table:
+  pose: { position: [430, 0, 868.4] }
+  size: [420, 500, 30]
+
+discard_bin:
+  pose: { position: [404.3, 0, 868.4] }
+  size: [70, 80, 60]
+
+obstacles:
+  # The platform's column behind and below the base (the carriage that moves with the stage is
+  # part of the robot's base and not modelled).
+  - name: platform_column
+    pose: { position: [60, 0, 640] }
+    shape: { box: { size: [160, 300, 1280] } }
+  # The patient's shoulders and chest, under the head.
+  - name: patient_torso
+    pose: { position: [840, 0, 880] }
+    shape: { box: { size: [240, 420, 360] } }
+
+task:
+  - { kind: grasp }
+  - { kind: insert }
+  - { kind: sample, regions: [posterior_wall, tonsil_left, tonsil_right], strokes: 3 }
+  - { kind: retract }
+  - { kind: tube }
+  - { kind: break, angle_deg: 30 }
+  - { kind: release }
+  - { kind: park }
