@@ -26,16 +26,6 @@ fn sibling_name(path: &Path) -> std::io::Result<PathBuf> {
     Ok(dir.join(tmp_name))
 }
 
-/// The temporary sibling of `path` (see `sibling_name`), registered as a temporary file, for a
-/// writer that creates and renames it itself. Such a writer is covered by the early-stop sweep
-/// except in the instant between the sweep and the end of the process; prefer
-/// [`write_via_temp`], which creates and renames under the registry's lock.
-pub(crate) fn temp_sibling(path: &Path) -> std::io::Result<PathBuf> {
-    let tmp = sibling_name(path)?;
-    temp_files::register(&tmp);
-    Ok(tmp)
-}
-
 /// Writes `path` whole or not at all: `write` fills the temporary sibling (and syncs it if it
 /// wants; the file is closed when `write` drops it), then the sibling is renamed over `path`.
 /// The sibling is created and renamed under the lock of `kinematics::temp_files`, and removed

@@ -368,13 +368,7 @@ fn run_planner(
 
 /// Saves through a temporary file and a rename, so a crash never leaves half a roadmap.
 fn save_roadmap(prm: &LazyPrm, path: &std::path::Path) -> Result<(), PlanFailure> {
-    let fail = |e: &dyn std::fmt::Display| PlanFailure::Internal(format!("saving the roadmap {}: {e}", path.display()));
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    let file = std::fs::File::create(&tmp).map_err(|e| fail(&e))?;
-    prm.save(std::io::BufWriter::new(file)).map_err(|e| fail(&e))?;
-    std::fs::rename(&tmp, path).map_err(|e| fail(&e))
+    prm.save_file(path).map_err(|e| PlanFailure::Internal(format!("saving the roadmap {}: {e}", path.display())))
 }
 
 /// The time scaling's limits for this scene and swab, and its settings for this path.

@@ -325,20 +325,12 @@ fn write_atomic(
     write: impl FnOnce(&mut BufWriter<File>) -> Result<McapSummary, McapError>,
 ) -> Result<McapSummary, McapError> {
     let io = |source| McapError::Io { path: path.to_path_buf(), source };
-    let tmp = crate::atomic_file::temp_sibling(path).map_err(io)?;
-    let file = File::create(&tmp).map_err(io)?;
-    let result = (|| {
+    crate::atomic_file::write_via_temp(path, io, |file| {
         let mut out = BufWriter::new(file);
         let mut summary = write(&mut out)?;
         let file = out.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
         summary.bytes = file.metadata().map_err(io)?.len();
-        drop(file);
-        std::fs::rename(&tmp, path).map_err(io)?;
         Ok(summary)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    })
 }
