@@ -37,10 +37,17 @@ impl FileError {
     }
 
     /// Fills in the line and column of the error's field from the file's text, for checks made
-    /// after parsing (a cable naming a section that does not exist, say).
+    /// after parsing (a cable naming a section that does not exist, say). A field the file
+    /// leaves at its default is not in the text: then the nearest enclosing field that is
+    /// (`tube` for `tube.bottom_thickness`), and the file's start for the whole file.
     pub fn located_in(mut self, text: &str) -> Self {
+        let mut path = self.path.as_str();
+        while self.location.is_none() && !path.is_empty() {
+            self.location = crate::yaml_locate::locate(text, path);
+            path = path.rfind(['.', '[']).map_or("", |i| &path[..i]);
+        }
         if self.location.is_none() {
-            self.location = crate::yaml_locate::locate(text, &self.path);
+            self.location = Some((1, 1));
         }
         self
     }

@@ -207,3 +207,14 @@ fn inline_robot_is_accepted() {
     assert!(e.path.starts_with("robot.sections"), "{e}");
     assert!(e.location.is_some(), "{e}");
 }
+
+#[test]
+fn a_check_on_a_defaulted_field_points_at_its_enclosing_field() {
+    // Found by the loader's property test: `tube.bottom_thickness` is not in the file (its
+    // default applies), so the error against a tiny `height` had no line and column.
+    let (text, _) = edited("height: 100", "height: 0.5");
+    let tube_line = clinic_text().lines().position(|l| l.starts_with("tube:")).expect("a tube") + 1;
+    // The enclosing field's value: the tube's mapping, which starts on the line after `tube:`.
+    let e = expect_error(&text, tube_line + 1, "tube.bottom_thickness", "height");
+    assert_eq!(e.location.map(|(_, c)| c), Some(3));
+}

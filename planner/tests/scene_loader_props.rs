@@ -129,17 +129,6 @@ fn apply(text: Vec<u8>, edit: &Edit) -> Vec<u8> {
     lines.join(&b'\n')
 }
 
-/// The two kinds of post-parse error the loader cannot locate yet (found by this test; the
-/// fix, a fallback to the nearest enclosing field in `FileError::located_in`, is with the lead):
-/// a check on a field the file leaves at its default (`tube.bottom_thickness` against a tiny
-/// `height`; `head.mouth.height` against a huge `margin`), and an error naming no field (a
-/// solid with non-finite geometry). Remove this allowance once the fix is in.
-fn known_unlocated(e: &kinematics::FileError, text: &str) -> bool {
-    let defaulted_field = !e.path.is_empty() && kinematics::yaml_locate::locate(text, &e.path).is_none();
-    let no_field = e.path.is_empty() && e.message.contains("non-finite geometry");
-    defaulted_field || no_field
-}
-
 /// Loads `text` as the scene file `path`; any error must be located and, printed, start with
 /// `FILE:LINE:COLUMN: `.
 fn check(text: &str, path: &Path) -> Result<(), TestCaseError> {
@@ -149,8 +138,10 @@ fn check(text: &str, path: &Path) -> Result<(), TestCaseError> {
         }
         Err(e) => {
             let shown = e.to_string();
+            // Found by this test: a check on a field the file leaves at its default, and a
+            // solid with non-finite geometry, came without a line and column.
             let Some((line, column)) = e.location else {
-                prop_assert!(known_unlocated(&e, text), "an error without its line and column: {shown}");
+                prop_assert!(false, "an error without its line and column: {shown}");
                 return Ok(());
             };
             prop_assert!(line >= 1 && column >= 1, "{shown}");

@@ -207,8 +207,16 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
     // Absurd sizes (1e300 mm) pass the per-field checks but overflow; refuse them here rather
     // than hand non-finite geometry to the collision model.
     if let Some(s) = solids.iter().find(|s| !solid_is_finite(s)) {
+        // The field the solid comes from: its obstacle entry, the head, or its own section.
+        let field = match f.obstacles.iter().position(|o| o.name == s.group) {
+            Some(i) => format!("obstacles[{i}]"),
+            None if super::HEAD_REGIONS.contains(&s.group.as_str()) || s.group == super::HEAD_MESH_GROUP => {
+                "head".into()
+            }
+            None => s.group.clone(),
+        };
         return Err(err(
-            String::new(),
+            field,
             format!("solid `{}` has non-finite geometry: a size or position is far too large", s.name),
         ));
     }
