@@ -77,12 +77,16 @@ fn a_tube_out_of_reach_fails_at_the_tube_step_with_status_3_and_no_files() {
     assert_eq!(out.status.code(), Some(3));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("step 5 (`tube`)") && stderr.contains("tube is out of reach"), "{stderr}");
+    let failed = json(&out);
+    assert_eq!(failed["success"], false);
+    assert_eq!(failed["kind"], "unreachable", "{failed}");
     assert!(!out_dir.exists() || std::fs::read_dir(&out_dir).expect("dir").next().is_none(), "no partial outputs");
     let dry = swabplan(&["dry-run", scene.to_str().expect("path"), "--json"]);
     assert_eq!(dry.status.code(), Some(3));
     let v = json(&dry);
     assert_eq!((v["schema_version"].clone(), v["success"].clone()), (1.into(), false.into()));
     assert_eq!(v["steps"][4]["result"], "failed");
+    assert_eq!(v["steps"][4]["failure"], "unreachable");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

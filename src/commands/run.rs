@@ -78,7 +78,11 @@ pub fn run(args: &Args) -> Result<()> {
     let procedure = match plan(&scene, &collision, args.seed) {
         Ok(p) => p,
         Err((e, f)) => {
-            print_json(&serde_json::json!({ "success": false, "reason": f.error.to_string() }))?;
+            print_json(&serde_json::json!({
+                "success": false,
+                "kind": f.error.failure_kind().name(),
+                "reason": f.error.to_string()
+            }))?;
             return Err(e);
         }
     };

@@ -36,6 +36,9 @@ pub struct StepReport {
     pub result: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// The failure kind of a failed step (`unreachable`, `no_path`, ...; see `FailureKind`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<&'static str>,
     pub duration_s: f64,
     /// Metric path length of its motions (mm).
     pub path_length: f64,
@@ -121,6 +124,7 @@ pub fn step_reports(
         step: step.to_string(),
         result,
         reason,
+        failure: None,
         duration_s: 0.0,
         path_length: 0.0,
         min_clearance: None,
@@ -140,7 +144,9 @@ pub fn step_reports(
             SequenceError::Step { reason, .. } => reason.clone(),
             other => other.to_string(),
         };
-        out.push(blank(index, &kind, "failed", Some(reason)));
+        let mut failed = blank(index, &kind, "failed", Some(reason));
+        failed.failure = Some(f.failure_kind().name());
+        out.push(failed);
         for (i, k) in kinds.iter().enumerate().skip(index) {
             out.push(blank(i + 1, k, "not_planned", None));
         }
@@ -199,6 +205,7 @@ fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: 
         step: m.plan.step.kind().to_string(),
         result: "ok",
         reason: None,
+        failure: None,
         duration_s: m.duration(),
         path_length: m.pieces.iter().map(|p| p.length).sum(),
         min_clearance: min.as_ref().map(|(d, _)| *d).filter(|d| d.is_finite()),
