@@ -92,12 +92,14 @@ fn every_run_matches_its_golden_file() {
                 eprintln!("updated {}", path.display());
             }
             Ok(stored) => {
-                let at = compare_golden(&stored, &fresh).expect_err("they differ");
-                problems.push(format!(
-                    "{}: differs from this run at {at}; if the change is intended, rewrite it with \
-                     {UPDATE_ENV}=1 cargo test --test regression",
-                    path.display()
-                ));
+                // Within the numeric tolerance (another machine's rounding) is a match.
+                if let Err(at) = compare_golden(&stored, &fresh) {
+                    problems.push(format!(
+                        "{}: differs from this run at {at}; if the change is intended, rewrite it with \
+                         {UPDATE_ENV}=1 cargo test --test regression",
+                        path.display()
+                    ));
+                }
             }
             Err(e) => problems.push(format!(
                 "{}: no golden file ({e}); create it with {UPDATE_ENV}=1 cargo test --test regression",
@@ -194,7 +196,7 @@ fn a_changed_schedule_or_outcome_is_caught_by_the_golden_comparison() {
     cells[6] = format!("{}", v + 1e-3);
     changed.csv = Some(csv.replacen(&row, &cells.join(","), 1));
     let at = compare_golden(&stored, &golden_text(&changed)).expect_err("a changed row must show");
-    assert!(at.contains("csv bytes") || at.contains("csv fnv1a64"), "{at}");
+    assert!(at.contains("csv column sums"), "{at}");
     // A failure instead of a success: the outcome line.
     let mut failed = run.clone();
     failed.observed = Observed::Failure {

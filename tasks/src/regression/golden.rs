@@ -4,7 +4,8 @@
 //! A whole schedule.csv is about 1 MB (50 s at 100 Hz); a golden file keeps instead the row
 //! count, the 64-bit FNV-1a hash of the whole CSV text (change detection, not security), the
 //! per-step summary (kind, result, duration, path length, smallest clearance, 6 decimals), the
-//! header, every [`ROW_STRIDE`]th row and the last row verbatim. A failed run records its kind,
+//! header, the sum of every numeric column, every [`ROW_STRIDE`]th row and the last row
+//! verbatim. Numbers are compared within a tolerance far above rounding ([`compare_golden`]). A failed run records its kind,
 //! step and reason and the steps before; an invalid scene its (located) reason.
 
 use std::fmt::Write as _;
@@ -87,6 +88,7 @@ pub fn golden_text(run: &SceneRun) -> String {
         let _ = writeln!(out, "csv bytes: {}", csv.len());
         let _ = writeln!(out, "csv fnv1a64: {:016x}", fnv1a64(csv.as_bytes()));
         let _ = writeln!(out, "csv header: {header}");
+        let _ = writeln!(out, "csv column sums: {}", column_sums(&rows));
         let last = rows.len().saturating_sub(1);
         for (i, row) in rows.iter().enumerate() {
             if i % ROW_STRIDE == 0 || i == last {
@@ -97,25 +99,89 @@ pub fn golden_text(run: &SceneRun) -> String {
     out
 }
 
+/// The sum of every numeric column over all rows (a column that is not numeric throughout,
+/// the step name, shows `-`): with the tolerant comparison, this catches a change in any row,
+/// not only in the rows kept verbatim.
+fn column_sums(rows: &[&str]) -> String {
+    let mut sums: Vec<Option<f64>> = Vec::new();
+    for row in rows {
+        for (k, cell) in row.split(',').enumerate() {
+            if sums.len() <= k {
+                sums.push(Some(0.0));
+            }
+            sums[k] = match (sums[k], cell.parse::<f64>()) {
+                (Some(s), Ok(v)) => Some(s + v),
+                _ => None,
+            };
+        }
+    }
+    sums.iter().map(|s| s.map_or_else(|| "-".to_string(), |v| format!("{v:e}"))).collect::<Vec<_>>().join(",")
+}
+
+/// Relative tolerance of a number in the tolerant comparison: a million times the rounding
+/// error of one f64 operation, so a machine whose libm rounds a last bit differently passes,
+/// and a change of a micrometre in any cable length (1e-3 mm in a column sum of ~5e5 mm) does
+/// not.
+pub const GOLDEN_RELATIVE_TOLERANCE: f64 = 1e-10;
+
+/// Whether two numbers agree within [`GOLDEN_RELATIVE_TOLERANCE`] (of the larger, with an
+/// absolute floor of the same size for values near zero).
+fn close(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= GOLDEN_RELATIVE_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+}
+
+/// Whether two golden lines agree: the same text, or the same text with every number within
+/// the tolerance. The lines of the CSV's exact bytes (hash and byte count) are not compared this
+/// way: their tolerant counterpart is the column sums.
+fn lines_agree(a: &str, b: &str) -> bool {
+    if a == b || (a.starts_with("csv fnv1a64:") && b.starts_with("csv fnv1a64:")) {
+        return true;
+    }
+    if a.starts_with("csv bytes:") && b.starts_with("csv bytes:") {
+        return true;
+    }
+    let split = |l: &str| -> Vec<String> {
+        l.split([',', ' ', ':', '[', ']', '(', ')']).filter(|t| !t.is_empty()).map(str::to_string).collect()
+    };
+    let (ta, tb) = (split(a), split(b));
+    ta.len() == tb.len()
+        && ta.iter().zip(&tb).all(|(x, y)| match (x.parse::<f64>(), y.parse::<f64>()) {
+            (Ok(u), Ok(v)) => close(u, v),
+            _ => x == y,
+        })
+}
+
 fn one_line(s: &str) -> String {
     s.replace('\n', " ")
 }
 
 /// Compares a stored golden text with a fresh one; on a difference, says where: the first line
-/// that differs (1-based), with both versions.
+/// that differs (1-based), with both versions. Numbers agree within
+/// [`GOLDEN_RELATIVE_TOLERANCE`] (see [`lines_agree`]): the golden files are recorded on one
+/// machine and checked on others, whose libm may round a last bit differently; the runs on one
+/// machine are compared byte for byte by the determinism test instead.
 pub fn compare_golden(stored: &str, fresh: &str) -> Result<(), String> {
     if stored == fresh {
         return Ok(());
     }
     let (a, b): (Vec<&str>, Vec<&str>) = (stored.lines().collect(), fresh.lines().collect());
+    let mut differ = false;
     for i in 0..a.len().max(b.len()) {
         match (a.get(i), b.get(i)) {
             (Some(x), Some(y)) if x == y => continue,
+            (Some(x), Some(y)) if lines_agree(x, y) => {
+                differ = true;
+                continue;
+            }
             (x, y) => {
                 let show = |l: Option<&&str>| l.map_or_else(|| "(no line)".to_string(), |l| format!("`{l}`"));
                 return Err(format!("line {}: stored {}, now {}", i + 1, show(x), show(y)));
             }
         }
+    }
+    if differ {
+        // Within the tolerance.
+        return Ok(());
     }
     // Same lines, other line ends or final newline.
     Err("the texts differ only in their line ends".into())
@@ -140,5 +206,19 @@ mod tests {
         assert_eq!(compare_golden("a\nb\n", "a\nb\nc\n"), Err("line 3: stored (no line), now `c`".into()));
         assert_eq!(compare_golden("a\nb\nc\n", "a\n"), Err("line 2: stored `b`, now (no line)".into()));
         assert!(compare_golden("a\nb\n", "a\r\nb\n").is_err());
+    }
+
+    #[test]
+    fn numbers_agree_within_the_tolerance_and_not_beyond() {
+        // A last-bit difference (another machine's libm) passes; a micrometre does not.
+        let a = "csv row 50: 0.5,grasp,0.28371971839157484,123.83246683216767";
+        let b = "csv row 50: 0.5,grasp,0.2837197183915749,123.83246683216769";
+        assert_eq!(compare_golden(a, b), Ok(()));
+        let c = "csv row 50: 0.5,grasp,0.28371971839157484,123.83346683216767";
+        assert!(compare_golden(a, c).is_err());
+        // Text still has to match.
+        assert!(compare_golden(a, "csv row 50: 0.5,insert,0.28371971839157484,123.83246683216767").is_err());
+        // A micrometre in a column sum of 5e5 mm is beyond the tolerance.
+        assert!(compare_golden("csv column sums: 5e5", "csv column sums: 5.00000001e5").is_err());
     }
 }
