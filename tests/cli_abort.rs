@@ -2,8 +2,12 @@
 //! park, every motion certified), from inside `tube` (up the tube's axis), and a time outside
 //! the schedule (exit 2). The clinic procedure is planned once through the sequencer.
 
+mod support;
+
+use support::swabplan;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
+
 use std::sync::OnceLock;
 
 use planner::collision::{MotionOptions, SceneCollision};
@@ -41,14 +45,6 @@ fn planned() -> &'static Planned {
         let (sample, tube, duration) = (interval("sample"), interval("tube"), p.schedule.duration());
         Planned { scene, collision, schedule, sample, tube, duration }
     })
-}
-
-fn swabplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swabplan"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
 }
 
 fn retreat(at: f64) -> Retreat {

@@ -2,17 +2,13 @@
 //! planner (cable lengths recomputed from the angles, limits by finite differences), its
 //! determinism, and the failure kinds and exit statuses.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::time::{Duration, Instant};
+mod support;
 
-fn swabplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swabplan"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use support::swabplan;
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+use std::time::{Duration, Instant};
 
 fn json(out: &Output) -> serde_json::Value {
     let text = String::from_utf8_lossy(&out.stdout);

@@ -1,16 +1,12 @@
 //! `swabplan run` and `swabplan dry-run`: the files a run writes, their determinism, a failing
 //! step's exit status, and the dry run on every head variant.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod support;
 
-fn swabplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swabplan"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use support::swabplan;
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn json(out: &Output) -> serde_json::Value {
     let text = String::from_utf8_lossy(&out.stdout);

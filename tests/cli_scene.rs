@@ -1,15 +1,11 @@
 //! The scene commands: `check`, `clearance` and `schema`, against geometry worked by hand.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod support;
 
-fn swabplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swabplan"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use support::swabplan;
+
+use std::path::PathBuf;
+use std::process::Output;
 
 fn json(out: &Output) -> serde_json::Value {
     let text = String::from_utf8_lossy(&out.stdout);

@@ -5,9 +5,13 @@
 //! The golden files change only deliberately:
 //! `SWABPLAN_UPDATE_GOLDEN=1 cargo test --test regression` rewrites them from this run.
 
+mod support;
+
+use support::swabplan;
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::OnceLock;
 
 use tasks::regression::{
@@ -209,14 +213,6 @@ fn a_changed_schedule_or_outcome_is_caught_by_the_golden_comparison() {
 }
 
 // ---- the `swabplan suite` command -----------------------------------------------------------
-
-fn swabplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swabplan"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
 
 /// A folder with copies of some regression scenes (the robot file made absolute), and `extra`
 /// files (name, text).

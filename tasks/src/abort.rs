@@ -426,15 +426,22 @@ impl Planner<'_> {
             return Ok(Vec::new());
         }
         let to = here.point - down.into_inner() * (want - raised);
-        let seg = self.segment(
-            "up the holder's axis",
-            &tool,
-            start,
-            &line(here.point, to, AxisRule::Fixed(here.axis), self.ctx.guide.options.step),
-            holding,
-            allowed,
-        )?;
-        Ok(vec![seg])
+        self.straight("up the holder's axis", &tool, start, (here, to), holding, allowed)
+    }
+
+    /// One guided leg moving `handle` in a straight line from `from` (its pose at `start`) to
+    /// `to`, its axis fixed.
+    fn straight(
+        &self,
+        label: &str,
+        handle: &crate::guided::Handle,
+        start: &State,
+        (from, to): (Waypoint, Point3<f64>),
+        holding: Holding,
+        allowed: AllowedContacts,
+    ) -> Result<Vec<Segment>, String> {
+        let waypoints = line(from.point, to, AxisRule::Fixed(from.axis), self.ctx.guide.options.step);
+        Ok(vec![self.segment(label, handle, start, &waypoints, holding, allowed)?])
     }
 
     /// Up the tube's axis (see the module documentation).
@@ -462,15 +469,7 @@ impl Planner<'_> {
                 ])
                 .map_err(|e| e.to_string())?
         };
-        let seg = self.segment(
-            "up the tube's axis",
-            &handle,
-            start,
-            &line(here.point, to, AxisRule::Fixed(here.axis), self.ctx.guide.options.step),
-            holding,
-            allowed,
-        )?;
-        Ok(vec![seg])
+        self.straight("up the tube's axis", &handle, start, (here, to), holding, allowed)
     }
 
     fn world(&self, holding: Holding) -> CollisionValidity<'_> {
