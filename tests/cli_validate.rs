@@ -151,3 +151,42 @@ fn bad_csv_files_exit_2_with_file_line_and_column() {
     let out = swabplan(&["validate", scene.to_str().unwrap(), "/nonexistent/s.csv"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn a_run_schedule_validates_with_the_procedure_rules_and_not_with_the_wrong_ones() {
+    // `run`'s schedule: without rules the swab is not modelled at all (the closest pair is the
+    // robot's own); with `--procedure` it is, step by step, and the schedule is valid.
+    let out_dir = dir().join("procedure-run");
+    let out = swabplan(&["run", "scenes/clinic.yaml", "--out", out_dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = out_dir.join("schedule.csv");
+    let validate = |file: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["validate", "scenes/clinic.yaml", file.to_str().unwrap(), "--json"];
+        args.extend_from_slice(extra);
+        swabplan(&args)
+    };
+    let with_rules = validate(&csv, &["--procedure"]);
+    assert!(with_rules.status.success(), "{}", String::from_utf8_lossy(&with_rules.stdout));
+    let v = json(&with_rules);
+    assert_eq!((v["valid"].clone(), v["procedure"].clone()), (true.into(), true.into()));
+    let pair = v["summary"]["min_clearance"]["pair"][0].as_str().unwrap_or_default().to_string();
+    assert!(pair.starts_with("swab_"), "the swab is modelled: closest {pair}");
+    // The whole swab held on every row is wrong before the grasp and during the sampling.
+    assert_eq!(validate(&csv, &["--attached"]).status.code(), Some(3));
+    // The sampling rows renamed `insert`: their tip contacts are no longer allowed.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let renamed = dir().join("procedure-renamed.csv");
+    std::fs::write(&renamed, text.replace(",sample,", ",insert,")).unwrap();
+    let wrong = validate(&renamed, &["--procedure"]);
+    assert_eq!(wrong.status.code(), Some(3));
+    let v = json(&wrong);
+    let violations = v["violations"].as_array().expect("violations");
+    assert!(
+        violations.iter().any(|x| x["pair"][0] == "swab_tip"
+            && ["posterior_wall", "tonsil_left", "tonsil_right"].contains(&x["pair"][1].as_str().unwrap_or_default())),
+        "{violations:?}"
+    );
+    // Rules need the step column.
+    let no_step = schedule_csv("procedure-no-step", 1.0);
+    assert_eq!(validate(&no_step, &["--procedure"]).status.code(), Some(2));
+}

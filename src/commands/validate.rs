@@ -1,6 +1,8 @@
-//! `swabplan validate SCENE SCHEDULE.csv [--attached] [--json]`: checks a cable-length schedule
-//! (written by `swabplan plan` or by hand) against the scene and the robot's limits, with the
-//! validator of `tasks::validate`, which shares no code with the planner's time scaling.
+//! `swabplan validate SCENE SCHEDULE.csv [--attached | --procedure [--seed N]] [--json]`: checks
+//! a cable-length schedule (written by `swabplan plan`, `run` or by hand) against the scene and
+//! the robot's limits, with the validator of `tasks::validate`, which shares no code with the
+//! planner's time scaling. With `--procedure` the rules of each step name (what is held, which
+//! contacts are allowed) come from planning the scene's task; the checks stay the validator's.
 //!
 //! The schedule is read strictly (see `tasks::schedule::read`): its header must be this robot's
 //! (`t`, optional `step`, `alpha1..alphaN`, the cable names in order, `stage` exactly when the
@@ -9,7 +11,7 @@
 //! With `--json`, one line of JSON:
 //!
 //! ```text
-//! {"schema_version":1,"scene":..,"schedule":..,"attached":bool,"valid":bool,
+//! {"schema_version":1,"scene":..,"schedule":..,"attached":bool,"procedure":bool,"valid":bool,
 //!  "violations":[{"t":s,"t_end":s?,"kind":..,"what":..,"value":x|null,"limit":x|null,"pair":[a,b]?}],
 //!  "summary":{"duration":s,"rows":n,"motions_checked":n,"clearance_checks":n,"margin":mm,
 //!             "min_clearance":{"mm":x,"t":s,"t_end":s,"pair":[a,b]|null}|null,
@@ -33,6 +35,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use serde::Serialize;
 use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
+use tasks::sequencer::{plan_procedure, SequenceOptions};
 use tasks::validate::{validate_with, ValidateError, ValidateOptions, ValidationReport, Violation};
 
 use crate::exit::{InvalidInput, NoSolution};
@@ -45,8 +48,16 @@ pub struct Args {
     /// Schedule (CSV).
     schedule: PathBuf,
     /// The swab hangs from the tool for the whole schedule.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "procedure")]
     attached: bool,
+    /// The schedule is the scene's procedure (`swabplan run`'s schedule.csv): check each row
+    /// with its step's rules — what the tool holds (nothing, the swab, the handle part) and the
+    /// contacts allowed — taken from planning the scene's task with `--seed`.
+    #[arg(long)]
+    procedure: bool,
+    /// Seed of the planning that gives `--procedure` its rules (as given to `swabplan run`).
+    #[arg(long, default_value_t = 0, requires = "procedure")]
+    seed: u64,
     /// Print the report as one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -57,6 +68,7 @@ struct ReportJson<'a> {
     scene: String,
     schedule: String,
     attached: bool,
+    procedure: bool,
     #[serde(flatten)]
     report: &'a ValidationReport,
 }
@@ -65,8 +77,31 @@ pub fn run(args: &Args) -> Result<()> {
     let (scene, collision) = super::scene::load(&args.scene)?;
     let options = ReadOptions { stage: Some(scene.stage.is_some()) };
     let file = Schedule::read_csv(&args.schedule, &scene.robot, options).map_err(invalid_schedule)?;
+    // The per-step rules of the scene's procedure: what each step name holds and may touch.
+    let phases = if args.procedure {
+        if !file.schedule.has_step {
+            return Err(InvalidInput(format!(
+                "{}: --procedure needs the schedule's `step` column",
+                args.schedule.display()
+            ))
+            .into());
+        }
+        let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
+        let planned = plan_procedure(&scene, &collision, &options, &mut |_, _, _| {})
+            .map_err(|f| NoSolution(format!("planning the procedure for its rules: {}", f.error)))?;
+        Some(planned.phases)
+    } else {
+        None
+    };
+    let holding =
+        |name: &str| phases.as_ref().and_then(|p| p.get(name)).map_or(tasks::steps::Holding::Nothing, |(h, _)| *h);
+    let allowed = |name: &str| {
+        phases.as_ref().and_then(|p| p.get(name)).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone())
+    };
     let validate = ValidateOptions {
         attached: args.attached,
+        attached_by_step: phases.is_some().then_some(&holding as &dyn Fn(&str) -> tasks::steps::Holding),
+        allowed_by_step: phases.is_some().then_some(&allowed as &dyn Fn(&str) -> planner::collision::AllowedContacts),
         motor_steps: file.motor_steps.as_deref(),
         ..ValidateOptions::default()
     };
@@ -82,6 +117,7 @@ pub fn run(args: &Args) -> Result<()> {
             scene: args.scene.display().to_string(),
             schedule: args.schedule.display().to_string(),
             attached: args.attached,
+            procedure: args.procedure,
             report: &report,
         })?;
     } else {
