@@ -35,40 +35,41 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &InsertParams
         "the pre-insertion pose ({} mm before the mouth on the corridor) is out of reach",
         params.standoff
     ));
-    // The entry poses to try, in turn: the warm start from the current state, then every
-    // distinct pose of the global search (the IK branches differ in how far the corridor can
-    // be followed before a section reaches its limit).
+    // The entry poses to try, in turn: the warm start from the current state, then (only when
+    // its corridor fails) every distinct pose of the global search (the IK branches differ in
+    // how far the corridor can be followed before a section reaches its limit).
     let free = |s: &planner::collision::State| ctx.free(s, Holding::Swab);
-    let mut entries: Vec<planner::collision::State> = ctx
-        .guide
-        .pose_near(&tip, &wp, &p.state, &free)
-        .map_err(StepFailure::guided("the pre-insertion pose"))?
-        .into_iter()
-        .collect();
-    match ctx.guide.find_poses(&tip, &wp, &p.state, &free) {
-        Ok(found) => entries.extend(found),
-        Err(e) if entries.is_empty() => return Err(out_of_reach(e)),
-        Err(_) => {}
-    }
     let waypoints = line(pre, lm.corridor_point(depth), AxisRule::Fixed(axis), ctx.guide.options.step);
+    let along = |entry: &planner::collision::State| {
+        ctx.segment("insert along the corridor", &tip, entry, &waypoints, Holding::Swab, ctx.allowed(Vec::new())?)
+    };
     let mut first_failure = None;
     let mut planned = None;
-    for entry in entries {
-        match ctx.segment(
-            "insert along the corridor",
-            &tip,
-            &entry,
-            &waypoints,
-            Holding::Swab,
-            ctx.allowed(Vec::new())?,
-        ) {
-            Ok(seg) => {
-                planned = Some((entry, seg));
-                break;
+    if let Some(entry) =
+        ctx.guide.pose_near(&tip, &wp, &p.state, &free).map_err(StepFailure::guided("the pre-insertion pose"))?
+    {
+        match along(&entry) {
+            Ok(seg) => planned = Some((entry, seg)),
+            Err(e) => first_failure = Some(e),
+        }
+    }
+    if planned.is_none() {
+        match ctx.guide.find_poses(&tip, &wp, &p.state, &free) {
+            Ok(found) => {
+                for entry in found {
+                    match along(&entry) {
+                        Ok(seg) => {
+                            planned = Some((entry, seg));
+                            break;
+                        }
+                        Err(e) => {
+                            first_failure.get_or_insert(e);
+                        }
+                    }
+                }
             }
-            Err(e) => {
-                first_failure.get_or_insert(e);
-            }
+            Err(e) if first_failure.is_none() => return Err(out_of_reach(e)),
+            Err(_) => {}
         }
     }
     let (entry, corridor) = match (planned, first_failure) {
