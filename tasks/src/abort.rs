@@ -23,13 +23,11 @@ use nalgebra::{Point3, Unit};
 use thiserror::Error;
 
 use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision, State};
-use planner::pipeline::{plan_between, GoalSpec, MotionRequest, PipelineSettings, StartSpec};
 use planner::scene::Scene;
 use planner::space::Config;
 use planner::timing::Trajectory;
-use planner::validity::CollisionValidity;
 
-use crate::guided::{line, AxisRule, Waypoint};
+use crate::guided::{line, pivot_line, AxisRule, Waypoint};
 use crate::schedule::Schedule;
 use crate::sequencer::sequence::{SegmentTiming, DEPART};
 use crate::sequencer::{Piece, SequenceOptions};
@@ -285,16 +283,7 @@ impl Planner<'_> {
         if sampling {
             let r = scene.swab.tip_radius;
             let pivot = lm.mouth_centre;
-            let centres = |from: Point3<f64>, to: Point3<f64>| -> Vec<Waypoint> {
-                let n = ((to - from).norm() / step).ceil().max(1.0) as usize;
-                (0..=n)
-                    .map(|i| {
-                        let c = from + (to - from) * (i as f64 / n as f64);
-                        let axis = Unit::new_normalize(c - pivot);
-                        Waypoint { point: c + axis.into_inner() * r, axis }
-                    })
-                    .collect()
-            };
+            let centres = |from: Point3<f64>, to: Point3<f64>| pivot_line(from, to, pivot, r, step);
             let here = self.ctx.here(&tip, &state);
             let centre = here.point - here.axis.into_inner() * r;
             // The target touched (the closest region when within the margin), else the nearest:
@@ -472,47 +461,17 @@ impl Planner<'_> {
         self.straight("up the tube's axis", &handle, start, (here, to), holding, allowed)
     }
 
-    fn world(&self, holding: Holding) -> CollisionValidity<'_> {
-        self.timing().world(holding)
-    }
-
-    fn config(&self, s: &State) -> Config {
-        self.timing().config(s)
-    }
-
     fn timing(&self) -> SegmentTiming<'_> {
         SegmentTiming { ctx: self.ctx, scene: self.scene, collision: self.collision, options: self.options }
     }
 
     /// The free motion to `goal` with its smallest clearance; `None` when already there.
     fn free_motion(&self, from: &State, goal: &State, holding: Holding) -> Result<Option<(Piece, f64)>, String> {
-        let world = self.world(holding);
-        let (start, goal) = (self.config(from), self.config(goal));
-        if world.space().distance(&start, &goal) < 1e-9 {
-            return Ok(None);
-        }
-        let mut request = MotionRequest::new(StartSpec::Config(start.clone()), GoalSpec::Config(goal.clone()));
-        request.attached = holding != Holding::Nothing;
-        request.seed = self.options.seed;
-        request.iterations = self.options.iterations;
-        request.settings = PipelineSettings {
-            period: self.options.period,
-            tip_speed_cap: self.options.tip_speed_cap,
-            ..PipelineSettings::default()
-        };
-        let key = format!("{}#holding={holding:?}", self.scene.source.display());
-        let plan =
-            plan_between(self.scene, &world, start, vec![goal], &request, None, &key).map_err(|e| e.to_string())?;
-        let piece = Piece {
-            label: "free motion to park".into(),
-            phase: RETREAT_PARK.into(),
-            holding,
-            allowed: self.collision.touch_nothing.clone(),
-            trajectory: plan.trajectory().clone(),
-            length: plan.path_length,
-            peak_cable_speed: plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
-        };
-        Ok(Some((piece, plan.min_clearance)))
+        let m = self
+            .timing()
+            .free_motion(from, std::slice::from_ref(goal), holding, self.options.seed, "free motion to park")
+            .map_err(|e| e.to_string())?;
+        Ok(m.piece.map(|p| (Piece { phase: RETREAT_PARK.into(), ..p }, m.min_clearance)))
     }
 
     /// A guided leg's states time-scaled as the sequencer times its segments; `None` when it does
@@ -524,9 +483,7 @@ impl Planner<'_> {
         holding: Holding,
         allowed: AllowedContacts,
     ) -> Result<Option<Piece>, String> {
-        let timing =
-            SegmentTiming { ctx: self.ctx, scene: self.scene, collision: self.collision, options: self.options };
-        let piece = timing.timed(label, states, holding, allowed).map_err(|e| format!("{label}: {e}"))?;
+        let piece = self.timing().timed(label, states, holding, allowed).map_err(|e| format!("{label}: {e}"))?;
         Ok(piece.map(|p| Piece { phase: RETREAT.into(), ..p }))
     }
 }

@@ -85,6 +85,20 @@ pub fn line(from: Point3<f64>, to: Point3<f64>, axis: AxisRule, step: f64) -> Ve
         .collect()
 }
 
+/// Waypoints of a sphere's centre every `step` mm (or closer) from `from` to `to`, both
+/// included, the axis through `pivot` and the point `radius` beyond the centre along it: the
+/// swab tip's end while its end sphere slides along a line, the shaft pivoting about the mouth.
+pub fn pivot_line(from: Point3<f64>, to: Point3<f64>, pivot: Point3<f64>, radius: f64, step: f64) -> Vec<Waypoint> {
+    let n = ((to - from).norm() / step).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|i| {
+            let c = from + (to - from) * (i as f64 / n as f64);
+            let axis = Unit::new_normalize(c - pivot);
+            Waypoint { point: c + axis.into_inner() * radius, axis }
+        })
+        .collect()
+}
+
 /// Waypoints turning the axis about the fixed `point` from `from` to `to` (great circle),
 /// every `step` rad or closer, both ends included.
 pub fn turn(point: Point3<f64>, from: Unit<Vector3<f64>>, to: Unit<Vector3<f64>>, step: f64) -> Vec<Waypoint> {

@@ -10,7 +10,23 @@ pub struct PointSet {
     coords: Vec<f64>,
 }
 
+/// The parent of a tree's root (see [`PointSet::path_to_root`]).
+pub(crate) const NO_PARENT: u32 = u32::MAX;
+
 impl PointSet {
+    /// The points from `i` up to its tree's root, following `parent` (one entry per point,
+    /// [`NO_PARENT`] at the root).
+    pub(crate) fn path_to_root(&self, parent: &[u32], mut i: usize) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        loop {
+            out.push(self.get(i).to_vec());
+            match parent[i] {
+                NO_PARENT => return out,
+                p => i = p as usize,
+            }
+        }
+    }
+
     /// An empty set with room for `capacity` points.
     pub fn with_capacity(dim: usize, capacity: usize) -> Self {
         Self { dim, coords: Vec::with_capacity(dim * capacity) }

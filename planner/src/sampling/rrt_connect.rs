@@ -12,7 +12,7 @@ use crate::space::{Config, PlanningSpace, Validity};
 
 use super::counted::Counted;
 use super::endpoints::{goal_distance, valid_goals};
-use super::nearest::PointSet;
+use super::nearest::{PointSet, NO_PARENT};
 use super::query::{path_length, Budget, Plan, PlanError, PlanStats, Query};
 use super::rng::PlannerRng;
 use super::steer::{base_step, reach, steer};
@@ -49,8 +49,6 @@ struct Tree {
     root_goal: Vec<u32>,
 }
 
-const NO_PARENT: u32 = u32::MAX;
-
 impl Tree {
     fn new(dim: usize) -> Self {
         Self {
@@ -74,15 +72,8 @@ impl Tree {
     }
 
     /// Waypoints from node `i` up to its root.
-    fn to_root(&self, mut i: usize) -> Vec<Config> {
-        let mut out = Vec::new();
-        loop {
-            out.push(self.points.get(i).to_vec());
-            match self.parent[i] {
-                NO_PARENT => return out,
-                p => i = p as usize,
-            }
-        }
+    fn to_root(&self, i: usize) -> Vec<Config> {
+        self.points.path_to_root(&self.parent, i)
     }
 }
 

@@ -17,7 +17,7 @@ use crate::space::{Config, PlanningSpace, Validity};
 
 use super::counted::Counted;
 use super::endpoints::{goal_distance, valid_goals};
-use super::nearest::PointSet;
+use super::nearest::{PointSet, NO_PARENT};
 use super::query::{path_length, Budget, Plan, PlanError, PlanStats, Query, Stop};
 use super::rng::PlannerRng;
 use super::steer::{base_step, reach, steer};
@@ -62,8 +62,6 @@ impl Default for RrtStarOptions {
         }
     }
 }
-
-const NO_PARENT: u32 = u32::MAX;
 
 /// The tree with costs; `children` lets a rewire update every descendant's cost.
 struct Tree {
@@ -115,15 +113,9 @@ impl Tree {
         }
     }
 
-    fn to_root(&self, mut i: usize) -> Vec<Config> {
-        let mut out = Vec::new();
-        loop {
-            out.push(self.points.get(i).to_vec());
-            match self.parent[i] {
-                NO_PARENT => return out,
-                p => i = p as usize,
-            }
-        }
+    /// Waypoints from node `i` up to its root.
+    fn to_root(&self, i: usize) -> Vec<Config> {
+        self.points.path_to_root(&self.parent, i)
     }
 }
 

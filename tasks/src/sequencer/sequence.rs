@@ -16,7 +16,9 @@ use nalgebra::{Isometry3, Point3};
 use thiserror::Error;
 
 use planner::collision::{AllowedContact, AllowedContacts, SceneCollision, State};
-use planner::pipeline::{plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, PipelineSettings, StartSpec};
+use planner::pipeline::{
+    plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, PipelineSettings, PlanFailure, StartSpec,
+};
 use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
@@ -267,6 +269,7 @@ impl Sequencer<'_> {
         };
         for seg in &plan.segments {
             let piece = self
+                .timing()
                 .timed(&seg.label, &seg.states, seg.holding, seg.allowed.clone())
                 .map_err(|e| Self::fail(index, step, FailureKind::Internal, format!("{}: {e}", seg.label)))?;
             pieces.extend(piece.map(|p| self.named(p, kind, seg.holding)));
@@ -277,6 +280,7 @@ impl Sequencer<'_> {
             if let Some(last) = plan.segments.last().cloned() {
                 let depart = self.depart(&plan.end, last.allowed).map_err(|e| Self::fail(index, step, e.kind, e))?;
                 let piece = self
+                    .timing()
                     .timed(&depart.label, &depart.states, depart.holding, depart.allowed.clone())
                     .map_err(|e| Self::fail(index, step, FailureKind::Internal, format!("{}: {e}", depart.label)))?;
                 pieces.extend(piece.map(|p| self.named(p, kind, Holding::Handle)));
@@ -341,8 +345,8 @@ impl Sequencer<'_> {
         Ok((Some(chosen), piece))
     }
 
-    /// The free motion from `from` to any of `goals`; `None` when already there. Returns the
-    /// index of the goal reached.
+    /// The free motion from `from` to any of `goals` (step `index`'s seed); `None` when already
+    /// there. Returns the index of the goal reached.
     fn free_motion(
         &self,
         from: &State,
@@ -350,48 +354,12 @@ impl Sequencer<'_> {
         holding: Holding,
         index: usize,
     ) -> Result<(Option<Piece>, usize), Failed> {
-        let world = self.world(holding);
-        let start = self.config(from);
-        let configs: Vec<Config> = goals.iter().map(|g| self.config(g)).collect();
-        if let Some(i) = configs.iter().position(|g| world.space().distance(&start, g) < 1e-9) {
-            return Ok((None, i));
-        }
-        let mut request = MotionRequest::new(StartSpec::Config(start.clone()), GoalSpec::Config(configs[0].clone()));
-        request.attached = holding != Holding::Nothing;
-        request.seed = self.options.seed.wrapping_add(index as u64);
-        request.iterations = self.options.iterations;
-        request.settings = PipelineSettings {
-            period: self.options.period,
-            tip_speed_cap: self.options.tip_speed_cap,
-            ..PipelineSettings::default()
-        };
-        let key = format!("{}#holding={holding:?}", self.scene.source.display());
-        let plan = plan_between(self.scene, &world, start, configs, &request, None, &key)
+        let seed = self.options.seed.wrapping_add(index as u64);
+        let m = self
+            .timing()
+            .free_motion(from, goals, holding, seed, "free motion")
             .map_err(|e| Failed::new(FailureKind::of_plan(&e), &e))?;
-        let peak = plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
-        let piece = Piece {
-            label: "free motion".into(),
-            phase: String::new(),
-            holding,
-            allowed: self.collision.touch_nothing.clone(),
-            trajectory: plan.trajectory().clone(),
-            length: plan.path_length,
-            peak_cable_speed: peak,
-        };
-        Ok((Some(piece), plan.goal_index))
-    }
-
-    /// A guided segment's states, time-scaled; `None` when it does not move.
-    fn timed(
-        &self,
-        label: &str,
-        states: &[State],
-        holding: Holding,
-        allowed: AllowedContacts,
-    ) -> Result<Option<Piece>, String> {
-        let timing =
-            SegmentTiming { ctx: self.ctx, scene: self.scene, collision: self.collision, options: self.options };
-        timing.timed(label, states, holding, allowed)
+        Ok((m.piece, m.goal))
     }
 
     /// The handle part lifted off the rim along the tube's axis.
@@ -440,6 +408,16 @@ impl Sequencer<'_> {
 
 /// The time scaling of a guided segment's states, shared by the sequencer and the abort planner
 /// so that both time a segment the same way.
+/// A planned free motion (see [`SegmentTiming::free_motion`]).
+pub(crate) struct FreeMotion {
+    /// `None` when the start already is at the goal.
+    pub piece: Option<Piece>,
+    /// Index of the goal reached.
+    pub goal: usize,
+    /// Smallest certified clearance along the motion (mm); infinite without one.
+    pub min_clearance: f64,
+}
+
 pub(crate) struct SegmentTiming<'a> {
     pub ctx: &'a Context<'a>,
     pub scene: &'a Scene,
@@ -489,6 +467,50 @@ impl<'a> SegmentTiming<'a> {
             None => tip_from_tool,
         };
         Ok(limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: self.scene.world_from_base, zone_cap }))
+    }
+
+    /// A free motion from `from` to one of `goals` through the planning pipeline (sampling,
+    /// smoothing, time scaling, the final certified check), touching nothing, seeded with
+    /// `seed`: the piece (labelled `label`, its phase left to the caller), the goal reached and
+    /// the smallest certified clearance. No piece when `from` already is at a goal.
+    pub(crate) fn free_motion(
+        &self,
+        from: &State,
+        goals: &[State],
+        holding: Holding,
+        seed: u64,
+        label: &str,
+    ) -> Result<FreeMotion, PlanFailure> {
+        let world = self.world(holding);
+        let start = self.config(from);
+        let configs: Vec<Config> = goals.iter().map(|g| self.config(g)).collect();
+        if let Some(goal) = configs.iter().position(|g| world.space().distance(&start, g) < 1e-9) {
+            return Ok(FreeMotion { piece: None, goal, min_clearance: f64::INFINITY });
+        }
+        let Some(first) = configs.first() else {
+            return Err(PlanFailure::Internal("a free motion needs a goal".into()));
+        };
+        let mut request = MotionRequest::new(StartSpec::Config(start.clone()), GoalSpec::Config(first.clone()));
+        request.attached = holding != Holding::Nothing;
+        request.seed = seed;
+        request.iterations = self.options.iterations;
+        request.settings = PipelineSettings {
+            period: self.options.period,
+            tip_speed_cap: self.options.tip_speed_cap,
+            ..PipelineSettings::default()
+        };
+        let key = format!("{}#holding={holding:?}", self.scene.source.display());
+        let plan = plan_between(self.scene, &world, start, configs, &request, None, &key)?;
+        let piece = Piece {
+            label: label.into(),
+            phase: String::new(),
+            holding,
+            allowed: self.collision.touch_nothing.clone(),
+            trajectory: plan.trajectory().clone(),
+            length: plan.path_length,
+            peak_cable_speed: plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
+        };
+        Ok(FreeMotion { piece: Some(piece), goal: plan.goal_index, min_clearance: plan.min_clearance })
     }
 
     /// A guided segment's states, time-scaled (stage, cable and mouth-zone tip limits); `None`

@@ -15,12 +15,12 @@
 //! lift-off allow only `swab_tip` against that region, by the press depth +
 //! [`PRESS_TOLERANCE`](super::PRESS_TOLERANCE).
 
-use nalgebra::{Point3, Unit, Vector3};
+use nalgebra::{Point3, Vector3};
 use planner::collision::{AllowedContact, PartId, State};
 use planner::scene::SamplingTarget;
 
 use super::{Context, Holding, Progress, Segment, StepFailure, StepPlan, PRESS_TOLERANCE};
-use crate::guided::Waypoint;
+use crate::guided::pivot_line;
 use crate::task::{Region, SampleParams, Step};
 
 /// Distance beyond the margin of the tip from the surface before pressing and after (mm).
@@ -39,16 +39,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
     let tip = ctx.swab_tip();
     let step = ctx.guide.options.step;
     // Waypoints of the tip's end-sphere centre along a line, the axis through the pivot.
-    let centres = |from: Point3<f64>, to: Point3<f64>| -> Vec<Waypoint> {
-        let n = ((to - from).norm() / step).ceil().max(1.0) as usize;
-        (0..=n)
-            .map(|i| {
-                let c = from + (to - from) * (i as f64 / n as f64);
-                let axis = Unit::new_normalize(c - pivot);
-                Waypoint { point: c + axis.into_inner() * r, axis }
-            })
-            .collect()
-    };
+    let centres = |from: Point3<f64>, to: Point3<f64>| pivot_line(from, to, pivot, r, step);
     let home = ctx.here(&tip, &p.state);
     let home_centre = home.point - home.axis.into_inner() * r;
     let head = scene.head.world_from_head.rotation;
