@@ -2,7 +2,8 @@
 
 use std::process::ExitCode;
 
-use kinematics::{FileError, KinematicsError};
+use files::FileError;
+use kinematics::KinematicsError;
 
 /// Marks an error as invalid input (exit status 2) when no typed error in its chain says so.
 #[derive(Debug, thiserror::Error)]

@@ -1,32 +1,31 @@
 //! Kinematics of the cable-driven cruciform continuum robot (constant-curvature sections).
 //!
-//! Where to look:
-//! - [`robot`]: the robot model (sections, cables, tool) and its invariants;
-//! - [`robot_file`]: the YAML robot description and its error messages;
+//! - [`robot`]: the robot model ([`Robot`], [`Section`], [`Cable`], [`CableDrive`]) and its
+//!   invariants;
+//! - [`robot_file`]: the YAML robot description ([`load_robot`], [`parse_robot`]) and its error
+//!   messages (the file plumbing is in the `files` crate);
 //! - [`section`]: one bending section, the small-angle-safe arc formulas;
-//! - [`forward`]: forward kinematics, backbone points and the tip Jacobian;
-//! - [`cable_map`]: cable lengths from angles, their Jacobian, and angles back from lengths.
+//! - [`forward`]: forward kinematics, backbone points, the tip Jacobian and the lever arms;
+//! - [`cable_map`]: cable lengths from angles, their Jacobian, and angles back from lengths;
+//! - [`inverse`]: inverse kinematics (tip or tool position, optional axis cone);
+//! - [`workspace`]: exact reachable bounds, cable-length ranges and point clouds (the CSV and
+//!   SVG output is the program's);
+//! - [`error`]: [`KinematicsError`] (queries) and [`ModelError`] (robot invariants);
+//! - `small_angle` (private): sin(x)/x and (1 − cos x)/x, exact and smooth through zero.
 //!
 //! Units: millimetres and radians. Frames are named by what they map (`base_from_tip`).
 
 pub mod cable_map;
 pub mod error;
-pub mod file_error;
-mod file_schema;
-pub mod file_values;
 pub mod forward;
 pub mod inverse;
-pub mod pose;
 pub mod robot;
 pub mod robot_file;
 pub mod section;
-pub mod small_angle;
-pub mod temp_files;
+pub(crate) mod small_angle;
 pub mod workspace;
-pub mod workspace_plot;
-pub mod yaml_locate;
 
 pub use error::{KinematicsError, ModelError};
-pub use file_error::FileError;
 pub use robot::{Cable, CableDrive, Robot, Section};
 pub use robot_file::{load_robot, parse_robot};
+pub use workspace::{WorkspaceBounds, WorkspaceError, WorkspacePoint};

@@ -31,10 +31,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::file_error::{parse_yaml, read_text, FileError};
-use crate::file_values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive};
-use crate::pose::PoseFile;
 use crate::robot::{Cable, CableDrive, Robot, Section};
+use files::{parse_yaml, read_text, AtLeastOne, FileError, Finite, LimitDeg, NonNegative, PoseFile, Positive};
 
 #[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]

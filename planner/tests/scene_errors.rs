@@ -35,11 +35,11 @@ fn edited(from: &str, to: &str) -> (String, usize) {
 }
 
 /// Parses as if the text were scenes/clinic.yaml (so relative paths resolve).
-fn parse(text: &str) -> Result<planner::scene::Scene, kinematics::FileError> {
+fn parse(text: &str) -> Result<planner::scene::Scene, files::FileError> {
     parse_scene(text, &clinic_path())
 }
 
-fn expect_error(text: &str, line: usize, path_part: &str, message_part: &str) -> kinematics::FileError {
+fn expect_error(text: &str, line: usize, path_part: &str, message_part: &str) -> files::FileError {
     let e = parse(text).expect_err("the scene must be refused");
     let shown = e.to_string();
     let (l, _c) = e.location.unwrap_or_else(|| panic!("no location in `{shown}`"));

@@ -6,8 +6,8 @@ use schemars::JsonSchema;
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
-use kinematics::file_values::{Finite, NonNegative, Positive, Vec3};
-use kinematics::pose::PoseFile;
+use files::values::{Finite, NonNegative, Positive, Vec3};
+use files::PoseFile;
 use kinematics::robot_file::RobotFile;
 
 use super::furniture::{DiscardBinFile, TableFile};

@@ -4,8 +4,8 @@ use nalgebra::{Isometry3, Point3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use kinematics::file_values::Positive;
-use kinematics::pose::PoseFile;
+use files::values::Positive;
+use files::PoseFile;
 
 use super::shapes::{aabb, place, triple};
 use crate::geometry::Solid;

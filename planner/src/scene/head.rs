@@ -25,8 +25,8 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use kinematics::file_values::{Finite, Positive};
-use kinematics::pose::PoseFile;
+use files::values::{Finite, Positive};
+use files::PoseFile;
 
 use super::mesh::MeshFile;
 use super::shapes::{aabb, capsule, hull, place, Part};

@@ -5,8 +5,8 @@ use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use kinematics::file_values::Positive;
-use kinematics::pose::PoseFile;
+use files::values::Positive;
+use files::PoseFile;
 
 use super::shapes::{block_with_hole, place, triple};
 use super::swab::SwabGeometry;

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, Unit, Vector3};
 
-use kinematics::file_error::{parse_yaml, read_text};
-use kinematics::{FileError, Robot};
+use files::error::{parse_yaml, read_text};
+use files::FileError;
+use kinematics::Robot;
 
 use super::file::{RobotRef, SceneFile};
 use super::furniture::{DiscardBinGeometry, TableGeometry};

@@ -6,8 +6,8 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use kinematics::file_values::{Positive, Vec3};
-use kinematics::pose::PoseFile;
+use files::values::{Positive, Vec3};
+use files::PoseFile;
 
 use super::mesh::MeshFile;
 use crate::geometry::{Shape, Solid};

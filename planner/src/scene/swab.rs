@@ -8,7 +8,7 @@ use nalgebra::{Isometry3, Point3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use kinematics::file_values::{NonNegative, Positive};
+use files::values::{NonNegative, Positive};
 
 /// The `swab` section. Defaults: the commercial throat swab of domain.md (153 mm long, tip
 /// Ø3 × 20.5 mm, break point 80 mm from the tip) with a Ø2 mm shaft (design range Ø1-2 mm).

@@ -11,8 +11,8 @@ use nalgebra::{Isometry3, Point3, Unit, Vector3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use kinematics::file_values::{NonNegative, Positive};
-use kinematics::pose::PoseFile;
+use files::values::{NonNegative, Positive};
+use files::PoseFile;
 
 use super::shapes::{block_with_hole, cylinder_z, hull, place, triple};
 use super::swab::SwabGeometry;

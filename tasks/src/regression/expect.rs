@@ -14,7 +14,7 @@
 
 use std::path::Path;
 
-use kinematics::FileError;
+use files::FileError;
 use serde_yaml::Value;
 
 use crate::steps::FailureKind;

@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use kinematics::file_error::read_text;
-use kinematics::FileError;
+use files::error::read_text;
+use files::FileError;
 use planner::collision::SceneCollision;
 use serde_yaml::Value;
 

@@ -19,8 +19,8 @@
 //! Everything else (teeth, tongue, arches, tonsils, the face's other parts) stays as the scene
 //! has it. A head given as a mesh cannot follow these parameters, so it cannot be varied.
 
-use kinematics::file_values::{Finite, Positive, Vec3};
-use kinematics::FileError;
+use files::values::{Finite, Positive, Vec3};
+use files::FileError;
 use planner::geometry::Solid;
 use planner::scene::head::HeadFile;
 use planner::scene::{parse_scene, HeadModel, Scene, HEAD_MESH_GROUP, HEAD_REGIONS};

@@ -21,13 +21,13 @@ enum Frame {
 }
 
 /// 1-based line and column of the node at `path` (serde_path_to_error's notation), if any.
-pub fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
+pub(crate) fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
     walk(text, path, false)
 }
 
 /// 1-based line and column of the mapping key that names the field at `path`, if any: where an
 /// unknown field should be pointed at.
-pub fn locate_key(text: &str, path: &str) -> Option<(usize, usize)> {
+pub(crate) fn locate_key(text: &str, path: &str) -> Option<(usize, usize)> {
     walk(text, path, true)
 }
 

@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde::Deserialize;
 
-use crate::file_values::{Finite, Vec3};
+use crate::values::{Finite, Vec3};
 
 /// A rigid pose in a file: `position: [x, y, z]` (mm) and at most one of
 /// `rpy_deg: [roll, pitch, yaw]` (R = Rz(yaw) · Ry(pitch) · Rx(roll)) or

@@ -2,7 +2,8 @@
 //! time limit, an interrupt) can remove every half-written file it created and leave nothing
 //! behind.
 //!
-//! Protocol for a writer that writes `.NAME.tmp-...` and renames it over its target:
+//! Protocol for a writer that writes `.NAME.tmp-...` and renames it over its target (every
+//! writer of the workspace follows it through [`crate::atomic`]):
 //! 1. create the temporary file through [`create`] (registered and created under the lock);
 //! 2. write it (without the lock);
 //! 3. rename it through [`rename`] (renamed and unregistered under the lock), or on failure
@@ -15,9 +16,10 @@
 //! writer will create) is removed by the sweep too; files are removed newest first, so a file
 //! renamed onto an older registered path during the sweep is still caught.
 //!
-//! The registry lives in this crate, the lowest of the workspace, so that every writer (the
-//! workspace CSV and SVG here, the schedule and MCAP writers in `tasks`, the program's `run`
-//! command) reaches the same one. It only holds paths; it never removes anything by itself.
+//! The registry lives in this crate, below every other of the workspace, so that every writer
+//! (the roadmap file in `planner`, the schedule and MCAP writers in `tasks`, the program's
+//! workspace files and `run` command) reaches the same one. It only holds paths; it never
+//! removes anything by itself.
 
 use std::fs::{File, OpenOptions};
 use std::io;
@@ -120,6 +122,8 @@ mod tests {
 
     #[test]
     fn create_rename_and_remove_all_keep_the_registry_in_step_with_the_files() {
+        // `remove_all` sweeps the other tests' temporaries too: run alone.
+        let _alone = crate::TEST_REGISTRY.write().unwrap_or_else(PoisonError::into_inner);
         let dir = std::env::temp_dir().join(format!("swabplan-temp-files-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("dir");
@@ -135,7 +139,7 @@ mod tests {
         rename(&a, &target).expect("rename");
         assert!(with_lock(|r| !r.paths().contains(&a) && r.paths().contains(&b)));
         register(&dir.join("never-created"));
-        // `b` at least (no other test of this crate writes files).
+        // `b` at least (the other tests of this crate wait for this one).
         assert!(remove_all() >= 1);
         assert!(!b.exists() && target.exists());
         assert!(with_lock(|r| r.paths().is_empty()));

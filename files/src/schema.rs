@@ -5,7 +5,7 @@ use std::borrow::Cow;
 
 use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 
-use crate::file_values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive, Vec3};
+use crate::values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive, Vec3};
 
 impl JsonSchema for Positive {
     fn schema_name() -> Cow<'static, str> {

@@ -1,0 +1,30 @@
+//! File plumbing of swabplan, shared by every crate that reads a user file or writes an output.
+//!
+//! - [`error`]: [`FileError`] (`FILE:LINE:COLUMN: field.path: what was expected`) and the YAML
+//!   reader that produces it ([`parse_yaml`], [`load_yaml`], [`read_text`]);
+//! - [`values`]: checked values of user files ([`Positive`], [`NonNegative`], [`Finite`],
+//!   [`LimitDeg`], [`AtLeastOne`], [`Vec3`]), rejected at their own line and column;
+//! - [`pose`]: [`PoseFile`], a rigid pose as written in user files;
+//! - [`atomic`]: writing a file whole or not at all ([`write_atomic`], [`TempFile`],
+//!   [`commit_all`] for several files that appear together);
+//! - [`temp_files`]: the process-wide registry of temporary output files, emptied by the
+//!   program when it stops early (time limit, interrupt);
+//! - `schema` (private): JSON Schema of the checked values;
+//! - `yaml_locate` (private): where a field path stands in YAML text.
+
+pub mod atomic;
+pub mod error;
+pub mod pose;
+mod schema;
+pub mod temp_files;
+pub mod values;
+mod yaml_locate;
+
+pub use atomic::{commit_all, write_atomic, TempFile};
+pub use error::{load_yaml, parse_yaml, read_text, FileError};
+pub use pose::PoseFile;
+pub use values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive, Vec3};
+
+/// Tests that use the registry take it shared; the one that sweeps it takes it alone.
+#[cfg(test)]
+static TEST_REGISTRY: std::sync::RwLock<()> = std::sync::RwLock::new(());
