@@ -2,7 +2,7 @@
 //!
 //! A watchdog thread waits for the deadline or a signal. Then, unless the command has already
 //! finished, it takes the lock of the registry of temporary output files
-//! (`kinematics::temp_files`), removes every registered file, prints one line on stderr and ends
+//! (`files::temp_files`), removes every registered file, prints one line on stderr and ends
 //! the process with the lock still held: status 3 past the time limit (no solution within it,
 //! as `plan`'s own `time_limit` failure), 1 on a signal. Writers create and rename their
 //! temporary files under that lock, so no half-written file is left and a set of renames made
@@ -70,7 +70,7 @@ fn stop(command: &str, seconds: f64, why: Stop) {
     if DECIDED.swap(true, Ordering::SeqCst) {
         return;
     }
-    kinematics::temp_files::with_lock(|registry| {
+    files::temp_files::with_lock(|registry| {
         registry.remove_all();
         let (line, status) = match why {
             Stop::Deadline => (format!("{command}: time limit of {seconds} s exceeded"), crate::exit::NO_SOLUTION),

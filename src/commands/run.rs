@@ -2,12 +2,12 @@
 //! schedule.csv, schedule.json, report.json and schedule.svg, all or none.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use kinematics::temp_files;
+use files::TempFile;
 use serde::Serialize;
-use tasks::mcap_export::{write_mcap, McapOptions};
+use tasks::mcap_export::{write_mcap_into, McapOptions};
 use tasks::schedule::WriteOptions;
 use tasks::sequencer::{plan_procedure, step_reports, Procedure, SequenceOptions, StepReport};
 
@@ -21,7 +21,7 @@ pub struct Args {
     #[arg(long)]
     out: PathBuf,
     /// Seed of the free-motion planner.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
 }
 
@@ -90,29 +90,20 @@ pub fn run(args: &Args) -> Result<()> {
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &procedure, &options);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let tmp = |name: &str| args.out.join(format!(".{name}.tmp-{}", std::process::id()));
-    // Every temporary name is registered before anything is written, so a stop (time limit,
-    // interrupt: crate::deadline) removes whichever of them exist.
-    temp_files::with_lock(|r| FILES.iter().for_each(|f| r.register(&tmp(f))));
-    let result = write_all(args, &scene, &procedure, &reports, &tmp);
-    let mcap_messages = match result {
-        Ok(n) => n,
-        Err(e) => {
-            temp_files::with_lock(|r| FILES.iter().for_each(|f| r.discard(&tmp(f))));
-            return Err(e);
-        }
-    };
+    // Every temporary file is created (and registered) before anything is written, so a stop
+    // (time limit, interrupt: crate::deadline) removes all of them; dropped on an error, they
+    // are removed too.
+    let mut outputs = FILES
+        .iter()
+        .map(|f| {
+            let target = args.out.join(f);
+            TempFile::create(&target).with_context(|| format!("writing {}", target.display()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mcap_messages = write_all(args, &scene, &procedure, &reports, &mut outputs)?;
     crate::deadline::test_pause_before_rename();
     // All five renames under one lock of the registry: a stop sees all of them or none.
-    temp_files::with_lock(|r| {
-        for f in FILES {
-            if let Err(e) = r.rename(&tmp(f), &args.out.join(f)) {
-                FILES.iter().for_each(|f| r.discard(&tmp(f)));
-                return Err(e).with_context(|| format!("writing {}", args.out.join(f).display()));
-            }
-        }
-        Ok(())
-    })?;
+    files::commit_all(outputs).with_context(|| format!("writing the files of {}", args.out.display()))?;
     print_json(&Summary {
         success: true,
         scene: args.scene.display().to_string(),
@@ -127,23 +118,23 @@ pub fn run(args: &Args) -> Result<()> {
     })
 }
 
-/// Writes every file under its temporary name; returns the MCAP message count.
+/// Writes every file under its temporary name (`outputs`, in the order of [`FILES`]); returns
+/// the MCAP message count.
 fn write_all(
     args: &Args,
     scene: &planner::scene::Scene,
     p: &Procedure,
     reports: &[StepReport],
-    tmp: &dyn Fn(&str) -> PathBuf,
+    outputs: &mut [TempFile],
 ) -> Result<u64> {
-    // Created under the registry's lock (the name is registered by `run`), see kinematics::temp_files.
-    let write = |path: &Path, bytes: &[u8]| {
-        temp_files::create(path, std::fs::OpenOptions::new().write(true).create(true).truncate(true))
-            .and_then(|mut f| f.write_all(bytes))
-            .with_context(|| format!("{}", path.display()))
+    let [mcap, csv, json, report_file, svg] = outputs else {
+        anyhow::bail!("internal error: {} output files for {} names", outputs.len(), FILES.len());
     };
-    let summary = write_mcap(&tmp(FILES[0]), scene, &p.schedule, &p.events, &McapOptions::default())?;
-    p.schedule.write_csv(&tmp(FILES[1]))?;
-    p.schedule.write_json(&tmp(FILES[2]), &WriteOptions::default())?;
+    let context = |f: &TempFile| format!("writing {}", f.target().display());
+    let summary =
+        write_mcap_into(mcap, scene, &p.schedule, &p.events, &McapOptions::default()).with_context(|| context(mcap))?;
+    csv.write_all(p.schedule.to_csv(&WriteOptions::default())?.as_bytes()).with_context(|| context(csv))?;
+    json.write_all(p.schedule.to_json_text(&WriteOptions::default())?.as_bytes()).with_context(|| context(json))?;
     let report = ReportFile {
         schema_version: crate::output::SCHEMA_VERSION,
         scene: args.scene.display().to_string(),
@@ -151,12 +142,13 @@ fn write_all(
         success: true,
         steps: reports,
     };
-    write(&tmp(FILES[3]), serde_json::to_string_pretty(&report)?.as_bytes())?;
+    report_file.write_all(serde_json::to_string_pretty(&report)?.as_bytes()).with_context(|| context(report_file))?;
     let starts: Vec<(f64, String)> = p
         .steps
         .iter()
         .filter_map(|m| Some((p.step_interval(m.plan.index)?.0, m.plan.step.kind().to_string())))
         .collect();
-    write(&tmp(FILES[4]), tasks::plot::render_schedule_svg(&p.schedule, &starts, &p.events).as_bytes())?;
+    svg.write_all(tasks::plot::render_schedule_svg(&p.schedule, &starts, &p.events).as_bytes())
+        .with_context(|| context(svg))?;
     Ok(summary.message_count)
 }

@@ -1,7 +1,6 @@
 //! Task model, sequencer, schedules, MCAP export and dry runs of the swab procedure.
 
 pub mod abort;
-mod atomic_file;
 pub mod guided;
 pub mod mcap_export;
 pub mod plot;

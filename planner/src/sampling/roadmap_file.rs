@@ -147,22 +147,13 @@ impl LazyPrm {
         Ok(())
     }
 
-    /// Writes the roadmap to a JSON file, whole or not at all: into a temporary sibling
-    /// (registered with `kinematics::temp_files`, which the program empties when it stops
-    /// early), then renamed over `path`.
+    /// Writes the roadmap to a JSON file, whole or not at all (`files::atomic`: a registered
+    /// temporary sibling, which the program removes when it stops early, synced and renamed
+    /// over `path`).
     pub fn save_file(&self, path: impl AsRef<Path>) -> Result<(), RoadmapError> {
-        let path = path.as_ref();
-        let mut name = std::ffi::OsString::from(".");
-        name.push(path.file_name().unwrap_or_else(|| std::ffi::OsStr::new("roadmap")));
-        name.push(format!(".tmp-{}", std::process::id()));
-        let tmp = path.with_file_name(name);
-        let options = std::fs::OpenOptions::new().write(true).create(true).truncate(true).clone();
-        let file = kinematics::temp_files::create(&tmp, &options)?;
-        let result = self.save(file).and_then(|()| Ok(kinematics::temp_files::rename(&tmp, path)?));
-        if result.is_err() {
-            kinematics::temp_files::discard(&tmp);
-        }
-        result
+        let mut file = files::TempFile::create(path.as_ref())?;
+        self.save(&mut file)?;
+        Ok(file.commit()?)
     }
 
     /// Reads a roadmap for `space` and the world named `world`.

@@ -2,7 +2,8 @@
 //! schedule, the swab it carries, its joint and cable values and the procedure's events.
 //!
 //! Where to look:
-//! - [`writer`]: [`write_mcap`], channels and schemas, message order, the atomic write;
+//! - [`writer`]: [`write_mcap`] (and [`write_mcap_into`] an open file), channels and schemas,
+//!   message order, the atomic write;
 //! - [`schemas`]: topics, schema names and the JSON schema texts compiled in;
 //! - [`messages`]: the serde types of the messages (Foxglove's and swabplan's own);
 //! - [`transforms`]: the `/tf` frame tree of one row;
@@ -26,7 +27,7 @@ pub mod writer;
 
 pub use error::McapError;
 pub use swab_timeline::{SwabPhase, SwabTimeline};
-pub use writer::write_mcap;
+pub use writer::{write_mcap, write_mcap_into};
 
 use std::collections::BTreeMap;
 

@@ -10,9 +10,10 @@
 //! machine's core count.
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
+
+use files::TempFile;
 
 use mcap::records::MessageHeader;
 use nalgebra::Isometry3;
@@ -41,6 +42,22 @@ pub fn write_mcap(
     let events = check_events(events, options.epoch_ns)?;
     let plan = Plan::new(scene, schedule, &rows, &events)?;
     write_atomic(path, |out| plan.write(out, options))
+}
+
+/// [`write_mcap`] into `out`, which the caller commits (several files that must appear
+/// together: `files::commit_all`); the summary's `bytes` is left 0.
+pub fn write_mcap_into<W: Write + std::io::Seek>(
+    out: &mut W,
+    scene: &Scene,
+    schedule: &Schedule,
+    events: &[Event],
+    options: &McapOptions,
+) -> Result<McapSummary, McapError> {
+    check_options(options)?;
+    let rows = check_schedule(scene, schedule, options.epoch_ns)?;
+    let events = check_events(events, options.epoch_ns)?;
+    let plan = Plan::new(scene, schedule, &rows, &events)?;
+    plan.write(out, options)
 }
 
 fn check_options(o: &McapOptions) -> Result<(), McapError> {
@@ -318,19 +335,16 @@ impl<W: Write + std::io::Seek> Output<W> {
     }
 }
 
-/// Runs `write` on a temporary file beside `path`, then renames it over `path`; on any error
-/// the temporary file is removed and `path` is left as it was.
+/// Runs `write` on a temporary file beside `path`, then renames it over `path`
+/// (`files::atomic`); on any error the temporary file is removed and `path` is left as it was.
 fn write_atomic(
     path: &Path,
-    write: impl FnOnce(&mut BufWriter<File>) -> Result<McapSummary, McapError>,
+    write: impl FnOnce(&mut TempFile) -> Result<McapSummary, McapError>,
 ) -> Result<McapSummary, McapError> {
     let io = |source| McapError::Io { path: path.to_path_buf(), source };
-    crate::atomic_file::write_via_temp(path, io, |file| {
-        let mut out = BufWriter::new(file);
-        let mut summary = write(&mut out)?;
-        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        summary.bytes = file.metadata().map_err(io)?.len();
-        Ok(summary)
-    })
+    let mut file = TempFile::create(path).map_err(io)?;
+    let mut summary = write(&mut file)?;
+    summary.bytes = file.flushed_len().map_err(io)?;
+    file.commit().map_err(io)?;
+    Ok(summary)
 }

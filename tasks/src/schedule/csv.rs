@@ -8,7 +8,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::atomic::write_atomic;
 use super::layout::Cell;
 use super::{MotorSteps, Schedule, ScheduleError};
 
@@ -51,6 +50,7 @@ impl Schedule {
     /// Writes the CSV with `options` to `path`, whole or not at all.
     pub fn write_csv_with(&self, path: &Path, options: &WriteOptions) -> Result<(), ScheduleError> {
         let text = self.to_csv(options)?;
-        write_atomic(path, text.as_bytes())
+        files::write_atomic(path, text.as_bytes())
+            .map_err(|source| ScheduleError::Io { path: path.to_path_buf(), source })
     }
 }

@@ -13,7 +13,6 @@ use std::path::Path;
 
 use serde_json::{Map, Value};
 
-use super::atomic::write_atomic;
 use super::layout::Cell;
 use super::{Schedule, ScheduleError, WriteOptions};
 
@@ -47,10 +46,17 @@ impl Schedule {
         Ok(Value::Object(out))
     }
 
-    /// Writes the JSON form (one line and a newline) to `path`, whole or not at all.
-    pub fn write_json(&self, path: &Path, options: &WriteOptions) -> Result<(), ScheduleError> {
+    /// The JSON form as the file holds it: one line and a newline.
+    pub fn to_json_text(&self, options: &WriteOptions) -> Result<String, ScheduleError> {
         let mut text = serde_json::to_string(&self.to_json(options)?)?;
         text.push('\n');
-        write_atomic(path, text.as_bytes())
+        Ok(text)
+    }
+
+    /// Writes the JSON form (one line and a newline) to `path`, whole or not at all.
+    pub fn write_json(&self, path: &Path, options: &WriteOptions) -> Result<(), ScheduleError> {
+        let text = self.to_json_text(options)?;
+        files::write_atomic(path, text.as_bytes())
+            .map_err(|source| ScheduleError::Io { path: path.to_path_buf(), source })
     }
 }

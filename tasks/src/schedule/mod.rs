@@ -9,7 +9,6 @@
 //! - [`steps`]: motor steps per cable and their sign convention;
 //! - [`error`]: what can go wrong.
 
-mod atomic;
 pub mod build;
 pub mod csv;
 pub mod error;
