@@ -12,15 +12,10 @@
 //! - [`cable_ranges`]: each cable's exact length range. A cable's length is a sum of 1-D functions,
 //!   one per section it passes, so its extremes are sums of per-section 1-D extremes (endpoints and
 //!   interior critical points found by bracketing and bisection on the exact derivative).
-//! - [`sample_points`], [`grid_points`], [`random_points`], [`write_points_csv`]: a deterministic
-//!   point cloud and its CSV (plots in [`crate::workspace_plot`]).
+//! - [`sample_points`], [`grid_points`], [`random_points`]: a deterministic point cloud (its CSV
+//!   and SVG plot are written by the program, `swabplan workspace`).
 //!
 //! Units: millimetres and radians.
-
-use std::fs::{File, OpenOptions};
-use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::{DMatrix, DVector, Isometry3, Point3};
 use thiserror::Error;
@@ -30,21 +25,11 @@ use crate::forward::{base_from_tip, point_jacobian};
 use crate::robot::{Robot, Section};
 use crate::section::{cable_span_derivative, cable_span_length};
 
-/// Failures of the workspace analysis and its file output.
+/// Failures of the workspace analysis.
 #[derive(Debug, Error)]
 pub enum WorkspaceError {
-    #[error("cannot write {}: {source}", .path.display())]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: io::Error,
-    },
-    #[error("{}: not a file path (it has no file name)", .path.display())]
-    NotAFilePath { path: PathBuf },
     #[error("{what} is more than the {max} points allowed")]
     TooManyPoints { what: String, max: usize },
-    #[error("point {index} has {got} angles, the first point has {expected}")]
-    MixedAngleCounts { index: usize, expected: usize, got: usize },
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
 }
@@ -628,63 +613,6 @@ impl SplitMix64 {
         let u = (self.next() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
         limit * (2.0 * u - 1.0)
     }
-}
-
-/// Writes the points as CSV: header `x,y,z,alpha1,...,alphaN` (mm, rad), one row per point, each
-/// number in Rust's shortest round-trip form so that reading it back gives the same f64. Written
-/// to a temporary file beside `path` and renamed, so a reader never sees a partial file.
-pub fn write_points_csv(path: impl AsRef<Path>, points: &[WorkspacePoint]) -> Result<(), WorkspaceError> {
-    let n = points.first().map_or(0, |p| p.angles.len());
-    if let Some((index, p)) = points.iter().enumerate().find(|(_, p)| p.angles.len() != n) {
-        return Err(WorkspaceError::MixedAngleCounts { index: index + 1, expected: n, got: p.angles.len() });
-    }
-    write_atomically(path.as_ref(), |w| {
-        write!(w, "x,y,z")?;
-        for i in 1..=n {
-            write!(w, ",alpha{i}")?;
-        }
-        writeln!(w)?;
-        for p in points {
-            write!(w, "{},{},{}", p.position.x, p.position.y, p.position.z)?;
-            for a in &p.angles {
-                write!(w, ",{a}")?;
-            }
-            writeln!(w)?;
-        }
-        Ok(())
-    })
-}
-
-/// Distinguishes temporary files of concurrent writes of the same path within one process.
-static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
-/// Writes `path` through a temporary file in the same directory (same file system, so the rename
-/// is atomic), synced before the rename; on any failure the temporary file is removed and `path`
-/// is left as it was.
-pub(crate) fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> Result<(), WorkspaceError> {
-    let name = path.file_name().ok_or_else(|| WorkspaceError::NotAFilePath { path: path.to_path_buf() })?;
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let unique = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-    let tmp = dir.join(format!(".{}.{}.{unique}.tmp", name.to_string_lossy(), std::process::id()));
-    let io_error = |source: io::Error| WorkspaceError::Io { path: path.to_path_buf(), source };
-    // Created and renamed through the registry of temporary files, so a program stopped early
-    // (time limit, interrupt) removes the temporary file and never renames it half written.
-    let written = (|| -> io::Result<()> {
-        let file: File = crate::temp_files::create(&tmp, OpenOptions::new().write(true).create_new(true))?;
-        let mut w = BufWriter::new(file);
-        write(&mut w)?;
-        let file = w.into_inner().map_err(io::IntoInnerError::into_error)?;
-        file.sync_all()?;
-        drop(file);
-        crate::temp_files::rename(&tmp, path)
-    })();
-    written.map_err(|e| {
-        crate::temp_files::discard(&tmp);
-        io_error(e)
-    })
 }
 
 #[cfg(test)]

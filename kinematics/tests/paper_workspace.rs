@@ -8,18 +8,17 @@
 //! differs (see also `kinematics/PAPER_FIGURES.md`).
 //!
 //! After the figures: properties of the bounds and cable ranges against dense random samples and
-//! a finite-difference check of the optimality conditions, for both robot files, and the CSV/SVG
-//! output.
+//! a finite-difference check of the optimality conditions, for both robot files (the CSV/SVG
+//! output is tested with the program, `src/commands/workspace/`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use kinematics::cable_map::cable_length;
 use kinematics::forward::base_from_tip;
 use kinematics::workspace::{
-    cable_ranges, point_bounds, random_points, sample_points, tip_bounds, tool_bounds, write_points_csv, BoundsOptions,
-    WorkspaceBounds, WorkspaceError, WorkspacePoint,
+    cable_ranges, point_bounds, random_points, sample_points, tip_bounds, tool_bounds, BoundsOptions, WorkspaceBounds,
+    WorkspaceError,
 };
-use kinematics::workspace_plot::{render_svg, write_svg};
 use kinematics::Robot;
 use nalgebra::{Isometry3, Point3};
 use rand::{RngExt, SeedableRng};
@@ -472,104 +471,10 @@ fn cable_ranges_contain_samples_and_are_attained() {
     }
 }
 
-/// A fresh directory under the target's temporary directory.
-fn scratch_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("paper_workspace").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    dir
-}
-
-fn names_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .map(|e| e.unwrap_or_else(|e| panic!("{e}")).file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
-
 #[test]
-fn point_cloud_csv_round_trips() {
-    let robot = series_unit();
-    let points = sample_points(&robot, 9).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(points.len(), 81);
-    let dir = scratch_dir("csv");
-    let path = dir.join("series-unit.csv");
-    write_points_csv(&path, &points).unwrap_or_else(|e| panic!("{e}"));
-    // Only the final file: the temporary one was renamed.
-    assert_eq!(names_in(&dir), ["series-unit.csv"]);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{e}"));
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("x,y,z,alpha1,alpha2"));
-    let rows: Vec<Vec<f64>> =
-        lines.map(|l| l.split(',').map(|v| v.parse().unwrap_or_else(|e| panic!("{v}: {e}"))).collect()).collect();
-    assert_eq!(rows.len(), points.len());
-    for (row, p) in rows.iter().zip(&points) {
-        assert_eq!(row[..3], [p.position.x, p.position.y, p.position.z]);
-        assert_eq!(row[3..], p.angles[..]);
-    }
-    // The grid includes the limits, so it holds the paper's x extreme (85°, 0).
-    let x_max = points.iter().map(|p| p.position.x).fold(f64::NEG_INFINITY, f64::max);
-    assert!(close(x_max, tip_bounds(&robot).x[1], 1e-12));
-}
-
-#[test]
-fn failed_writes_leave_nothing_behind_and_say_why() {
-    let robot = series_unit();
-    let points = sample_points(&robot, 3).unwrap_or_else(|e| panic!("{e}"));
-    let dir = scratch_dir("fail");
-    let missing = dir.join("no-such-dir").join("points.csv");
-    let err = write_points_csv(&missing, &points).expect_err("the directory does not exist");
-    assert!(matches!(err, WorkspaceError::Io { .. }), "{err:?}");
-    assert!(err.to_string().contains("points.csv"), "{err}");
-    let err = write_svg(dir.join("no-such-dir").join("w.svg"), &points, &tip_bounds(&robot)).expect_err("no directory");
-    assert!(matches!(err, WorkspaceError::Io { .. }), "{err:?}");
-    assert!(names_in(&dir).is_empty());
-
-    // Mixed angle counts are refused before anything is written.
-    let mut mixed = points.clone();
-    mixed.push(WorkspacePoint { position: Point3::origin(), angles: vec![0.0] });
-    let err = write_points_csv(dir.join("mixed.csv"), &mixed).expect_err("mixed");
-    assert!(matches!(err, WorkspaceError::MixedAngleCounts { index: 10, expected: 2, got: 1 }), "{err:?}");
-    assert!(names_in(&dir).is_empty());
-
-    // An existing file is replaced whole.
-    let path = dir.join("points.csv");
-    std::fs::write(&path, "old").unwrap_or_else(|e| panic!("{e}"));
-    write_points_csv(&path, &points).unwrap_or_else(|e| panic!("{e}"));
-    assert!(std::fs::read_to_string(&path).unwrap_or_default().starts_with("x,y,z,alpha1,alpha2\n"));
-    assert_eq!(names_in(&dir), ["points.csv"]);
-
-    // Grids too large to hold are refused.
+fn point_clouds_too_large_are_refused_and_random_clouds_are_reproducible() {
     assert!(matches!(sample_points(&cruciform(), 100), Err(WorkspaceError::TooManyPoints { .. })));
     let ok = random_points(&cruciform(), &Isometry3::identity(), 10, 1).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(ok.len(), 10);
     assert_eq!(ok, random_points(&cruciform(), &Isometry3::identity(), 10, 1).unwrap_or_default());
-}
-
-#[test]
-fn svg_shows_three_projections_with_bounds_and_labelled_axes() {
-    for robot in [series_unit(), cruciform()] {
-        let bounds = tip_bounds(&robot);
-        let points = random_points(&robot, &Isometry3::identity(), 20_000, 11).unwrap_or_else(|e| panic!("{e}"));
-        let svg = render_svg(&points, &bounds);
-        assert!(svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\"") && svg.trim_end().ends_with("</svg>"));
-        for title in ["x-z", "y-z", "x-y"] {
-            assert!(svg.contains(title), "{title}");
-        }
-        assert_eq!(svg.matches("x (mm)").count(), 2);
-        assert_eq!(svg.matches("y (mm)").count(), 2);
-        assert_eq!(svg.matches("z (mm)").count(), 2);
-        // One dashed bounds box per projection.
-        assert_eq!(svg.matches("stroke-dasharray").count(), 3);
-        assert!(svg.contains(&format!("x [{:.2}, {:.2}] mm", bounds.x[0], bounds.x[1])));
-        // Balanced tags, a cheap well-formedness check.
-        assert_eq!(svg.matches("<g>").count(), svg.matches("</g>").count());
-
-        let dir = scratch_dir(&format!("svg-{}", robot.name));
-        let path = dir.join("workspace.svg");
-        write_svg(&path, &points, &bounds).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(std::fs::read_to_string(&path).unwrap_or_default(), svg);
-        assert_eq!(names_in(&dir), ["workspace.svg"]);
-    }
 }

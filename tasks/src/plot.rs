@@ -1,6 +1,6 @@
 //! schedule.svg: cable lengths (top panel) and bending angles (bottom panel) over time, the
 //! step boundaries as dashed lines with the step names, events as red lines. Hand-written SVG
-//! text, like `kinematics::workspace_plot`, so no plotting dependency.
+//! text, like the workspace plot (`src/commands/workspace/plot.rs`), so no plotting dependency.
 
 use std::fmt::Write as _;
 

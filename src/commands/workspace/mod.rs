@@ -1,5 +1,14 @@
 //! `swabplan workspace`: exact reachable bounds of the tip and the cable-length ranges, with an
 //! optional point cloud and plot.
+//!
+//! - [`points`]: the point cloud's CSV;
+//! - [`plot`]: its SVG plot (three projections with the bounds).
+//!
+//! The analysis is `kinematics::workspace`; the files are the program's, since only it writes
+//! them.
+
+pub mod plot;
+pub mod points;
 
 use std::path::{Path, PathBuf};
 
@@ -42,11 +51,11 @@ pub fn run(args: &Args) -> Result<()> {
         let points = workspace::sample_points(&robot, per_axis)?;
         if let Some(path) = &args.points {
             make_parent(path)?;
-            workspace::write_points_csv(path, &points)?;
+            points::write_points_csv(path, &points)?;
         }
         if let Some(path) = &args.plot {
             make_parent(path)?;
-            kinematics::workspace_plot::write_svg(path, &points, &bounds)?;
+            plot::write_svg(path, &points, &bounds)?;
         }
     }
     let cables = bounds.cables.iter().map(|c| (c.name.clone(), serde_json::json!(c.range))).collect();
@@ -65,5 +74,38 @@ fn make_parent(path: &Path) -> Result<()> {
             std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))
         }
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use std::path::{Path, PathBuf};
+
+    use kinematics::Robot;
+
+    pub fn robot(file: &str) -> Robot {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/robots").join(file);
+        kinematics::load_robot(&path).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    pub fn series_unit() -> Robot {
+        robot("series-unit.yaml")
+    }
+
+    /// A fresh directory under the system's temporary directory.
+    pub fn scratch_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("swabplan-workspace-files-{}", std::process::id())).join(name);
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+        dir
+    }
+
+    pub fn names_in(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap_or_else(|e| panic!("{e}"))
+            .map(|e| e.unwrap_or_else(|e| panic!("{e}")).file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
     }
 }

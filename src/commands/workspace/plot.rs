@@ -5,7 +5,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::workspace::{write_atomically, WorkspaceBounds, WorkspaceError, WorkspacePoint};
+use anyhow::{Context, Result};
+use kinematics::{WorkspaceBounds, WorkspacePoint};
 
 /// Side of each projection's square plot area (px).
 const PLOT: f64 = 300.0;
@@ -53,14 +54,10 @@ pub fn render_svg(points: &[WorkspacePoint], bounds: &WorkspaceBounds) -> String
     svg
 }
 
-/// Writes [`render_svg`] to `path` through a temporary file and a rename (no partial output).
-pub fn write_svg(
-    path: impl AsRef<Path>,
-    points: &[WorkspacePoint],
-    bounds: &WorkspaceBounds,
-) -> Result<(), WorkspaceError> {
+/// Writes [`render_svg`] to `path` whole or not at all (`files::atomic`).
+pub fn write_svg(path: &Path, points: &[WorkspacePoint], bounds: &WorkspaceBounds) -> Result<()> {
     let text = render_svg(points, bounds);
-    write_atomically(path.as_ref(), |w| w.write_all(text.as_bytes()))
+    files::write_atomic(path, text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// The data range shown on one axis: the bounds and every point, padded by 5 % (at least 1 mm)
@@ -212,7 +209,50 @@ fn render_panel(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::{names_in, scratch_dir, series_unit};
     use super::*;
+    use kinematics::workspace::{random_points, sample_points, tip_bounds};
+    use nalgebra::Isometry3;
+
+    #[test]
+    fn svg_shows_three_projections_with_bounds_and_labelled_axes() {
+        let cruciform = super::super::tests::robot("cruciform.yaml");
+        for robot in [series_unit(), cruciform] {
+            let bounds = tip_bounds(&robot);
+            let points = random_points(&robot, &Isometry3::identity(), 20_000, 11).unwrap_or_else(|e| panic!("{e}"));
+            let svg = render_svg(&points, &bounds);
+            assert!(svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\"") && svg.trim_end().ends_with("</svg>"));
+            for title in ["x-z", "y-z", "x-y"] {
+                assert!(svg.contains(title), "{title}");
+            }
+            assert_eq!(svg.matches("x (mm)").count(), 2);
+            assert_eq!(svg.matches("y (mm)").count(), 2);
+            assert_eq!(svg.matches("z (mm)").count(), 2);
+            // One dashed bounds box per projection.
+            assert_eq!(svg.matches("stroke-dasharray").count(), 3);
+            assert!(svg.contains(&format!("x [{:.2}, {:.2}] mm", bounds.x[0], bounds.x[1])));
+            // Balanced tags, a cheap well-formedness check.
+            assert_eq!(svg.matches("<g>").count(), svg.matches("</g>").count());
+
+            let dir = scratch_dir(&format!("svg-{}", robot.name));
+            let path = dir.join("workspace.svg");
+            write_svg(&path, &points, &bounds).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(std::fs::read_to_string(&path).unwrap_or_default(), svg);
+            assert_eq!(names_in(&dir), ["workspace.svg"]);
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+
+    #[test]
+    fn a_failed_write_leaves_nothing_behind() {
+        let robot = series_unit();
+        let points = sample_points(&robot, 3).unwrap_or_else(|e| panic!("{e}"));
+        let dir = scratch_dir("svg-fail");
+        let err = write_svg(&dir.join("no-such-dir").join("w.svg"), &points, &tip_bounds(&robot)).expect_err("no dir");
+        assert!(err.to_string().contains("w.svg"), "{err:#}");
+        assert!(names_in(&dir).is_empty());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn tick_steps_are_one_two_five() {
