@@ -4,6 +4,12 @@ use anyhow::Result;
 
 use crate::exit::InvalidInput;
 
+/// Parses `--seed`: a whole number from 0 to 2^64 − 1 (a negative number is accepted by clap as
+/// a value, so that it gets this message instead of being taken for a flag).
+pub fn parse_seed(text: &str) -> std::result::Result<u64, String> {
+    text.trim().parse().map_err(|_| format!("expected a non-negative integer (0 to {}), got `{text}`", u64::MAX))
+}
+
 /// Parses `a,b,c` into numbers; `what` names the option in the error.
 pub fn numbers(text: &str, what: &str) -> Result<Vec<f64>> {
     text.split(',')

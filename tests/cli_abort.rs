@@ -165,6 +165,21 @@ fn a_time_outside_the_schedule_is_invalid_input() {
 }
 
 #[test]
+fn a_negative_time_is_outside_the_schedule_not_a_flag() {
+    let p = planned();
+    // `--at -1`, not only `--at=-1`: clap takes the negative number as the value.
+    for args in [["--at", "-1"].as_slice(), ["--at=-1"].as_slice()] {
+        let mut all = vec!["abort", "scenes/clinic.yaml", p.schedule.to_str().expect("utf-8")];
+        all.extend_from_slice(args);
+        let o = swabplan(&all);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+        assert!(err.contains("time -1 s is outside the schedule"), "{args:?}: {err}");
+    }
+}
+
+#[test]
 fn the_dry_run_reports_the_retreat_of_every_step_inside_the_mouth() {
     let o = swabplan(&["dry-run", "scenes/clinic.yaml", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

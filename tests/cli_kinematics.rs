@@ -216,3 +216,26 @@ fn ik_reaches_a_forward_kinematics_target_and_reports_unreachable_ones() {
         Some(2)
     );
 }
+
+#[test]
+fn negative_numbers_after_an_option_are_its_value_not_a_flag() {
+    // `--angles -10,5`: the value starts with a hyphen (this worked before; kept so).
+    let out = swabplan(&["fk", "--robot", UNIT, "--angles", "-10,5", "--deg"], None);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let angles = json_lines(&out)[0]["angles"].clone();
+    assert!((angles[0].as_f64().expect("angle") - (-10f64).to_radians()).abs() < 1e-15, "{angles}");
+    assert!((angles[1].as_f64().expect("angle") - 5f64.to_radians()).abs() < 1e-15, "{angles}");
+
+    // `--lengths -60,...` reaches the length check instead of clap's "unexpected argument".
+    let out = swabplan(&["cables", "--robot", UNIT, "--lengths", "-60,60,124,124"], None);
+    assert_eq!(out.status.code(), Some(2));
+    let err = one_line_error(&out);
+    assert!(!err.contains("unexpected argument"), "{err}");
+    assert!(err.contains("cable length 1 is not a finite positive number"), "{err}");
+
+    // `--tolerance -1` reaches the tolerance check.
+    let out = swabplan(&["cables", "--robot", UNIT, "--lengths", "60,60,124,124", "--tolerance", "-1"], None);
+    assert_eq!(out.status.code(), Some(2));
+    let err = one_line_error(&out);
+    assert!(err.contains("--tolerance must be a number ≥ 0 mm, got -1"), "{err}");
+}

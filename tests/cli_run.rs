@@ -127,3 +127,38 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
     assert_eq!(text.lines().count(), 9, "{text}");
     assert!(text.lines().skip(1).all(|l| l.trim_end().ends_with("ok")), "{text}");
 }
+
+#[test]
+fn a_negative_seed_is_refused_as_not_a_non_negative_integer() {
+    // Not clap's "unexpected argument '-1'": the value reaches the seed's own check.
+    let commands: [&[&str]; 5] = [
+        &["run", "scenes/clinic.yaml", "--out", "/nonexistent-swabplan-out"],
+        &["dry-run", "scenes/clinic.yaml"],
+        &["abort", "scenes/clinic.yaml", "no-such-schedule.csv", "--at", "1"],
+        &["sweep", "scenes/clinic.yaml", "--variants", "2"],
+        &["validate", "scenes/clinic.yaml", "no-such-schedule.csv", "--procedure"],
+    ];
+    for args in commands {
+        let mut args = args.to_vec();
+        args.extend(["--seed", "-1"]);
+        let out = swabplan(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+        assert!(err.contains("--seed") && err.contains("expected a non-negative integer"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}: nothing planned");
+    }
+    // The largest seed is still accepted by the parser (the run then fails on the missing
+    // schedule, not on the seed).
+    let out = swabplan(&[
+        "abort",
+        "scenes/clinic.yaml",
+        "no-such-schedule.csv",
+        "--at",
+        "1",
+        "--seed",
+        "18446744073709551615",
+    ]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("--seed"), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -22,10 +22,10 @@ pub struct Args {
     /// The procedure's schedule (CSV, with its `step` column).
     schedule: PathBuf,
     /// Time of the abort (s from the schedule's start).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     at: f64,
     /// Seed of the free motion to park.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
     /// Write the retreat's schedule here (CSV).
     #[arg(long)]

@@ -16,10 +16,10 @@ pub struct Args {
     #[arg(long)]
     robot: PathBuf,
     /// Absolute cable lengths in the robot file's cable order, comma-separated (mm).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     lengths: String,
     /// Largest disagreement between a cable and the fitted shape (mm).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     tolerance: f64,
 }
 

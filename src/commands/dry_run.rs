@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long)]
     json: bool,
     /// Seed of the free-motion planner.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
 }
 

@@ -61,7 +61,7 @@ pub struct Args {
     #[arg(long)]
     attached: bool,
     /// Seed of the planner and the shortcutting.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
     #[arg(long, value_enum, default_value_t = PlannerName::RrtConnect)]
     planner: PlannerName,

@@ -29,7 +29,7 @@ pub struct Args {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     variants: u64,
     /// Seed of the patients and of every run's planner.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
     /// Margins to run at, comma-separated mm (each ≥ 0); the scene's own margin is always run,
     /// and is the one `success_rate` reports.

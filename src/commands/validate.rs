@@ -56,7 +56,7 @@ pub struct Args {
     #[arg(long)]
     procedure: bool,
     /// Seed of the planning that gives `--procedure` its rules (as given to `swabplan run`).
-    #[arg(long, default_value_t = 0, requires = "procedure")]
+    #[arg(long, default_value_t = 0, requires = "procedure", allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
     /// Print the report as one JSON object instead of text.
     #[arg(long)]
