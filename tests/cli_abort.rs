@@ -14,12 +14,13 @@ use planner::collision::{MotionOptions, SceneCollision};
 use planner::scene::{load_scene, Scene};
 use tasks::abort::{plan_abort, Retreat, RETREAT_PARK};
 use tasks::schedule::{ReadOptions, Schedule};
-use tasks::sequencer::{plan_procedure, SequenceOptions};
+use tasks::sequencer::{plan_procedure, Procedure, SequenceOptions};
 use tasks::steps::{Context, Holding};
 
 struct Planned {
     scene: Scene,
     collision: SceneCollision,
+    procedure: Procedure,
     schedule: PathBuf,
     /// (start, end) of `sample` and of `tube`.
     sample: (f64, f64),
@@ -35,7 +36,7 @@ fn planned() -> &'static Planned {
         let collision = SceneCollision::new(&scene).expect("collision");
         let p = plan_procedure(&scene, &collision, &SequenceOptions::default(), &mut |_, _, _| {}).expect("planned");
         let interval = |kind: &str| {
-            let m = p.steps.iter().find(|m| m.plan.step.kind() == kind).expect("step");
+            let m = p.steps.iter().find(|m| m.plan.step.kind().name() == kind).expect("step");
             p.step_interval(m.plan.index).expect("interval")
         };
         let dir = std::env::temp_dir().join(format!("swabplan-cli-abort-{}", std::process::id()));
@@ -43,14 +44,16 @@ fn planned() -> &'static Planned {
         let schedule = dir.join("schedule.csv");
         p.schedule.write_csv(&schedule).expect("written");
         let (sample, tube, duration) = (interval("sample"), interval("tube"), p.schedule.duration());
-        Planned { scene, collision, schedule, sample, tube, duration }
+        Planned { scene, collision, procedure: p, schedule, sample, tube, duration }
     })
 }
 
 fn retreat(at: f64) -> Retreat {
     let p = planned();
     let file = Schedule::read_csv(&p.schedule, &p.scene.robot, ReadOptions::default()).expect("read");
-    plan_abort(&p.scene, &p.collision, &file.schedule, at, &SequenceOptions::default()).expect("a retreat")
+    p.procedure.check_phases(&file, &p.schedule).expect("the schedule is the procedure's");
+    plan_abort(&p.scene, &p.collision, &p.procedure, &file.schedule, at, &SequenceOptions::default())
+        .expect("a retreat")
 }
 
 /// Every consecutive pair of every leg's timed samples passes the certified check.
@@ -76,7 +79,7 @@ fn certified(r: &Retreat) {
     let park = p.collision.start_state(&p.scene).expect("park");
     assert!(last[..dof].iter().zip(park.angles()).all(|(a, b)| (a - b).abs() < 1e-6), "{last:?}");
     assert!((last[dof] - park.stage()).abs() < 1e-6);
-    assert_eq!(r.pieces.last().map(|x| x.phase.as_str()), Some(RETREAT_PARK));
+    assert_eq!(r.pieces.last().map(|x| x.phase), Some(RETREAT_PARK));
 }
 
 #[test]
@@ -84,7 +87,7 @@ fn from_inside_sample_the_swab_backs_out_along_the_corridor_to_park() {
     let p = planned();
     let at = 0.5 * (p.sample.0 + p.sample.1);
     let r = retreat(at);
-    assert_eq!(r.from_step, "sample");
+    assert_eq!(r.from_step.to_string(), "sample");
     assert_eq!(r.holding, Holding::Swab);
     certified(&r);
     let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
@@ -124,7 +127,7 @@ fn from_inside_sample_the_swab_backs_out_along_the_corridor_to_park() {
     assert!(v["duration_s"].as_f64().is_some_and(|d| d > 0.0));
     assert!(v["min_clearance"].as_f64().is_some());
     let file = Schedule::read_csv(&csv, &p.scene.robot, ReadOptions::default()).expect("the retreat's schedule");
-    assert_eq!(file.schedule.rows.last().and_then(|r| r.step.as_deref()), Some(RETREAT_PARK));
+    assert_eq!(file.schedule.rows.last().and_then(|r| r.step), Some(RETREAT_PARK));
 }
 
 #[test]
@@ -132,7 +135,7 @@ fn from_inside_tube_the_swab_leaves_the_tube_upward() {
     let p = planned();
     let at = p.tube.1 - 0.3;
     let r = retreat(at);
-    assert_eq!(r.from_step, "tube");
+    assert_eq!(r.from_step.to_string(), "tube");
     certified(&r);
     let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
     let up = p.scene.tube.axis.into_inner();
@@ -185,7 +188,13 @@ fn the_dry_run_reports_the_retreat_of_every_step_inside_the_mouth() {
 fn rows_named(step: &str) -> (f64, f64) {
     let p = planned();
     let file = Schedule::read_csv(&p.schedule, &p.scene.robot, ReadOptions::default()).expect("read");
-    let times: Vec<f64> = file.schedule.rows.iter().filter(|r| r.step.as_deref() == Some(step)).map(|r| r.t).collect();
+    let times: Vec<f64> = file
+        .schedule
+        .rows
+        .iter()
+        .filter(|r| r.step.map(|p| p.to_string()).as_deref() == Some(step))
+        .map(|r| r.t)
+        .collect();
     (*times.first().expect("rows"), *times.last().expect("rows"))
 }
 
@@ -197,7 +206,7 @@ fn from_the_holder_the_tool_backs_off_along_the_holes_axis() {
         let (t0, t1) = rows_named(step);
         for at in [t0 + 0.25 * (t1 - t0), t0 + 0.5 * (t1 - t0), t1 - 0.02] {
             let r = retreat(at);
-            assert_eq!(r.from_step, step);
+            assert_eq!(r.from_step.to_string(), step);
             assert_eq!(r.holding, holding);
             certified(&r);
         }
@@ -212,4 +221,64 @@ fn from_every_second_of_the_clinic_procedure_a_certified_retreat_reaches_park() 
         certified(&retreat(at));
         at += 1.0;
     }
+}
+
+/// The 1-based line and column of the `step` cell (the second) of the first row whose phase is
+/// `phase`, read from the CSV text itself: line 1 is the header, row k is on line k + 1.
+fn first_step_cell(text: &str, phase: &str) -> (usize, usize) {
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .find_map(|(i, line)| {
+            let mut cells = line.split(',');
+            let t = cells.next()?;
+            (cells.next()? == phase).then(|| (i + 1, t.chars().count() + 2))
+        })
+        .unwrap_or_else(|| panic!("no row in phase `{phase}`"))
+}
+
+fn abort_file(file: &std::path::Path, at: f64) -> std::process::Output {
+    swabplan(&["abort", "scenes/clinic.yaml", file.to_str().expect("utf-8"), "--at", &at.to_string()])
+}
+
+#[test]
+fn what_is_held_comes_from_the_plan_so_a_phase_that_is_not_planned_is_invalid_input() {
+    let p = planned();
+    let text = std::fs::read_to_string(&p.schedule).expect("schedule");
+    let (line, column) = first_step_cell(&text, "sample");
+    let at = 0.5 * (p.sample.0 + p.sample.1);
+    let dir = p.schedule.parent().expect("dir");
+    let refused = |o: &std::process::Output, name: &str| {
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("{name}:{line}:{column}: ")), "{err}");
+        err
+    };
+    // `samply` for `sample` in the mouth rows: no "free motion to park with no swab".
+    let typo = dir.join("abort-samply.csv");
+    std::fs::write(&typo, text.replace(",sample,", ",samply,")).expect("write");
+    let err = refused(&abort_file(&typo, at), "abort-samply.csv");
+    assert!(err.contains("unknown phase `samply`"), "{err}");
+    // A known phase on the wrong row: the first sample row written `tube`.
+    let lines: Vec<String> = text
+        .split_inclusive('\n')
+        .enumerate()
+        .map(|(i, l)| if i + 1 == line { l.replacen(",sample,", ",tube,", 1) } else { l.to_string() })
+        .collect();
+    let wrong = dir.join("abort-tube-on-sample.csv");
+    std::fs::write(&wrong, lines.concat()).expect("write");
+    let err = refused(&abort_file(&wrong, at), "abort-tube-on-sample.csv");
+    assert!(err.contains("expected `sample`") && err.contains("found `tube`"), "{err}");
+}
+
+#[test]
+fn a_schedule_with_crlf_line_ends_aborts_as_the_original() {
+    let p = planned();
+    let text = std::fs::read_to_string(&p.schedule).expect("schedule");
+    let crlf = p.schedule.parent().expect("dir").join("abort-crlf.csv");
+    std::fs::write(&crlf, text.replace('\n', "\r\n")).expect("write");
+    let at = 0.5 * (p.sample.0 + p.sample.1);
+    let (a, b) = (abort_file(&crlf, at), abort_file(&p.schedule, at));
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    assert_eq!(a.stdout, b.stdout);
 }

@@ -133,3 +133,57 @@ fn schema_is_a_json_schema_of_the_scene_format() {
         assert!(v["properties"].get(key).is_some(), "{key}");
     }
 }
+
+/// `check` on the ball scene with `entry` as the third task entry (`task[2]`): exit 2 and the
+/// error on stderr.
+fn check_task(name: &str, entry: &str) -> (String, String) {
+    let base = std::fs::read_to_string(ball_scene("[50, 0, 100]")).unwrap();
+    let text = format!("{base}task:\n  - kind: grasp\n  - kind: insert\n{entry}");
+    let file = ball_scene("[50, 0, 100]").with_file_name(format!("task-{name}.yaml"));
+    std::fs::write(&file, &text).unwrap();
+    let out = swabplan(&["check", file.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+    (text, err)
+}
+
+/// The 1-based line and column of the first `needle` on the line that contains `line_has`.
+fn position(text: &str, line_has: &str, needle: &str) -> (usize, usize) {
+    let (i, line) = text.lines().enumerate().find(|(_, l)| l.contains(line_has)).expect("the line");
+    (i + 1, line.find(needle).expect("the needle") + 1)
+}
+
+#[test]
+fn check_refuses_a_bad_task_at_its_field() {
+    // An unknown parameter: at its key.
+    let (text, err) = check_task("stroke", "  - kind: sample\n    stroke: 3\n");
+    let (l, c) = position(&text, "stroke: 3", "stroke");
+    assert!(err.contains(&format!("task-stroke.yaml:{l}:{c}: task[2].stroke: ")), "{err}");
+    assert!(err.contains("unknown parameter") && err.contains("`strokes`"), "{err}");
+    // An unknown kind: at the kind's value.
+    let (text, err) = check_task("brake", "  - kind: brake\n");
+    let (l, c) = position(&text, "kind: brake", "brake");
+    assert!(err.contains(&format!("task-brake.yaml:{l}:{c}: task[2].kind: unknown kind `brake`")), "{err}");
+    // An unknown region: at the list item.
+    let (text, err) = check_task("region", "  - kind: sample\n    regions: [posterior_wal]\n");
+    let (l, c) = position(&text, "regions: [posterior_wal]", "posterior_wal");
+    assert!(err.contains(&format!("task-region.yaml:{l}:{c}: task[2].regions[0]: unknown region")), "{err}");
+    // An angle out of range: at the value.
+    let (text, err) = check_task("angle", "  - kind: break\n    angle_deg: 300\n");
+    let (l, c) = position(&text, "angle_deg: 300", "300");
+    assert!(
+        err.contains(&format!("task-angle.yaml:{l}:{c}: task[2].angle_deg: expected an angle in (0, 90)")),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_schema_lists_the_step_kinds() {
+    let out = swabplan(&["schema"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let step = &v["$defs"]["TaskStep"]["properties"]["kind"];
+    let kinds: Vec<&str> = step["enum"].as_array().expect("an enum").iter().filter_map(|k| k.as_str()).collect();
+    assert_eq!(kinds, ["grasp", "insert", "sample", "retract", "tube", "break", "release", "park", "move", "dwell"]);
+}

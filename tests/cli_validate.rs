@@ -152,41 +152,101 @@ fn bad_csv_files_exit_2_with_file_line_and_column() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// `run`'s schedule of the clinic scene (seed 0), planned once for this binary.
+fn run_schedule() -> &'static PathBuf {
+    static CSV: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    CSV.get_or_init(|| {
+        let out_dir = dir().join("procedure-run");
+        let out = swabplan(&["run", "scenes/clinic.yaml", "--out", out_dir.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        out_dir.join("schedule.csv")
+    })
+}
+
+fn validate(file: &std::path::Path, extra: &[&str]) -> Output {
+    let mut args = vec!["validate", "scenes/clinic.yaml", file.to_str().unwrap(), "--json"];
+    args.extend_from_slice(extra);
+    swabplan(&args)
+}
+
+/// The 1-based line and column of the `step` cell (the second) of the first row whose phase is
+/// `phase`, read from the CSV text itself: line 1 is the header, row k is on line k + 1.
+fn first_step_cell(text: &str, phase: &str) -> (usize, usize) {
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .find_map(|(i, line)| {
+            let mut cells = line.split(',');
+            let t = cells.next()?;
+            (cells.next()? == phase).then(|| (i + 1, t.chars().count() + 2))
+        })
+        .unwrap_or_else(|| panic!("no row in phase `{phase}`"))
+}
+
 #[test]
 fn a_run_schedule_validates_with_the_procedure_rules_and_not_with_the_wrong_ones() {
     // `run`'s schedule: without rules the swab is not modelled at all (the closest pair is the
     // robot's own); with `--procedure` it is, step by step, and the schedule is valid.
-    let out_dir = dir().join("procedure-run");
-    let out = swabplan(&["run", "scenes/clinic.yaml", "--out", out_dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let csv = out_dir.join("schedule.csv");
-    let validate = |file: &std::path::Path, extra: &[&str]| {
-        let mut args = vec!["validate", "scenes/clinic.yaml", file.to_str().unwrap(), "--json"];
-        args.extend_from_slice(extra);
-        swabplan(&args)
-    };
-    let with_rules = validate(&csv, &["--procedure"]);
+    let csv = run_schedule();
+    let with_rules = validate(csv, &["--procedure"]);
     assert!(with_rules.status.success(), "{}", String::from_utf8_lossy(&with_rules.stdout));
     let v = json(&with_rules);
     assert_eq!((v["valid"].clone(), v["procedure"].clone()), (true.into(), true.into()));
     let pair = v["summary"]["min_clearance"]["pair"][0].as_str().unwrap_or_default().to_string();
     assert!(pair.starts_with("swab_"), "the swab is modelled: closest {pair}");
     // The whole swab held on every row is wrong before the grasp and during the sampling.
-    assert_eq!(validate(&csv, &["--attached"]).status.code(), Some(3));
-    // The sampling rows renamed `insert`: their tip contacts are no longer allowed.
-    let text = std::fs::read_to_string(&csv).unwrap();
-    let renamed = dir().join("procedure-renamed.csv");
-    std::fs::write(&renamed, text.replace(",sample,", ",insert,")).unwrap();
-    let wrong = validate(&renamed, &["--procedure"]);
-    assert_eq!(wrong.status.code(), Some(3));
-    let v = json(&wrong);
-    let violations = v["violations"].as_array().expect("violations");
-    assert!(
-        violations.iter().any(|x| x["pair"][0] == "swab_tip"
-            && ["posterior_wall", "tonsil_left", "tonsil_right"].contains(&x["pair"][1].as_str().unwrap_or_default())),
-        "{violations:?}"
-    );
+    assert_eq!(validate(csv, &["--attached"]).status.code(), Some(3));
+    // Without `--procedure` the phases are read but not used, and a warning says so.
+    let plain = validate(csv, &[]);
+    assert!(String::from_utf8_lossy(&plain.stderr).contains("without --procedure its phases are not used"));
     // Rules need the step column.
     let no_step = schedule_csv("procedure-no-step", 1.0);
     assert_eq!(validate(&no_step, &["--procedure"]).status.code(), Some(2));
+}
+
+#[test]
+fn a_phase_that_is_not_the_planned_one_is_invalid_input_at_its_row() {
+    let text = std::fs::read_to_string(run_schedule()).unwrap();
+    let (line, column) = first_step_cell(&text, "sample");
+    let at = |o: &Output| {
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        err
+    };
+    // A mistyped phase in the mouth rows: the reader refuses the first one.
+    let typo = dir().join("procedure-samply.csv");
+    std::fs::write(&typo, text.replace(",sample,", ",samply,")).unwrap();
+    let err = at(&validate(&typo, &["--procedure"]));
+    assert!(err.contains(&format!("procedure-samply.csv:{line}:{column}: ")), "{err}");
+    assert!(err.contains("unknown phase `samply`"), "{err}");
+    // Without `--procedure` too: an unknown phase is a bad cell.
+    let err = at(&validate(&typo, &[]));
+    assert!(err.contains(&format!("procedure-samply.csv:{line}:{column}: ")), "{err}");
+    // A known phase on the wrong row: the first sample row written `tube`.
+    let lines: Vec<String> = text
+        .split_inclusive('\n')
+        .enumerate()
+        .map(|(i, l)| if i + 1 == line { l.replacen(",sample,", ",tube,", 1) } else { l.to_string() })
+        .collect();
+    let wrong = dir().join("procedure-tube-on-sample.csv");
+    std::fs::write(&wrong, lines.concat()).unwrap();
+    let err = at(&validate(&wrong, &["--procedure"]));
+    assert!(err.contains(&format!("procedure-tube-on-sample.csv:{line}:{column}: step: expected `sample`")), "{err}");
+    assert!(err.contains("found `tube`"), "{err}");
+    // Every sample row renamed `insert`: invalid at the first of them, before any check.
+    let renamed = dir().join("procedure-renamed.csv");
+    std::fs::write(&renamed, text.replace(",sample,", ",insert,")).unwrap();
+    let err = at(&validate(&renamed, &["--procedure"]));
+    assert!(err.contains(&format!("procedure-renamed.csv:{line}:{column}: step: expected `sample`")), "{err}");
+}
+
+#[test]
+fn a_schedule_with_crlf_line_ends_reads() {
+    let text = std::fs::read_to_string(run_schedule()).unwrap();
+    assert!(!text.contains('\r'));
+    let crlf = dir().join("procedure-crlf.csv");
+    std::fs::write(&crlf, text.replace('\n', "\r\n")).unwrap();
+    let o = validate(&crlf, &["--procedure"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(json(&o)["valid"], true);
 }

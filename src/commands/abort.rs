@@ -1,8 +1,10 @@
 //! `swabplan abort SCENE SCHEDULE.csv --at T [--seed N] [--out FILE.csv]`: a certified retreat
 //! from the schedule's state at time T out of the mouth (or the tube) to park (see
-//! `tasks::abort`). Prints `{"success", "from_step", "at", "holding", "duration_s",
+//! `tasks::abort`). What the tool holds at T comes from planning the scene's task with `--seed`;
+//! the schedule must be that procedure's (every row's phase the planned one; else exit 2 at the
+//! first row that is not). Prints `{"success", "from_step", "at", "holding", "duration_s",
 //! "min_clearance", "legs", "rows"}`; exit 2 for a time outside the schedule or a bad file,
-//! 3 when no retreat is found (naming why).
+//! 3 when no retreat is found (naming why) or the task cannot be planned.
 
 use std::path::PathBuf;
 
@@ -10,7 +12,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 use tasks::abort::{plan_abort, AbortError};
 use tasks::schedule::{ReadOptions, Schedule};
-use tasks::sequencer::SequenceOptions;
+use tasks::sequencer::{plan_procedure, SequenceOptions};
 
 use crate::exit::{InvalidInput, NoSolution};
 use crate::output::print_json;
@@ -24,7 +26,8 @@ pub struct Args {
     /// Time of the abort (s from the schedule's start).
     #[arg(long)]
     at: f64,
-    /// Seed of the free motion to park.
+    /// Seed of the planning of the scene's task (as given to `swabplan run`), whose procedure
+    /// says what is held at T, and of the free motion to park.
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Write the retreat's schedule here (CSV).
@@ -60,7 +63,15 @@ pub fn run(args: &Args) -> Result<()> {
         .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
         .context("reading the schedule")?;
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
-    let retreat = match plan_abort(&scene, &collision, &file.schedule, args.at, &options) {
+    // What is held at T comes from the scene's task planned with the seed, which the schedule
+    // must follow row by row.
+    let procedure = plan_procedure(&scene, &collision, &options, &mut |_, _, _| {})
+        .map_err(|f| NoSolution(format!("planning the scene's task to know what is held: {}", f.error)))?;
+    procedure
+        .check_phases(&file, &args.schedule)
+        .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
+        .context("reading the schedule")?;
+    let retreat = match plan_abort(&scene, &collision, &procedure, &file.schedule, args.at, &options) {
         Ok(r) => r,
         Err(e @ AbortError::Invalid(_)) => return Err(InvalidInput(e.to_string()).into()),
         Err(e @ AbortError::NoRetreat { .. }) => {
@@ -74,7 +85,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     print_json(&Summary {
         success: true,
-        from_step: retreat.from_step.clone(),
+        from_step: retreat.from_step.to_string(),
         at: retreat.at,
         holding: format!("{:?}", retreat.holding).to_lowercase(),
         duration_s: retreat.duration(),
@@ -84,7 +95,7 @@ pub fn run(args: &Args) -> Result<()> {
             .iter()
             .map(|p| Leg {
                 label: p.label.clone(),
-                step: p.phase.clone(),
+                step: p.phase.to_string(),
                 duration_s: p.trajectory.duration(),
                 path_length: p.length,
             })

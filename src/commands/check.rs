@@ -89,7 +89,7 @@ pub fn run(args: &Args) -> Result<()> {
         objects,
         head_regions,
         solids: scene.solids.len(),
-        task_steps: scene.task.iter().map(|t| t.kind.clone()).collect(),
+        task_steps: scene.task.iter().map(|t| t.kind().name().to_string()).collect(),
         start: StartJson {
             angles: scene.start.clone(),
             stage: scene.start_stage,

@@ -65,7 +65,6 @@ pub fn plan(
     let options = SequenceOptions { seed, ..SequenceOptions::default() };
     plan_procedure(scene, collision, &options, &mut progress).map_err(|f| {
         let e: anyhow::Error = match &f.error {
-            tasks::sequencer::SequenceError::Task(t) => crate::exit::InvalidInput(t.to_string()).into(),
             tasks::sequencer::SequenceError::Step { .. } => crate::exit::NoSolution(f.error.to_string()).into(),
             other => anyhow::anyhow!("{other}"),
         };
@@ -120,7 +119,7 @@ pub fn run(args: &Args) -> Result<()> {
         steps: procedure.steps.len(),
         duration_s: procedure.schedule.duration(),
         rows: procedure.schedule.rows.len(),
-        events: procedure.events.iter().map(|e| (e.name.as_str(), e.t)).collect(),
+        events: procedure.events.iter().map(|e| (e.kind.name(), e.t)).collect(),
         mcap_messages,
         out: args.out.display().to_string(),
         files: FILES.to_vec(),

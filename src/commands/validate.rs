@@ -1,8 +1,11 @@
 //! `swabplan validate SCENE SCHEDULE.csv [--attached | --procedure [--seed N]] [--json]`: checks
 //! a cable-length schedule (written by `swabplan plan`, `run` or by hand) against the scene and
 //! the robot's limits, with the validator of `tasks::validate`, which shares no code with the
-//! planner's time scaling. With `--procedure` the rules of each step name (what is held, which
-//! contacts are allowed) come from planning the scene's task; the checks stay the validator's.
+//! planner's time scaling. With `--procedure` the rules of each phase (what is held, which
+//! contacts are allowed) come from planning the scene's task with `--seed`, and every row's phase
+//! must be the one planned at its time (else exit 2 at the first such row's `step` cell); the
+//! checks stay the validator's. Without it a `step` column is read (an unknown phase is exit 2)
+//! but not used: a warning on stderr says so.
 //!
 //! The schedule is read strictly (see `tasks::schedule::read`): its header must be this robot's
 //! (`t`, optional `step`, `alpha1..alphaN`, the cable names in order, `stage` exactly when the
@@ -35,7 +38,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use serde::Serialize;
 use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
-use tasks::sequencer::{plan_procedure, SequenceOptions};
+use tasks::sequencer::{plan_procedure, Phase, SequenceOptions};
 use tasks::validate::{validate_with, ValidateError, ValidateOptions, ValidationReport, Violation};
 
 use crate::exit::{InvalidInput, NoSolution};
@@ -89,19 +92,29 @@ pub fn run(args: &Args) -> Result<()> {
         let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
         let planned = plan_procedure(&scene, &collision, &options, &mut |_, _, _| {})
             .map_err(|f| NoSolution(format!("planning the procedure for its rules: {}", f.error)))?;
+        // Every row's phase must be the planned one: the rules below are the plan's, per phase.
+        planned.check_phases(&file, &args.schedule).map_err(invalid_schedule)?;
         Some(planned.phases)
     } else {
+        if file.schedule.has_step {
+            eprintln!(
+                "swabplan: validate: warning: {} has a `step` column, but without --procedure its phases are not \
+                 used: every row is checked with {} held and nothing touched",
+                args.schedule.display(),
+                if args.attached { "the swab" } else { "nothing" }
+            );
+        }
         None
     };
     let holding =
-        |name: &str| phases.as_ref().and_then(|p| p.get(name)).map_or(tasks::steps::Holding::Nothing, |(h, _)| *h);
-    let allowed = |name: &str| {
-        phases.as_ref().and_then(|p| p.get(name)).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone())
+        |phase: Phase| phases.as_ref().and_then(|p| p.get(&phase)).map_or(tasks::steps::Holding::Nothing, |(h, _)| *h);
+    let allowed = |phase: Phase| {
+        phases.as_ref().and_then(|p| p.get(&phase)).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone())
     };
     let validate = ValidateOptions {
         attached: args.attached,
-        attached_by_step: phases.is_some().then_some(&holding as &dyn Fn(&str) -> tasks::steps::Holding),
-        allowed_by_step: phases.is_some().then_some(&allowed as &dyn Fn(&str) -> planner::collision::AllowedContacts),
+        attached_by_step: phases.is_some().then_some(&holding as &dyn Fn(Phase) -> tasks::steps::Holding),
+        allowed_by_step: phases.is_some().then_some(&allowed as &dyn Fn(Phase) -> planner::collision::AllowedContacts),
         motor_steps: file.motor_steps.as_deref(),
         ..ValidateOptions::default()
     };

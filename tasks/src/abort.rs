@@ -1,7 +1,10 @@
 //! Abort: a certified retreat from the state a procedure's schedule is in at time `t` to park.
 //!
-//! The state is the schedule's rows interpolated at `t`; the step name of the row ending the
-//! motion that contains `t` says what is held and where the swab is:
+//! The state is the schedule's rows interpolated at `t`. The schedule must be the scene's
+//! procedure as planned with the same seed (every row's phase the planned one, see
+//! [`Procedure::check_phases`]): what the tool holds comes from the planned motion that
+//! contains `t`, never from the phase's name; the phase of the row ending that motion says
+//! where the swab is and so which way out:
 //! - in the mouth (`insert`, `sample`, `retract`): from a sampling position the tip is first
 //!   lifted off the nearest target along its normal (with the sampling contacts), then brought
 //!   back to the corridor's end turning about the mouth centre as the strokes do, touching
@@ -30,15 +33,15 @@ use planner::timing::Trajectory;
 use crate::guided::{line, pivot_line, AxisRule, Waypoint};
 use crate::schedule::Schedule;
 use crate::sequencer::sequence::{SegmentTiming, DEPART};
-use crate::sequencer::{Piece, SequenceOptions};
+use crate::sequencer::{assemble, Phase, Piece, Procedure, SequenceOptions};
 use crate::steps::sample::LIFT_GAP;
 use crate::steps::tube::ABOVE_RIM;
 use crate::steps::{Context, Holding, Segment, PRESS_TOLERANCE, RIM_CONTACT};
-use crate::task::{parse_task, Step};
+use planner::scene::task::{InsertParams, Step, StepKind};
 
-/// Step name of the retreat's guided rows, and of its free motion's.
-pub const RETREAT: &str = "retreat";
-pub const RETREAT_PARK: &str = "retreat_park";
+/// Phase of the retreat's guided rows, and of its free motion's.
+pub const RETREAT: Phase = Phase::Retreat;
+pub const RETREAT_PARK: Phase = Phase::RetreatPark;
 
 /// How far from the corridor's axis (mm) and its direction (rad) the tip may be to back out
 /// along it.
@@ -55,7 +58,7 @@ pub enum AbortError {
     Invalid(String),
     /// No retreat found.
     #[error("no retreat from `{step}` at {at} s: {reason}")]
-    NoRetreat { step: String, at: f64, reason: String },
+    NoRetreat { step: Phase, at: f64, reason: String },
     #[error("internal: {0}")]
     Internal(String),
 }
@@ -63,8 +66,8 @@ pub enum AbortError {
 /// A planned retreat.
 #[derive(Debug, Clone)]
 pub struct Retreat {
-    /// The schedule's step name at `at`.
-    pub from_step: String,
+    /// The schedule's phase at `at`.
+    pub from_step: Phase,
     pub at: f64,
     pub holding: Holding,
     /// Where it starts (the schedule at `at`).
@@ -84,8 +87,9 @@ impl Retreat {
     }
 }
 
-/// Where the retreat starts: the schedule's state at `at` and its step name.
-pub fn state_at(schedule: &Schedule, at: f64) -> Result<(Config, String), AbortError> {
+/// Where the retreat starts: the schedule's state at `at`, the phase and time of the row
+/// ending the motion that contains `at`.
+pub fn state_at(schedule: &Schedule, at: f64) -> Result<(Config, Phase, f64), AbortError> {
     let rows = &schedule.rows;
     let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
         return Err(AbortError::Invalid("the schedule has no rows".into()));
@@ -96,7 +100,7 @@ pub fn state_at(schedule: &Schedule, at: f64) -> Result<(Config, String), AbortE
     // The first row at or after `at`: it names the motion that contains `at`.
     let j = rows.iter().position(|r| r.t >= at).unwrap_or(rows.len() - 1);
     let row = &rows[j];
-    let Some(step) = row.step.clone() else {
+    let Some(step) = row.step else {
         return Err(AbortError::Invalid("the schedule has no `step` column: what is held is not known".into()));
     };
     let config = |r: &crate::schedule::ScheduleRow| {
@@ -111,31 +115,35 @@ pub fn state_at(schedule: &Schedule, at: f64) -> Result<(Config, String), AbortE
         let s = (at - prev.t) / (row.t - prev.t);
         config(prev).iter().zip(config(row)).map(|(a, b)| a + (b - a) * s).collect()
     };
-    Ok((q, step))
+    Ok((q, step, row.t))
 }
 
-/// What the tool holds in a step named `phase` (see `sequencer::sequence::phase_name`);
-/// `None` where the name does not say (`park`, `move`, `dwell` with or without the swab).
-fn holding_of(phase: &str) -> Option<Holding> {
-    if phase.ends_with("_handle") {
-        return Some(Holding::Handle);
-    }
-    match phase {
-        "grasp" => Some(Holding::Nothing),
-        "grasp_lift" | "insert" | "sample" | "retract" | "tube" | "break" | "release" => Some(Holding::Swab),
-        _ => None,
-    }
-}
-
-/// Plans the retreat from the schedule's state at `at` (see the module documentation).
+/// Plans the retreat from the schedule's state at `at` (see the module documentation);
+/// `procedure` is the scene's task planned with `options.seed`, which `schedule` follows.
 pub fn plan_abort(
     scene: &Scene,
     collision: &SceneCollision,
+    procedure: &Procedure,
     schedule: &Schedule,
     at: f64,
     options: &SequenceOptions,
 ) -> Result<Retreat, AbortError> {
-    let (q, step) = state_at(schedule, at)?;
+    let (q, step, row_t) = state_at(schedule, at)?;
+    // What is held comes from the planned motion of that row.
+    let holding = match procedure.span_at(row_t) {
+        Some(span) if span.phase == step => span.holding,
+        Some(span) => {
+            return Err(AbortError::Invalid(format!(
+                "the schedule's row at {row_t} s is in phase `{step}`, the planned procedure's in `{}`",
+                span.phase
+            )))
+        }
+        None => {
+            return Err(AbortError::Invalid(format!(
+                "the schedule's row at {row_t} s is past the planned procedure's end: what is held is not known"
+            )))
+        }
+    };
     let dof = scene.robot.dof();
     if q.len() != dof + usize::from(scene.stage.is_some()) {
         return Err(AbortError::Invalid("the schedule does not fit the scene's robot and stage".into()));
@@ -144,18 +152,16 @@ pub fn plan_abort(
     let start = collision.model.state(&q[..dof], stage).map_err(|e| AbortError::Invalid(e.to_string()))?;
     let ctx = Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(e.to_string()))?;
     let no = |reason: String| AbortError::NoRetreat { step: step.clone(), at, reason };
-    let holding = holding_of(&step).unwrap_or_else(|| {
-        if ctx.free(&start, Holding::Swab) {
-            Holding::Swab
-        } else {
-            Holding::Nothing
-        }
-    });
     let planner = Planner { ctx: &ctx, scene, collision, options };
-    let segments = match step.as_str() {
-        "insert" | "sample" | "retract" => planner.out_of_mouth(&start, step == "sample").map_err(no)?,
-        "tube" | "break" | "break_handle" => planner.up_the_tube(&start, holding, &step).map_err(no)?,
-        "grasp" | "grasp_lift" => planner.off_the_holder(&start, holding).map_err(no)?,
+    use StepKind as K;
+    let segments = match step {
+        Phase::Step(K::Insert | K::Sample | K::Retract) => {
+            planner.out_of_mouth(&start, step == Phase::Step(K::Sample)).map_err(no)?
+        }
+        Phase::Step(K::Tube | K::Break) | Phase::Handle(K::Break) => {
+            planner.up_the_tube(&start, holding, step).map_err(no)?
+        }
+        Phase::Step(K::Grasp) | Phase::GraspLift => planner.off_the_holder(&start, holding).map_err(no)?,
         _ => Vec::new(),
     };
     let mut pieces = Vec::new();
@@ -163,7 +169,7 @@ pub fn plan_abort(
     let mut here = start.clone();
     for seg in &segments {
         min_clearance = min_clearance.min(seg.certificate.min_clearance);
-        if let Some(p) = planner.timed(&seg.label, &seg.states, seg.holding, seg.allowed.clone()).map_err(no)? {
+        if let Some(p) = planner.timed(seg).map_err(no)? {
             pieces.push(p);
         }
         if let Some(s) = seg.states.last() {
@@ -191,36 +197,34 @@ pub fn plan_abort(
     if scene.stage.is_some() {
         first.push(start.stage());
     }
-    let (mut times, mut configs) = (vec![0.0], vec![first]);
-    let mut spans = Vec::new();
-    let mut t = 0.0;
-    for p in &pieces {
-        let tr = &p.trajectory;
-        for (&dt, c) in tr.times.iter().zip(&tr.configs).skip(1) {
-            times.push(t + dt);
-            configs.push(c.clone());
-        }
-        t += tr.duration();
-        spans.push((t, p.phase.clone()));
-    }
-    if times.len() < 2 {
+    if pieces.is_empty() {
         // Already parked: hold still for one control period.
-        times.push(options.period);
-        configs.push(configs[0].clone());
-        spans.push((options.period, RETREAT_PARK.to_string()));
+        let trajectory = Trajectory::new(vec![0.0, options.period], vec![first.clone(), first.clone()])
+            .map_err(|e| AbortError::Internal(e.to_string()))?;
+        pieces.push(Piece {
+            label: "hold at park".into(),
+            phase: RETREAT_PARK,
+            holding,
+            allowed: collision.touch_nothing.clone(),
+            event_at_end: None,
+            trajectory,
+            length: 0.0,
+            peak_cable_speed: None,
+        });
     }
-    let trajectory = Trajectory::new(times, configs).map_err(|e| AbortError::Internal(e.to_string()))?;
-    let mut out = Schedule::from_trajectory(&scene.robot, &trajectory, scene.stage.is_some(), options.period)
+    let all: Vec<&Piece> = pieces.iter().collect();
+    let assembly = assemble(&scene.robot, scene.stage.is_some(), options.period, first, &all)
         .map_err(|e| AbortError::Internal(e.to_string()))?;
-    let mut j = 0;
-    for row in &mut out.rows {
-        while j + 1 < spans.len() && row.t > spans[j].0 + 1e-6 {
-            j += 1;
-        }
-        row.step = spans.get(j).map(|s| s.1.clone());
-    }
-    out.has_step = true;
-    Ok(Retreat { from_step: step, at, holding, start, pieces, trajectory, schedule: out, min_clearance })
+    Ok(Retreat {
+        from_step: step,
+        at,
+        holding,
+        start,
+        pieces,
+        trajectory: assembly.trajectory,
+        schedule: assembly.schedule,
+        min_clearance,
+    })
 }
 
 struct Planner<'a> {
@@ -237,9 +241,8 @@ impl Planner<'_> {
 
     /// The sampling contacts of the task (every sample step's regions, their press depth).
     fn sample_contacts(&self) -> Result<AllowedContacts, String> {
-        let steps = parse_task(&self.scene.task).map_err(|e| e.to_string())?;
         let mut entries: Vec<AllowedContact> = Vec::new();
-        for s in &steps {
+        for s in &self.scene.task {
             if let Step::Sample(p) = s {
                 for r in &p.regions {
                     entries.push(AllowedContact::new(PartId::SwabTip, r.name(), p.press_depth + PRESS_TOLERANCE));
@@ -252,11 +255,11 @@ impl Planner<'_> {
     }
 
     fn standoff(&self) -> f64 {
-        let steps = parse_task(&self.scene.task).unwrap_or_default();
-        steps
+        self.scene
+            .task
             .iter()
             .find_map(|s| if let Step::Insert(p) = s { Some(p.standoff) } else { None })
-            .unwrap_or_else(|| crate::task::InsertParams::default().standoff)
+            .unwrap_or_else(|| InsertParams::default().standoff)
     }
 
     fn segment(
@@ -289,23 +292,16 @@ impl Planner<'_> {
             // The target touched (the closest region when within the margin), else the nearest:
             // lift off it along its normal when nearer than the approach.
             let off = r + scene.margin + LIFT_GAP;
-            let targets = [
-                ("posterior_wall", &lm.posterior_wall),
-                ("tonsil_left", &lm.tonsil_left),
-                ("tonsil_right", &lm.tonsil_right),
-            ];
+            let targets = lm.targets();
             let c0 =
                 self.collision.model.clearance(&state, self.ctx.attached(Holding::Swab), &self.collision.touch_nothing);
             let touched = c0
                 .closest
                 .as_ref()
                 .map(planner::collision::pair_names)
-                .and_then(|[a, b]| targets.iter().find(|(n, _)| *n == a || *n == b).map(|(_, t)| *t));
+                .and_then(|[a, b]| targets.iter().find(|t| t.region == a || t.region == b).copied());
             let nearest = touched.filter(|_| c0.distance < scene.margin).or_else(|| {
-                targets
-                    .iter()
-                    .map(|(_, t)| *t)
-                    .min_by(|a, b| (a.point - centre).norm().total_cmp(&(b.point - centre).norm()))
+                targets.iter().copied().min_by(|a, b| (a.point - centre).norm().total_cmp(&(b.point - centre).norm()))
             });
             let mut c = centre;
             if let Some(t) = nearest {
@@ -434,7 +430,7 @@ impl Planner<'_> {
     }
 
     /// Up the tube's axis (see the module documentation).
-    fn up_the_tube(&self, start: &State, holding: Holding, phase: &str) -> Result<Vec<Segment>, String> {
+    fn up_the_tube(&self, start: &State, holding: Holding, phase: Phase) -> Result<Vec<Segment>, String> {
         let scene = self.scene;
         let tube = &scene.tube;
         let up = tube.axis.into_inner();
@@ -448,7 +444,7 @@ impl Planner<'_> {
             return Ok(Vec::new());
         }
         let to = here.point + up * (above - height);
-        let allowed = if phase == "tube" {
+        let allowed = if phase == Phase::Step(StepKind::Tube) {
             self.none()?
         } else {
             self.ctx
@@ -469,21 +465,20 @@ impl Planner<'_> {
     fn free_motion(&self, from: &State, goal: &State, holding: Holding) -> Result<Option<(Piece, f64)>, String> {
         let m = self
             .timing()
-            .free_motion(from, std::slice::from_ref(goal), holding, self.options.seed, "free motion to park")
+            .free_motion(
+                from,
+                std::slice::from_ref(goal),
+                holding,
+                self.options.seed,
+                ("free motion to park", RETREAT_PARK),
+            )
             .map_err(|e| e.to_string())?;
-        Ok(m.piece.map(|p| (Piece { phase: RETREAT_PARK.into(), ..p }, m.min_clearance)))
+        Ok(m.piece.map(|p| (p, m.min_clearance)))
     }
 
     /// A guided leg's states time-scaled as the sequencer times its segments; `None` when it does
     /// not move.
-    fn timed(
-        &self,
-        label: &str,
-        states: &[State],
-        holding: Holding,
-        allowed: AllowedContacts,
-    ) -> Result<Option<Piece>, String> {
-        let piece = self.timing().timed(label, states, holding, allowed).map_err(|e| format!("{label}: {e}"))?;
-        Ok(piece.map(|p| Piece { phase: RETREAT.into(), ..p }))
+    fn timed(&self, seg: &Segment) -> Result<Option<Piece>, String> {
+        self.timing().timed(seg, RETREAT).map_err(|e| format!("{}: {e}", seg.label))
     }
 }

@@ -1,4 +1,4 @@
-//! Task model, sequencer, schedules, MCAP export and dry runs of the swab procedure.
+//! Sequencer, schedules, MCAP export and dry runs of the swab procedure.
 
 pub mod abort;
 mod atomic_file;
@@ -10,5 +10,4 @@ pub mod schedule;
 pub mod sequencer;
 pub mod steps;
 pub mod sweep;
-pub mod task;
 pub mod validate;

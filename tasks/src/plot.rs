@@ -4,8 +4,8 @@
 
 use std::fmt::Write as _;
 
-use crate::mcap_export::Event;
 use crate::schedule::Schedule;
+use crate::sequencer::Event;
 
 const WIDTH: f64 = 900.0;
 const PANEL: f64 = 220.0;
@@ -66,7 +66,7 @@ pub fn render_schedule_svg(schedule: &Schedule, steps: &[(f64, String)], events:
             svg,
             r##"<line x1="{px:.1}" y1="{TOP}" x2="{px:.1}" y2="{bottom}" stroke="#d00"/><text x="{px:.1}" y="{:.1}" fill="#d00" text-anchor="middle">{}</text>"##,
             TOP - 6.0,
-            escape(&e.name)
+            escape(e.kind.name())
         );
     }
     let _ = writeln!(

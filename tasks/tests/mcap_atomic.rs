@@ -6,7 +6,7 @@ mod mcap_common;
 use std::path::Path;
 
 use mcap_common::*;
-use tasks::mcap_export::{write_mcap, Event, McapError, McapOptions};
+use tasks::mcap_export::{write_mcap, Event, EventKind, McapError, McapOptions};
 
 /// The directory's entries (names).
 fn entries(dir: &Path) -> Vec<String> {
@@ -89,7 +89,7 @@ fn bad_inputs_are_typed_errors() {
     stage.rows[0].stage = Some(-5.0); // outside the stage travel
     assert!(matches!(write_mcap(&path, &scene, &stage, &[], &opts), Err(McapError::Robot { row: 0, .. })));
 
-    let events = [Event::new(f64::INFINITY, "break", "")];
+    let events = [Event::new(EventKind::Break, f64::INFINITY)];
     assert!(matches!(write_mcap(&path, &scene, &good, &events, &opts), Err(McapError::BadEvent { index: 0, .. })));
 
     let period = McapOptions { static_period: Some(0.0), ..McapOptions::default() };

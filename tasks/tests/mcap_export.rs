@@ -375,7 +375,7 @@ fn joint_space_channels_carry_the_schedule() {
         let mm: Vec<f64> = c.json["lengths_mm"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
         assert_eq!(mm, row.cables);
         assert_eq!(c.json["names"].as_array().unwrap().len(), sched.cable_names.len());
-        assert_eq!(a.json["step"], row.step.clone().unwrap());
+        assert_eq!(a.json["step"], row.step.unwrap().to_string());
         assert_eq!(a.json["stage_mm"], 0.0);
     }
 }

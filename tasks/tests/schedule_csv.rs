@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use kinematics::{cable_map, load_robot, Robot};
 use planner::timing::Trajectory;
 use tasks::schedule::{MotorSteps, ReadOptions, Schedule, ScheduleError, ScheduleRow, WriteOptions, DEFAULT_PERIOD};
+use tasks::sequencer::Phase;
 
 fn robot() -> Robot {
     load_robot(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/robots/cruciform.yaml")).unwrap()
@@ -20,7 +21,7 @@ fn temp_dir(name: &str) -> PathBuf {
 fn row(robot: &Robot, t: f64, step: Option<&str>, angles: [f64; 4], stage: Option<f64>) -> ScheduleRow {
     ScheduleRow {
         t,
-        step: step.map(str::to_string),
+        step: step.map(|s| s.parse::<Phase>().expect("a phase")),
         angles: angles.to_vec(),
         cables: cable_map::cable_lengths(robot, &angles),
         stage,
@@ -76,8 +77,8 @@ fn csv_round_trip_is_bit_exact() {
     let robot = robot();
     // Awkward numbers: not short in decimal, tiny, negative zero, large.
     let rows = vec![
-        row(&robot, 0.0, Some("approach"), [0.0, -0.0, 1e-300, 0.1 + 0.2], Some(-0.0)),
-        row(&robot, 1.0 / 3.0, Some("approach"), [1.0 / 7.0, -0.3, 0.2, -1.2], Some(123.456_789_012_345_67)),
+        row(&robot, 0.0, Some("grasp"), [0.0, -0.0, 1e-300, 0.1 + 0.2], Some(-0.0)),
+        row(&robot, 1.0 / 3.0, Some("grasp"), [1.0 / 7.0, -0.3, 0.2, -1.2], Some(123.456_789_012_345_67)),
         row(&robot, 0.7, Some("insert"), [1.4835298641951802, -1.48, 5e-324, 2.0f64.sqrt() / 10.0], Some(1e-9)),
     ];
     let s = Schedule { cable_names: names(&robot), has_stage: true, has_step: true, rows };
@@ -85,7 +86,7 @@ fn csv_round_trip_is_bit_exact() {
     let path = dir.join("s.csv");
     s.write_csv(&path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.starts_with("t,step,alpha1,alpha2,alpha3,alpha4,c1,c2,c3,c4,c5,c6,c7,c8,stage\n0,approach,0,-0,"));
+    assert!(text.starts_with("t,step,alpha1,alpha2,alpha3,alpha4,c1,c2,c3,c4,c5,c6,c7,c8,stage\n0,grasp,0,-0,"));
     let back = Schedule::read_csv(&path, &robot, ReadOptions { stage: Some(true) }).unwrap();
     assert_eq!(back.motor_steps, None);
     assert_eq!(back.lines, vec![2, 3, 4]);
@@ -116,14 +117,15 @@ fn write_refuses_what_would_not_read_back_and_leaves_no_file() {
         cable_names: names(&robot),
         has_stage: false,
         has_step: true,
-        rows: vec![row(&robot, 0.0, Some("a,b"), [0.0; 4], None)],
+        rows: vec![row(&robot, 0.0, None, [0.0; 4], None)],
     };
+    // A row without its phase where the schedule says it has a `step` column.
     assert!(matches!(s.write_csv(&path), Err(ScheduleError::BadRow { row: 0, .. })));
-    s.rows[0].step = Some("ok".into());
+    s.rows[0].step = Some(Phase::GraspLift);
     s.rows[0].angles[1] = f64::NAN;
     assert!(matches!(s.write_csv(&path), Err(ScheduleError::NonFinite { row: 0, .. })));
     s.rows[0].angles[1] = 0.0;
-    s.rows.push(row(&robot, 0.0, Some("ok"), [0.0; 4], None));
+    s.rows.push(row(&robot, 0.0, Some("grasp_lift"), [0.0; 4], None));
     assert!(matches!(s.write_csv(&path), Err(ScheduleError::BadRow { row: 1, .. })));
     assert!(!path.exists());
     assert!(std::fs::read_dir(&dir).unwrap().next().is_none(), "no temporary file left");

@@ -5,9 +5,9 @@
 use std::sync::OnceLock;
 
 use planner::collision::{AllowedContacts, SceneCollision};
-use planner::scene::{load_scene, Scene};
-use tasks::mcap_export::{write_mcap, McapOptions, BREAK, SUCTION_OFF, SUCTION_ON};
-use tasks::sequencer::{plan_procedure, step_reports, Procedure, SequenceOptions};
+use planner::scene::{load_scene, Scene, StepKind};
+use tasks::mcap_export::{write_mcap, McapOptions};
+use tasks::sequencer::{plan_procedure, step_reports, EventKind, Phase, Procedure, SequenceOptions};
 use tasks::steps::break_off::tip_part_inside;
 use tasks::steps::Holding;
 use tasks::validate::{validate_with, ValidateOptions};
@@ -34,14 +34,14 @@ fn planned() -> &'static Planned {
 #[test]
 fn clinic_procedure_passes_the_independent_validator() {
     let p = planned();
-    let kinds: Vec<&str> = p.procedure.steps.iter().map(|m| m.plan.step.kind()).collect();
+    let kinds: Vec<&str> = p.procedure.steps.iter().map(|m| m.plan.step.kind().name()).collect();
     assert_eq!(kinds, ["grasp", "insert", "sample", "retract", "tube", "break", "release", "park"]);
     let phases = &p.procedure.phases;
-    let allowed = |name: &str| -> AllowedContacts {
-        phases.get(name).map_or_else(|| p.collision.touch_nothing.clone(), |(_, a)| a.clone())
+    let allowed = |phase: Phase| -> AllowedContacts {
+        phases.get(&phase).map_or_else(|| p.collision.touch_nothing.clone(), |(_, a)| a.clone())
     };
     // What the tool holds per step name: the whole swab, the handle part after the break.
-    let attached = |name: &str| phases.get(name).map_or(Holding::Nothing, |(h, _)| *h);
+    let attached = |phase: Phase| phases.get(&phase).map_or(Holding::Nothing, |(h, _)| *h);
     let options =
         ValidateOptions { attached_by_step: Some(&attached), allowed_by_step: Some(&allowed), ..Default::default() };
     let report = validate_with(&p.scene, &p.collision, &p.procedure.schedule, &options).expect("validates");
@@ -86,7 +86,7 @@ fn the_tip_touches_only_targets_in_sample_and_the_shaft_no_oral_structure() {
 #[test]
 fn the_break_bends_at_the_break_point_with_the_tip_part_in_the_tube() {
     let p = planned();
-    let br = p.procedure.steps.iter().find(|m| m.plan.step.kind() == "break").expect("break");
+    let br = p.procedure.steps.iter().find(|m| m.plan.step.kind().name() == "break").expect("break");
     let (b, e) = br.plan.left_in_tube.expect("tip part");
     let (t, s) = (&p.scene.tube, &p.scene.swab);
     tip_part_inside(t, &b, &e, s.shaft_radius, s.tip_radius, s.tip_length).expect("inside the tube");
@@ -99,8 +99,8 @@ fn the_break_bends_at_the_break_point_with_the_tip_part_in_the_tube() {
     let (_, a0) = ctx.guide.pose_at(&bp, &bend.states[0]);
     let (_, a1) = ctx.guide.pose_at(&bp, bend.states.last().expect("states"));
     assert!((a0.angle(&a1).to_degrees() - 30.0).abs() < 0.3, "the default 30° break");
-    let names: Vec<&str> = p.procedure.events.iter().map(|e| e.name.as_str()).collect();
-    assert_eq!(names, [SUCTION_ON, BREAK, SUCTION_OFF]);
+    let kinds: Vec<EventKind> = p.procedure.events.iter().map(|e| e.kind).collect();
+    assert_eq!(kinds, [EventKind::SuctionOn, EventKind::Break, EventKind::SuctionOff]);
     let (t0, t1) = p.procedure.step_interval(br.plan.index).expect("interval");
     assert!(p.procedure.events[1].t > t0 && p.procedure.events[1].t <= t1);
 }
@@ -130,4 +130,34 @@ fn mcap_reads_back_with_every_channel_in_time_order() {
     assert_eq!(counts.get("/events"), Some(&3));
     assert!(counts.get("/scene").is_some_and(|n| *n >= 1));
     assert_eq!(counts, summary.messages);
+}
+
+#[test]
+fn the_events_are_at_the_ends_of_the_motions_that_cause_them() {
+    let p = planned();
+    let pr = &p.procedure;
+    // Each timed motion with its span, in order.
+    let pieces: Vec<_> = pr.steps.iter().flat_map(|m| &m.pieces).collect();
+    assert_eq!(pieces.len(), pr.spans.len());
+    let end_of = |label: &str| {
+        let i = pieces.iter().position(|x| x.label == label).unwrap_or_else(|| panic!("no `{label}`"));
+        pr.spans[i].t1
+    };
+    let release = pr.steps.iter().find(|m| m.plan.step.kind().name() == "release").expect("release");
+    let (_, released) = pr.step_interval(release.plan.index).expect("interval");
+    let got: Vec<(EventKind, f64)> = pr.events.iter().map(|e| (e.kind, e.t)).collect();
+    assert_eq!(
+        got,
+        [
+            (EventKind::SuctionOn, end_of("descend onto the handle")),
+            (EventKind::Break, end_of("bend at the break point")),
+            (EventKind::SuctionOff, released),
+        ]
+    );
+    // The grip happens between the descent (nothing held) and the lift (the swab held).
+    let descent = pieces.iter().position(|x| x.label == "descend onto the handle").expect("descent");
+    assert_eq!(
+        (pr.spans[descent].phase, pr.spans[descent + 1].phase),
+        (Phase::Step(StepKind::Grasp), Phase::GraspLift)
+    );
 }

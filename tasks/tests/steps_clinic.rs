@@ -3,11 +3,11 @@
 
 use nalgebra::Point3;
 use planner::collision::{pair_names, CollisionModel, MotionOptions, Other, SceneCollision, State};
+use planner::scene::task::{BreakParams, Step};
 use planner::scene::{load_scene, parse_scene, Scene};
 use tasks::guided::GuideOptions;
 use tasks::steps::break_off::tip_part_inside;
 use tasks::steps::{plan_step, plan_steps, Context, Holding, Progress, Segment, StepPlan, PRESS_TOLERANCE};
-use tasks::task::{parse_task, BreakParams, Step};
 
 const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
 
@@ -18,7 +18,7 @@ fn clinic() -> Scene {
 /// Plans the clinic's steps up to and including `upto` (1-based), with the break at `break_deg`.
 fn plan_upto(scene: &Scene, col: &SceneCollision, upto: usize, break_deg: f64) -> Vec<StepPlan> {
     let ctx = Context::new(scene, col, GuideOptions::default()).expect("context");
-    let mut steps = parse_task(&scene.task).expect("task");
+    let mut steps = scene.task.clone();
     for s in &mut steps {
         if let Step::Break(b) = s {
             b.angle = break_deg.to_radians();
@@ -47,7 +47,7 @@ fn insertion_is_guided_along_the_corridor_and_certified_free() {
     let plans = plan_upto(&scene, &col, 2, 30.0);
     let ctx = Context::new(&scene, &col, GuideOptions::default()).expect("context");
     let insert = &plans[1];
-    assert_eq!(insert.step.kind(), "insert");
+    assert_eq!(insert.step.kind().name(), "insert");
     assert_eq!(insert.segments.len(), 1);
     let seg = &insert.segments[0];
     // No contact at all: the scene's margin for every pair.
@@ -229,7 +229,7 @@ fn a_60_degree_break_is_beyond_the_robot_and_says_why() {
     let scene = clinic();
     let col = SceneCollision::new(&scene).expect("collision model");
     let ctx = Context::new(&scene, &col, GuideOptions::default()).expect("context");
-    let mut steps = parse_task(&scene.task).expect("task");
+    let mut steps = scene.task.clone();
     for s in &mut steps {
         if let Step::Break(b) = s {
             b.angle = 60f64.to_radians();
@@ -260,7 +260,7 @@ fn tube_out_of_reach_fails_at_the_tube_step() {
     let scene = parse_scene(&moved, std::path::Path::new(CLINIC)).unwrap_or_else(|e| panic!("{e}"));
     let col = SceneCollision::new(&scene).expect("collision model");
     let ctx = Context::new(&scene, &col, GuideOptions::default()).expect("context");
-    let steps = parse_task(&scene.task).expect("task");
+    let steps = scene.task.clone();
     let err = plan_steps(&ctx, &steps).expect_err("tube out of reach");
     assert_eq!((err.index, err.kind), (5, "tube"), "{err}");
     let msg = err.to_string();

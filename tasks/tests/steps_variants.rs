@@ -4,9 +4,9 @@
 
 use planner::collision::SceneCollision;
 use planner::scene::load_scene;
+use planner::scene::task::Step;
 use tasks::guided::GuideOptions;
 use tasks::steps::{plan_step, Context, Holding, Progress};
-use tasks::task::{Step, TaskError};
 
 const VARIANTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/variants");
 
@@ -17,7 +17,7 @@ fn run(name: &str) -> Result<(), String> {
     let ctx = Context::new(&scene, &col, GuideOptions::default()).expect("context");
     let start = col.start_state(&scene).expect("start");
     let mut p = Progress { state: start, holding: Holding::Swab, insertion: None };
-    let steps: Vec<Step> = tasks::task::parse_task(&scene.task).map_err(|e: TaskError| e.to_string())?;
+    let steps: &[Step] = &scene.task;
     for (i, s) in steps.iter().enumerate() {
         if matches!(s, Step::Insert(_) | Step::Sample(_) | Step::Retract) {
             let plan = plan_step(&ctx, &mut p, i + 1, s).map_err(|e| e.to_string())?;

@@ -5,9 +5,14 @@ use std::cell::Cell;
 use std::path::PathBuf;
 
 use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision};
+use planner::scene::StepKind;
 use planner::scene::{load_scene, Scene};
 use tasks::schedule::{Schedule, ScheduleRow};
+use tasks::sequencer::Phase;
 use tasks::validate::{validate, validate_with, ValidateOptions, ViolationKind};
+
+/// The phase of the hand-made schedule's rows in the hook test.
+const THROUGH: Phase = Phase::Step(StepKind::Move);
 
 /// A scene with the robot standing straight up at the origin, the head, holder and tube far
 /// away, and `obstacles` (YAML list items, may be empty).
@@ -214,9 +219,9 @@ fn per_step_hooks_choose_the_allowed_contacts_and_the_swab() {
     let mut s = schedule(vec![row(0.0, [-0.6, 0.0, 0.0, 0.0]), row(20.0, [0.6, 0.0, 0.0, 0.0])]);
     s.has_step = true;
     for r in &mut s.rows {
-        r.step = Some("through".into());
+        r.step = Some(THROUGH);
     }
-    // Every robot part may press 50 mm into the plate during step `through`.
+    // Every robot part may press 50 mm into the plate during phase `move` (the rows' phase).
     let dof = scene.robot.dof();
     let model = &collision.model;
     let through: AllowedContacts = model
@@ -230,13 +235,13 @@ fn per_step_hooks_choose_the_allowed_contacts_and_the_swab() {
         )
         .unwrap();
     let asked = Cell::new(0);
-    let allowed = |step: &str| {
+    let allowed = |step: Phase| {
         asked.set(asked.get() + 1);
-        assert_eq!(step, "through");
+        assert_eq!(step, THROUGH);
         through.clone()
     };
     let attached_asked = Cell::new(0);
-    let attached = |_: &str| {
+    let attached = |_: Phase| {
         attached_asked.set(attached_asked.get() + 1);
         tasks::steps::Holding::Nothing
     };
@@ -295,18 +300,18 @@ fn ball_on_the_swab(name: &str, from_tool: impl Fn(&planner::scene::SwabGeometry
 fn the_handle_part_after_the_break_is_checked_as_itself() {
     // Pins session 1's gap: the validator knew only the whole swab, so rows where just the
     // handle part is held (after the break) were checked with nothing in the tool.
-    let still = |step: &str| {
+    let still = |step: Phase| {
         let mut s = schedule(vec![row(0.0, [0.0; 4]), row(1.0, [0.0; 4])]);
         s.has_step = true;
         for r in &mut s.rows {
-            r.step = Some(step.into());
+            r.step = Some(step);
         }
         s
     };
     let valid = |scene: &Scene, holding: tasks::steps::Holding| {
-        let hook = move |_: &str| holding;
+        let hook = move |_: Phase| holding;
         let options = ValidateOptions { attached_by_step: Some(&hook), ..ValidateOptions::default() };
-        validate(scene, &still("after"), &options).unwrap().valid
+        validate(scene, &still(Phase::Handle(StepKind::Release)), &options).unwrap().valid
     };
     use tasks::steps::Holding::{Handle, Nothing, Swab};
     // Halfway along the handle (tool to break point): the handle part and the whole swab hit it.

@@ -94,8 +94,8 @@ obstacles:
     shape: { box: { size: [240, 420, 360] } }
 
 task:
-  # The seed paper's section 5 procedure; step kinds and their parameters are defined by the
-  # task sequencer (tasks crate), read loosely here.
+  # The seed paper's section 5 procedure; step kinds and their parameters: scenes/README.md
+  # (`task`), checked when the scene is loaded.
   - { kind: grasp }
   - { kind: insert }
   - { kind: sample, regions: [posterior_wall, tonsil_left, tonsil_right], strokes: 3 }

@@ -14,7 +14,7 @@ use super::head::HeadModel;
 use super::holder::HolderGeometry;
 use super::paths::BaseDirGuard;
 use super::swab::SwabGeometry;
-use super::task::TaskStep;
+use super::task::{parse_task, Step};
 use super::tube::TubeGeometry;
 use crate::geometry::{Shape, Solid};
 
@@ -53,7 +53,8 @@ pub struct Scene {
     pub table: Option<TableGeometry>,
     pub discard_bin: Option<DiscardBinGeometry>,
     pub head: HeadModel,
-    pub task: Vec<TaskStep>,
+    /// The task's steps, typed, with their defaults.
+    pub task: Vec<Step>,
     /// The file's `expect` block (a regression expectation, read by `tasks::regression`), as
     /// YAML.
     pub expect: Option<serde_yaml::Value>,
@@ -226,6 +227,14 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         }
     }
 
+    let task = parse_task(&f.task).map_err(|e| {
+        let located = FileError::new(path, e.path(), e.message());
+        match e.at_key().then(|| kinematics::yaml_locate::locate_key(text, &e.path())).flatten() {
+            Some(at) => FileError { location: Some(at), ..located },
+            None => located.located_in(text),
+        }
+    })?;
+
     Ok(Scene {
         source: path.to_path_buf(),
         robot,
@@ -242,7 +251,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         table,
         discard_bin,
         head,
-        task: f.task,
+        task,
         expect: f.expect,
     })
 }

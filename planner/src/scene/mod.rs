@@ -6,7 +6,8 @@
 //! - [`head`]: the parametric head, its named regions and landmarks (corridor, targets);
 //! - [`swab`], [`holder`], [`tube`], [`furniture`]: the procedure's objects;
 //! - [`shapes`]: obstacle shapes and the convex-piece builders; [`mesh`]: OBJ/STL reading;
-//! - [`task`]: the loosely read task steps; [`schema`]: the JSON Schema.
+//! - [`task`]: the task model (typed steps, their kinds and parameters), read with the scene;
+//!   [`schema`]: the JSON Schema.
 //!
 //! The format is documented field by field in scenes/README.md. Units: mm, and degrees in the
 //! file where a field's name ends in `_deg` (radians once loaded).
@@ -31,5 +32,5 @@ pub use holder::HolderGeometry;
 pub use load::{load_scene, parse_scene, Scene, Stage};
 pub use schema::scene_json_schema;
 pub use swab::SwabGeometry;
-pub use task::TaskStep;
+pub use task::{Region, Step, StepKind, TaskError, TaskStep};
 pub use tube::{TubeGeometry, TUBE_WALL_PIECES};

@@ -1,5 +1,6 @@
 //! MCAP export of a planned procedure for Foxglove: the scene, the robot moving through a
-//! schedule, the swab it carries, its joint and cable values and the procedure's events.
+//! schedule, the swab it carries, its joint and cable values and the procedure's events
+//! ([`crate::sequencer::Event`]).
 //!
 //! Where to look:
 //! - [`writer`]: [`write_mcap`], channels and schemas, message order, the atomic write;
@@ -28,28 +29,10 @@ pub use error::McapError;
 pub use swab_timeline::{SwabPhase, SwabTimeline};
 pub use writer::write_mcap;
 
+/// The procedure's events, which the export writes to `/events` (owned by the sequencer).
+pub use crate::sequencer::{Event, EventKind};
+
 use std::collections::BTreeMap;
-
-/// Event names that move the swab (see [`swab_timeline`]); other names are exported only.
-pub const SUCTION_ON: &str = "suction_on";
-pub const SUCTION_OFF: &str = "suction_off";
-pub const BREAK: &str = "break";
-
-/// A discrete event of the procedure, written to `/events` at its time.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Event {
-    /// Time from the schedule's start (s).
-    pub t: f64,
-    /// `suction_on`, `break`, `suction_off`, or any other name.
-    pub name: String,
-    pub detail: String,
-}
-
-impl Event {
-    pub fn new(t: f64, name: impl Into<String>, detail: impl Into<String>) -> Self {
-        Self { t, name: name.into(), detail: detail.into() }
-    }
-}
 
 /// Options of the export.
 #[derive(Debug, Clone, PartialEq)]

@@ -11,7 +11,7 @@
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3 as NVector3};
 use planner::collision::{BodyCapsule, PartId};
 use planner::geometry::{Shape, Solid};
-use planner::scene::{SwabGeometry, HEAD_MESH_GROUP, HEAD_REGIONS};
+use planner::scene::{Region, SwabGeometry, HEAD_MESH_GROUP, HEAD_REGIONS};
 
 use super::messages::{
     Color, CubePrimitive, CylinderPrimitive, Pose, SceneEntity, SceneEntityDeletion, SpherePrimitive, Time,
@@ -33,6 +33,12 @@ pub fn static_id(group: &str) -> String {
 /// The colour a solid group is drawn in: tissue tones for the head (the sampling targets
 /// brighter, the face see-through so the mouth stays visible), plain ones for the rest.
 pub fn group_color(group: &str) -> Color {
+    if let Some(region) = Region::parse(group) {
+        return match region {
+            Region::TonsilLeft | Region::TonsilRight => Color::rgba(0.95, 0.75, 0.20, 1.0),
+            Region::PosteriorWall => Color::rgba(0.98, 0.85, 0.30, 1.0),
+        };
+    }
     match group {
         "lip_upper" | "lip_lower" => Color::rgba(0.80, 0.33, 0.38, 1.0),
         "teeth_upper" | "teeth_lower" => Color::rgba(0.96, 0.95, 0.88, 1.0),
@@ -42,8 +48,6 @@ pub fn group_color(group: &str) -> Color {
         "uvula" => Color::rgba(0.85, 0.45, 0.50, 1.0),
         "cheek_left" | "cheek_right" => Color::rgba(0.93, 0.74, 0.64, 0.5),
         "palatoglossal_arch_left" | "palatoglossal_arch_right" => Color::rgba(0.82, 0.48, 0.50, 1.0),
-        "tonsil_left" | "tonsil_right" => Color::rgba(0.95, 0.75, 0.20, 1.0),
-        "posterior_wall" => Color::rgba(0.98, 0.85, 0.30, 1.0),
         "face" | HEAD_MESH_GROUP => Color::rgba(0.96, 0.80, 0.69, 0.3),
         "holder" => Color::rgba(0.20, 0.45, 0.85, 1.0),
         "tube" => Color::rgba(0.80, 0.90, 1.00, 0.45),

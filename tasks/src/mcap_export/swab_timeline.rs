@@ -9,7 +9,7 @@
 
 use nalgebra::Isometry3;
 
-use super::{Event, BREAK, SUCTION_OFF, SUCTION_ON};
+use crate::sequencer::{Event, EventKind};
 
 /// The swab's state at one row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,8 +44,8 @@ pub struct SwabTimeline {
 
 impl SwabTimeline {
     /// `row_times` non-decreasing; `world_from_held_swab[i]` is where the swab frame is at row
-    /// `i` when on the tool; `events` in time order. Event names other than the three swab
-    /// events are ignored here, as are events that do not fit the phase (a `break` while not
+    /// `i` when on the tool; `events` in time order. Events that do not fit the
+    /// phase are ignored (a `break` while not
     /// attached, a second `suction_off`).
     pub fn new(row_times: &[f64], world_from_held_swab: &[Isometry3<f64>], events: &[Event]) -> Self {
         let pose_at = |t: f64| {
@@ -76,12 +76,12 @@ impl SwabTimeline {
 }
 
 fn apply(phase: SwabPhase, e: &Event, pose: Isometry3<f64>) -> SwabPhase {
-    match (e.name.as_str(), phase) {
+    match (e.kind, phase) {
         // A re-grasp after a release picks the handle up again where it lies.
-        (SUCTION_ON, SwabPhase::InHolder) => SwabPhase::Held { broken: None },
-        (SUCTION_ON, SwabPhase::Released { broken, .. }) => SwabPhase::Held { broken },
-        (BREAK, SwabPhase::Held { broken: None }) => SwabPhase::Held { broken: Some(pose) },
-        (SUCTION_OFF, SwabPhase::Held { broken }) => SwabPhase::Released { world_from_swab: pose, broken },
+        (EventKind::SuctionOn, SwabPhase::InHolder) => SwabPhase::Held { broken: None },
+        (EventKind::SuctionOn, SwabPhase::Released { broken, .. }) => SwabPhase::Held { broken },
+        (EventKind::Break, SwabPhase::Held { broken: None }) => SwabPhase::Held { broken: Some(pose) },
+        (EventKind::SuctionOff, SwabPhase::Held { broken }) => SwabPhase::Released { world_from_swab: pose, broken },
         _ => phase,
     }
 }

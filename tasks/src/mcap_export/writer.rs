@@ -121,7 +121,7 @@ fn check_events(events: &[Event], epoch_ns: u64) -> Result<Vec<TimedEvent<'_>>, 
     for (index, event) in events.iter().enumerate() {
         let ns = log_time(event.t, epoch_ns).ok_or_else(|| McapError::BadEvent {
             index,
-            name: event.name.clone(),
+            name: event.kind.name().to_string(),
             what: format!("t = {} s: expected a finite time ≥ 0 s", event.t),
         })?;
         out.push(TimedEvent { ns, event });
@@ -230,7 +230,7 @@ impl<'a> Plan<'a> {
                 PoseInFrame { timestamp: time, frame_id: WORLD.into(), pose: Pose::from_mm(&self.world_from_tool[i]) };
             out.write(TOOL, ns, &tool)?;
 
-            let step = row.step.clone().unwrap_or_default();
+            let step = row.step.map(|p| p.to_string()).unwrap_or_default();
             let angles = Angles {
                 timestamp: time,
                 step: step.clone(),
@@ -306,7 +306,11 @@ impl<W: Write + std::io::Seek> Output<W> {
     }
 
     fn event(&mut self, e: &TimedEvent<'_>) -> Result<(), McapError> {
-        let m = EventMessage { timestamp: stamp(e.ns), name: e.event.name.clone(), detail: e.event.detail.clone() };
+        let m = EventMessage {
+            timestamp: stamp(e.ns),
+            name: e.event.kind.name().to_string(),
+            detail: e.event.description.clone(),
+        };
         self.write(EVENTS, e.ns, &m)
     }
 

@@ -18,7 +18,7 @@ use kinematics::FileError;
 use serde_yaml::Value;
 
 use crate::steps::FailureKind;
-use crate::task::KINDS;
+use planner::scene::task::KINDS;
 
 /// The step names a failure may name besides the task's kinds: `start` (before the first step),
 /// `task` (a malformed task list), `procedure` (after the steps).

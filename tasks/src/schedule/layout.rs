@@ -6,11 +6,11 @@
 use super::{MotorSteps, Schedule, ScheduleError};
 
 /// One value of a row, as the writers print it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Cell<'a> {
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Cell {
     Num(f64),
     Int(i64),
-    Text(&'a str),
+    Text(String),
 }
 
 /// The suffix of a motor-step column.
@@ -78,7 +78,7 @@ impl Schedule {
                 )));
             }
             match (&r.step, self.has_step) {
-                (Some(s), true) => check_name(s).map_err(|w| bad(format!("step name: {w}")))?,
+                (Some(_), true) => {}
                 (None, true) => return Err(bad("no step name, the schedule says has_step = true".into())),
                 // A name with has_step = false is simply not written.
                 (_, false) => {}
@@ -102,11 +102,11 @@ impl Schedule {
     }
 
     /// The cells of row `row`, in column order.
-    pub(crate) fn cells(&self, row: usize, steps: Option<&MotorSteps>) -> Vec<Cell<'_>> {
+    pub(crate) fn cells(&self, row: usize, steps: Option<&MotorSteps>) -> Vec<Cell> {
         let r = &self.rows[row];
         let mut out = vec![Cell::Num(r.t)];
         if self.has_step {
-            out.push(Cell::Text(r.step.as_deref().unwrap_or("")));
+            out.push(Cell::Text(r.step.map(|p| p.to_string()).unwrap_or_default()));
         }
         out.extend(r.angles.iter().map(|&a| Cell::Num(a)));
         out.extend(r.cables.iter().map(|&l| Cell::Num(l)));

@@ -24,13 +24,16 @@ pub use error::ScheduleError;
 pub use read::{parse_csv, ReadOptions, ScheduleFile};
 pub use steps::MotorSteps;
 
+use crate::sequencer::Phase;
+
 /// One row of a schedule.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScheduleRow {
     /// Time from the start (s).
     pub t: f64,
-    /// The procedure step this row belongs to, when the schedule comes from the sequencer.
-    pub step: Option<String>,
+    /// The phase of the procedure this row belongs to (the `step` column), when the schedule
+    /// comes from the sequencer or the abort planner.
+    pub step: Option<Phase>,
     /// One bending angle per section (rad).
     pub angles: Vec<f64>,
     /// One length per cable, in the robot file's cable order (mm).

@@ -4,7 +4,8 @@
 //! Accepted: exactly the layout of [`super::layout`] for this robot (`t`, optional `step`,
 //! `alpha1..alphaN`, the robot's cable names in order, optional `stage`, optional `<cable>_steps`
 //! for every cable); cells separated by `,` with no surrounding whitespace and no quoting; `\n`
-//! or `\r\n` line ends; a final newline or none. Numbers are finite decimals (`f64` syntax), step
+//! or `\r\n` line ends; a final newline or none. A `step` cell is a phase's name
+//! ([`Phase`]'s strings); any other name is an error at that cell. Numbers are finite decimals (`f64` syntax), step
 //! counts integers; times start at 0 and strictly increase; no empty lines; at least one row.
 //! Every error names the file, the 1-based line and column (in characters) and what was
 //! expected there.
@@ -13,8 +14,9 @@ use std::path::{Path, PathBuf};
 
 use kinematics::Robot;
 
-use super::layout::{check_name, columns, STEPS_SUFFIX};
+use super::layout::{columns, STEPS_SUFFIX};
 use super::{MotorSteps, Schedule, ScheduleError, ScheduleRow};
+use crate::sequencer::Phase;
 
 /// Which optional columns the reader demands.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -32,6 +34,16 @@ pub struct ScheduleFile {
     pub motor_steps: Option<Vec<Vec<i64>>>,
     /// The 1-based line of each row in the file, for reports.
     pub lines: Vec<usize>,
+    /// The 1-based column of each row's `step` cell (empty without a `step` column).
+    pub step_columns: Vec<usize>,
+}
+
+impl ScheduleFile {
+    /// Where row `row`'s `step` cell is: its line and column (the row's first cell without a
+    /// `step` column).
+    pub fn step_cell(&self, row: usize) -> (usize, usize) {
+        (self.lines.get(row).copied().unwrap_or(1), self.step_columns.get(row).copied().unwrap_or(1))
+    }
 }
 
 impl Schedule {
@@ -154,6 +166,7 @@ pub fn parse_csv(text: &str, path: &Path, robot: &Robot, options: ReadOptions) -
     let mut rows = Vec::with_capacity(lines.len().saturating_sub(1));
     let mut motor_steps = has_steps.then(Vec::new);
     let mut row_lines = Vec::with_capacity(lines.len().saturating_sub(1));
+    let mut step_columns = Vec::new();
     let mut previous: Option<f64> = None;
     for (i, line) in lines.iter().enumerate().skip(1) {
         let n = i + 1;
@@ -202,8 +215,9 @@ pub fn parse_csv(text: &str, path: &Path, robot: &Robot, options: ReadOptions) -
         previous = Some(t);
         let step = if has_step {
             let c = next()?;
-            check_name(c.text).map_err(|w| err(n, c.column, format!("expected a step name: {w}")))?;
-            Some(c.text.to_string())
+            let phase = c.text.parse::<Phase>().map_err(|e| err(n, c.column, e.to_string()))?;
+            step_columns.push(c.column);
+            Some(phase)
         } else {
             None
         };
@@ -237,5 +251,6 @@ pub fn parse_csv(text: &str, path: &Path, robot: &Robot, options: ReadOptions) -
         schedule: Schedule { cable_names: names, has_stage, has_step, rows },
         motor_steps,
         lines: row_lines,
+        step_columns,
     })
 }

@@ -3,13 +3,23 @@
 //! Where to look:
 //! - [`sequence`]: each step from the end of the one before: the free motion to its entry
 //!   (`planner::pipeline`), then its guided segments, time-scaled;
+//! - [`phase`]: [`Phase`], the schedule's step name of a motion;
+//! - [`event`]: [`Event`] and [`EventKind`], set by the motion that causes them;
+//! - [`assembly`]: [`assemble`], timed motions joined into one trajectory and schedule (used by
+//!   the procedure and the abort planner);
 //! - [`procedure`]: the whole procedure as one trajectory and schedule, with its events;
 //! - [`report`]: the dry-run report per step.
 
+pub mod assembly;
+pub mod event;
+pub mod phase;
 pub mod procedure;
 pub mod report;
 pub mod sequence;
 
-pub use procedure::{plan_procedure, Procedure, ProcedureFailure};
+pub use assembly::{assemble, piece_at, Assembly, AssemblyError, TIME_EPS};
+pub use event::{Event, EventKind};
+pub use phase::{Phase, UnknownPhase};
+pub use procedure::{plan_procedure, Procedure, ProcedureFailure, Span};
 pub use report::{add_retreats, step_reports, RetreatReport, StepReport};
 pub use sequence::{sequence, Piece, SequenceError, SequenceOptions, Sequenced, StepMotion};

@@ -1,22 +1,23 @@
 //! The whole procedure: every step's timed motions end to end as one trajectory, its schedule
-//! with the step name per row (see [`phase_name`](super::sequence::phase_name)), and the
-//! events: `suction_on` when the tool reaches the handle (after the grasp's descent), `break`
-//! at the end of the bend, `suction_off` at the release.
+//! with the phase per row (see [`Phase`]), and the events each motion sets
+//! ([`Piece::event_at_end`], [`StepPlan::event_at_end`](crate::steps::StepPlan)): `suction_on`
+//! where the grasp's descent ends, `break` where the bend ends, `suction_off` at the release.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision};
+use planner::scene::task::StepKind;
 use planner::scene::Scene;
 use planner::space::Config;
 use planner::timing::Trajectory;
 
-use super::sequence::{sequence, SequenceError, SequenceOptions, StepMotion};
-use crate::mcap_export::{Event, BREAK, SUCTION_OFF, SUCTION_ON};
-use crate::schedule::Schedule;
+use super::assembly::{assemble, piece_at};
+use super::event::Event;
+use super::phase::Phase;
+use super::sequence::{sequence, Piece, SequenceError, SequenceOptions, StepMotion};
+use crate::schedule::{Schedule, ScheduleError, ScheduleFile};
 use crate::steps::Holding;
-
-/// Rows this close to a motion's end time belong to that motion (s).
-const TIME_EPS: f64 = 1e-6;
 
 /// One timed motion's place in the procedure.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,9 +26,11 @@ pub struct Span {
     pub t1: f64,
     /// 1-based step index and kind.
     pub step: usize,
-    pub kind: &'static str,
+    pub kind: StepKind,
     /// The schedule's step name of its rows.
-    pub phase: String,
+    pub phase: Phase,
+    /// What the tool holds during the motion (from the plan).
+    pub holding: Holding,
 }
 
 /// A planned procedure.
@@ -40,9 +43,9 @@ pub struct Procedure {
     pub events: Vec<Event>,
     /// Every timed motion, in order.
     pub spans: Vec<Span>,
-    /// Per schedule step name: what the tool holds and the contacts allowed (the union over
-    /// the motions of that name), for the validator's hooks.
-    pub phases: BTreeMap<String, (Holding, AllowedContacts)>,
+    /// Per phase: what the tool holds and the contacts allowed (the union over the motions of
+    /// that phase), for the validator's hooks.
+    pub phases: BTreeMap<Phase, (Holding, AllowedContacts)>,
 }
 
 impl Procedure {
@@ -51,6 +54,63 @@ impl Procedure {
         let mine: Vec<&Span> = self.spans.iter().filter(|s| s.step == index).collect();
         Some((mine.first()?.t0, mine.last()?.t1))
     }
+
+    /// The motion a schedule row at `t` belongs to (the rule that names the rows, see
+    /// [`piece_at`]); `None` without motions or past the end.
+    pub fn span_at(&self, t: f64) -> Option<&Span> {
+        let end = self.spans.last()?.t1;
+        if t > end + super::TIME_EPS {
+            return None;
+        }
+        piece_at(self.spans.iter().map(|s| s.t1), t).map(|i| &self.spans[i])
+    }
+
+    /// The phase a schedule row at `t` has in this procedure: its motion's, [`Phase::Start`]
+    /// for a procedure without motion; `None` past the end.
+    pub fn phase_at(&self, t: f64) -> Option<Phase> {
+        if self.spans.is_empty() {
+            let end = self.schedule.rows.last().map_or(0.0, |r| r.t);
+            return (t <= end + super::TIME_EPS).then_some(Phase::Start);
+        }
+        self.span_at(t).map(|s| s.phase)
+    }
+}
+
+impl Procedure {
+    /// Checks that a schedule file is this procedure's: it has a `step` column and every row's
+    /// phase is the one planned at its time. The first row that is not is an error at its
+    /// `step` cell (`FILE:LINE:COLUMN`), as any other bad cell of the file.
+    pub fn check_phases(&self, file: &ScheduleFile, path: &Path) -> Result<(), ScheduleError> {
+        let at = |(line, column): (usize, usize), what: String| ScheduleError::Parse {
+            path: path.to_path_buf(),
+            line,
+            column,
+            what,
+        };
+        if !file.schedule.has_step {
+            return Err(at((1, 1), "expected a `step` column after `t`: what is held at each row is not known".into()));
+        }
+        for (i, row) in file.schedule.rows.iter().enumerate() {
+            let planned = self.phase_at(row.t);
+            if row.step == planned && planned.is_some() {
+                continue;
+            }
+            let found = row.step.map_or_else(String::new, |p| p.to_string());
+            let what = match planned {
+                Some(p) => format!(
+                    "step: expected `{p}`, the phase the scene's task plans at t = {} s with this seed; found `{found}`",
+                    row.t
+                ),
+                None => format!(
+                    "step: t = {} s is past the end of the scene's task as planned with this seed ({} s)",
+                    row.t,
+                    self.schedule.duration()
+                ),
+            };
+            return Err(at(file.step_cell(i), what));
+        }
+        Ok(())
+    }
 }
 
 /// A failed procedure: the error, and the steps planned before it.
@@ -58,7 +118,7 @@ impl Procedure {
 pub struct ProcedureFailure {
     pub error: SequenceError,
     pub steps: Vec<StepMotion>,
-    pub kinds: Vec<&'static str>,
+    pub kinds: Vec<StepKind>,
 }
 
 /// Plans the scene's whole task (see the module documentation).
@@ -84,70 +144,45 @@ pub fn plan_procedure(
     if scene.stage.is_some() {
         first.push(start.stage());
     }
-    let (mut times, mut configs) = (vec![0.0], vec![first]);
-    let mut spans = Vec::new();
+    let pieces: Vec<&Piece> = steps.iter().flat_map(|m| &m.pieces).collect();
+    let assembly = match assemble(&scene.robot, scene.stage.is_some(), options.period, first, &pieces) {
+        Ok(a) => a,
+        Err(e) => return Err(fail(e.to_string(), steps)),
+    };
+    let mut spans = Vec::with_capacity(pieces.len());
     let mut events = Vec::new();
-    let mut phases: BTreeMap<String, (Holding, Vec<AllowedContact>)> = BTreeMap::new();
+    let mut phases: BTreeMap<Phase, (Holding, Vec<AllowedContact>)> = BTreeMap::new();
+    let mut times = assembly.spans.iter();
     let mut t = 0.0;
     for m in &steps {
         let kind = m.plan.step.kind();
         for p in &m.pieces {
-            let tr = &p.trajectory;
-            for (k, (&dt, q)) in tr.times.iter().zip(&tr.configs).enumerate().skip(1) {
-                debug_assert!(k > 0);
-                times.push(t + dt);
-                configs.push(q.clone());
-            }
-            let t1 = t + tr.duration();
-            spans.push(Span { t0: t, t1, step: m.plan.index, kind, phase: p.phase.clone() });
-            let entry = phases.entry(p.phase.clone()).or_insert((p.holding, Vec::new()));
+            let Some(&(t0, t1)) = times.next() else { break };
+            spans.push(Span { t0, t1, step: m.plan.index, kind, phase: p.phase, holding: p.holding });
+            let entry = phases.entry(p.phase).or_insert((p.holding, Vec::new()));
             entry.1.extend(p.allowed.entries().iter().cloned());
-            match p.label.as_str() {
-                "descend onto the handle" => {
-                    events.push(Event::new(t1, SUCTION_ON, "the tool grips the swab's handle"))
-                }
-                "bend at the break point" => events.push(Event::new(
-                    t1,
-                    BREAK,
-                    "the shaft breaks at the break point; the tip part stays in the tube",
-                )),
-                _ => {}
-            }
+            events.extend(p.event_at_end.map(|k| Event::new(k, t1)));
             t = t1;
         }
-        if kind == "release" {
-            events.push(Event::new(t, SUCTION_OFF, "the tool lets go of what it holds"));
-        }
+        events.extend(m.plan.event_at_end.map(|k| Event::new(k, t)));
     }
-    let trajectory = match Trajectory::new(times, configs) {
-        Ok(tr) => tr,
-        Err(e) => return Err(fail(format!("the procedure's trajectory: {e}"), steps)),
-    };
-    let has_stage = scene.stage.is_some();
-    let mut schedule = match Schedule::from_trajectory(&scene.robot, &trajectory, has_stage, options.period) {
-        Ok(s) => s,
-        Err(e) => return Err(fail(format!("the schedule: {e}"), steps)),
-    };
-    // A row names the motion that ends at it; the first row the first motion.
-    let fallback = spans.first().map_or_else(|| "start".to_string(), |s| s.phase.clone());
-    let mut j = 0;
-    for row in &mut schedule.rows {
-        while j + 1 < spans.len() && row.t > spans[j].t1 + TIME_EPS {
-            j += 1;
-        }
-        row.step = Some(spans.get(j).map_or_else(|| fallback.clone(), |s| s.phase.clone()));
-    }
-    schedule.has_step = true;
     let mut resolved = BTreeMap::new();
-    for (name, (holding, entries)) in phases {
+    for (phase, (holding, entries)) in phases {
         match collision.model.allowed_contacts(scene.margin, union(entries)) {
             Ok(a) => {
-                resolved.insert(name, (holding, a));
+                resolved.insert(phase, (holding, a));
             }
-            Err(e) => return Err(fail(format!("allowed contacts of `{name}`: {e}"), steps)),
+            Err(e) => return Err(fail(format!("allowed contacts of `{phase}`: {e}"), steps)),
         }
     }
-    Ok(Procedure { steps, trajectory, schedule, events, spans, phases: resolved })
+    Ok(Procedure {
+        steps,
+        trajectory: assembly.trajectory,
+        schedule: assembly.schedule,
+        events,
+        spans,
+        phases: resolved,
+    })
 }
 
 /// One entry per part and group, with the largest allowance.

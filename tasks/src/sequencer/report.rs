@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use kinematics::cable_map;
 use planner::collision::{pair_names, SceneCollision};
+use planner::scene::task::StepKind;
 use planner::scene::Scene;
 
 use super::sequence::{SequenceError, StepMotion};
@@ -74,7 +75,7 @@ pub struct RetreatReport {
 pub const RETREAT_SAMPLES: usize = 5;
 
 /// The steps whose retreat starts inside the mouth.
-pub const MOUTH_STEPS: [&str; 3] = ["insert", "sample", "retract"];
+pub const MOUTH_STEPS: [StepKind; 3] = [StepKind::Insert, StepKind::Sample, StepKind::Retract];
 
 /// Fills in the retreat of each step inside the mouth (see [`crate::abort`]): planned from
 /// [`RETREAT_SAMPLES`] times evenly spaced inside the step (the middles of equal parts).
@@ -85,13 +86,16 @@ pub fn add_retreats(
     procedure: &super::Procedure,
     options: &super::SequenceOptions,
 ) {
-    for r in reports.iter_mut().filter(|r| r.result == "ok" && MOUTH_STEPS.contains(&r.step.as_str())) {
+    for r in reports
+        .iter_mut()
+        .filter(|r| r.result == "ok" && StepKind::parse(&r.step).is_some_and(|k| MOUTH_STEPS.contains(&k)))
+    {
         let Some((t0, t1)) = procedure.step_interval(r.index) else { continue };
         let mut out = RetreatReport { worst_s: None, worst_at: None, samples: 0, failures: 0, failure: None };
         for k in 0..RETREAT_SAMPLES {
             let at = t0 + (t1 - t0) * (k as f64 + 0.5) / RETREAT_SAMPLES as f64;
             out.samples += 1;
-            match crate::abort::plan_abort(scene, collision, &procedure.schedule, at, options) {
+            match crate::abort::plan_abort(scene, collision, procedure, &procedure.schedule, at, options) {
                 Ok(retreat) => {
                     let d = retreat.duration();
                     if out.worst_s.is_none_or(|w| d > w) {
@@ -114,7 +118,7 @@ pub fn step_reports(
     scene: &Scene,
     collision: &SceneCollision,
     steps: &[StepMotion],
-    kinds: &[&'static str],
+    kinds: &[StepKind],
     failure: Option<&SequenceError>,
 ) -> Vec<StepReport> {
     let ctx = Context::new(scene, collision, GuideOptions::default()).ok();
@@ -138,7 +142,7 @@ pub fn step_reports(
     if let Some(f) = failure {
         let (index, kind) = match f {
             SequenceError::Step { index, kind, .. } => (*index, kind.to_string()),
-            _ => (steps.len() + 1, kinds.get(steps.len()).map_or("task", |k| k).to_string()),
+            _ => (steps.len() + 1, kinds.get(steps.len()).map_or("task", |k| k.name()).to_string()),
         };
         let reason = match f {
             SequenceError::Step { reason, .. } => reason.clone(),
@@ -148,7 +152,7 @@ pub fn step_reports(
         failed.failure = Some(f.failure_kind().name());
         out.push(failed);
         for (i, k) in kinds.iter().enumerate().skip(index) {
-            out.push(blank(i + 1, k, "not_planned", None));
+            out.push(blank(i + 1, k.name(), "not_planned", None));
         }
     }
     out

@@ -27,9 +27,11 @@ use planner::timing::{
 };
 use planner::validity::CollisionValidity;
 
+use super::event::EventKind;
+use super::phase::Phase;
 use crate::guided::{line, AxisRule, GuideOptions};
-use crate::steps::{plan_step, Context, FailureKind, Holding, Progress, StepFailure, StepPlan};
-use crate::task::{parse_task, Step, TaskError};
+use crate::steps::{plan_step, Context, FailureKind, Holding, Progress, Segment, StepFailure, StepPlan};
+use planner::scene::task::{Step, StepKind};
 
 /// Lift of the handle part off the rim after the bend, beyond the margin (mm).
 pub const DEPART: f64 = 10.0;
@@ -63,9 +65,6 @@ impl Default for SequenceOptions {
 /// Why the procedure could not be planned.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SequenceError {
-    /// The task list is malformed (invalid input, not a planning failure).
-    #[error(transparent)]
-    Task(#[from] TaskError),
     /// A step has no plan: its index (1-based; 0 for the start), kind, why in a form a program
     /// can match (see [`FailureKind`]) and the reason.
     #[error("step {index} (`{kind}`): {reason}")]
@@ -76,10 +75,9 @@ pub enum SequenceError {
 }
 
 impl SequenceError {
-    /// The machine-readable kind: the step's, `invalid_task` for a malformed task, `internal`.
+    /// The machine-readable kind: the step's, or `internal`.
     pub fn failure_kind(&self) -> FailureKind {
         match self {
-            SequenceError::Task(_) => FailureKind::InvalidTask,
             SequenceError::Step { failure, .. } => *failure,
             SequenceError::Internal(_) => FailureKind::Internal,
         }
@@ -110,9 +108,11 @@ impl Failed {
 pub struct Piece {
     /// What it is ("free motion", or the guided segment's label).
     pub label: String,
-    /// The schedule's step name for its rows (see [`phase_name`]).
-    pub phase: String,
+    /// The schedule's step name for its rows.
+    pub phase: Phase,
     pub holding: Holding,
+    /// The event the motion causes when it ends (the grasp's descent grips, the bend breaks).
+    pub event_at_end: Option<EventKind>,
     pub allowed: AllowedContacts,
     /// From t = 0, at rest at both ends.
     pub trajectory: Trajectory,
@@ -141,18 +141,7 @@ pub struct Sequenced {
     pub steps: Vec<StepMotion>,
     pub failure: Option<SequenceError>,
     /// The kinds of every step of the task, in order.
-    pub kinds: Vec<&'static str>,
-}
-
-/// The schedule's step name of a motion: the step's kind, qualified where the held object is
-/// not the step's own (so that the validator's per-step hooks see one attachment per name):
-/// `grasp_lift` once the swab is gripped, `<kind>_handle` while only the handle part is held.
-pub fn phase_name(kind: &str, holding: Holding) -> String {
-    match (kind, holding) {
-        ("grasp", Holding::Swab) => "grasp_lift".into(),
-        (k, Holding::Handle) => format!("{k}_handle"),
-        (k, _) => k.into(),
-    }
+    pub kinds: Vec<StepKind>,
 }
 
 /// Plans the scene's task, step by step; stops at the first failure.
@@ -163,13 +152,7 @@ pub fn sequence(
     on_step: &mut dyn FnMut(usize, usize, &str),
 ) -> Sequenced {
     let mut out = Sequenced { steps: Vec::new(), failure: None, kinds: Vec::new() };
-    let steps = match parse_task(&scene.task) {
-        Ok(s) => s,
-        Err(e) => {
-            out.failure = Some(e.into());
-            return out;
-        }
-    };
+    let steps = &scene.task;
     out.kinds = steps.iter().map(Step::kind).collect();
     let at_start = |failure, reason: String| SequenceError::Step { index: 0, kind: "start", failure, reason };
     let ctx = match Context::new(scene, collision, options.guide) {
@@ -196,7 +179,7 @@ pub fn sequence(
     }
     let mut progress = Progress { state: start, holding: Holding::Nothing, insertion: None };
     for (i, step) in steps.iter().enumerate() {
-        on_step(i + 1, steps.len(), step.kind());
+        on_step(i + 1, steps.len(), step.kind().name());
         match seq.step(&mut progress, i + 1, step) {
             Ok(m) => out.steps.push(m),
             Err(e) => {
@@ -218,7 +201,7 @@ struct Sequencer<'a> {
 
 impl Sequencer<'_> {
     fn fail(index: usize, step: &Step, failure: FailureKind, reason: impl std::fmt::Display) -> SequenceError {
-        SequenceError::Step { index, kind: step.kind(), failure, reason: reason.to_string() }
+        SequenceError::Step { index, kind: step.kind().name(), failure, reason: reason.to_string() }
     }
 
     fn world(&self, holding: Holding) -> CollisionValidity<'_> {
@@ -242,9 +225,15 @@ impl Sequencer<'_> {
         let (plan, trial) = match &plan.entry {
             None => (plan, trial),
             Some(entry) => {
-                match self.free_motion(&progress.state, std::slice::from_ref(entry), plan.holding_before, index) {
+                let phase = Phase::of(kind, plan.holding_before);
+                match self.free_motion(
+                    &progress.state,
+                    std::slice::from_ref(entry),
+                    plan.holding_before,
+                    (index, phase),
+                ) {
                     Ok((piece, _)) => {
-                        pieces.extend(piece.map(|p| self.named(p, kind, plan.holding_before)));
+                        pieces.extend(piece);
                         (plan, trial)
                     }
                     Err(first) => {
@@ -261,7 +250,7 @@ impl Sequencer<'_> {
                                 format!("free motion to the step's entry: {first}"),
                             ));
                         };
-                        pieces.extend(piece.map(|p| self.named(p, kind, plan.holding_before)));
+                        pieces.extend(piece);
                         (plan, trial)
                     }
                 }
@@ -270,9 +259,9 @@ impl Sequencer<'_> {
         for seg in &plan.segments {
             let piece = self
                 .timing()
-                .timed(&seg.label, &seg.states, seg.holding, seg.allowed.clone())
+                .timed(seg, Phase::of(kind, seg.holding))
                 .map_err(|e| Self::fail(index, step, FailureKind::Internal, format!("{}: {e}", seg.label)))?;
-            pieces.extend(piece.map(|p| self.named(p, kind, seg.holding)));
+            pieces.extend(piece);
         }
         let mut plan = plan;
         let mut trial = trial;
@@ -281,9 +270,9 @@ impl Sequencer<'_> {
                 let depart = self.depart(&plan.end, last.allowed).map_err(|e| Self::fail(index, step, e.kind, e))?;
                 let piece = self
                     .timing()
-                    .timed(&depart.label, &depart.states, depart.holding, depart.allowed.clone())
+                    .timed(&depart, Phase::of(kind, Holding::Handle))
                     .map_err(|e| Self::fail(index, step, FailureKind::Internal, format!("{}: {e}", depart.label)))?;
-                pieces.extend(piece.map(|p| self.named(p, kind, Holding::Handle)));
+                pieces.extend(piece);
                 if let Some(s) = depart.states.last() {
                     plan.end = s.clone();
                     trial.state = s.clone();
@@ -296,11 +285,6 @@ impl Sequencer<'_> {
         }
         *progress = trial;
         Ok(StepMotion { plan, pieces })
-    }
-
-    fn named(&self, mut p: Piece, kind: &str, holding: Holding) -> Piece {
-        p.phase = phase_name(kind, holding);
-        p
     }
 
     /// Re-plans the step from other seeds; the free motion may reach any distinct entry.
@@ -339,7 +323,8 @@ impl Sequencer<'_> {
             return Ok((None, None));
         }
         let entries: Vec<State> = candidates.iter().filter_map(|(p, _)| p.entry.clone()).collect();
-        let (piece, reached) = self.free_motion(&progress.state, &entries, first.holding_before, index)?;
+        let phase = Phase::of(step.kind(), first.holding_before);
+        let (piece, reached) = self.free_motion(&progress.state, &entries, first.holding_before, (index, phase))?;
         // The seed only steered the entry's pose: the step's plan starts at its entry.
         let chosen = candidates.swap_remove(reached.min(candidates.len() - 1));
         Ok((Some(chosen), piece))
@@ -352,12 +337,12 @@ impl Sequencer<'_> {
         from: &State,
         goals: &[State],
         holding: Holding,
-        index: usize,
+        (index, phase): (usize, Phase),
     ) -> Result<(Option<Piece>, usize), Failed> {
         let seed = self.options.seed.wrapping_add(index as u64);
         let m = self
             .timing()
-            .free_motion(from, goals, holding, seed, "free motion")
+            .free_motion(from, goals, holding, seed, ("free motion", phase))
             .map_err(|e| Failed::new(FailureKind::of_plan(&e), &e))?;
         Ok((m.piece, m.goal))
     }
@@ -387,7 +372,7 @@ impl Sequencer<'_> {
     }
 
     /// Holding still for `seconds`.
-    fn dwell(&self, at: &State, seconds: f64, kind: &str, holding: Holding) -> Result<Piece, SequenceError> {
+    fn dwell(&self, at: &State, seconds: f64, kind: StepKind, holding: Holding) -> Result<Piece, SequenceError> {
         let q = self.config(at);
         let n = (seconds / self.options.period).ceil().max(1.0) as usize;
         let times: Vec<f64> =
@@ -396,8 +381,9 @@ impl Sequencer<'_> {
         let trajectory = Trajectory::new(times, configs).map_err(|e| SequenceError::Internal(e.to_string()))?;
         Ok(Piece {
             label: "dwell".into(),
-            phase: phase_name(kind, holding),
+            phase: Phase::of(kind, holding),
             holding,
+            event_at_end: None,
             allowed: self.collision.touch_nothing.clone(),
             trajectory,
             length: 0.0,
@@ -471,15 +457,15 @@ impl<'a> SegmentTiming<'a> {
 
     /// A free motion from `from` to one of `goals` through the planning pipeline (sampling,
     /// smoothing, time scaling, the final certified check), touching nothing, seeded with
-    /// `seed`: the piece (labelled `label`, its phase left to the caller), the goal reached and
-    /// the smallest certified clearance. No piece when `from` already is at a goal.
+    /// `seed`: the piece (labelled `label`, its rows named `phase`), the goal reached and the
+    /// smallest certified clearance. No piece when `from` already is at a goal.
     pub(crate) fn free_motion(
         &self,
         from: &State,
         goals: &[State],
         holding: Holding,
         seed: u64,
-        label: &str,
+        (label, phase): (&str, Phase),
     ) -> Result<FreeMotion, PlanFailure> {
         let world = self.world(holding);
         let start = self.config(from);
@@ -503,8 +489,9 @@ impl<'a> SegmentTiming<'a> {
         let plan = plan_between(self.scene, &world, start, configs, &request, None, &key)?;
         let piece = Piece {
             label: label.into(),
-            phase: String::new(),
+            phase,
             holding,
+            event_at_end: None,
             allowed: self.collision.touch_nothing.clone(),
             trajectory: plan.trajectory().clone(),
             length: plan.path_length,
@@ -513,15 +500,11 @@ impl<'a> SegmentTiming<'a> {
         Ok(FreeMotion { piece: Some(piece), goal: plan.goal_index, min_clearance: plan.min_clearance })
     }
 
-    /// A guided segment's states, time-scaled (stage, cable and mouth-zone tip limits); `None`
-    /// when they do not move.
-    pub(crate) fn timed(
-        &self,
-        label: &str,
-        states: &[State],
-        holding: Holding,
-        allowed: AllowedContacts,
-    ) -> Result<Option<Piece>, String> {
+    /// A guided segment's states, time-scaled (stage, cable and mouth-zone tip limits), its rows
+    /// named `phase`, carrying the segment's event; `None` when they do not move.
+    pub(crate) fn timed(&self, seg: &Segment, phase: Phase) -> Result<Option<Piece>, String> {
+        let Segment { label, states, holding, allowed, event_at_end, .. } = seg;
+        let holding = *holding;
         let world = self.world(holding);
         let space: &PlanningSpace = world.space();
         let mut path: Vec<Config> = Vec::with_capacity(states.len());
@@ -550,10 +533,11 @@ impl<'a> SegmentTiming<'a> {
         let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("time scaling: {e}"))?;
         let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
         Ok(Some(Piece {
-            label: label.into(),
-            phase: String::new(),
+            label: label.clone(),
+            phase,
             holding,
-            allowed,
+            event_at_end: *event_at_end,
+            allowed: allowed.clone(),
             trajectory: timed.trajectory,
             length,
             peak_cable_speed: peak,

@@ -19,7 +19,8 @@ use planner::scene::TubeGeometry;
 
 use super::{Context, Holding, Progress, Segment, StepFailure, StepPlan, RIM_CONTACT};
 use crate::guided::{turn, Waypoint};
-use crate::task::{BreakParams, Step};
+use crate::sequencer::EventKind;
+use planner::scene::task::{BreakParams, Step};
 
 /// How far the break point may be from the rim's level when the step starts (mm).
 pub const LEVEL_TOLERANCE: f64 = 0.5;
@@ -109,6 +110,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &BreakParams)
                     holding_before: Holding::Swab,
                     holding_after: Holding::Handle,
                     left_in_tube: Some((b1, e1)),
+                    event_at_end: None,
                 };
                 p.state = end;
                 p.holding = Holding::Handle;
@@ -161,7 +163,7 @@ fn lever(
     // Turning the swab's axis about up × d moves its handle end toward d.
     let k = Unit::new_normalize(up.cross(&d));
     let bent = Unit::new_normalize(UnitQuaternion::from_axis_angle(&k, params.angle) * b1.axis.into_inner());
-    let bend = ctx.segment(
+    let mut bend = ctx.segment(
         "bend at the break point",
         &bp,
         &leaned,
@@ -172,5 +174,7 @@ fn lever(
             AllowedContact::new(PartId::SwabTip, "tube", RIM_CONTACT),
         ])?,
     )?;
+    // The shaft breaks where the bend ends.
+    bend.event_at_end = Some(EventKind::Break);
     Ok((lean, bend, b1.point, e1.point))
 }

@@ -12,7 +12,8 @@ use planner::collision::{AllowedContact, PartId};
 
 use super::{Context, Holding, Progress, StepFailure, StepPlan, HOLDER_REST};
 use crate::guided::{line, AxisRule, Waypoint};
-use crate::task::Step;
+use crate::sequencer::EventKind;
+use planner::scene::task::Step;
 
 /// Distance of the entry above the grip, along the swab's axis (mm).
 pub const APPROACH: f64 = 30.0;
@@ -33,7 +34,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
     let entry = ctx
         .pose(&tool, &Waypoint { point: above, axis }, &p.state, Holding::Nothing)
         .map_err(StepFailure::guided("the swab in its holder is out of reach (the tool above the handle)"))?;
-    let descend = ctx.segment(
+    let mut descend = ctx.segment(
         "descend onto the handle",
         &tool,
         &entry,
@@ -41,6 +42,8 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
         Holding::Nothing,
         ctx.allowed(Vec::new())?,
     )?;
+    // The tool grips the handle where the descent ends.
+    descend.event_at_end = Some(EventKind::SuctionOn);
     let lift_by = scene.holder.hole_depth + scene.margin + LIFT_CLEARANCE;
     let gripped = super::last_state(std::slice::from_ref(&descend), &entry);
     let lift = ctx.segment(
@@ -62,6 +65,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
         holding_before: Holding::Nothing,
         holding_after: Holding::Swab,
         left_in_tube: None,
+        event_at_end: None,
     };
     p.state = end;
     p.holding = Holding::Swab;

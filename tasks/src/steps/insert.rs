@@ -10,7 +10,7 @@
 
 use super::{Context, Holding, Progress, StepFailure, StepPlan};
 use crate::guided::{line, AxisRule, Waypoint};
-use crate::task::{InsertParams, Step};
+use planner::scene::task::{InsertParams, Step};
 
 /// Gap beyond the margin between the inserted tip end and the posterior wall (mm).
 pub const WALL_GAP: f64 = 2.0;
@@ -88,6 +88,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &InsertParams
         holding_before: Holding::Swab,
         holding_after: Holding::Swab,
         left_in_tube: None,
+        event_at_end: None,
     };
     p.state = end;
     Ok(plan)

@@ -33,7 +33,8 @@ use planner::collision::{AllowedContact, AllowedContacts, CollisionError, SceneC
 use planner::scene::Scene;
 
 use crate::guided::{Certificate, Guide, GuideOptions, GuidedError, Handle, Waypoint};
-use crate::task::{MoveTarget, Step};
+use crate::sequencer::EventKind;
+use planner::scene::task::{MoveTarget, Step};
 
 /// How deep the resting swab tip may touch the holder's floor (mm).
 pub const HOLDER_REST: f64 = 0.5;
@@ -65,6 +66,8 @@ pub struct Segment {
     /// The contacts allowed during the motion.
     pub allowed: AllowedContacts,
     pub certificate: Certificate,
+    /// The event the motion causes when it ends (the grasp's descent grips the handle).
+    pub event_at_end: Option<EventKind>,
 }
 
 /// The geometry of one step.
@@ -86,6 +89,8 @@ pub struct StepPlan {
     pub holding_after: Holding,
     /// For `break`: the tip part left in the tube, from the break point to the tip end.
     pub left_in_tube: Option<(Point3<f64>, Point3<f64>)>,
+    /// The event the step causes once its motions are done (the release's `suction_off`).
+    pub event_at_end: Option<EventKind>,
 }
 
 /// Why a step has no plan.
@@ -320,7 +325,7 @@ impl<'a> Context<'a> {
             .guide
             .certify(&states, self.attached(holding), &allowed)
             .map_err(StepFailure::guided(label.clone()))?;
-        Ok(Segment { label, states, holding, allowed, certificate })
+        Ok(Segment { label, states, holding, allowed, certificate, event_at_end: None })
     }
 
     /// The current pose of `handle` as a waypoint.
@@ -344,7 +349,7 @@ pub fn plan_step(ctx: &Context, progress: &mut Progress, index: usize, step: &St
         Step::Move(t) => move_to::plan(ctx, progress, index, t),
         Step::Dwell { .. } => dwell::plan(ctx, progress, index, step),
     };
-    r.map_err(|reason| StepError { index, kind: step.kind(), reason })
+    r.map_err(|reason| StepError { index, kind: step.kind().name(), reason })
 }
 
 /// Plans the steps in order from the scene's start, empty-handed.
@@ -373,6 +378,7 @@ pub(crate) fn simple(
         holding_before: progress.holding,
         holding_after: after,
         left_in_tube: None,
+        event_at_end: None,
     };
     progress.state = end;
     progress.holding = after;

@@ -5,7 +5,7 @@
 use kinematics::inverse::{solve_from, IkFrame, IkOptions, IkTarget};
 
 use super::{simple, Context, Progress, StepFailure, StepPlan};
-use crate::task::{MoveTarget, Step};
+use planner::scene::task::{MoveTarget, Step};
 
 pub fn plan(ctx: &Context, p: &mut Progress, index: usize, target: &MoveTarget) -> Result<StepPlan, StepFailure> {
     let model = &ctx.collision.model;

@@ -1,7 +1,7 @@
 //! `park`: return to the scene's start configuration (reached by a free motion).
 
 use super::{simple, Context, Progress, StepFailure, StepPlan};
-use crate::task::Step;
+use planner::scene::task::Step;
 
 pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, StepFailure> {
     let start = ctx.collision.start_state(ctx.scene)?;

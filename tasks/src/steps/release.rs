@@ -15,7 +15,8 @@ use planner::collision::State;
 
 use super::{simple, Context, Holding, Progress, StepFailure, StepPlan};
 use crate::guided::{GuidedError, Waypoint};
-use crate::task::Step;
+use crate::sequencer::EventKind;
+use planner::scene::task::Step;
 
 /// Least height of the held part's lower end above the bin's opening, beyond the margin (mm).
 pub const ABOVE_BIN: f64 = 10.0;
@@ -31,7 +32,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
         Holding::Swab => ctx.swab_tip(),
     };
     let Some(bin) = &ctx.scene.discard_bin else {
-        return Ok(simple(index, Step::Release, p, None, Holding::Nothing));
+        return Ok(let_go(simple(index, Step::Release, p, None, Holding::Nothing)));
     };
     let up = bin.world_from_bin.rotation * Vector3::z();
     let axis = Unit::new_normalize(-up);
@@ -71,5 +72,10 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
             found.map_err(out_of_reach)?
         }
     };
-    Ok(simple(index, Step::Release, p, Some(entry), Holding::Nothing))
+    Ok(let_go(simple(index, Step::Release, p, Some(entry), Holding::Nothing)))
+}
+
+/// The release lets go once the tool is at its entry.
+fn let_go(plan: StepPlan) -> StepPlan {
+    StepPlan { event_at_end: Some(EventKind::SuctionOff), ..plan }
 }

@@ -3,7 +3,7 @@
 
 use super::{Context, Holding, Progress, StepFailure, StepPlan};
 use crate::guided::{line, AxisRule};
-use crate::task::Step;
+use planner::scene::task::Step;
 
 pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, StepFailure> {
     let Some(insertion) = p.insertion.clone() else {
@@ -34,6 +34,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
         holding_before: Holding::Swab,
         holding_after: Holding::Swab,
         left_in_tube: None,
+        event_at_end: None,
     };
     p.state = end;
     p.insertion = None;

@@ -21,7 +21,7 @@ use planner::scene::SamplingTarget;
 
 use super::{Context, Holding, Progress, Segment, StepFailure, StepPlan, PRESS_TOLERANCE};
 use crate::guided::pivot_line;
-use crate::task::{Region, SampleParams, Step};
+use planner::scene::task::{Region, SampleParams, Step};
 
 /// Distance beyond the margin of the tip from the surface before pressing and after (mm).
 pub const LIFT_GAP: f64 = 1.5;
@@ -148,6 +148,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
         holding_before: Holding::Swab,
         holding_after: Holding::Swab,
         left_in_tube: None,
+        event_at_end: None,
     };
     p.state = end;
     Ok(plan)

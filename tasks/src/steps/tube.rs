@@ -11,8 +11,8 @@
 
 use super::{Context, Holding, Progress, StepFailure, StepPlan};
 use crate::guided::{line, AxisRule, Waypoint};
-use crate::task::Step;
 use nalgebra::Unit;
+use planner::scene::task::Step;
 
 /// Height of the waiting tip end above the rim, beyond the margin (mm).
 pub const ABOVE_RIM: f64 = 3.0;
@@ -51,6 +51,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
         holding_before: Holding::Swab,
         holding_after: Holding::Swab,
         left_in_tube: None,
+        event_at_end: None,
     };
     p.state = end;
     Ok(plan)

@@ -18,7 +18,6 @@ use super::variant;
 use crate::guided::GuideOptions;
 use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceError, SequenceOptions};
 use crate::steps::{Context, FailureKind};
-use crate::task::{parse_task, TaskError};
 
 /// The step name of a failure before any step could be planned: the head model refused the
 /// patient's head (a corridor gap too narrow for the swab tip and the margin, say), or the
@@ -48,8 +47,6 @@ pub enum SweepError {
     BadMargin(f64),
     #[error("the scene's head is a mesh: a sweep varies the parametric head's parameters")]
     MeshHead,
-    #[error("the scene's task: {0}")]
-    Task(#[from] TaskError),
 }
 
 /// A run that planned the whole procedure.
@@ -120,7 +117,6 @@ pub fn run_sweep(
     if scene.head.params.mesh.is_some() {
         return Err(SweepError::MeshHead);
     }
-    parse_task(&scene.task)?;
     let margins = margins(scene.margin, &settings.margins)?;
     let scenes: Vec<Scene> = margins.iter().map(|&m| variant::at_margin(scene, m)).collect();
     let people = patients(settings.seed, settings.variants);
@@ -178,7 +174,6 @@ fn failure_of(f: &ProcedureFailure) -> Failure {
         SequenceError::Step { index, kind: step, reason, .. } => {
             Failure { index: *index, step: step.to_string(), kind, reason: reason.clone() }
         }
-        SequenceError::Task(e) => Failure { index: 0, step: "task".into(), kind, reason: e.to_string() },
         SequenceError::Internal(e) => Failure { index: 0, step: PROCEDURE_STEP.into(), kind, reason: e.clone() },
     }
 }

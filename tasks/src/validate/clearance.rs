@@ -11,6 +11,7 @@ use planner::collision::{pair_names, AllowedContacts, FailureReason, MotionFailu
 use super::report::{MinClearance, Violation, ViolationKind};
 use super::{ValidateError, ValidateOptions};
 use crate::schedule::Schedule;
+use crate::sequencer::Phase;
 use crate::steps::Holding;
 
 /// What the clearance pass found besides violations.
@@ -22,7 +23,7 @@ pub(crate) struct ClearanceStats {
 
 /// The allowed contacts and attachment of one step, asked of the hooks once per run of rows.
 struct StepRules {
-    step: Option<String>,
+    step: Option<Phase>,
     allowed: AllowedContacts,
     holding: Holding,
 }
@@ -72,8 +73,8 @@ pub(crate) fn check_clearance(
             flush(&mut open, out);
             continue;
         };
-        let step = schedule.rows[k + 1].step.as_deref().filter(|_| schedule.has_step);
-        if rules.as_ref().is_none_or(|r| r.step.as_deref() != step) {
+        let step = schedule.rows[k + 1].step.filter(|_| schedule.has_step);
+        if rules.as_ref().is_none_or(|r| r.step != step) {
             rules = Some(step_rules(collision, step, options)?);
         }
         let Some(r) = rules.as_ref() else { continue };
@@ -110,7 +111,7 @@ pub(crate) fn check_clearance(
     if let Some(m) = stats.min.as_mut() {
         let k = schedule.rows.iter().position(|r| r.t == m.t);
         if let Some(k) = k {
-            let step = schedule.rows[k + 1].step.as_deref().filter(|_| schedule.has_step);
+            let step = schedule.rows[k + 1].step.filter(|_| schedule.has_step);
             let r = step_rules(collision, step, options)?;
             let held = held(collision, r.holding);
             let ends = [&states[k], &states[k + 1]];
@@ -137,7 +138,7 @@ fn flush(open: &mut Option<Violation>, out: &mut Vec<Violation>) {
 
 fn step_rules(
     collision: &SceneCollision,
-    step: Option<&str>,
+    step: Option<Phase>,
     options: &ValidateOptions,
 ) -> Result<StepRules, ValidateError> {
     let allowed = match (step, options.allowed_by_step) {
@@ -145,7 +146,7 @@ fn step_rules(
             let table = hook(s);
             // A table resolved against another world would index the wrong groups.
             if !table.belongs_to(collision.model.world()) {
-                return Err(ValidateError::ForeignAllowedContacts { step: s.to_string() });
+                return Err(ValidateError::ForeignAllowedContacts { step: s });
             }
             table
         }
@@ -156,7 +157,7 @@ fn step_rules(
         _ if options.attached => Holding::Swab,
         _ => Holding::Nothing,
     };
-    Ok(StepRules { step: step.map(str::to_string), allowed, holding })
+    Ok(StepRules { step, allowed, holding })
 }
 
 /// The violation of a failed motion between rows at `t0` and `t1`, timed at the failing state.

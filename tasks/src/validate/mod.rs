@@ -29,6 +29,7 @@ use thiserror::Error;
 pub use report::{MinClearance, Peak, Summary, ValidationReport, Violation, ViolationKind};
 
 use crate::schedule::{MotorSteps, Schedule, ScheduleError};
+use crate::sequencer::Phase;
 use crate::steps::Holding;
 
 /// Default tolerance of a listed cable length against the cable map (mm).
@@ -53,12 +54,12 @@ pub struct ValidateOptions<'a> {
     /// Whether the whole swab hangs from the tool (for rows without a step name, or without
     /// the hook).
     pub attached: bool,
-    /// Per step name: what the tool holds during that step (the whole swab, the handle part
-    /// left after the break, or nothing).
-    pub attached_by_step: Option<&'a dyn Fn(&str) -> Holding>,
-    /// Per step name: the contacts allowed during that step (resolved against the scene's
-    /// collision world). Without it, or for rows without a step, nothing may be touched.
-    pub allowed_by_step: Option<&'a dyn Fn(&str) -> AllowedContacts>,
+    /// Per phase: what the tool holds during it (the whole swab, the handle part left after
+    /// the break, or nothing).
+    pub attached_by_step: Option<&'a dyn Fn(Phase) -> Holding>,
+    /// Per phase: the contacts allowed during it (resolved against the scene's collision
+    /// world). Without it, or for rows without a phase, nothing may be touched.
+    pub allowed_by_step: Option<&'a dyn Fn(Phase) -> AllowedContacts>,
     /// The motor steps listed per row (`<cable>_steps` columns), to check against the lengths.
     pub motor_steps: Option<&'a [Vec<i64>]>,
     pub tolerances: Tolerances,
@@ -76,7 +77,7 @@ pub enum ValidateError {
     #[error("collision model of the scene: {0}")]
     Collision(#[from] CollisionError),
     #[error("the allowed contacts of step `{step}` were resolved against another scene")]
-    ForeignAllowedContacts { step: String },
+    ForeignAllowedContacts { step: Phase },
 }
 
 /// Validates `schedule` against `scene`, building the scene's collision model.

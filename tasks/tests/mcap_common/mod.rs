@@ -7,9 +7,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use kinematics::cable_map::cable_lengths;
+use planner::scene::StepKind;
 use planner::scene::{load_scene, Scene};
-use tasks::mcap_export::Event;
+use tasks::mcap_export::{Event, EventKind};
 use tasks::schedule::{Schedule, ScheduleRow};
+use tasks::sequencer::Phase;
 
 pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -38,7 +40,7 @@ pub fn schedule(scene: &Scene) -> Schedule {
             let a = angles(i);
             ScheduleRow {
                 t,
-                step: Some(if t < 1.0 { "grasp".to_string() } else { "insert".to_string() }),
+                step: Some(if t < 1.0 { Phase::Step(StepKind::Grasp) } else { Phase::Step(StepKind::Insert) }),
                 cables: cable_lengths(robot, &a),
                 angles: a,
                 stage: Some(0.0),
@@ -56,9 +58,9 @@ pub fn schedule(scene: &Scene) -> Schedule {
 /// suction_on at 0.5 s, break at 1.5 s, suction_off at 2.0 s (given out of order on purpose).
 pub fn events() -> Vec<Event> {
     vec![
-        Event::new(1.5, "break", "at the tube's rim"),
-        Event::new(0.5, "suction_on", "swab gripped"),
-        Event::new(2.0, "suction_off", "handle released"),
+        Event { kind: EventKind::Break, t: 1.5, description: "at the tube's rim".into() },
+        Event { kind: EventKind::SuctionOn, t: 0.5, description: "swab gripped".into() },
+        Event { kind: EventKind::SuctionOff, t: 2.0, description: "handle released".into() },
     ]
 }
 

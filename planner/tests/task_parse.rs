@@ -1,8 +1,10 @@
 //! The task model: the clinic's task parses with its defaults, and bad entries give errors that
-//! name the step and the field.
+//! name the entry (0-based, `task[2]`) and the field.
 
-use planner::scene::{load_scene, TaskStep};
-use tasks::task::{parse_task, BreakParams, InsertParams, MoveTarget, Region, SampleParams, Step, TaskError};
+use planner::scene::load_scene;
+use planner::scene::task::{
+    parse_task, BreakParams, InsertParams, MoveTarget, Region, SampleParams, Step, StepKind, TaskError, TaskStep,
+};
 
 fn steps(yaml: &str) -> Vec<TaskStep> {
     serde_yaml::from_str(yaml).expect("test YAML is a list of steps")
@@ -15,8 +17,8 @@ fn error(yaml: &str) -> TaskError {
 #[test]
 fn clinic_task_parses_with_defaults() {
     let scene = load_scene(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml")).expect("clinic loads");
-    let task = parse_task(&scene.task).expect("clinic task parses");
-    let kinds: Vec<_> = task.iter().map(Step::kind).collect();
+    let task = &scene.task;
+    let kinds: Vec<_> = task.iter().map(|s| s.kind().name()).collect();
     assert_eq!(kinds, ["grasp", "insert", "sample", "retract", "tube", "break", "release", "park"]);
     assert_eq!(task[1], Step::Insert(InsertParams { standoff: 30.0 }));
     assert_eq!(
@@ -82,29 +84,26 @@ fn every_kind_and_its_defaults() {
 #[test]
 fn bad_entries_name_the_step_and_the_field() {
     let cases: &[(&str, &[&str])] = &[
-        ("- { kind: grasp }\n- { kind: wave }", &["task step 2", "unknown kind `wave`", "grasp"]),
-        ("- { kind: grasp, speed: 3 }", &["task step 1", "`grasp`", "unknown parameter `speed`", "no parameters"]),
-        (
-            "- { kind: park }\n- { kind: sample, stroke: 3 }",
-            &["task step 2", "unknown parameter `stroke`", "`strokes`"],
-        ),
-        ("- { kind: sample, strokes: 0 }", &["task step 1", "`strokes`", "whole number"]),
-        ("- { kind: sample, strokes: 2.5 }", &["`strokes`", "whole number"]),
-        ("- { kind: sample, regions: [posterior_wall, nose] }", &["`regions[1]`", "unknown region `nose`"]),
-        ("- { kind: sample, regions: [tonsil_left, tonsil_left] }", &["`regions[1]`", "twice"]),
-        ("- { kind: sample, regions: [] }", &["`regions`", "at least one"]),
-        ("- { kind: sample, press_depth: -1 }", &["`press_depth`", "≥ 0"]),
-        ("- { kind: sample, stroke_length: abc }", &["`stroke_length`", "finite number"]),
-        ("- { kind: break, angle_deg: 120 }", &["`angle_deg`", "(0, 90)"]),
-        ("- { kind: break, direction: [0, 0, 0] }", &["`direction`", "non-zero"]),
-        ("- { kind: break, direction: [1, 0] }", &["`direction`", "3 numbers"]),
-        ("- { kind: dwell }", &["task step 1", "missing parameter `seconds`"]),
-        ("- { kind: dwell, seconds: -2 }", &["`seconds`", "≥ 0"]),
-        ("- { kind: move }", &["missing parameter `to`"]),
-        ("- { kind: move, to: { angles_deg: [0, 0, 0, 0], position: [0, 0, 0] } }", &["`to`", "not both"]),
-        ("- { kind: move, to: { position: [0, 0, 0], speed: 1 } }", &["`to.speed`", "unknown field"]),
-        ("- { kind: move, to: {} }", &["`to`", "angles_deg"]),
-        ("- { kind: insert, standoff: 0 }", &["`standoff`", "> 0"]),
+        ("- { kind: grasp }\n- { kind: wave }", &["task[1].kind: ", "unknown kind `wave`", "grasp"]),
+        ("- { kind: grasp, speed: 3 }", &["task[0].speed: ", "`grasp`", "unknown parameter", "no parameters"]),
+        ("- { kind: park }\n- { kind: sample, stroke: 3 }", &["task[1].stroke: ", "unknown parameter", "`strokes`"]),
+        ("- { kind: sample, strokes: 0 }", &["task[0].strokes: ", "whole number"]),
+        ("- { kind: sample, strokes: 2.5 }", &["task[0].strokes: ", "whole number"]),
+        ("- { kind: sample, regions: [posterior_wall, nose] }", &["task[0].regions[1]: ", "unknown region `nose`"]),
+        ("- { kind: sample, regions: [tonsil_left, tonsil_left] }", &["task[0].regions[1]: ", "twice"]),
+        ("- { kind: sample, regions: [] }", &["task[0].regions: ", "at least one"]),
+        ("- { kind: sample, press_depth: -1 }", &["task[0].press_depth: ", "≥ 0"]),
+        ("- { kind: sample, stroke_length: abc }", &["task[0].stroke_length: ", "finite number"]),
+        ("- { kind: break, angle_deg: 120 }", &["task[0].angle_deg: ", "(0, 90)"]),
+        ("- { kind: break, direction: [0, 0, 0] }", &["task[0].direction: ", "non-zero"]),
+        ("- { kind: break, direction: [1, 0] }", &["task[0].direction: ", "3 numbers"]),
+        ("- { kind: dwell }", &["task[0].seconds: ", "missing parameter"]),
+        ("- { kind: dwell, seconds: -2 }", &["task[0].seconds: ", "≥ 0"]),
+        ("- { kind: move }", &["task[0].to: ", "missing parameter"]),
+        ("- { kind: move, to: { angles_deg: [0, 0, 0, 0], position: [0, 0, 0] } }", &["task[0].to: ", "not both"]),
+        ("- { kind: move, to: { position: [0, 0, 0], speed: 1 } }", &["task[0].to.speed: ", "unknown field"]),
+        ("- { kind: move, to: {} }", &["task[0].to: ", "angles_deg"]),
+        ("- { kind: insert, standoff: 0 }", &["task[0].standoff: ", "> 0"]),
     ];
     for (yaml, wants) in cases {
         let msg = error(yaml).to_string();
@@ -118,7 +117,7 @@ fn bad_entries_name_the_step_and_the_field() {
 fn errors_carry_the_index() {
     match error("- { kind: grasp }\n- { kind: insert }\n- { kind: sample, strokes: -1 }") {
         TaskError::BadParam { index, kind, field, .. } => {
-            assert_eq!((index, kind, field.as_str()), (3, "sample", "strokes"));
+            assert_eq!((index, kind, field.as_str()), (2, StepKind::Sample, "strokes"));
         }
         other => panic!("{other:?}"),
     }

@@ -5,16 +5,14 @@ use std::collections::BTreeMap;
 use nalgebra::{Point3, Vector3};
 use serde_yaml::Value;
 
-use planner::scene::TaskStep;
-
-use super::{BreakParams, InsertParams, MoveTarget, Region, SampleParams, Step, TaskError, KINDS};
+use super::{BreakParams, InsertParams, MoveTarget, Region, SampleParams, Step, StepKind, TaskError, TaskStep};
 
 type Params = BTreeMap<String, Value>;
 
 /// The reader of one entry: knows its index and kind for the error messages.
 struct Reader<'a> {
     index: usize,
-    kind: &'static str,
+    kind: StepKind,
     params: &'a Params,
 }
 
@@ -85,24 +83,24 @@ const POSITIVE: (fn(f64) -> bool, &str) = (|x| x > 0.0, "a number > 0");
 const NON_NEGATIVE: (fn(f64) -> bool, &str) = (|x| x >= 0.0, "a number ≥ 0");
 
 pub(super) fn step(index: usize, s: &TaskStep) -> Result<Step, TaskError> {
-    let Some(kind) = KINDS.iter().copied().find(|k| *k == s.kind) else {
+    let Some(kind) = StepKind::parse(&s.kind) else {
         return Err(TaskError::UnknownKind { index, kind: s.kind.clone() });
     };
     let r = Reader { index, kind, params: &s.params };
     match kind {
-        "grasp" => r.only(&[]).map(|_| Step::Grasp),
-        "retract" => r.only(&[]).map(|_| Step::Retract),
-        "tube" => r.only(&[]).map(|_| Step::Tube),
-        "release" => r.only(&[]).map(|_| Step::Release),
-        "park" => r.only(&[]).map(|_| Step::Park),
-        "insert" => {
+        StepKind::Grasp => r.only(&[]).map(|_| Step::Grasp),
+        StepKind::Retract => r.only(&[]).map(|_| Step::Retract),
+        StepKind::Tube => r.only(&[]).map(|_| Step::Tube),
+        StepKind::Release => r.only(&[]).map(|_| Step::Release),
+        StepKind::Park => r.only(&[]).map(|_| Step::Park),
+        StepKind::Insert => {
             r.only(&["standoff"])?;
             Ok(Step::Insert(InsertParams {
                 standoff: r.num_or("standoff", InsertParams::default().standoff, POSITIVE)?,
             }))
         }
-        "sample" => sample(&r),
-        "break" => {
+        StepKind::Sample => sample(&r),
+        StepKind::Break => {
             r.only(&["angle_deg", "direction"])?;
             let d = BreakParams::default();
             let angle =
@@ -110,12 +108,12 @@ pub(super) fn step(index: usize, s: &TaskStep) -> Result<Step, TaskError> {
             let direction = s.params.get("direction").map(|v| r.direction("direction", v)).transpose()?;
             Ok(Step::Break(BreakParams { angle: angle.to_radians(), direction }))
         }
-        "move" => {
+        StepKind::Move => {
             r.only(&["to"])?;
             let to = s.params.get("to").ok_or_else(|| TaskError::MissingParam { index, kind, field: "to".into() })?;
             move_target(&r, to).map(Step::Move)
         }
-        "dwell" => {
+        StepKind::Dwell => {
             r.only(&["seconds"])?;
             let v = s.params.get("seconds").ok_or_else(|| TaskError::MissingParam {
                 index,
@@ -128,8 +126,6 @@ pub(super) fn step(index: usize, s: &TaskStep) -> Result<Step, TaskError> {
             }
             Ok(Step::Dwell { seconds })
         }
-        // KINDS and this match list the same names.
-        _ => Err(TaskError::UnknownKind { index, kind: s.kind.clone() }),
     }
 }
 
@@ -147,7 +143,7 @@ fn sample(r: &Reader) -> Result<Step, TaskError> {
                 let region = Region::parse(name).ok_or_else(|| {
                     r.bad(
                         &field,
-                        format!("unknown region `{name}`; expected posterior_wall, tonsil_left or tonsil_right"),
+                        format!("unknown region `{name}`; expected {}", Region::ALL.map(Region::name).join(", ")),
                     )
                 })?;
                 if out.contains(&region) {
