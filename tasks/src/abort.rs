@@ -151,7 +151,7 @@ pub fn plan_abort(
     let stage = if scene.stage.is_some() { q[dof] } else { scene.start_stage };
     let start = collision.model.state(&q[..dof], stage).map_err(|e| AbortError::Invalid(e.to_string()))?;
     let ctx = Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(e.to_string()))?;
-    let no = |reason: String| AbortError::NoRetreat { step: step.clone(), at, reason };
+    let no = |reason: String| AbortError::NoRetreat { step, at, reason };
     let planner = Planner { ctx: &ctx, scene, collision, options };
     use StepKind as K;
     let segments = match step {
