@@ -1,4 +1,4 @@
-//! Task model, sequencer, schedules, MCAP export and dry runs of the swab procedure.
+//! Sequencer, schedules, MCAP export and dry runs of the swab procedure.
 
 pub mod abort;
 pub mod guided;
@@ -9,5 +9,4 @@ pub mod schedule;
 pub mod sequencer;
 pub mod steps;
 pub mod sweep;
-pub mod task;
 pub mod validate;
