@@ -58,7 +58,8 @@ fn round_trip_with_a_known_stage_position() {
     for i in 0..200 {
         // Away from the limits and from the straight robot, where the point and axis
         // constraints lose rank (a bending plane's angle is then undefined).
-        let q: Vec<f64> = robot.sections().iter().map(|s| (0.2 + 0.6 * rng.next()) * s.limit * rng.signed().signum()).collect();
+        let q: Vec<f64> =
+            robot.sections().iter().map(|s| (0.2 + 0.6 * rng.next()) * s.limit * rng.signed().signum()).collect();
         let s0 = -40.0 + 180.0 * rng.next();
         let target = target_of(&q, s0, &direction, true);
         let seed: Vec<f64> = q.iter().map(|a| a + 0.03 * rng.signed()).collect();

@@ -8,7 +8,8 @@
 //!
 //! It stops at the first of: the goal met (position error and axis angle within the goals of
 //! [`Settings`]); a stationary point (projected gradient below rounding); a step that vanishes
-//! or cannot reduce the linear model; an accepted step that gains less than
+//! (or, with [`Settings::stop_on_clamped_step`], is cut by the bounds into one that) cannot
+//! reduce the linear model; an accepted step that gains less than
 //! [`Settings::stall`] of the cost (unless polishing); damping beyond 1e20; the iteration
 //! budget (rejected steps count). With [`Settings::adapt_cone`] a stop short of the goal first
 //! relaxes the axis to its cone, then weighs a violated cone up (see [`Solver::tighten`]).
@@ -30,6 +31,9 @@ pub(super) struct Settings {
     pub stall: f64,
     /// Whether a stall changes the axis problem (cone slack, then weight) instead of stopping.
     pub adapt_cone: bool,
+    /// Whether a step that the bounds cut into one predicting no decrease ends the run (the
+    /// multi-start's rule: it has other starts) or is rejected with more damping.
+    pub stop_on_clamped_step: bool,
 }
 
 /// Smallest factor by which a good step shrinks the damping.
@@ -188,6 +192,16 @@ impl<'a> Solver<'a> {
                 la += c.ja[i] * self.step[i];
             }
             let predicted = c.cost - 0.5 * (lp.norm_squared() + la.norm_squared());
+            if !self.settings.stop_on_clamped_step && moved > 1e-15 && (predicted.is_nan() || predicted <= 0.0) {
+                // The clamp cut the step into one the model cannot use: damp more (shorter,
+                // better aligned with the gradient) instead of stopping.
+                mu *= nu;
+                nu *= 2.0;
+                if mu > 1e20 {
+                    break;
+                }
+                continue;
+            }
             if moved <= 1e-15 || predicted.is_nan() || predicted <= 0.0 {
                 // The step vanishes or cannot reduce the cost: converged as far as it goes.
                 if self.tighten(&mut mu) {

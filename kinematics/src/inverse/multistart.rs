@@ -115,6 +115,7 @@ pub(super) fn run(
         axis_goal: 0.5 * options.axis_tolerance,
         stall: STALL,
         adapt_cone: true,
+        stop_on_clamped_step: true,
     };
     let mut solver = Solver::new(&problem, settings);
     let halton = Halton::new(n);

@@ -219,6 +219,7 @@ pub fn refine(
         axis_goal: options.axis_tolerance,
         stall: options.min_relative_gain,
         adapt_cone: false,
+        stop_on_clamped_step: false,
     };
     let mut solver = Solver::new(&problem, settings);
     let mut start = seed_angles.to_vec();
