@@ -4,10 +4,10 @@
 //! waypoint, then every consecutive pair certified by [`CollisionModel::check_motion`].
 //!
 //! Why not plain [`kinematics::inverse::solve_from`] at each waypoint: a point and an axis are
-//! five constraints and the robot has four angles. The insertion stage is the fifth unknown,
-//! and the solver of the kinematics crate does not know it. So each waypoint is solved by a
-//! Levenberg–Marquardt iteration over (angles, stage) on the world-frame residual, from the
-//! previous waypoint's solution; the stage then takes the motion along its own direction and
+//! five constraints and the robot has four angles. The insertion stage is the fifth unknown.
+//! So each waypoint is solved by [`kinematics::inverse::refine`] over (angles, stage), the
+//! axis weighted [`AXIS_WEIGHT`], from the previous waypoint's solution; the stage then takes
+//! the motion along its own direction and
 //! the robot stays nearly still (in the clinic, exactly still along the corridor). Without a
 //! stage the same iteration runs on the angles only; where bending cannot keep the point on
 //! the line within the tolerances the path fails and says where and by how much. The start of
@@ -16,11 +16,13 @@
 //!
 //! Units: mm, rad.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use thiserror::Error;
 
 use kinematics::forward;
-use kinematics::inverse::{solve_from, IkFrame, IkOptions, IkTarget};
+use kinematics::inverse::{
+    refine, solve_from, IkFrame, IkOptions, IkTarget, PointTarget, PrismaticBase, RefineOptions,
+};
 use planner::collision::{
     pair_names, AllowedContacts, CollisionError, CollisionModel, FailureReason, MotionOptions, State, Swab,
 };
@@ -132,6 +134,9 @@ pub struct GuideOptions {
     /// Stage positions tried by [`Guide::find_pose`] are this far apart (mm).
     pub stage_grid: f64,
     pub motion: MotionOptions,
+    /// The local solve of every waypoint ([`Guide::refine`]): the kinematics crate's defaults
+    /// (iterated to rounding from the warm start) with the axis weighted [`AXIS_WEIGHT`].
+    pub refine: RefineOptions,
 }
 
 impl Default for GuideOptions {
@@ -146,6 +151,7 @@ impl Default for GuideOptions {
             max_stage_step: 5.0,
             stage_grid: 5.0,
             motion: MotionOptions::default(),
+            refine: RefineOptions::default().with_axis_weight(AXIS_WEIGHT),
         }
     }
 }
@@ -221,7 +227,7 @@ struct Where {
 }
 
 /// Axis residual weight (mm/rad): a radian of axis weighs about as much as the reach it moves.
-const AXIS_WEIGHT: f64 = 150.0;
+pub const AXIS_WEIGHT: f64 = 150.0;
 
 /// [`Guide::find_pose`] skips stage positions closer to a miss than this fraction of the
 /// miss distance.
@@ -235,6 +241,8 @@ pub const SAME_POSE: f64 = 0.05;
 pub struct Guide<'a> {
     model: &'a CollisionModel,
     tip_from_tool: Isometry3<f64>,
+    /// The scene's insertion stage, for the solver.
+    stage: PrismaticBase,
     pub options: GuideOptions,
 }
 
@@ -242,7 +250,10 @@ impl<'a> Guide<'a> {
     pub fn new(model: &'a CollisionModel, options: GuideOptions) -> Result<Self, GuidedError> {
         let tip_from_tool =
             *model.robot().tip_from_tool().ok_or(CollisionError::Kinematics(kinematics::KinematicsError::NoTool))?;
-        Ok(Self { model, tip_from_tool, options })
+        let stage = &model.config().stage;
+        let (lo, hi) = stage.range();
+        let stage = PrismaticBase::new(stage.direction().into_inner(), lo, hi).map_err(CollisionError::Kinematics)?;
+        Ok(Self { model, tip_from_tool, stage, options })
     }
 
     pub fn model(&self) -> &CollisionModel {
@@ -269,93 +280,33 @@ impl<'a> Guide<'a> {
         self.pose_of(h, state.angles(), state.stage())
     }
 
-    /// Levenberg–Marquardt over (angles, stage) from `seed` toward `wp`; the stage is left
-    /// where it is when the scene has none. Angles stay within their limits, the stage within
-    /// its travel (by projection).
-    pub fn refine(&self, h: &Handle, wp: &Waypoint, seed_angles: &[f64], seed_stage: f64) -> PoseFit {
-        let robot = self.model.robot();
-        let n = robot.dof();
-        let staged = self.has_stage();
-        let cols = n + usize::from(staged);
-        let (lo, hi) = self.model.config().stage.range();
-        let dir = self.model.config().stage.direction().into_inner();
-        let tip_from_point = self.tip_from_tool * h.tool_from_point;
-        let clamp = |x: &mut Vec<f64>, s: &mut f64| {
-            for (a, sec) in x.iter_mut().zip(robot.sections()) {
-                *a = a.clamp(-sec.limit, sec.limit);
-            }
-            *s = s.clamp(lo, hi);
+    /// [`kinematics::inverse::refine`] over (angles, stage) from the seed toward `wp`, with
+    /// the settings of [`GuideOptions::refine`]; the stage is a variable only when the scene
+    /// has one that moves (else it stays at the seed's, clamped into its travel). Angles stay
+    /// within their limits, the stage within its travel. The target is taken into the base
+    /// frame at stage 0, where the solver works; the errors are the solver's (a rigid change
+    /// of frame keeps distances and angles).
+    pub fn refine(
+        &self,
+        h: &Handle,
+        wp: &Waypoint,
+        seed_angles: &[f64],
+        seed_stage: f64,
+    ) -> Result<PoseFit, GuidedError> {
+        let base_from_world = self.model.config().world_from_base.inverse();
+        let target = PointTarget {
+            tip_from_point: self.tip_from_tool * h.tool_from_point,
+            position: (base_from_world * wp.point).coords,
+            axis: Some(Unit::new_normalize(base_from_world.rotation * wp.axis.into_inner())),
         };
-        let mut x: Vec<f64> = seed_angles.to_vec();
-        let mut s = seed_stage;
-        clamp(&mut x, &mut s);
-        let residual = |x: &[f64], s: f64| -> DVector<f64> {
-            let (p, u) = self.pose_of(h, x, s);
-            let rp = p - wp.point;
-            let ra = (u.into_inner() - wp.axis.into_inner()) * AXIS_WEIGHT;
-            DVector::from_iterator(6, rp.iter().chain(ra.iter()).copied())
-        };
-        let mut r = residual(&x, s);
-        let mut cost = r.norm_squared();
-        let mut mu = 1e-3;
-        for _ in 0..60 {
-            if cost < 1e-14 {
-                break;
-            }
-            let pj = forward::point_jacobian(robot, &x, &tip_from_point);
-            let rot = self.model.world_from_base_at(s).rotation;
-            let mut j = DMatrix::zeros(6, cols);
-            for c in 0..n {
-                let dp = rot * pj.position.column(c).into_owned();
-                let du = rot * pj.axis.column(c).into_owned() * AXIS_WEIGHT;
-                for k in 0..3 {
-                    j[(k, c)] = dp[k];
-                    j[(k + 3, c)] = du[k];
-                }
-            }
-            if staged {
-                let dp = rot * dir;
-                for k in 0..3 {
-                    j[(k, n)] = dp[k];
-                }
-            }
-            let jt = j.transpose();
-            let a = &jt * &j;
-            let g = &jt * &r;
-            let mut improved = false;
-            for _ in 0..12 {
-                let mut m = a.clone();
-                for c in 0..cols {
-                    m[(c, c)] += mu * (a[(c, c)] + 1e-6);
-                }
-                let Some(ch) = m.cholesky() else {
-                    mu *= 10.0;
-                    continue;
-                };
-                let d = ch.solve(&(-&g));
-                let mut xn: Vec<f64> = x.iter().zip(d.iter()).map(|(a, b)| a + b).collect();
-                let mut sn = if staged { s + d[n] } else { s };
-                clamp(&mut xn, &mut sn);
-                let rn = residual(&xn, sn);
-                let cn = rn.norm_squared();
-                if cn < cost {
-                    let gain = cost - cn;
-                    x = xn;
-                    s = sn;
-                    r = rn;
-                    cost = cn;
-                    mu = (mu / 3.0).max(1e-12);
-                    improved = gain > 1e-16 * (1.0 + cost);
-                    break;
-                }
-                mu *= 4.0;
-            }
-            if !improved {
-                break;
-            }
-        }
-        let (p, u) = self.pose_of(h, &x, s);
-        PoseFit { position_error: (p - wp.point).norm(), axis_error: u.angle(&wp.axis), angles: x, stage: s }
+        let fit = refine(self.model.robot(), &self.stage, &target, &self.options.refine, seed_angles, seed_stage)
+            .map_err(|e| GuidedError::Collision(CollisionError::Kinematics(e)))?;
+        Ok(PoseFit {
+            position_error: fit.position_error,
+            axis_error: fit.axis_error.unwrap_or(0.0),
+            angles: fit.angles,
+            stage: fit.stage,
+        })
     }
 
     fn fits(&self, f: &PoseFit) -> bool {
@@ -371,7 +322,7 @@ impl<'a> Guide<'a> {
         seed: &State,
         accept: &dyn Fn(&State) -> bool,
     ) -> Result<Option<State>, GuidedError> {
-        let direct = self.refine(h, wp, seed.angles(), seed.stage());
+        let direct = self.refine(h, wp, seed.angles(), seed.stage())?;
         if !self.fits(&direct) {
             return Ok(None);
         }
@@ -450,7 +401,7 @@ impl<'a> Guide<'a> {
                 }
                 Err(e) => return Err(GuidedError::Collision(CollisionError::Kinematics(e))),
             };
-            let fit = self.refine(h, wp, &angles, s);
+            let fit = self.refine(h, wp, &angles, s)?;
             if !self.fits(&fit) {
                 closest = closest.min(fit.position_error);
                 continue;
@@ -518,7 +469,7 @@ impl<'a> Guide<'a> {
         at: &Where,
     ) -> Result<(), GuidedError> {
         let prev = out[out.len() - 1].clone();
-        let fit = self.refine(h, to, prev.angles(), prev.stage());
+        let fit = self.refine(h, to, prev.angles(), prev.stage())?;
         let jump = fit
             .angles
             .iter()
