@@ -162,3 +162,43 @@ fn a_negative_seed_is_refused_as_not_a_non_negative_integer() {
     ]);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("--seed"), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// The text of a JSON number field as printed (not re-parsed: the printed digits are the point).
+fn printed_field<'a>(line: &'a str, key: &str) -> &'a str {
+    let at = line.find(&format!("\"{key}\":")).unwrap_or_else(|| panic!("{key} in {line}")) + key.len() + 3;
+    let rest = &line[at..];
+    &rest[..rest.find([',', '}']).expect("the number ends")]
+}
+
+#[test]
+fn every_time_is_an_exact_tick_and_abort_at_the_printed_duration_works() {
+    let dir = temp_dir("ticks");
+    let out = run_into(&dir, "0");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("schedule.csv")).expect("csv");
+    let mut last = String::new();
+    for (k, line) in csv.lines().skip(1).enumerate() {
+        let t = line.split(',').next().expect("t");
+        // Row k at k · 0.01 s, as the shortest decimal: integer formatting, trailing zeros dropped.
+        let exact = format!("{}.{:02}", k / 100, k % 100);
+        let exact = exact.trim_end_matches('0').trim_end_matches('.');
+        assert_eq!(t, exact, "row {k}");
+        assert!(t.split('.').nth(1).is_none_or(|d| d.len() <= 2), "row {k}: {t}");
+        last = t.to_string();
+    }
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let line = stdout.lines().next().expect("the summary");
+    let duration = printed_field(line, "duration_s");
+    assert_eq!(duration, last, "run's duration_s is the last row's time, as printed");
+    let csv_path = dir.join("schedule.csv");
+    let abort = swabplan(&["abort", "scenes/clinic.yaml", csv_path.to_str().expect("utf-8"), "--at", duration]);
+    assert!(abort.status.success(), "abort --at {duration}: {}", String::from_utf8_lossy(&abort.stderr));
+    let first = String::from_utf8_lossy(&abort.stdout).lines().next().expect("abort's JSON").to_string();
+    assert_eq!(printed_field(&first, "at"), duration);
+    // Beyond the end by more than half a tick: refused as invalid input.
+    let beyond = format!("{duration}6");
+    let beyond = if duration.contains('.') { beyond } else { format!("{duration}.006") };
+    let refused = swabplan(&["abort", "scenes/clinic.yaml", csv_path.to_str().expect("utf-8"), "--at", &beyond]);
+    assert_eq!(refused.status.code(), Some(2), "--at {beyond}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

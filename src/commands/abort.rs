@@ -59,9 +59,13 @@ struct Summary {
 
 pub fn run(args: &Args) -> Result<()> {
     let (scene, collision) = super::scene::load(&args.scene)?;
-    let file = Schedule::read_csv(&args.schedule, &scene.robot, ReadOptions { stage: Some(scene.stage.is_some()) })
-        .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
-        .context("reading the schedule")?;
+    let file = Schedule::read_csv(
+        &args.schedule,
+        &scene.robot,
+        ReadOptions { stage: Some(scene.stage.is_some()), period: None },
+    )
+    .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
+    .context("reading the schedule")?;
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     // What is held at T comes from the scene's task planned with the seed, which the schedule
     // must follow row by row.

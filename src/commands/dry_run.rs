@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use serde::Serialize;
+use tasks::schedule::DEFAULT_CONTROL_PERIOD;
 use tasks::sequencer::{step_reports, StepReport};
 
 use crate::output::{print_json, print_line};
@@ -41,7 +42,8 @@ pub fn run(args: &Args) -> Result<()> {
         }
         Err((e, f)) => (step_reports(&scene, &collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
     };
-    let duration: f64 = reports.iter().map(|r| r.duration_s).sum();
+    // Whole ticks summed as ticks: the exact total, as every other output prints it.
+    let duration = DEFAULT_CONTROL_PERIOD.total(reports.iter().map(|r| r.duration_s));
     if args.json {
         print_json(&DryRun {
             success: error.is_none(),
@@ -54,6 +56,11 @@ pub fn run(args: &Args) -> Result<()> {
         table(&reports)?;
     }
     error.map_or(Ok(()), Err)
+}
+
+/// A time as the exact decimal of its tick, with the control period's decimals.
+fn time(t: f64) -> String {
+    DEFAULT_CONTROL_PERIOD.nearest(t).map_or_else(|| format!("{t}"), |k| DEFAULT_CONTROL_PERIOD.format(k))
 }
 
 fn opt(v: Option<f64>, digits: usize) -> String {
@@ -81,10 +88,10 @@ fn table(reports: &[StepReport]) -> Result<()> {
             None => r.result.to_string(),
         };
         print_line(&format!(
-            "{:>2}  {:<8} {:>8.2} {:>9.1} {:>9}  {:<28} {:>14}  {:<32} {result}",
+            "{:>2}  {:<8} {:>8} {:>9.1} {:>9}  {:<28} {:>14}  {:<32} {result}",
             r.index,
             r.step,
-            r.duration_s,
+            time(r.duration_s),
             r.path_length,
             opt(r.min_clearance, 2),
             closest,

@@ -78,7 +78,7 @@ struct ReportJson<'a> {
 
 pub fn run(args: &Args) -> Result<()> {
     let (scene, collision) = super::scene::load(&args.scene)?;
-    let options = ReadOptions { stage: Some(scene.stage.is_some()) };
+    let options = ReadOptions { stage: Some(scene.stage.is_some()), period: None };
     let file = Schedule::read_csv(&args.schedule, &scene.robot, options).map_err(invalid_schedule)?;
     // The per-step rules of the scene's procedure: what each step name holds and may touch.
     let phases = if args.procedure {

@@ -1,6 +1,6 @@
 //! Abort: a certified retreat from the state a procedure's schedule is in at time `t` to park.
 //!
-//! The state is the schedule's rows interpolated at `t`. The schedule must be the scene's
+//! The state is the schedule's row at `t` snapped to the nearest tick of the control period. The schedule must be the scene's
 //! procedure as planned with the same seed (every row's phase the planned one, see
 //! [`Procedure::check_phases`]): what the tool holds comes from the planned motion that
 //! contains `t`, never from the phase's name; the phase of the row ending that motion says
@@ -28,7 +28,7 @@ use thiserror::Error;
 use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision, State};
 use planner::scene::Scene;
 use planner::space::Config;
-use planner::timing::Trajectory;
+use planner::timing::{ControlPeriod, Trajectory};
 
 use crate::guided::{line, pivot_line, AxisRule, Waypoint};
 use crate::schedule::Schedule;
@@ -87,18 +87,33 @@ impl Retreat {
     }
 }
 
-/// Where the retreat starts: the schedule's state at `at`, the phase and time of the row
-/// ending the motion that contains `at`.
-pub fn state_at(schedule: &Schedule, at: f64) -> Result<(Config, Phase, f64), AbortError> {
+/// Where the retreat starts: `at` snapped to the nearest tick of `period` (any time within half
+/// a tick of one is that tick), the schedule's state there, the phase and time of the row ending
+/// the motion that contains it, and the snapped time. A time more than half a tick before the
+/// first row or after the last is outside the schedule.
+pub fn state_at(schedule: &Schedule, at: f64, period: ControlPeriod) -> Result<(Config, Phase, f64, f64), AbortError> {
     let rows = &schedule.rows;
     let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
         return Err(AbortError::Invalid("the schedule has no rows".into()));
     };
-    if !at.is_finite() || at < first.t || at > last.t {
-        return Err(AbortError::Invalid(format!("time {at} s is outside the schedule ({} to {} s)", first.t, last.t)));
+    let outside = || {
+        AbortError::Invalid(format!(
+            "time {at} s is outside the schedule ({} to {} s, to half a control period of {} s)",
+            first.t,
+            last.t,
+            period.as_seconds()
+        ))
+    };
+    let tick = period.nearest(at).ok_or_else(outside)?;
+    let (Some(k_first), Some(k_last)) = (period.nearest(first.t), period.nearest(last.t)) else {
+        return Err(outside());
+    };
+    if tick < k_first || tick > k_last {
+        return Err(outside());
     }
+    let at = period.seconds(tick);
     // The first row at or after `at`: it names the motion that contains `at`.
-    let j = rows.iter().position(|r| r.t >= at).unwrap_or(rows.len() - 1);
+    let j = rows.iter().position(|r| period.nearest(r.t).is_some_and(|k| k >= tick)).unwrap_or(rows.len() - 1);
     let row = &rows[j];
     let Some(step) = row.step else {
         return Err(AbortError::Invalid("the schedule has no `step` column: what is held is not known".into()));
@@ -111,11 +126,12 @@ pub fn state_at(schedule: &Schedule, at: f64) -> Result<(Config, Phase, f64), Ab
     let q = if j == 0 || row.t == at {
         config(row)
     } else {
+        // A schedule with rows sparser than the ticks: between its rows.
         let prev = &rows[j - 1];
         let s = (at - prev.t) / (row.t - prev.t);
         config(prev).iter().zip(config(row)).map(|(a, b)| a + (b - a) * s).collect()
     };
-    Ok((q, step, row.t))
+    Ok((q, step, row.t, at))
 }
 
 /// Plans the retreat from the schedule's state at `at` (see the module documentation);
@@ -128,7 +144,8 @@ pub fn plan_abort(
     at: f64,
     options: &SequenceOptions,
 ) -> Result<Retreat, AbortError> {
-    let (q, step, row_t) = state_at(schedule, at)?;
+    let period = ControlPeriod::from_seconds(options.period).map_err(|e| AbortError::Internal(e.to_string()))?;
+    let (q, step, row_t, at) = state_at(schedule, at, period)?;
     // What is held comes from the planned motion of that row.
     let holding = match procedure.span_at(row_t) {
         Some(span) if span.phase == step => span.holding,
@@ -199,7 +216,7 @@ pub fn plan_abort(
     }
     if pieces.is_empty() {
         // Already parked: hold still for one control period.
-        let trajectory = Trajectory::new(vec![0.0, options.period], vec![first.clone(), first.clone()])
+        let trajectory = Trajectory::new(vec![0.0, period.seconds(1)], vec![first.clone(), first.clone()])
             .map_err(|e| AbortError::Internal(e.to_string()))?;
         pieces.push(Piece {
             label: "hold at park".into(),

@@ -47,12 +47,14 @@ fn read_error(text: &str, options: ReadOptions) -> (usize, usize, String) {
 const HEADER: &str = "t,alpha1,alpha2,alpha3,alpha4,c1,c2,c3,c4,c5,c6,c7,c8";
 
 #[test]
-fn from_trajectory_resamples_and_ends_at_the_end_time() {
+fn from_trajectory_resamples_and_ends_at_the_end_tick() {
     let robot = robot();
+    // 0.025 s is not a whole number of ticks: the schedule holds the end until the next tick,
+    // 0.03 s, so that every interval is one control period.
     let trajectory = Trajectory::new(vec![0.0, 0.025], vec![vec![0.0; 4], vec![0.1, -0.2, 0.0, 0.3]]).unwrap();
     let s = Schedule::from_trajectory(&robot, &trajectory, false, DEFAULT_PERIOD).unwrap();
-    let times: Vec<f64> = s.rows.iter().map(|r| r.t).collect();
-    assert_eq!(times, vec![0.0, 0.01, 0.02, 0.025]);
+    let times: Vec<String> = s.rows.iter().map(|r| r.t.to_string()).collect();
+    assert_eq!(times, ["0", "0.01", "0.02", "0.03"]);
     assert_eq!(s.cable_names, names(&robot));
     assert!(!s.has_stage && !s.has_step);
     for r in &s.rows {
@@ -78,7 +80,8 @@ fn csv_round_trip_is_bit_exact() {
     // Awkward numbers: not short in decimal, tiny, negative zero, large.
     let rows = vec![
         row(&robot, 0.0, Some("grasp"), [0.0, -0.0, 1e-300, 0.1 + 0.2], Some(-0.0)),
-        row(&robot, 1.0 / 3.0, Some("grasp"), [1.0 / 7.0, -0.3, 0.2, -1.2], Some(123.456_789_012_345_67)),
+        // Times are ticks of the control period (the reader snaps to them).
+        row(&robot, 0.33, Some("grasp"), [1.0 / 7.0, -0.3, 0.2, -1.2], Some(123.456_789_012_345_67)),
         row(&robot, 0.7, Some("insert"), [1.4835298641951802, -1.48, 5e-324, 2.0f64.sqrt() / 10.0], Some(1e-9)),
     ];
     let s = Schedule { cable_names: names(&robot), has_stage: true, has_step: true, rows };
@@ -87,7 +90,7 @@ fn csv_round_trip_is_bit_exact() {
     s.write_csv(&path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.starts_with("t,step,alpha1,alpha2,alpha3,alpha4,c1,c2,c3,c4,c5,c6,c7,c8,stage\n0,grasp,0,-0,"));
-    let back = Schedule::read_csv(&path, &robot, ReadOptions { stage: Some(true) }).unwrap();
+    let back = Schedule::read_csv(&path, &robot, ReadOptions { stage: Some(true), period: None }).unwrap();
     assert_eq!(back.motor_steps, None);
     assert_eq!(back.lines, vec![2, 3, 4]);
     let bits = |s: &Schedule| -> Vec<u64> {
@@ -162,7 +165,7 @@ fn bad_csv_names_line_column_and_what_was_expected() {
     assert_eq!((l, c), (1, HEADER.len() + 2));
     assert!(w.contains("unexpected column `extra`"), "{w}");
     // The scene has a stage; the file has none.
-    let (l, _, w) = read_error(&format!("{HEADER}\n{ok_row}\n"), ReadOptions { stage: Some(true) });
+    let (l, _, w) = read_error(&format!("{HEADER}\n{ok_row}\n"), ReadOptions { stage: Some(true), period: None });
     assert_eq!(l, 1);
     assert!(w.contains("`stage`"), "{w}");
     // A non-number: line 3, the column of alpha2.
@@ -239,7 +242,7 @@ fn motor_steps_by_hand() {
     let dir = temp_dir("steps");
     let path = dir.join("steps.csv");
     s.write_csv_with(&path, &options).unwrap();
-    let back = Schedule::read_csv(&path, &robot, ReadOptions { stage: Some(false) }).unwrap();
+    let back = Schedule::read_csv(&path, &robot, ReadOptions { stage: Some(false), period: None }).unwrap();
     let steps = back.motor_steps.unwrap();
     assert_eq!(steps[1][0], expected_c1);
     assert_eq!(back.schedule, s);
@@ -274,4 +277,37 @@ fn json_form_matches_the_csv_columns() {
     s.write_json(&path, &WriteOptions::default()).unwrap();
     let back: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(back, v);
+}
+
+/// Three rows at 0, 0.01 s and 0.02 s, the middle one's time written as `middle`.
+fn three_rows(middle: &str) -> String {
+    let rest = "0,0,0,0,1,1,1,1,1,1,1,1";
+    format!("{HEADER}\n0,{rest}\n{middle},{rest}\n0.02,{rest}\n")
+}
+
+#[test]
+fn a_time_within_half_a_tick_is_read_as_the_tick_and_farther_is_refused_at_its_cell() {
+    let robot = robot();
+    let path = Path::new("hand.csv");
+    let any = ReadOptions::default();
+    // 0.4 of a 0.01 s tick early and late: read as tick 1, its exact time 0.01 s.
+    for middle in ["0.006", "0.014"] {
+        let file = tasks::schedule::parse_csv(&three_rows(middle), path, &robot, any).unwrap();
+        let times: Vec<String> = file.schedule.rows.iter().map(|r| r.t.to_string()).collect();
+        assert_eq!(times, ["0", "0.01", "0.02"], "{middle}");
+    }
+    // 0.6 of a tick early: tick 0, the previous row's; refused at line 3, column 1 (its `t`).
+    let (l, c, w) = read_error(&three_rows("0.004"), any);
+    assert_eq!((l, c), (3, 1), "{w}");
+    assert!(w.contains("strictly increase"), "{w}");
+    // 0.6 of a tick late: tick 2, the next row's; that row (line 4) is not after it.
+    let (l, c, w) = read_error(&three_rows("0.016"), any);
+    assert_eq!((l, c), (4, 1), "{w}");
+    let e = tasks::schedule::parse_csv(&three_rows("0.016"), path, &robot, any).unwrap_err();
+    assert!(e.to_string().starts_with("hand.csv:4:1: "), "{e}");
+    // A coarser period given to the reader: 0.14 s is tick 1 of 0.1 s.
+    let coarse = ReadOptions { period: planner::timing::ControlPeriod::from_nanos(100_000_000), ..any };
+    let text = format!("{HEADER}\n0,0,0,0,0,1,1,1,1,1,1,1,1\n0.14,0,0,0,0,1,1,1,1,1,1,1,1\n");
+    let file = tasks::schedule::parse_csv(&text, path, &robot, coarse).unwrap();
+    assert_eq!(file.schedule.rows[1].t.to_string(), "0.1");
 }

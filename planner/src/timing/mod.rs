@@ -5,7 +5,8 @@
 //! - [`scaling`]: the grid pass (TOPP-RA style) along the piecewise-linear path, sampling at the
 //!   control period, repair of what the samples still exceed;
 //! - [`trajectory`]: the sampled trajectory and resampling at another period;
-//! - [`report`]: peaks of every limit measured on the samples.
+//! - [`report`]: peaks of every limit measured on the samples;
+//! - [`ticks`]: the time base, whole ticks of the control period ([`ControlPeriod`], [`Tick`]).
 //!
 //! Units: mm, rad, s. The geometric path is never changed: samples lie on its straight pieces.
 
@@ -14,10 +15,12 @@ mod grid;
 pub mod limits;
 pub mod report;
 pub mod scaling;
+pub mod ticks;
 pub mod trajectory;
 
 pub use error::TimingError;
 pub use limits::{DriveLimit, StageLimits, TimingLimits, TipSpeedLimit, ZoneCap, DEFAULT_MOUTH_TIP_SPEED};
 pub use report::{evaluate, Peak, TrajectoryReport};
 pub use scaling::{time_scale, TimedTrajectory, TimingSettings};
+pub use ticks::{ControlPeriod, Tick};
 pub use trajectory::Trajectory;

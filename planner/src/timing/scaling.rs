@@ -10,8 +10,9 @@
 //! rest), a forward pass from rest takes the largest feasible `u`. Both solve their 1-D problems
 //! by bisection on an interval known to contain 0, so they never step outside the constraints.
 //!
-//! The result is sampled exactly (s(t) quadratic on each interval) at the control period, its
-//! duration rounded up to whole periods, and the samples are checked by [`super::report`]. Where
+//! The result is sampled exactly (s(t) quadratic on each interval) at every tick of the control
+//! period, its duration rounded up to whole ticks (`super::ticks`), and the samples are checked
+//! by [`super::report`]. Where
 //! a sampled rate still exceeds a limit (discretisation), the limits of the nodes nearby are
 //! tightened and the pass repeated; as a last resort time is stretched uniformly. So the returned
 //! trajectory satisfies every limit as its samples' finite differences measure it, or it is an
@@ -20,6 +21,7 @@
 use super::grid::{build_grid, Grid};
 use super::limits::TimingLimits;
 use super::report::{analyse, TrajectoryReport, Violation};
+use super::ticks::{ControlPeriod, Tick};
 use super::trajectory::Trajectory;
 use super::TimingError;
 use crate::space::{Config, PlanningSpace};
@@ -45,7 +47,8 @@ impl Default for TimingSettings {
 }
 
 impl TimingSettings {
-    fn validate(&self) -> Result<(), TimingError> {
+    /// Checks the settings; the period as whole nanoseconds.
+    fn validate(&self) -> Result<ControlPeriod, TimingError> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
         if !positive(self.period) || !positive(self.max_step) {
             return Err(TimingError::BadSettings("period and max_step must be positive and finite".into()));
@@ -53,7 +56,7 @@ impl TimingSettings {
         if !(self.safety > 0.0 && self.safety <= 1.0) {
             return Err(TimingError::BadSettings("safety must be in (0, 1]".into()));
         }
-        Ok(())
+        ControlPeriod::from_seconds(self.period)
     }
 }
 
@@ -67,6 +70,8 @@ pub struct TimedTrajectory {
     pub repairs: usize,
     /// Uniform stretch applied after the repairs (1 when none was needed).
     pub stretch: f64,
+    /// The further uniform slow-down (≥ 1) that made the duration a whole number of ticks.
+    pub tick_rounding: f64,
     /// Grid nodes along the path.
     pub grid_nodes: usize,
 }
@@ -267,23 +272,25 @@ fn timed(p: &Profile, x: &[f64]) -> Result<Timed, TimingError> {
     Ok(Timed { t, sdot, u })
 }
 
-/// Samples the timed grid at every `period` with time scaled by `stretch` (≥ 1), the duration
-/// rounded up to whole periods.
-fn sample(space: &PlanningSpace, grid: &Grid, timed: &Timed, period: f64, stretch: f64) -> Trajectory {
+/// Samples the timed grid at every tick of `period` with time scaled by `stretch` (≥ 1), the
+/// duration rounded up to whole ticks.
+fn sample(space: &PlanningSpace, grid: &Grid, timed: &Timed, period: ControlPeriod, stretch: f64) -> Trajectory {
     let n = grid.s.len();
     let duration = timed.t[n - 1] * stretch;
     if n < 2 || duration <= 0.0 {
         return Trajectory { times: vec![0.0], configs: vec![grid.q[0].clone()] };
     }
-    // Rounding up to whole periods is a further uniform stretch (≥ 1: slower, never faster).
-    let periods = (duration / period - 1e-9).ceil().max(1.0) as usize;
-    let k = periods as f64 * period / timed.t[n - 1];
-    let mut times = Vec::with_capacity(periods + 1);
-    let mut configs: Vec<Config> = Vec::with_capacity(periods + 1);
+    // Rounding up to whole ticks slows the motion uniformly by k ≥ 1 (never faster): speeds scale
+    // by 1/k ≤ 1 and accelerations by 1/k², so every limit met before is met after. A duration
+    // that already is a whole number of ticks up to rounding noise keeps it (no extra tick).
+    let ticks: Tick = period.ceil(duration).unwrap_or(1).max(1);
+    let k = period.seconds(ticks) / timed.t[n - 1];
+    let mut times = Vec::with_capacity(ticks as usize + 1);
+    let mut configs: Vec<Config> = Vec::with_capacity(ticks as usize + 1);
     let mut i = 0;
-    for m in 0..=periods {
-        let time = m as f64 * period;
-        if m == periods {
+    for m in 0..=ticks {
+        let time = period.seconds(m);
+        if m == ticks {
             times.push(time);
             configs.push(grid.q[n - 1].clone());
             break;
@@ -311,7 +318,7 @@ pub fn time_scale(
     limits: &TimingLimits,
     settings: &TimingSettings,
 ) -> Result<TimedTrajectory, TimingError> {
-    settings.validate()?;
+    let period = settings.validate()?;
     limits.validate()?;
     check_path(space, path, limits)?;
     let grid = build_grid(space, path, limits, settings);
@@ -324,13 +331,14 @@ pub fn time_scale(
     loop {
         let x = topp(&prof, settings.safety, &scales);
         let timing = timed(&prof, &x)?;
-        let trajectory = sample(space, &grid, &timing, settings.period, 1.0);
+        let trajectory = sample(space, &grid, &timing, period, 1.0);
         let (report, violations) = analyse(&trajectory, limits, TOLERANCE)?;
         if violations.is_empty() {
-            return Ok(TimedTrajectory { trajectory, report, repairs, stretch: 1.0, grid_nodes: nodes });
+            let tick_rounding = trajectory.duration() / timing.t[nodes - 1];
+            return Ok(TimedTrajectory { trajectory, report, repairs, stretch: 1.0, tick_rounding, grid_nodes: nodes });
         }
         if repairs >= settings.max_repairs {
-            return stretch_until_met(space, &grid, &timing, limits, settings, repairs, nodes);
+            return stretch_until_met(space, &grid, &timing, limits, period, repairs, nodes);
         }
         repairs += 1;
         let k = trajectory.duration() / timing.t[nodes - 1].max(f64::MIN_POSITIVE);
@@ -366,18 +374,19 @@ fn stretch_until_met(
     grid: &Grid,
     timing: &Timed,
     limits: &TimingLimits,
-    settings: &TimingSettings,
+    period: ControlPeriod,
     repairs: usize,
     nodes: usize,
 ) -> Result<TimedTrajectory, TimingError> {
     let mut stretch = 1.0;
     let mut worst = f64::INFINITY;
     for _ in 0..30 {
-        let trajectory = sample(space, grid, timing, settings.period, stretch);
+        let trajectory = sample(space, grid, timing, period, stretch);
         let (report, violations) = analyse(&trajectory, limits, 1.0 + 1e-9)?;
         worst = violations.iter().map(|v| v.ratio).fold(1.0, f64::max);
         if violations.is_empty() {
-            return Ok(TimedTrajectory { trajectory, report, repairs, stretch, grid_nodes: nodes });
+            let tick_rounding = trajectory.duration() / (timing.t[nodes - 1] * stretch);
+            return Ok(TimedTrajectory { trajectory, report, repairs, stretch, tick_rounding, grid_nodes: nodes });
         }
         // Speeds scale with 1/stretch, accelerations with 1/stretch² (1/stretch for a corner
         // spike): stretching by the worst ratio is enough for both, a little more for sampling.

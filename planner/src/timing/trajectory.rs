@@ -5,6 +5,7 @@
 //! the geometric path, and consecutive ones on the same straight piece or close enough that the
 //! controller's own linear interpolation is what is executed.
 
+use super::ticks::{ControlPeriod, Tick};
 use super::TimingError;
 use crate::space::Config;
 
@@ -64,6 +65,23 @@ impl Trajectory {
         let i = self.times.partition_point(|&x| x <= t).saturating_sub(1).min(n - 2);
         let f = ((t - self.times[i]) / (self.times[i + 1] - self.times[i])).clamp(0.0, 1.0);
         self.configs[i].iter().zip(&self.configs[i + 1]).map(|(a, b)| a + (b - a) * f).collect()
+    }
+
+    /// The duration as whole ticks of `period`; `None` when it is not on a tick (up to rounding).
+    pub fn ticks(&self, period: ControlPeriod) -> Option<Tick> {
+        period.exact(self.duration())
+    }
+
+    /// Samples at every tick of `period`, from 0 to the first tick at or after the end (holding
+    /// the last configuration until then, so the last interval is a whole period too). Every
+    /// time is [`ControlPeriod::seconds`] of its tick, exact.
+    pub fn on_ticks(&self, period: ControlPeriod) -> Result<Trajectory, TimingError> {
+        let end = period.ceil(self.duration()).ok_or_else(|| {
+            TimingError::BadTrajectory(format!("the duration {} s has no whole number of ticks", self.duration()))
+        })?;
+        let times: Vec<f64> = (0..=end).map(|k| period.seconds(k)).collect();
+        let configs = times.iter().map(|&t| self.config_at(t)).collect();
+        Ok(Trajectory { times, configs })
     }
 
     /// Samples at `0, period, 2·period, …` and at the end time (the last interval is shorter when

@@ -176,7 +176,8 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
     let ok = || steps.iter().filter(|r| r.result == "ok");
     // Folded from +0.0: `sum` starts at -0.0, which would print as "-0.000" for no step.
     let measured = Measured {
-        duration_s: ok().map(|r| r.duration_s).fold(0.0, |a, b| a + b),
+        // Whole ticks, summed as ticks: exact.
+        duration_s: crate::schedule::DEFAULT_CONTROL_PERIOD.total(ok().map(|r| r.duration_s)),
         path_length: ok().map(|r| r.path_length).fold(0.0, |a, b| a + b),
         min_clearance: ok().filter_map(|r| r.min_clearance).reduce(f64::min),
     };

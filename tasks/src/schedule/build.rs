@@ -2,16 +2,22 @@
 //! computed from its angles by the cable map.
 
 use kinematics::{cable_map, Robot};
-use planner::timing::Trajectory;
+use planner::timing::{ControlPeriod, Trajectory};
 
 use super::{Schedule, ScheduleError, ScheduleRow};
 
 /// The default control period (s).
 pub const DEFAULT_PERIOD: f64 = 0.01;
 
+/// The default control period as whole nanoseconds (the same 0.01 s).
+pub const DEFAULT_CONTROL_PERIOD: ControlPeriod = match ControlPeriod::from_nanos(10_000_000) {
+    Some(p) => p,
+    None => panic!("the default control period is not zero"),
+};
+
 impl Schedule {
-    /// Resamples `trajectory` at `period` (rows at 0, period, 2·period, … and one at the end time)
-    /// and fills each row's cable lengths from its angles. Configurations are the angles (rad),
+    /// Resamples `trajectory` at every tick of `period` (row `k` at the exact time of tick `k`,
+    /// the last at the first tick at or after the end, see [`Trajectory::on_ticks`]) and fills each row's cable lengths from its angles. Configurations are the angles (rad),
     /// then the stage position (mm) when `has_stage`. Rows carry no step name.
     pub fn from_trajectory(
         robot: &Robot,
@@ -28,7 +34,8 @@ impl Schedule {
         if let Some((index, q)) = trajectory.configs.iter().enumerate().find(|(_, q)| q.len() != expected) {
             return Err(ScheduleError::Dimension { index, expected, got: q.len() });
         }
-        let sampled = trajectory.resample(period)?;
+        let period = ControlPeriod::from_seconds(period)?;
+        let sampled = trajectory.on_ticks(period)?;
         let mut rows = Vec::with_capacity(sampled.times.len());
         let mut lengths = Vec::with_capacity(robot.cables().len());
         for (row, (&t, q)) in sampled.times.iter().zip(&sampled.configs).enumerate() {

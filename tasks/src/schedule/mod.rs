@@ -17,7 +17,7 @@ pub mod layout;
 pub mod read;
 pub mod steps;
 
-pub use build::DEFAULT_PERIOD;
+pub use build::{DEFAULT_CONTROL_PERIOD, DEFAULT_PERIOD};
 pub use csv::WriteOptions;
 pub use error::ScheduleError;
 pub use read::{parse_csv, ReadOptions, ScheduleFile};

@@ -7,12 +7,16 @@
 //! or `\r\n` line ends; a final newline or none. A `step` cell is a phase's name
 //! ([`Phase`]'s strings); any other name is an error at that cell. Numbers are finite decimals (`f64` syntax), step
 //! counts integers; times start at 0 and strictly increase; no empty lines; at least one row.
+//! A time is read as the nearest tick of the control period (any time within half a tick of
+//! `k·period` is that tick, stored as its exact time), so each row must be on a later tick than
+//! the one before: a time off by more than half a tick lands on a neighbour's and is refused.
 //! Every error names the file, the 1-based line and column (in characters) and what was
 //! expected there.
 
 use std::path::{Path, PathBuf};
 
 use kinematics::Robot;
+use planner::timing::ControlPeriod;
 
 use super::layout::{columns, STEPS_SUFFIX};
 use super::{MotorSteps, Schedule, ScheduleError, ScheduleRow};
@@ -24,6 +28,8 @@ pub struct ReadOptions {
     /// `Some(true)`: the `stage` column must be there (the scene has a stage); `Some(false)`: it
     /// must not; `None`: either.
     pub stage: Option<bool>,
+    /// The control period the times are ticks of; `None`: [`super::DEFAULT_CONTROL_PERIOD`].
+    pub period: Option<ControlPeriod>,
 }
 
 /// A schedule read from a file, with its motor-step columns when it had them.
@@ -167,7 +173,9 @@ pub fn parse_csv(text: &str, path: &Path, robot: &Robot, options: ReadOptions) -
     let mut motor_steps = has_steps.then(Vec::new);
     let mut row_lines = Vec::with_capacity(lines.len().saturating_sub(1));
     let mut step_columns = Vec::new();
-    let mut previous: Option<f64> = None;
+    let period = options.period.unwrap_or(super::DEFAULT_CONTROL_PERIOD);
+    // The previous row's tick and its time as written.
+    let mut previous: Option<(u64, f64)> = None;
     for (i, line) in lines.iter().enumerate().skip(1) {
         let n = i + 1;
         if line.is_empty() {
@@ -201,18 +209,35 @@ pub fn parse_csv(text: &str, path: &Path, robot: &Robot, options: ReadOptions) -
         let mut next = || it.next().ok_or_else(|| err(n, 1, "internal: row shorter than checked".into()));
         let tc = next()?;
         let t = number(tc, "the time in s")?;
+        let Some(tick) = period.nearest(t) else {
+            return Err(err(n, tc.column, format!("expected a time from 0 s, found {t} s")));
+        };
         match previous {
-            None if t != 0.0 => return Err(err(n, tc.column, format!("the first time is {t} s; expected 0"))),
-            Some(p) if t <= p => {
+            None if tick != 0 => {
                 return Err(err(
                     n,
                     tc.column,
-                    format!("time {t} s is not after the previous row's {p} s; times must strictly increase"),
+                    format!(
+                        "the first time is {t} s; expected 0 (to half a control period of {} s)",
+                        period.as_seconds()
+                    ),
+                ))
+            }
+            Some((p, pt)) if tick <= p => {
+                return Err(err(
+                    n,
+                    tc.column,
+                    format!(
+                        "time {t} s is not on a later control period ({} s) than the previous row's {pt} s; \
+                         times must strictly increase, each within half a period of a multiple of it",
+                        period.as_seconds()
+                    ),
                 ));
             }
             _ => {}
         }
-        previous = Some(t);
+        previous = Some((tick, t));
+        let t = period.seconds(tick);
         let step = if has_step {
             let c = next()?;
             let phase = c.text.parse::<Phase>().map_err(|e| err(n, c.column, e.to_string()))?;

@@ -17,7 +17,7 @@ pub mod procedure;
 pub mod report;
 pub mod sequence;
 
-pub use assembly::{assemble, piece_at, Assembly, AssemblyError, TIME_EPS};
+pub use assembly::{assemble, Assembly, AssemblyError};
 pub use event::{Event, EventKind};
 pub use phase::{Phase, UnknownPhase};
 pub use procedure::{plan_procedure, Procedure, ProcedureFailure, Span};

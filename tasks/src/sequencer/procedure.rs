@@ -10,9 +10,9 @@ use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision
 use planner::scene::task::StepKind;
 use planner::scene::Scene;
 use planner::space::Config;
-use planner::timing::Trajectory;
+use planner::timing::{ControlPeriod, Tick, Trajectory};
 
-use super::assembly::{assemble, piece_at};
+use super::assembly::assemble;
 use super::event::Event;
 use super::phase::Phase;
 use super::sequence::{sequence, Piece, SequenceError, SequenceOptions, StepMotion};
@@ -22,6 +22,9 @@ use crate::steps::Holding;
 /// One timed motion's place in the procedure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Span {
+    /// Start and end tick of the control period.
+    pub ticks: (Tick, Tick),
+    /// Their times (s, exact: [`ControlPeriod::seconds`]).
     pub t0: f64,
     pub t1: f64,
     /// 1-based step index and kind.
@@ -46,31 +49,36 @@ pub struct Procedure {
     /// Per phase: what the tool holds and the contacts allowed (the union over the motions of
     /// that phase), for the validator's hooks.
     pub phases: BTreeMap<Phase, (Holding, AllowedContacts)>,
+    /// The control period every time of the procedure is a whole number of.
+    pub period: ControlPeriod,
 }
 
 impl Procedure {
-    /// Start and end time of step `index` (1-based).
+    /// Start and end time of step `index` (1-based; s, exact).
     pub fn step_interval(&self, index: usize) -> Option<(f64, f64)> {
-        let mine: Vec<&Span> = self.spans.iter().filter(|s| s.step == index).collect();
-        Some((mine.first()?.t0, mine.last()?.t1))
+        self.step_ticks(index).map(|(a, b)| (self.period.seconds(a), self.period.seconds(b)))
     }
 
-    /// The motion a schedule row at `t` belongs to (the rule that names the rows, see
-    /// [`piece_at`]); `None` without motions or past the end.
+    /// Start and end tick of step `index` (1-based).
+    pub fn step_ticks(&self, index: usize) -> Option<(Tick, Tick)> {
+        let mine: Vec<&Span> = self.spans.iter().filter(|s| s.step == index).collect();
+        Some((mine.first()?.ticks.0, mine.last()?.ticks.1))
+    }
+
+    /// The motion a schedule row at `t` belongs to (the rule that names the rows: the first
+    /// motion ending at or after `t`'s tick, the nearest one); `None` without motions or past
+    /// the end.
     pub fn span_at(&self, t: f64) -> Option<&Span> {
-        let end = self.spans.last()?.t1;
-        if t > end + super::TIME_EPS {
-            return None;
-        }
-        piece_at(self.spans.iter().map(|s| s.t1), t).map(|i| &self.spans[i])
+        let k = self.period.nearest(t)?;
+        self.spans.iter().find(|s| k <= s.ticks.1)
     }
 
     /// The phase a schedule row at `t` has in this procedure: its motion's, [`Phase::Start`]
     /// for a procedure without motion; `None` past the end.
     pub fn phase_at(&self, t: f64) -> Option<Phase> {
         if self.spans.is_empty() {
-            let end = self.schedule.rows.last().map_or(0.0, |r| r.t);
-            return (t <= end + super::TIME_EPS).then_some(Phase::Start);
+            let end = self.schedule.rows.len().saturating_sub(1) as Tick;
+            return self.period.nearest(t).filter(|&k| k <= end).map(|_| Phase::Start);
         }
         self.span_at(t).map(|s| s.phase)
     }
@@ -152,19 +160,21 @@ pub fn plan_procedure(
     let mut spans = Vec::with_capacity(pieces.len());
     let mut events = Vec::new();
     let mut phases: BTreeMap<Phase, (Holding, Vec<AllowedContact>)> = BTreeMap::new();
-    let mut times = assembly.spans.iter();
-    let mut t = 0.0;
+    let period = assembly.period;
+    let mut ticks = assembly.spans.iter();
+    let mut t: Tick = 0;
     for m in &steps {
         let kind = m.plan.step.kind();
         for p in &m.pieces {
-            let Some(&(t0, t1)) = times.next() else { break };
-            spans.push(Span { t0, t1, step: m.plan.index, kind, phase: p.phase, holding: p.holding });
+            let Some(&(k0, k1)) = ticks.next() else { break };
+            let (t0, t1) = (period.seconds(k0), period.seconds(k1));
+            spans.push(Span { ticks: (k0, k1), t0, t1, step: m.plan.index, kind, phase: p.phase, holding: p.holding });
             let entry = phases.entry(p.phase).or_insert((p.holding, Vec::new()));
             entry.1.extend(p.allowed.entries().iter().cloned());
             events.extend(p.event_at_end.map(|k| Event::new(k, t1)));
-            t = t1;
+            t = k1;
         }
-        events.extend(m.plan.event_at_end.map(|k| Event::new(k, t)));
+        events.extend(m.plan.event_at_end.map(|k| Event::new(k, period.seconds(t))));
     }
     let mut resolved = BTreeMap::new();
     for (phase, (holding, entries)) in phases {
@@ -182,6 +192,7 @@ pub fn plan_procedure(
         events,
         spans,
         phases: resolved,
+        period,
     })
 }
 

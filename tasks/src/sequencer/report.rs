@@ -90,10 +90,13 @@ pub fn add_retreats(
         .iter_mut()
         .filter(|r| r.result == "ok" && StepKind::parse(&r.step).is_some_and(|k| MOUTH_STEPS.contains(&k)))
     {
-        let Some((t0, t1)) = procedure.step_interval(r.index) else { continue };
+        let Some((k0, k1)) = procedure.step_ticks(r.index) else { continue };
         let mut out = RetreatReport { worst_s: None, worst_at: None, samples: 0, failures: 0, failure: None };
         for k in 0..RETREAT_SAMPLES {
-            let at = t0 + (t1 - t0) * (k as f64 + 0.5) / RETREAT_SAMPLES as f64;
+            // The tick nearest the middle of part k (integer arithmetic: no float time summed).
+            let parts = 2 * RETREAT_SAMPLES as u64;
+            let tick = k0 + ((k1 - k0) * (2 * k as u64 + 1) + RETREAT_SAMPLES as u64) / parts;
+            let at = procedure.period.seconds(tick);
             out.samples += 1;
             match crate::abort::plan_abort(scene, collision, procedure, &procedure.schedule, at, options) {
                 Ok(retreat) => {

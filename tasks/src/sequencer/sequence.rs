@@ -22,7 +22,7 @@ use planner::pipeline::{
 use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
-    time_scale, DriveLimit, StageLimits, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory,
+    time_scale, ControlPeriod, DriveLimit, StageLimits, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory,
     DEFAULT_MOUTH_TIP_SPEED,
 };
 use planner::validity::CollisionValidity;
@@ -127,11 +127,16 @@ pub struct Piece {
 pub struct StepMotion {
     pub plan: StepPlan,
     pub pieces: Vec<Piece>,
+    /// The control period its pieces' durations are whole numbers of.
+    pub period: ControlPeriod,
 }
 
 impl StepMotion {
+    /// Duration (s, exact): the sum of its pieces' whole ticks.
     pub fn duration(&self) -> f64 {
-        self.pieces.iter().map(|p| p.trajectory.duration()).sum()
+        // Every piece is whole ticks (the assembly refuses one that is not), so `ceil` is exact.
+        let ticks = self.pieces.iter().map(|p| self.period.ceil(p.trajectory.duration()).unwrap_or(0)).sum();
+        self.period.seconds(ticks)
     }
 }
 
@@ -155,6 +160,13 @@ pub fn sequence(
     let steps = &scene.task;
     out.kinds = steps.iter().map(Step::kind).collect();
     let at_start = |failure, reason: String| SequenceError::Step { index: 0, kind: "start", failure, reason };
+    let period = match ControlPeriod::from_seconds(options.period) {
+        Ok(p) => p,
+        Err(e) => {
+            out.failure = Some(SequenceError::Internal(e.to_string()));
+            return out;
+        }
+    };
     let ctx = match Context::new(scene, collision, options.guide) {
         Ok(c) => c,
         Err(e) => {
@@ -170,7 +182,7 @@ pub fn sequence(
             return out;
         }
     };
-    let seq = Sequencer { ctx: &ctx, scene, collision, options, start: start.clone() };
+    let seq = Sequencer { ctx: &ctx, scene, collision, options, period, start: start.clone() };
     // Checked here, as `plan` checks its start: otherwise the first free motion's planner
     // reports the invalid start as an internal failure.
     if let Err(e) = resolve_start(scene, &seq.world(Holding::Nothing), &StartSpec::SceneStart) {
@@ -196,6 +208,7 @@ struct Sequencer<'a> {
     scene: &'a Scene,
     collision: &'a SceneCollision,
     options: &'a SequenceOptions,
+    period: ControlPeriod,
     start: State,
 }
 
@@ -284,7 +297,7 @@ impl Sequencer<'_> {
             pieces.push(self.dwell(&plan.end, *seconds, kind, trial.holding)?);
         }
         *progress = trial;
-        Ok(StepMotion { plan, pieces })
+        Ok(StepMotion { plan, pieces, period: self.period })
     }
 
     /// Re-plans the step from other seeds; the free motion may reach any distinct entry.
@@ -371,12 +384,15 @@ impl Sequencer<'_> {
         Ok(seg)
     }
 
-    /// Holding still for `seconds`.
+    /// Holding still for `seconds`, rounded up to whole ticks (at least one).
     fn dwell(&self, at: &State, seconds: f64, kind: StepKind, holding: Holding) -> Result<Piece, SequenceError> {
         let q = self.config(at);
-        let n = (seconds / self.options.period).ceil().max(1.0) as usize;
-        let times: Vec<f64> =
-            (0..=n).map(|k| (k as f64 * self.options.period).min(seconds.max(self.options.period))).collect();
+        let n = self
+            .period
+            .ceil(seconds)
+            .ok_or_else(|| SequenceError::Internal(format!("a dwell of {seconds} s has no whole number of ticks")))?
+            .max(1);
+        let times: Vec<f64> = (0..=n).map(|k| self.period.seconds(k)).collect();
         let configs = vec![q; times.len()];
         let trajectory = Trajectory::new(times, configs).map_err(|e| SequenceError::Internal(e.to_string()))?;
         Ok(Piece {

@@ -161,8 +161,10 @@ fn step_rules(
 }
 
 /// The violation of a failed motion between rows at `t0` and `t1`, timed at the failing state.
+/// That state lies between two ticks: its time is given to the whole nanosecond (the MCAP log's
+/// resolution), so that it too prints as an exact decimal.
 fn failure_violation(f: &MotionFailure, t0: f64, t1: f64, margin: f64) -> Violation {
-    let t = t0 + f.t * (t1 - t0);
+    let t = ((t0 + f.t * (t1 - t0)) * 1e9).round() / 1e9;
     let pair = f.pair.as_ref().map(pair_names);
     let what = pair.as_ref().map_or_else(|| "motion".to_string(), |[a, b]| format!("{a} / {b}"));
     let (kind, value, limit) = match f.reason {
