@@ -2,7 +2,8 @@
 //! line per row, comma-separated, no quoting, `\n` line ends, a final newline.
 //!
 //! Numbers are printed with Rust's `{}` for `f64` (the shortest decimal that reads back to the
-//! same bits, no exponent), so the file is deterministic and reads back exactly; motor steps are
+//! same bits, no exponent), so the file is deterministic and reads back exactly; a row's time is
+//! the nearest double to its tick's exact decimal, so it prints as that decimal; motor steps are
 //! integers; step names are bare text (the writer refuses names with `,`, `"` or line breaks).
 
 use std::fmt::Write as _;
