@@ -1,8 +1,8 @@
 //! The cable map: pass-through coupling, the analytic Jacobian and the inverse map.
 
-mod common_robots;
+mod support;
 
-use common_robots::{cruciform, grid, series_unit};
+use support::{cruciform, grid, series_unit};
 use kinematics::{cable_map, KinematicsError};
 
 #[test]

@@ -1,6 +1,6 @@
 //! Properties of the forward kinematics over random configurations.
 
-mod common_robots;
+mod support;
 
 use kinematics::forward;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -11,7 +11,7 @@ proptest! {
 
     #[test]
     fn point_jacobian_matches_central_differences(q in prop::array::uniform4(-1.48f64..1.48), off in prop::array::uniform3(-30.0f64..30.0)) {
-        let robot = common_robots::cruciform();
+        let robot = support::cruciform();
         let tip_from_point = Isometry3::from_parts(Translation3::new(off[0], off[1], off[2] + 15.0), UnitQuaternion::from_euler_angles(0.3, -0.2, 0.1));
         let jac = forward::point_jacobian(&robot, &q, &tip_from_point);
         let h = 1e-6;
@@ -32,7 +32,7 @@ proptest! {
     #[test]
     fn the_tip_is_never_farther_than_the_straight_length(q in prop::array::uniform4(-1.48f64..1.48)) {
         // A chord is never longer than its arc, so |tip| ≤ 248 mm, with equality only straight.
-        let robot = common_robots::cruciform();
+        let robot = support::cruciform();
         let tip = forward::base_from_tip(&robot, &q);
         prop_assert!(tip.translation.vector.norm() <= robot.straight_length() + 1e-9);
         prop_assert!((tip.rotation.norm() - 1.0).abs() < 1e-12);
@@ -40,7 +40,7 @@ proptest! {
 
     #[test]
     fn section_frames_chain_to_the_tip_and_backbone_ends_there(q in prop::array::uniform4(-1.48f64..1.48)) {
-        let robot = common_robots::cruciform();
+        let robot = support::cruciform();
         let frames = forward::section_frames(&robot, &q);
         let tip = forward::base_from_tip(&robot, &q);
         prop_assert!((frames[3].base_from_end.translation.vector - tip.translation.vector).norm() < 1e-9);
@@ -54,7 +54,7 @@ proptest! {
     #[test]
     fn backbone_is_parameterised_by_arc_length(q in prop::array::uniform4(-1.48f64..1.48), s in 0.0f64..247.0) {
         // Unit speed along the backbone: |dp/ds| = 1 everywhere, including connectors.
-        let robot = common_robots::cruciform();
+        let robot = support::cruciform();
         let h = 1e-5;
         let a = forward::backbone_point(&robot, &q, s);
         let b = forward::backbone_point(&robot, &q, s + h);
@@ -66,7 +66,7 @@ proptest! {
 fn an_angle_of_each_section_bends_in_its_plane() {
     // Section planes 0°, 90°, 0°, 90°: bending one section alone keeps the tip in that
     // section's plane through the base axis (the chain before it being straight).
-    let robot = common_robots::cruciform();
+    let robot = support::cruciform();
     for j in 0..4 {
         let mut q = [0.0; 4];
         q[j] = 0.8;

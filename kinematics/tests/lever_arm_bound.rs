@@ -1,7 +1,7 @@
 //! `forward::lever_arms` bounds the speed of every robot point: checked against central
 //! differences of body-surface points and of points attached to the tip.
 
-mod common_robots;
+mod support;
 
 use kinematics::forward;
 use nalgebra::{Isometry3, Translation3, Vector3};
@@ -37,7 +37,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
     #[test]
     fn no_point_moves_faster_than_its_lever_arm(q in prop::array::uniform4(-1.48f64..1.48)) {
-        let robot = common_robots::cruciform();
+        let robot = support::cruciform();
         let arms = forward::lever_arms(&robot, TIP_REACH);
         let h = 1e-6;
         for j in 0..4 {
@@ -55,7 +55,7 @@ proptest! {
 #[test]
 fn arms_are_the_distal_lengths_worked_by_hand() {
     // Cruciform: sections 50+10, 50+14, 50+10, 50+14; arm_j = S/2 + d_j + distal + reach.
-    let robot = common_robots::cruciform();
+    let robot = support::cruciform();
     let arms = forward::lever_arms(&robot, 100.0);
     let expected = [
         25.0 + 10.0 + 64.0 + 60.0 + 64.0 + 100.0,

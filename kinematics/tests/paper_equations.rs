@@ -1,9 +1,9 @@
 //! The series unit against the seed paper's closed forms, evaluated independently here:
 //! tip position eqs. (43)-(45) (= (10)-(12) with R = S/α) and cable lengths eqs. (35)-(42).
 
-mod common_robots;
+mod support;
 
-use common_robots::{grid, series_unit};
+use support::{grid, series_unit};
 use kinematics::{cable_map, forward};
 
 const S: f64 = 50.0;
@@ -130,7 +130,7 @@ fn tip_is_continuous_through_zero() {
 fn cruciform_reduces_to_the_series_unit_when_unit_two_is_straight() {
     // With α3 = α4 = 0 the second unit is a straight 124 mm extension along the tip axis.
     let unit = series_unit();
-    let robot = common_robots::cruciform();
+    let robot = support::cruciform();
     for (a1, a2) in configurations().into_iter().step_by(37) {
         let unit_tip = forward::base_from_tip(&unit, &[a1, a2]);
         let tip = forward::base_from_tip(&robot, &[a1, a2, 0.0, 0.0]);

@@ -1,6 +1,6 @@
 //! Robot files: the shipped ones load; bad ones fail with FILE:LINE:COLUMN: path: message.
 
-mod common_robots;
+mod support;
 
 use std::path::Path;
 
@@ -14,11 +14,11 @@ fn error_of(text: &str) -> String {
 
 #[test]
 fn shipped_robots_load_with_the_papers_numbers() {
-    let unit = common_robots::series_unit();
+    let unit = support::series_unit();
     assert_eq!(unit.dof(), 2);
     assert_eq!(unit.cables().len(), 4);
     assert!((unit.straight_length() - 124.0).abs() < 1e-12);
-    let robot = common_robots::cruciform();
+    let robot = support::cruciform();
     assert_eq!((robot.dof(), robot.cables().len()), (4, 8));
     assert!((robot.straight_length() - 248.0).abs() < 1e-12);
     assert!(robot.tip_from_tool().is_some());
@@ -89,7 +89,7 @@ proptest::proptest! {
 
     #[test]
     fn mutated_robot_files_never_panic(pos in 0usize..2000, byte in proptest::prelude::any::<u8>(), cut in 0usize..2000) {
-        let good = std::fs::read_to_string(common_robots::robot_path("cruciform.yaml")).unwrap();
+        let good = std::fs::read_to_string(support::robot_path("cruciform.yaml")).unwrap();
         let mut bytes = good.into_bytes();
         let p = pos % bytes.len();
         bytes[p] = byte;

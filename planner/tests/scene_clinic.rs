@@ -3,11 +3,11 @@
 //! swab along the mouth corridor, and the tool can hold the swab on the tube's axis and lower
 //! it until the break point reaches the rim. (The motions themselves are a later issue.)
 
-mod scene_support;
+mod support;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use planner::scene::{load_scene, Scene};
-use scene_support::{clinic_path, nearest};
+use support::{clinic_path, nearest};
 
 fn clinic() -> Scene {
     load_scene(clinic_path()).unwrap_or_else(|e| panic!("{e}"))

@@ -1,13 +1,13 @@
 //! Invalid scenes give located errors (`FILE:LINE:COLUMN: field.path: message`); mesh
 //! obstacles are read from OBJ and STL files.
 
-mod scene_support;
+mod support;
 
 use std::path::{Path, PathBuf};
 
 use planner::geometry::Shape;
 use planner::scene::parse_scene;
-use scene_support::{clinic_path, scenes_dir};
+use support::{clinic_path, scenes_dir};
 
 fn clinic_text() -> String {
     std::fs::read_to_string(clinic_path()).expect("clinic.yaml")

@@ -1,10 +1,10 @@
 //! The scene loader never panics, whatever the bytes: random text and random edits of the
 //! clinic scene give a scene or a `FileError`.
 
-mod scene_support;
+mod support;
 
 use proptest::prelude::*;
-use scene_support::clinic_path;
+use support::clinic_path;
 
 fn clinic_text() -> String {
     std::fs::read_to_string(clinic_path()).expect("clinic.yaml")

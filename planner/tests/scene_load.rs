@@ -1,10 +1,10 @@
 //! Every shipped scene loads; the head has its fixed regions, a free corridor and reachable
 //! sampling targets on their regions' surfaces; the JSON Schema describes the format.
 
-mod scene_support;
+mod support;
 
 use planner::scene::{load_scene, scene_json_schema, Scene, HEAD_REGIONS};
-use scene_support::{contains, distance, nearest, shipped_scenes};
+use support::{contains, distance, nearest, shipped_scenes};
 
 fn all() -> Vec<Scene> {
     let paths = shipped_scenes();

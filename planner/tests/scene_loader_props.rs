@@ -3,7 +3,7 @@
 //! `-1e308`, `~`, `[]`, very long strings, deep nesting...), loads or fails with an error located
 //! as `FILE:LINE:COLUMN`, and neither loading nor building the collision world panics.
 
-mod scene_support;
+mod support;
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -50,7 +50,7 @@ const ODD_VALUES: &[&str] = &[
 fn scenes() -> &'static [(PathBuf, String)] {
     static SCENES: OnceLock<Vec<(PathBuf, String)>> = OnceLock::new();
     SCENES.get_or_init(|| {
-        scene_support::shipped_scenes()
+        support::shipped_scenes()
             .into_iter()
             .map(|p| {
                 let text = std::fs::read_to_string(&p).expect("scene");

@@ -1,11 +1,11 @@
 //! The MCAP export writes the whole file or nothing: a missing directory, a failing rename
 //! and rejected inputs leave neither a target nor a temporary file behind.
 
-mod mcap_common;
+mod support;
 
 use std::path::Path;
 
-use mcap_common::*;
+use support::*;
 use tasks::mcap_export::{write_mcap, Event, McapError, McapOptions};
 
 /// The directory's entries (names).

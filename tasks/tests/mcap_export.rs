@@ -1,13 +1,13 @@
 //! The MCAP export read back with the mcap crate: channels, schemas, counts, time order,
 //! summary, schema validity of every message, units, the swab's phases and determinism.
 
-mod mcap_common;
+mod support;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use kinematics::forward;
-use mcap_common::*;
+use support::*;
 use serde_json::Value;
 use tasks::mcap_export::{write_mcap, McapOptions};
 

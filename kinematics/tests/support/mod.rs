@@ -1,4 +1,4 @@
-// Shared by the kinematics integration tests: the shipped robot files.
+//! Shared by the kinematics integration tests (`mod support;`): the shipped robot files.
 #![allow(dead_code)]
 
 use std::path::PathBuf;
