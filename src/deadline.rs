@@ -32,11 +32,25 @@ enum Stop {
     Signal(usize),
 }
 
+/// A `--time-limit` that is not a positive, finite number of seconds (clap reports it).
+#[derive(Debug, thiserror::Error)]
+pub enum SecondsError {
+    #[error("expected a number of seconds, got `{text}`")]
+    NotANumber {
+        text: String,
+        #[source]
+        source: std::num::ParseFloatError,
+    },
+    #[error("expected a positive, finite number of seconds, got `{text}`")]
+    NotPositive { text: String },
+}
+
 /// Parses `--time-limit`: a positive, finite number of seconds.
-pub fn parse_seconds(text: &str) -> Result<f64, String> {
-    let seconds: f64 = text.trim().parse().map_err(|_| format!("expected a number of seconds, got `{text}`"))?;
+pub fn parse_seconds(text: &str) -> Result<f64, SecondsError> {
+    let seconds: f64 =
+        text.trim().parse().map_err(|source| SecondsError::NotANumber { text: text.to_string(), source })?;
     if !(seconds.is_finite() && seconds > 0.0) {
-        return Err(format!("expected a positive, finite number of seconds, got `{text}`"));
+        return Err(SecondsError::NotPositive { text: text.to_string() });
     }
     Ok(seconds)
 }

@@ -4,10 +4,19 @@ use anyhow::Result;
 
 use crate::exit::InvalidInput;
 
+/// A `--seed` that is not a whole number from 0 to 2^64 − 1 (clap reports it).
+#[derive(Debug, thiserror::Error)]
+#[error("expected a non-negative integer (0 to {max}), got `{text}`", max = u64::MAX)]
+pub struct SeedError {
+    text: String,
+    #[source]
+    source: std::num::ParseIntError,
+}
+
 /// Parses `--seed`: a whole number from 0 to 2^64 − 1 (a negative number is accepted by clap as
 /// a value, so that it gets this message instead of being taken for a flag).
-pub fn parse_seed(text: &str) -> std::result::Result<u64, String> {
-    text.trim().parse().map_err(|_| format!("expected a non-negative integer (0 to {}), got `{text}`", u64::MAX))
+pub fn parse_seed(text: &str) -> std::result::Result<u64, SeedError> {
+    text.trim().parse().map_err(|source| SeedError { text: text.to_string(), source })
 }
 
 /// Parses `a,b,c` into numbers; `what` names the option in the error.

@@ -199,7 +199,7 @@ fn a_changed_schedule_or_outcome_is_caught_by_the_golden_comparison() {
     let v: f64 = cells[6].parse().expect("a number");
     cells[6] = format!("{}", v + 1e-3);
     changed.csv = Some(csv.replacen(&row, &cells.join(","), 1));
-    let at = compare_golden(&stored, &golden_text(&changed)).expect_err("a changed row must show");
+    let at = compare_golden(&stored, &golden_text(&changed)).expect_err("a changed row must show").to_string();
     assert!(at.contains("csv column sums"), "{at}");
     // A failure instead of a success: the outcome line.
     let mut failed = run.clone();
@@ -209,7 +209,7 @@ fn a_changed_schedule_or_outcome_is_caught_by_the_golden_comparison() {
         step: "move".into(),
         reason: "no path".into(),
     };
-    assert!(compare_golden(&stored, &golden_text(&failed)).expect_err("differs").starts_with("line 4:"));
+    assert!(compare_golden(&stored, &golden_text(&failed)).expect_err("differs").to_string().starts_with("line 4:"));
 }
 
 // ---- the `swabplan suite` command -----------------------------------------------------------

@@ -4,7 +4,7 @@
 //!   reader that produces it ([`parse_yaml`], [`load_yaml`], [`read_text`]);
 //! - [`values`]: checked values of user files ([`Positive`], [`NonNegative`], [`Finite`],
 //!   [`LimitDeg`], [`AtLeastOne`], [`Vec3`]), rejected at their own line and column;
-//! - [`pose`]: [`PoseFile`], a rigid pose as written in user files;
+//! - [`pose`]: [`PoseFile`], a rigid pose as written in user files, and [`PoseError`];
 //! - [`atomic`]: writing a file whole or not at all ([`write_atomic`], [`TempFile`],
 //!   [`commit_all`] for several files that appear together);
 //! - [`temp_files`]: the process-wide registry of temporary output files, emptied by the
@@ -22,7 +22,7 @@ mod yaml_locate;
 
 pub use atomic::{commit_all, write_atomic, TempFile};
 pub use error::{load_yaml, parse_yaml, read_text, FileError};
-pub use pose::PoseFile;
+pub use pose::{PoseError, PoseFile};
 pub use values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive, Vec3};
 
 /// Tests that use the registry take it shared; the one that sweeps it takes it alone.

@@ -19,12 +19,21 @@ pub struct PoseFile {
     pub quaternion: Option<[Finite; 4]>,
 }
 
+/// What is wrong with a [`PoseFile`]'s rotation.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum PoseError {
+    #[error("give either rpy_deg or quaternion, not both")]
+    BothRotations,
+    #[error("quaternion [x, y, z, w] must have unit length, it has {norm:.6}")]
+    QuaternionNotUnit { norm: f64 },
+}
+
 impl PoseFile {
     /// The pose as an isometry, or what is wrong with it.
-    pub fn to_isometry(&self) -> Result<Isometry3<f64>, String> {
+    pub fn to_isometry(&self) -> Result<Isometry3<f64>, PoseError> {
         let t = self.position.map_or_else(nalgebra::Vector3::zeros, Vec3::to_vector);
         let r = match (self.rpy_deg, self.quaternion) {
-            (Some(_), Some(_)) => return Err("give either rpy_deg or quaternion, not both".into()),
+            (Some(_), Some(_)) => return Err(PoseError::BothRotations),
             (Some(rpy), None) => {
                 let v = rpy.to_vector().map(f64::to_radians);
                 UnitQuaternion::from_euler_angles(v.x, v.y, v.z)
@@ -33,7 +42,7 @@ impl PoseFile {
                 let q = Quaternion::new(q[3].0, q[0].0, q[1].0, q[2].0);
                 let n = q.norm();
                 if (n - 1.0).abs() > 1e-3 {
-                    return Err(format!("quaternion [x, y, z, w] must have unit length, it has {n:.6}"));
+                    return Err(PoseError::QuaternionNotUnit { norm: n });
                 }
                 UnitQuaternion::from_quaternion(q)
             }
@@ -74,5 +83,21 @@ mod tests {
         };
         let r = p.to_isometry().unwrap().rotation;
         assert!((r * Vector3::x() - Vector3::y()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_bad_rotation_is_a_typed_error_with_its_message() {
+        let both = PoseFile {
+            position: None,
+            rpy_deg: Some(Vec3([Finite(0.0); 3])),
+            quaternion: Some([Finite(0.0), Finite(0.0), Finite(0.0), Finite(1.0)]),
+        };
+        assert_eq!(both.to_isometry(), Err(PoseError::BothRotations));
+        // |(0, 0, 0, 2)| = 2, far from unit length.
+        let long = PoseFile { quaternion: Some([Finite(0.0), Finite(0.0), Finite(0.0), Finite(2.0)]), ..both };
+        let long = PoseFile { rpy_deg: None, ..long };
+        let e = long.to_isometry().expect_err("not unit");
+        assert_eq!(e, PoseError::QuaternionNotUnit { norm: 2.0 });
+        assert_eq!(e.to_string(), "quaternion [x, y, z, w] must have unit length, it has 2.000000");
     }
 }

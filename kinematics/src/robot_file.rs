@@ -127,7 +127,7 @@ impl RobotFile {
             })
             .collect();
         let tool = match &self.tip_from_tool {
-            Some(p) => Some(p.to_isometry().map_err(|m| FileError::new(file, "tip_from_tool", m))?),
+            Some(p) => Some(p.to_isometry().map_err(|m| FileError::new(file, "tip_from_tool", m.to_string()))?),
             None => None,
         };
         let name = self.name.unwrap_or_else(|| {

@@ -182,7 +182,7 @@ fn a_head_the_model_refuses_is_a_reason_not_a_panic() {
     let scene = clinic();
     let mut p = Patient::sample(0, 0);
     p.mouth_opening = 20.0; // the uvula would rest on the tongue
-    let e = variant::apply(&scene, &p).expect_err("refused");
+    let e = variant::apply(&scene, &p).expect_err("refused").to_string();
     assert!(e.starts_with("head.mouth.height: the gap between the uvula's tip and the tongue"), "{e}");
 }
 
@@ -203,7 +203,7 @@ fn another_margin_is_the_collision_margin_and_the_loader_says_whether_the_file_w
     let mut p = Patient::sample(0, 1);
     p.mouth_opening = 36.0;
     assert!(variant::apply(&scene, &p).is_ok());
-    let e = variant::apply(&variant::at_margin(&scene, 5.5), &p).expect_err("too narrow at 5.5 mm");
+    let e = variant::apply(&variant::at_margin(&scene, 5.5), &p).expect_err("too narrow at 5.5 mm").to_string();
     assert!(e.starts_with("head.mouth.height: "), "{e}");
 }
 

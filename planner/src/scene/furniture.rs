@@ -33,7 +33,7 @@ pub struct TableGeometry {
 
 impl TableGeometry {
     pub fn build(f: &TableFile) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let w = f.pose.to_isometry().map_err(|m| ("table.pose".to_string(), m))?;
+        let w = f.pose.to_isometry().map_err(|m| ("table.pose".to_string(), m.to_string()))?;
         let s = triple(&f.size);
         let slab = aabb([-0.5 * s[0], -0.5 * s[1], -s[2]], [0.5 * s[0], 0.5 * s[1], 0.0]);
         Ok((Self { world_from_table: w, size: s }, vec![place("table", "table", &w, slab)]))
@@ -72,7 +72,7 @@ pub struct DiscardBinGeometry {
 
 impl DiscardBinGeometry {
     pub fn build(f: &DiscardBinFile) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let w = f.pose.to_isometry().map_err(|m| ("discard_bin.pose".to_string(), m))?;
+        let w = f.pose.to_isometry().map_err(|m| ("discard_bin.pose".to_string(), m.to_string()))?;
         let s = triple(&f.size);
         let t = f.wall.0;
         if 2.0 * t >= s[0].min(s[1]) || t >= s[2] {

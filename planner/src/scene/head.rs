@@ -367,14 +367,14 @@ impl HeadModel {
     /// Builds the model and its solids. `clearance` is the swab tip radius plus the margin: the
     /// gaps the corridor passes must be at least twice that.
     pub fn build(p: &HeadFile, clearance: f64) -> Result<(Self, Vec<Solid>), Fail> {
-        let pose = p.pose.to_isometry().map_err(|m| ("head.pose".to_string(), m))?;
+        let pose = p.pose.to_isometry().map_err(|m| ("head.pose".to_string(), m.to_string()))?;
         let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), p.yaw_deg.0.to_radians())
             * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -p.pitch_deg.0.to_radians());
         let world_from_head = pose * Isometry3::from_parts(Translation3::identity(), turn);
         let l = layout(p, clearance)?;
         let solids = match &p.mesh {
             Some(m) => {
-                m.mesh.check_closed().map_err(|e| ("head.mesh".to_string(), e))?;
+                m.mesh.check_closed().map_err(|e| ("head.mesh".to_string(), e.to_string()))?;
                 let part = (
                     Isometry3::identity(),
                     Shape::TriMesh { vertices: m.mesh.vertices.clone(), triangles: m.mesh.triangles.clone() },

@@ -55,7 +55,7 @@ pub struct HolderGeometry {
 impl HolderGeometry {
     /// The geometry and its solids (group `holder`); `Err((field, message))` names the field.
     pub fn build(f: &HolderFile, swab: &SwabGeometry, margin: f64) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let world_from_holder = f.pose.to_isometry().map_err(|m| ("holder.pose".to_string(), m))?;
+        let world_from_holder = f.pose.to_isometry().map_err(|m| ("holder.pose".to_string(), m.to_string()))?;
         let size = triple(&f.size);
         let (half, depth) = (f.hole_radius.0, f.hole_depth.0);
         if 2.0 * half >= size[0].min(size[1]) {

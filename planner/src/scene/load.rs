@@ -111,7 +111,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
             (robot, None)
         }
     };
-    let world_from_base = f.base.to_isometry().map_err(|m| err("base".into(), m))?;
+    let world_from_base = f.base.to_isometry().map_err(|m| err("base".into(), m.to_string()))?;
 
     let stage = match &f.stage {
         None => None,
@@ -162,7 +162,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
     }
 
     let margin = f.margin.0;
-    let swab = SwabGeometry::from_file(&f.swab).map_err(pair)?;
+    let swab = SwabGeometry::from_file(&f.swab).map_err(|e| pair((e.field(), e.to_string())))?;
     let (head, mut solids) = HeadModel::build(&f.head, swab.tip_radius + margin).map_err(pair)?;
     let (holder, s) = HolderGeometry::build(&f.holder, &swab, margin).map_err(pair)?;
     solids.extend(s);
@@ -194,8 +194,8 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
                 format!("`{}` is already the name of another solid or group of the scene", o.name),
             ));
         }
-        let pose = o.pose.to_isometry().map_err(|m| err(format!("obstacles[{i}].pose"), m))?;
-        let shape = o.shape.to_shape().map_err(|(field, m)| {
+        let pose = o.pose.to_isometry().map_err(|m| err(format!("obstacles[{i}].pose"), m.to_string()))?;
+        let shape = o.shape.to_shape().map_err(|e| (e.field(), e.to_string())).map_err(|(field, m)| {
             let at = if field.is_empty() {
                 format!("obstacles[{i}].shape")
             } else {

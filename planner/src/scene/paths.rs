@@ -57,19 +57,30 @@ impl<'de> Deserialize<'de> for FilePath {
     }
 }
 
+/// Why a path written in a scene does not name a file.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FilePathError {
+    #[error("expected a file path, got an empty string")]
+    Empty,
+    #[error("`{}` is not a file", path.display())]
+    NotAFile { path: PathBuf },
+    #[error("file `{}` does not exist", path.display())]
+    Missing { path: PathBuf },
+}
+
 impl FilePath {
     /// Resolves `written` and checks that it names a file.
-    pub(crate) fn existing(written: &str) -> Result<Self, String> {
+    pub(crate) fn existing(written: &str) -> Result<Self, FilePathError> {
         if written.is_empty() {
-            return Err("expected a file path, got an empty string".into());
+            return Err(FilePathError::Empty);
         }
         let path = resolve(written);
         if path.is_file() {
             Ok(Self { written: written.to_string(), path })
         } else if path.exists() {
-            Err(format!("`{}` is not a file", path.display()))
+            Err(FilePathError::NotAFile { path })
         } else {
-            Err(format!("file `{}` does not exist", path.display()))
+            Err(FilePathError::Missing { path })
         }
     }
 }

@@ -9,7 +9,7 @@ use serde::Deserialize;
 use files::values::{Positive, Vec3};
 use files::PoseFile;
 
-use super::mesh::MeshFile;
+use super::mesh::{MeshDefect, MeshFile};
 use crate::geometry::{Shape, Solid};
 
 /// One named obstacle: a shape at a pose in the world.
@@ -93,9 +93,39 @@ pub struct TriMeshFile {
     pub file: MeshFile,
 }
 
+/// What is wrong with an obstacle's shape; [`ShapeError::field`] says at which sub-field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShapeError {
+    #[error("expected exactly one of box, sphere, cylinder, capsule, convex_mesh or mesh")]
+    NotExactlyOne,
+    #[error("give exactly one of `points` or `file`")]
+    HullSource,
+    /// The hull's points (`from` is `points` or `file`) span no volume.
+    #[error("{source}")]
+    Hull {
+        from: &'static str,
+        #[source]
+        source: HullError,
+    },
+    #[error("{0}")]
+    OpenMesh(#[source] MeshDefect),
+}
+
+impl ShapeError {
+    /// The offending field, relative to `shape` (empty for `shape` itself).
+    pub fn field(&self) -> String {
+        match self {
+            ShapeError::NotExactlyOne => String::new(),
+            ShapeError::HullSource => "convex_mesh".into(),
+            ShapeError::Hull { from, .. } => format!("convex_mesh.{from}"),
+            ShapeError::OpenMesh(_) => "mesh.file".into(),
+        }
+    }
+}
+
 impl ShapeFile {
-    /// The shape, or what is wrong with it and at which sub-field (relative to `shape`).
-    pub fn to_shape(&self) -> Result<Shape, (String, String)> {
+    /// The shape, or what is wrong with it and at which sub-field ([`ShapeError::field`]).
+    pub fn to_shape(&self) -> Result<Shape, ShapeError> {
         let given = [
             self.box_.is_some(),
             self.sphere.is_some(),
@@ -105,10 +135,7 @@ impl ShapeFile {
             self.mesh.is_some(),
         ];
         if given.iter().filter(|&&g| g).count() != 1 {
-            return Err((
-                String::new(),
-                "expected exactly one of box, sphere, cylinder, capsule, convex_mesh or mesh".into(),
-            ));
+            return Err(ShapeError::NotExactlyOne);
         }
         if let Some(b) = &self.box_ {
             let s = &b.size;
@@ -124,50 +151,61 @@ impl ShapeFile {
             return Ok(Shape::Capsule { radius: c.radius.0, half_length: 0.5 * c.length.0 });
         }
         if let Some(c) = &self.convex_mesh {
-            let (pts, field) = match (&c.points, &c.file) {
+            let (pts, from) = match (&c.points, &c.file) {
                 (Some(p), None) => (p.iter().map(|v| Point3::from(v.to_vector())).collect::<Vec<_>>(), "points"),
                 (None, Some(f)) => (f.mesh.vertices.clone(), "file"),
-                _ => return Err(("convex_mesh".into(), "give exactly one of `points` or `file`".into())),
+                _ => return Err(ShapeError::HullSource),
             };
-            check_solid_hull(&pts).map_err(|m| (format!("convex_mesh.{field}"), m))?;
+            check_solid_hull(&pts).map_err(|source| ShapeError::Hull { from, source })?;
             return Ok(Shape::ConvexHull { points: pts });
         }
-        match &self.mesh {
-            Some(m) => {
-                m.file.mesh.check_closed().map_err(|e| ("mesh.file".to_string(), e))?;
-                Ok(Shape::TriMesh { vertices: m.file.mesh.vertices.clone(), triangles: m.file.mesh.triangles.clone() })
-            }
-            None => Err((String::new(), "no shape given".into())),
-        }
+        // Exactly one was given and it was none of the above.
+        let Some(m) = &self.mesh else { return Err(ShapeError::NotExactlyOne) };
+        m.file.mesh.check_closed().map_err(ShapeError::OpenMesh)?;
+        Ok(Shape::TriMesh { vertices: m.file.mesh.vertices.clone(), triangles: m.file.mesh.triangles.clone() })
     }
+}
+
+/// Why a set of points has no solid convex hull.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum HullError {
+    #[error("expected at least 4 points for a convex solid, got {got}")]
+    TooFewPoints { got: usize },
+    #[error("the points all coincide")]
+    Coincident,
+    #[error("the points all lie on one line")]
+    Collinear,
+    #[error("the points all lie in one plane; a convex solid needs volume")]
+    Coplanar,
 }
 
 /// `Ok` when the points span a volume: at least 4 points, not all on one plane (relative to
 /// their extent), so that their hull is a solid and not a flat or degenerate shape.
-pub fn check_solid_hull(points: &[Point3<f64>]) -> Result<(), String> {
+pub fn check_solid_hull(points: &[Point3<f64>]) -> Result<(), HullError> {
+    let too_few = HullError::TooFewPoints { got: points.len() };
     if points.len() < 4 {
-        return Err(format!("expected at least 4 points for a convex solid, got {}", points.len()));
+        return Err(too_few);
     }
     let a = points[0];
     let extent = points.iter().map(|p| (p - a).norm()).fold(0.0, f64::max);
     let tol = 1e-6 * extent.max(1e-9);
     let Some(b) = points.iter().copied().max_by(|p, q| (p - a).norm().total_cmp(&(q - a).norm())) else {
-        return Err("no points".into());
+        return Err(too_few);
     };
     let ab = b - a;
     if ab.norm() <= tol {
-        return Err("the points all coincide".into());
+        return Err(HullError::Coincident);
     }
     let far_from_line = |p: &Point3<f64>| ab.cross(&(p - a)).norm() / ab.norm();
     let Some(c) = points.iter().copied().max_by(|p, q| far_from_line(p).total_cmp(&far_from_line(q))) else {
-        return Err("no points".into());
+        return Err(too_few);
     };
     if far_from_line(&c) <= tol {
-        return Err("the points all lie on one line".into());
+        return Err(HullError::Collinear);
     }
     let n = ab.cross(&(c - a)).normalize();
     if points.iter().all(|p| n.dot(&(p - a)).abs() <= tol) {
-        return Err("the points all lie in one plane; a convex solid needs volume".into());
+        return Err(HullError::Coplanar);
     }
     Ok(())
 }

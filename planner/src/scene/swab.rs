@@ -58,38 +58,49 @@ pub struct SwabGeometry {
     pub tool_from_swab: Isometry3<f64>,
 }
 
+/// What is wrong with a swab's dimensions; [`SwabError::field`] names the `swab` field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SwabError {
+    #[error("the tip radius {tip} is less than the shaft radius {shaft}")]
+    TipThinnerThanShaft { tip: f64, shaft: f64 },
+    #[error("the tip ({tip_length} mm) must be shorter than the swab ({length} mm)")]
+    TipTooLong { tip_length: f64, length: f64 },
+    #[error("expected a distance from the tip between the tip length {tip_length} and the length {length} mm")]
+    BreakPointOffShaft { tip_length: f64, length: f64 },
+    #[error("the grip must be on the handle above the break point: less than {handle} mm from the handle end")]
+    GripBelowBreak { handle: f64 },
+}
+
+impl SwabError {
+    /// The offending field (`swab.tip_radius`, ...).
+    pub fn field(&self) -> String {
+        let name = match self {
+            SwabError::TipThinnerThanShaft { .. } => "tip_radius",
+            SwabError::TipTooLong { .. } => "tip_length",
+            SwabError::BreakPointOffShaft { .. } => "break_point",
+            SwabError::GripBelowBreak { .. } => "grip_offset",
+        };
+        format!("swab.{name}")
+    }
+}
+
 impl SwabGeometry {
-    /// Builds the geometry; `Err((field, message))` names the offending `swab` field.
-    pub fn from_file(f: &SwabFile) -> Result<Self, (String, String)> {
+    /// Builds the geometry, or says which dimension is wrong.
+    pub fn from_file(f: &SwabFile) -> Result<Self, SwabError> {
         let (length, tip_length, break_point) = (f.length.0, f.tip_length.0, f.break_point.0);
-        let bad = |field: &str, m: String| Err((format!("swab.{field}"), m));
         if f.tip_radius.0 < f.shaft_radius.0 {
-            return bad(
-                "tip_radius",
-                format!("the tip radius {} is less than the shaft radius {}", f.tip_radius, f.shaft_radius),
-            );
+            return Err(SwabError::TipThinnerThanShaft { tip: f.tip_radius.0, shaft: f.shaft_radius.0 });
         }
         if tip_length >= length {
-            return bad("tip_length", format!("the tip ({tip_length} mm) must be shorter than the swab ({length} mm)"));
+            return Err(SwabError::TipTooLong { tip_length, length });
         }
         // The break point lies on the bare shaft between the tip and the handle.
         if break_point <= tip_length || break_point >= length {
-            return bad(
-                "break_point",
-                format!(
-                    "expected a distance from the tip between the tip length {tip_length} and the length {length} mm"
-                ),
-            );
+            return Err(SwabError::BreakPointOffShaft { tip_length, length });
         }
         // The tool must hold the handle part, which stays with the robot after the break.
         if f.grip_offset.0 >= length - break_point {
-            return bad(
-                "grip_offset",
-                format!(
-                    "the grip must be on the handle above the break point: less than {} mm from the handle end",
-                    length - break_point
-                ),
-            );
+            return Err(SwabError::GripBelowBreak { handle: length - break_point });
         }
         Ok(Self {
             length,

@@ -112,7 +112,7 @@ pub struct TubeGeometry {
 impl TubeGeometry {
     /// The geometry and its solids (groups `tube` and `rack`).
     pub fn build(f: &TubeFile, swab: &SwabGeometry, margin: f64) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let world_from_tube = f.pose.to_isometry().map_err(|m| ("tube.pose".to_string(), m))?;
+        let world_from_tube = f.pose.to_isometry().map_err(|m| ("tube.pose".to_string(), m.to_string()))?;
         let (ri, ro, h, b) = (f.inner_radius.0, f.outer_radius.0, f.height.0, f.bottom_thickness.0);
         let bad = |field: &str, m: String| Err((format!("tube.{field}"), m));
         if ri >= ro {

@@ -104,7 +104,7 @@ pub fn parse_expectation(value: &Value, file: &Path, text: &str) -> Result<Expec
     let bounds = |field: &str| -> Result<Option<Bounds>, FileError> {
         let Some(v) = map.get(field) else { return Ok(None) };
         let at = format!("expect.{field}");
-        let b = range(v).map_err(|m| err(&at, m))?;
+        let b = range(v).map_err(|m| err(&at, m.to_string()))?;
         if outcome == ExpectedOutcome::InvalidScene {
             return Err(err(&at, "an invalid scene is not planned: nothing to bound".into()));
         }
@@ -161,16 +161,29 @@ fn outcome(v: &Value, err: &dyn Fn(&str, String) -> FileError) -> Result<Expecte
     }
 }
 
+/// What is wrong with a `[lo, hi]` bound.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum BoundsError {
+    #[error("expected [lo, hi]")]
+    NotASequence,
+    #[error("expected [lo, hi], got {0} numbers")]
+    Count(usize),
+    #[error("expected finite numbers [lo, hi]")]
+    NotFinite,
+    #[error("expected lo ≤ hi, got [{lo}, {hi}]")]
+    Reversed { lo: f64, hi: f64 },
+}
+
 /// `[lo, hi]`, finite, lo ≤ hi.
-fn range(v: &Value) -> Result<Bounds, String> {
-    let seq = v.as_sequence().ok_or("expected [lo, hi]")?;
+fn range(v: &Value) -> Result<Bounds, BoundsError> {
+    let seq = v.as_sequence().ok_or(BoundsError::NotASequence)?;
     let [lo, hi] = seq.as_slice() else {
-        return Err(format!("expected [lo, hi], got {} numbers", seq.len()));
+        return Err(BoundsError::Count(seq.len()));
     };
-    let num = |x: &Value| x.as_f64().filter(|x| x.is_finite()).ok_or("expected finite numbers [lo, hi]");
+    let num = |x: &Value| x.as_f64().filter(|x| x.is_finite()).ok_or(BoundsError::NotFinite);
     let (lo, hi) = (num(lo)?, num(hi)?);
     if lo > hi {
-        return Err(format!("expected lo ≤ hi, got [{lo}, {hi}]"));
+        return Err(BoundsError::Reversed { lo, hi });
     }
     Ok([lo, hi])
 }

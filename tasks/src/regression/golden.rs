@@ -151,6 +151,22 @@ fn lines_agree(a: &str, b: &str) -> bool {
         })
 }
 
+/// Where a fresh golden text differs from the stored one.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GoldenMismatch {
+    /// The first line (1-based) that differs beyond the tolerance; `None` where a text has no
+    /// such line.
+    #[error("line {line}: stored {}, now {}", shown(stored), shown(fresh))]
+    Line { line: usize, stored: Option<String>, fresh: Option<String> },
+    /// The same lines, other line ends or final newline.
+    #[error("the texts differ only in their line ends")]
+    LineEnds,
+}
+
+fn shown(line: &Option<String>) -> String {
+    line.as_ref().map_or_else(|| "(no line)".to_string(), |l| format!("`{l}`"))
+}
+
 fn one_line(s: &str) -> String {
     s.replace('\n', " ")
 }
@@ -160,7 +176,7 @@ fn one_line(s: &str) -> String {
 /// [`GOLDEN_RELATIVE_TOLERANCE`] (see `lines_agree`): the golden files are recorded on one
 /// machine and checked on others, whose libm may round a last bit differently; the runs on one
 /// machine are compared byte for byte by the determinism test instead.
-pub fn compare_golden(stored: &str, fresh: &str) -> Result<(), String> {
+pub fn compare_golden(stored: &str, fresh: &str) -> Result<(), GoldenMismatch> {
     if stored == fresh {
         return Ok(());
     }
@@ -174,8 +190,8 @@ pub fn compare_golden(stored: &str, fresh: &str) -> Result<(), String> {
                 continue;
             }
             (x, y) => {
-                let show = |l: Option<&&str>| l.map_or_else(|| "(no line)".to_string(), |l| format!("`{l}`"));
-                return Err(format!("line {}: stored {}, now {}", i + 1, show(x), show(y)));
+                let owned = |l: Option<&&str>| l.map(|l| l.to_string());
+                return Err(GoldenMismatch::Line { line: i + 1, stored: owned(x), fresh: owned(y) });
             }
         }
     }
@@ -184,7 +200,7 @@ pub fn compare_golden(stored: &str, fresh: &str) -> Result<(), String> {
         return Ok(());
     }
     // Same lines, other line ends or final newline.
-    Err("the texts differ only in their line ends".into())
+    Err(GoldenMismatch::LineEnds)
 }
 
 #[cfg(test)]
@@ -201,11 +217,16 @@ mod tests {
 
     #[test]
     fn compare_names_the_first_differing_line() {
+        let text = |a: &str, b: &str| compare_golden(a, b).map_err(|e| e.to_string());
         assert_eq!(compare_golden("a\nb\nc\n", "a\nb\nc\n"), Ok(()));
-        assert_eq!(compare_golden("a\nb\nc\n", "a\nB\nc\n"), Err("line 2: stored `b`, now `B`".into()));
-        assert_eq!(compare_golden("a\nb\n", "a\nb\nc\n"), Err("line 3: stored (no line), now `c`".into()));
-        assert_eq!(compare_golden("a\nb\nc\n", "a\n"), Err("line 2: stored `b`, now (no line)".into()));
-        assert!(compare_golden("a\nb\n", "a\r\nb\n").is_err());
+        assert_eq!(
+            compare_golden("a\nb\nc\n", "a\nB\nc\n"),
+            Err(GoldenMismatch::Line { line: 2, stored: Some("b".into()), fresh: Some("B".into()) })
+        );
+        assert_eq!(text("a\nb\nc\n", "a\nB\nc\n"), Err("line 2: stored `b`, now `B`".into()));
+        assert_eq!(text("a\nb\n", "a\nb\nc\n"), Err("line 3: stored (no line), now `c`".into()));
+        assert_eq!(text("a\nb\nc\n", "a\n"), Err("line 2: stored `b`, now (no line)".into()));
+        assert_eq!(compare_golden("a\nb\n", "a\r\nb\n"), Err(GoldenMismatch::LineEnds));
     }
 
     #[test]

@@ -10,7 +10,7 @@
 //!   [`plan_procedure`](crate::sequencer::plan_procedure) and measures it as the dry-run
 //!   report does; [`SceneRun::mismatches`] lists every way it differs from its expectation;
 //! - [`golden`]: the golden record of a run (row count, FNV-1a hash and sampled rows of the
-//!   schedule CSV, the per-step summary) and its line-by-line comparison.
+//!   schedule CSV, the per-step summary) and its line-by-line comparison ([`GoldenMismatch`]).
 //!
 //! The failure kinds are [`FailureKind`](crate::steps::FailureKind)'s, plus `invalid_scene`
 //! for a file the loader refuses. The suite is run by `tests/regression.rs` and by
@@ -21,5 +21,5 @@ pub mod golden;
 pub mod run;
 
 pub use expect::{parse_expectation, Bounds, Expectation, ExpectedOutcome, INVALID_SCENE};
-pub use golden::{compare_golden, fnv1a64, golden_path, golden_text, update_requested, UPDATE_ENV};
+pub use golden::{compare_golden, fnv1a64, golden_path, golden_text, update_requested, GoldenMismatch, UPDATE_ENV};
 pub use run::{check, run_scene, scene_files, Measured, Observed, SceneRun};

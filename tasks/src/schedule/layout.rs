@@ -120,16 +120,27 @@ impl Schedule {
     }
 }
 
+/// Why a name cannot be a schedule cell.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub(crate) enum NameError {
+    #[error("is empty")]
+    Empty,
+    #[error("{name:?} has leading or trailing whitespace")]
+    Whitespace { name: String },
+    #[error("{name:?} contains {found:?}, which a schedule cell may not hold")]
+    Forbidden { name: String, found: char },
+}
+
 /// A name that a CSV cell can hold without quoting and reads back unchanged.
-pub(crate) fn check_name(name: &str) -> Result<(), String> {
+pub(crate) fn check_name(name: &str) -> Result<(), NameError> {
     if name.is_empty() {
-        return Err("is empty".into());
+        return Err(NameError::Empty);
     }
     if name.trim() != name {
-        return Err(format!("{name:?} has leading or trailing whitespace"));
+        return Err(NameError::Whitespace { name: name.to_string() });
     }
-    if let Some(c) = name.chars().find(|c| matches!(c, ',' | '"' | '\n' | '\r') || c.is_control()) {
-        return Err(format!("{name:?} contains {c:?}, which a schedule cell may not hold"));
+    if let Some(found) = name.chars().find(|c| matches!(c, ',' | '"' | '\n' | '\r') || c.is_control()) {
+        return Err(NameError::Forbidden { name: name.to_string(), found });
     }
     Ok(())
 }

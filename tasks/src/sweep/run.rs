@@ -164,7 +164,8 @@ fn scene_failure(kind: FailureKind) -> impl FnOnce(String) -> Failure {
 
 /// One patient at one margin.
 fn run_one(at_margin: &Scene, patient: &Patient, options: &SequenceOptions) -> Result<Success, Failure> {
-    let scene = variant::apply(at_margin, patient).map_err(scene_failure(FailureKind::Infeasible))?;
+    let scene =
+        variant::apply(at_margin, patient).map_err(|e| scene_failure(FailureKind::Infeasible)(e.to_string()))?;
     let collision = SceneCollision::new(&scene)
         .map_err(|e| scene_failure(FailureKind::Internal)(format!("building the collision model: {e}")))?;
     let procedure = plan_procedure(&scene, &collision, options, &mut |_, _, _| {}).map_err(|f| failure_of(&f))?;

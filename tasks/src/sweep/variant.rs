@@ -54,15 +54,27 @@ pub fn head_params(nominal: &HeadFile, p: &Patient) -> HeadFile {
     h
 }
 
+/// Why a patient's head cannot be built.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum VariantError {
+    /// The head model's refusal: the offending `head` field and what is wrong with it.
+    #[error("{field}: {message}")]
+    Head { field: String, message: String },
+    #[error("head: the head's landmarks are not finite")]
+    NotFinite,
+    #[error("head.mesh: a head given as a mesh cannot be varied")]
+    MeshHead,
+}
+
 /// The scene with its head rebuilt from `params`: `HeadModel::build` with the loader's
 /// clearance (the swab tip radius plus the scene's margin, so the loader's corridor checks
 /// apply), its solids in place of the scene's head solids (first, as the loader puts them).
-/// `Err` is the head model's refusal, `field: what`.
-pub fn with_head(scene: &Scene, params: &HeadFile) -> Result<Scene, String> {
+/// `Err` is the head model's refusal.
+pub fn with_head(scene: &Scene, params: &HeadFile) -> Result<Scene, VariantError> {
     let (head, head_solids) = HeadModel::build(params, scene.swab.tip_radius + scene.margin)
-        .map_err(|(field, message)| format!("{field}: {message}"))?;
+        .map_err(|(field, message)| VariantError::Head { field, message })?;
     if head.landmarks.targets().iter().any(|t| !t.point.iter().all(|c| c.is_finite())) {
-        return Err("head: the head's landmarks are not finite".into());
+        return Err(VariantError::NotFinite);
     }
     let mut out = scene.clone();
     out.solids = head_solids;
@@ -72,9 +84,9 @@ pub fn with_head(scene: &Scene, params: &HeadFile) -> Result<Scene, String> {
 }
 
 /// The scene with `patient`'s head (see the module's list).
-pub fn apply(scene: &Scene, patient: &Patient) -> Result<Scene, String> {
+pub fn apply(scene: &Scene, patient: &Patient) -> Result<Scene, VariantError> {
     if scene.head.params.mesh.is_some() {
-        return Err("head.mesh: a head given as a mesh cannot be varied".into());
+        return Err(VariantError::MeshHead);
     }
     with_head(scene, &head_params(&scene.head.params, patient))
 }
