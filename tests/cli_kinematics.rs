@@ -102,6 +102,17 @@ fn fk_rejects_bad_input_with_status_2() {
 }
 
 #[test]
+fn fk_with_too_few_or_too_many_angles_names_both_counts() {
+    for (angles, got) in [("1,2,3", 3), ("0,0,0,0,0", 5)] {
+        let out = swabplan(&["fk", "--robot", ROBOT, "--angles", angles], None);
+        assert_eq!(out.status.code(), Some(2), "{angles}");
+        let err = one_line_error(&out);
+        assert!(err.contains(&format!("expected 4 angles (one per section), got {got}")), "{err}");
+        assert!(out.stdout.is_empty(), "nothing on stdout: {}", String::from_utf8_lossy(&out.stdout));
+    }
+}
+
+#[test]
 fn a_broken_robot_file_is_reported_with_its_position() {
     let dir = std::env::temp_dir().join(format!("swabplan-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -129,7 +129,7 @@ fn schedule_rows_match_the_kinematics_and_respect_the_cable_limits() {
     assert_eq!(header.len(), 1 + dof + cables, "no stage in this scene: {header:?}");
     // Each row's cable lengths are the cable map of its angles.
     let lengths: Vec<Vec<f64>> =
-        rows.iter().map(|r| kinematics::cable_map::cable_lengths(&robot, &r[1..=dof])).collect();
+        rows.iter().map(|r| kinematics::cable_map::cable_lengths(&robot, &r[1..=dof]).unwrap()).collect();
     for (r, l) in rows.iter().zip(&lengths) {
         for c in 0..cables {
             assert!((r[1 + dof + c] - l[c]).abs() < 1e-9, "row t={}: cable {c}", r[0]);
@@ -246,7 +246,7 @@ fn degrees_and_cable_lengths_as_the_start() {
     let ball = ball_scene();
     let s = ball.to_str().unwrap();
     let robot = robot();
-    let lengths = kinematics::cable_map::cable_lengths(&robot, &[0.6, 0.0, 0.6, 0.0]);
+    let lengths = kinematics::cable_map::cable_lengths(&robot, &[0.6, 0.0, 0.6, 0.0]).unwrap();
     let text = lengths.iter().map(|l| l.to_string()).collect::<Vec<_>>().join(",");
     let dir = temp_dir();
     let (a, b) = (dir.join("cables.csv"), dir.join("deg.csv"));

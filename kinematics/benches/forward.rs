@@ -27,21 +27,21 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let q = &qs[i % qs.len()];
             i += 1;
-            let tip = forward::base_from_tip(&robot, black_box(q));
-            cable_map::cable_lengths_into(&robot, black_box(q), &mut lengths);
+            let tip = forward::base_from_tip(&robot, black_box(q)).unwrap();
+            cable_map::cable_lengths_into(&robot, black_box(q), &mut lengths).unwrap();
             black_box((tip, lengths[7]))
         })
     });
-    c.bench_function("fk_tip_only", |b| b.iter(|| forward::base_from_tip(&robot, black_box(&qs[3]))));
+    c.bench_function("fk_tip_only", |b| b.iter(|| forward::base_from_tip(&robot, black_box(&qs[3])).unwrap()));
     c.bench_function("cable_lengths_8", |b| {
         b.iter(|| {
-            cable_map::cable_lengths_into(&robot, black_box(&qs[5]), &mut lengths);
+            cable_map::cable_lengths_into(&robot, black_box(&qs[5]), &mut lengths).unwrap();
             black_box(lengths[7])
         })
     });
     c.bench_function("point_jacobian", |b| {
         let tool = *robot.tip_from_tool().expect("tool");
-        b.iter(|| forward::point_jacobian(&robot, black_box(&qs[7]), &tool))
+        b.iter(|| forward::point_jacobian(&robot, black_box(&qs[7]), &tool).unwrap())
     });
 }
 

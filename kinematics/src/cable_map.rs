@@ -4,6 +4,9 @@
 //! A cable tied at the distal disk of section k runs through sections 1..=k; over each it spans
 //! the sheet (as N straight chords) and the connector. Its length is the sum of those spans, so a
 //! distal cable's length depends on every proximal angle (pass-through coupling).
+//!
+//! Every function taking angles wants one per section and returns
+//! [`KinematicsError::AngleCount`] otherwise, as [`crate::forward`]'s do.
 
 use nalgebra::DMatrix;
 
@@ -14,7 +17,15 @@ use crate::small_angle::sinc;
 
 /// Length of cable `cable` (index into `robot.cables()`) at `angles` (mm).
 #[inline]
-pub fn cable_length(robot: &Robot, angles: &[f64], cable: usize) -> f64 {
+pub fn cable_length(robot: &Robot, angles: &[f64], cable: usize) -> Result<f64, KinematicsError> {
+    robot.check_angle_count(angles)?;
+    Ok(cable_length_unchecked(robot, angles, cable))
+}
+
+/// [`cable_length`] for angles known to be one per section.
+#[inline]
+pub(crate) fn cable_length_unchecked(robot: &Robot, angles: &[f64], cable: usize) -> f64 {
+    debug_assert_eq!(angles.len(), robot.dof());
     let last = robot.cables()[cable].section;
     robot.sections()[..=last]
         .iter()
@@ -29,12 +40,16 @@ pub fn straight_lengths(robot: &Robot) -> Vec<f64> {
     robot.cables().iter().map(|c| robot.sections()[..=c.section].iter().map(|s| s.straight_length()).sum()).collect()
 }
 
-/// Lengths of all cables, in the robot's cable order, written into `out` (cleared first).
-pub fn cable_lengths_into(robot: &Robot, angles: &[f64], out: &mut Vec<f64>) {
+/// Lengths of all cables, in the robot's cable order, written into `out` (cleared first, and left
+/// empty on an error).
+pub fn cable_lengths_into(robot: &Robot, angles: &[f64], out: &mut Vec<f64>) -> Result<(), KinematicsError> {
+    // Emptied first, so that a refused call leaves no stale lengths behind.
+    out.clear();
+    robot.check_angle_count(angles)?;
     // Each section's chord factor sinc(α/2N) is shared by every cable passing it: compute it
     // once per section, then each cable is a sum of products.
     const STACK: usize = 16;
-    let n = robot.dof().min(angles.len());
+    let n = robot.dof();
     let mut stack = [0.0; STACK];
     let mut heap = Vec::new();
     let factors: &mut [f64] = if n <= STACK {
@@ -46,32 +61,34 @@ pub fn cable_lengths_into(robot: &Robot, angles: &[f64], out: &mut Vec<f64>) {
     for ((f, s), &a) in factors.iter_mut().zip(robot.sections()).zip(angles) {
         *f = sinc(a / (2.0 * f64::from(s.spans)));
     }
-    out.clear();
+    // A cable ends on one of the robot's sections (a model invariant), so `..=cable.section`
+    // is within the `n` angles checked above.
     out.extend(robot.cables().iter().enumerate().map(|(c, cable)| {
-        let last = cable.section.min(n.saturating_sub(1));
         let mut total = 0.0;
-        for j in 0..=last {
+        for j in 0..=cable.section {
             let s = &robot.sections()[j];
             total += (s.arc_length - robot.offset(c, j) * angles[j]) * factors[j] + s.connector;
         }
         total
     }));
+    Ok(())
 }
 
 /// Lengths of all cables, in the robot's cable order (mm).
-pub fn cable_lengths(robot: &Robot, angles: &[f64]) -> Vec<f64> {
+pub fn cable_lengths(robot: &Robot, angles: &[f64]) -> Result<Vec<f64>, KinematicsError> {
     let mut out = Vec::with_capacity(robot.cables().len());
-    cable_lengths_into(robot, angles, &mut out);
-    out
+    cable_lengths_into(robot, angles, &mut out)?;
+    Ok(out)
 }
 
 /// Change of every cable's length from the straight robot (mm; negative = shortened).
-pub fn cable_deltas(robot: &Robot, angles: &[f64]) -> Vec<f64> {
-    cable_lengths(robot, angles).iter().zip(straight_lengths(robot)).map(|(l, l0)| l - l0).collect()
+pub fn cable_deltas(robot: &Robot, angles: &[f64]) -> Result<Vec<f64>, KinematicsError> {
+    Ok(cable_lengths(robot, angles)?.iter().zip(straight_lengths(robot)).map(|(l, l0)| l - l0).collect())
 }
 
 /// ∂(cable length)/∂α: cables × sections (mm/rad). Zero where a cable does not pass a section.
-pub fn cable_jacobian(robot: &Robot, angles: &[f64]) -> DMatrix<f64> {
+pub fn cable_jacobian(robot: &Robot, angles: &[f64]) -> Result<DMatrix<f64>, KinematicsError> {
+    robot.check_angle_count(angles)?;
     let n = robot.dof();
     let mut jac = DMatrix::zeros(robot.cables().len(), n);
     for (c, cable) in robot.cables().iter().enumerate() {
@@ -79,7 +96,7 @@ pub fn cable_jacobian(robot: &Robot, angles: &[f64]) -> DMatrix<f64> {
             jac[(c, j)] = cable_span_derivative(s, a, robot.offset(c, j));
         }
     }
-    jac
+    Ok(jac)
 }
 
 /// The angles recovered from measured cable lengths.
@@ -161,7 +178,7 @@ pub fn angles_from_lengths(robot: &Robot, lengths: &[f64], tolerance: f64) -> Re
     let mut residual = 0.0f64;
     let mut worst: Option<(usize, f64)> = None;
     for (c, &l) in lengths.iter().enumerate() {
-        let e = cable_length(robot, &angles, c) - l;
+        let e = cable_length_unchecked(robot, &angles, c) - l;
         if e.abs() > residual {
             residual = e.abs();
             worst = Some((c, e));

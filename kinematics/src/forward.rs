@@ -1,13 +1,17 @@
 //! Forward kinematics: the frames along the chain, backbone points and the Jacobian of a point
 //! fixed to the tip.
 //!
-//! Every function takes one angle per section (`robot.dof()` of them; extra entries are ignored,
-//! missing ones leave the distal sections out). Validate user input with
-//! [`Robot::check_angles`](crate::Robot::check_angles) first; the functions here do not enforce
-//! limits, so that solvers may probe just past them.
+//! Every public function takes one angle per section (`robot.dof()` of them) and returns
+//! [`KinematicsError::AngleCount`] for any other number: a chain walked over fewer angles than
+//! sections would silently leave the distal sections out. The check is one comparison, so the
+//! public functions are the checked ones; the crate's own solvers, which build their angle
+//! vectors from `robot.dof()`, call the `pub(crate)` `*_unchecked` bodies (debug-asserted).
+//! Limits are not enforced here, so that solvers may probe just past them: validate user input
+//! with [`Robot::check_angles`](crate::Robot::check_angles).
 
 use nalgebra::{Isometry3, Matrix3xX, Point3, Vector3};
 
+use crate::error::KinematicsError;
 use crate::robot::Robot;
 use crate::section::{
     arc_end_derivative, arc_point, bending_axis, section_pose, section_pose_with, start_from_arc_point,
@@ -25,7 +29,15 @@ pub struct SectionFrames {
 }
 
 /// The tip frame (distal face of the last connector) in the base frame.
-pub fn base_from_tip(robot: &Robot, angles: &[f64]) -> Isometry3<f64> {
+pub fn base_from_tip(robot: &Robot, angles: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
+    robot.check_angle_count(angles)?;
+    Ok(base_from_tip_unchecked(robot, angles))
+}
+
+/// [`base_from_tip`] for angles known to be one per section.
+#[inline]
+pub(crate) fn base_from_tip_unchecked(robot: &Robot, angles: &[f64]) -> Isometry3<f64> {
+    debug_assert_eq!(angles.len(), robot.dof());
     let mut base_from_end = Isometry3::identity();
     for (j, (section, &a)) in robot.sections().iter().zip(angles).enumerate() {
         base_from_end *= section_pose_with(section, robot.plane_sin_cos(j), a).start_from_end;
@@ -33,13 +45,19 @@ pub fn base_from_tip(robot: &Robot, angles: &[f64]) -> Isometry3<f64> {
     base_from_end
 }
 
-/// The tool frame in the base frame, or `None` when the robot defines no tool.
-pub fn base_from_tool(robot: &Robot, angles: &[f64]) -> Option<Isometry3<f64>> {
-    robot.tip_from_tool().map(|t| base_from_tip(robot, angles) * t)
+/// The tool frame in the base frame; [`KinematicsError::NoTool`] when the robot defines no tool.
+pub fn base_from_tool(robot: &Robot, angles: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
+    let tip_from_tool = robot.tip_from_tool().ok_or(KinematicsError::NoTool)?;
+    Ok(base_from_tip(robot, angles)? * tip_from_tool)
 }
 
 /// The frames of every section, base to tip.
-pub fn section_frames(robot: &Robot, angles: &[f64]) -> Vec<SectionFrames> {
+pub fn section_frames(robot: &Robot, angles: &[f64]) -> Result<Vec<SectionFrames>, KinematicsError> {
+    robot.check_angle_count(angles)?;
+    Ok(section_frames_unchecked(robot, angles))
+}
+
+fn section_frames_unchecked(robot: &Robot, angles: &[f64]) -> Vec<SectionFrames> {
     let mut out = Vec::with_capacity(robot.dof());
     let mut base_from_start = Isometry3::identity();
     for (j, (section, &a)) in robot.sections().iter().zip(angles).enumerate() {
@@ -57,32 +75,33 @@ pub fn section_frames(robot: &Robot, angles: &[f64]) -> Vec<SectionFrames> {
 
 /// Position of the backbone at arc length `s` from the base, counting sheets and connectors;
 /// clamped to [0, straight length].
-pub fn backbone_point(robot: &Robot, angles: &[f64], s: f64) -> Point3<f64> {
-    base_from_backbone(robot, angles, s).translation.vector.into()
+pub fn backbone_point(robot: &Robot, angles: &[f64], s: f64) -> Result<Point3<f64>, KinematicsError> {
+    Ok(base_from_backbone(robot, angles, s)?.translation.vector.into())
 }
 
 /// Frame of the backbone at arc length `s` from the base (z along the backbone's tangent);
 /// clamped to [0, straight length].
-pub fn base_from_backbone(robot: &Robot, angles: &[f64], s: f64) -> Isometry3<f64> {
+pub fn base_from_backbone(robot: &Robot, angles: &[f64], s: f64) -> Result<Isometry3<f64>, KinematicsError> {
+    robot.check_angle_count(angles)?;
     let mut remaining = s.max(0.0);
     let mut base_from_start = Isometry3::identity();
-    let n = robot.dof().min(angles.len());
+    let n = robot.dof();
     for (i, (section, &a)) in robot.sections().iter().zip(angles).enumerate() {
         let pose = section_pose(section, a);
         if remaining <= section.arc_length {
-            return base_from_start * start_from_arc_point(section, a, remaining);
+            return Ok(base_from_start * start_from_arc_point(section, a, remaining));
         }
         remaining -= section.arc_length;
         if remaining <= section.connector || i + 1 == n {
             let along = remaining.min(section.connector);
             let mut f = base_from_start * pose.start_from_arc_end;
             f.translation.vector += f.rotation * Vector3::z() * along;
-            return f;
+            return Ok(f);
         }
         remaining -= section.connector;
         base_from_start *= pose.start_from_end;
     }
-    base_from_start
+    Ok(base_from_start)
 }
 
 /// A point fixed to the tip frame with its derivatives with respect to the angles.
@@ -99,9 +118,24 @@ pub struct PointJacobian {
 /// Jacobian of the frame `tip_from_point` attached to the tip, from the chain's geometry: a
 /// section's angle moves every distal point by the sheet end's own motion plus a rotation about
 /// the section's bending axis through the sheet end.
-pub fn point_jacobian(robot: &Robot, angles: &[f64], tip_from_point: &Isometry3<f64>) -> PointJacobian {
-    let n = robot.dof().min(angles.len());
-    let frames = section_frames(robot, angles);
+pub fn point_jacobian(
+    robot: &Robot,
+    angles: &[f64],
+    tip_from_point: &Isometry3<f64>,
+) -> Result<PointJacobian, KinematicsError> {
+    robot.check_angle_count(angles)?;
+    Ok(point_jacobian_unchecked(robot, angles, tip_from_point))
+}
+
+/// [`point_jacobian`] for angles known to be one per section.
+pub(crate) fn point_jacobian_unchecked(
+    robot: &Robot,
+    angles: &[f64],
+    tip_from_point: &Isometry3<f64>,
+) -> PointJacobian {
+    debug_assert_eq!(angles.len(), robot.dof());
+    let n = robot.dof();
+    let frames = section_frames_unchecked(robot, angles);
     let base_from_point = frames.last().map_or(Isometry3::identity(), |f| f.base_from_end) * tip_from_point;
     let p = base_from_point.translation.vector;
     let u = base_from_point.rotation * Vector3::z();

@@ -647,7 +647,7 @@ impl<'a> Solver<'a> {
             }
         }
         let angles = self.current.angles.clone();
-        let frame = forward::base_from_tip(self.problem.robot, &angles) * self.problem.tip_from_point;
+        let frame = forward::base_from_tip_unchecked(self.problem.robot, &angles) * self.problem.tip_from_point;
         let position_error = (frame.translation.vector - self.problem.target).norm();
         let axis_error = self.problem.axis.map(|(a, _)| {
             let u = forward::z_axis(&frame);
@@ -817,7 +817,7 @@ mod tests {
         for angles in [[0.0, 0.0, 0.0], [0.4, -1.1, 1.4], [-1.48, 1e-5, -0.2]] {
             s.angles.copy_from_slice(&angles);
             evaluate(&problem, &mut s);
-            let reference = forward::point_jacobian(&r, &angles, &tool);
+            let reference = forward::point_jacobian(&r, &angles, &tool).unwrap();
             // Different but equivalent formulas: equal to rounding.
             assert!((s.position - reference.base_from_point.translation.vector).norm() < 1e-12);
             assert!((s.axis - forward::z_axis(&reference.base_from_point)).norm() < 1e-14);

@@ -192,12 +192,21 @@ impl Robot {
         self.sections.iter().map(|s| s.body_radius).fold(0.0, f64::max)
     }
 
+    /// Checks that `angles` has one entry per section (what every forward-kinematics and
+    /// cable-map function asks first).
+    #[inline]
+    pub fn check_angle_count(&self, angles: &[f64]) -> Result<(), crate::KinematicsError> {
+        if angles.len() == self.sections.len() {
+            Ok(())
+        } else {
+            Err(crate::KinematicsError::AngleCount { expected: self.sections.len(), got: angles.len() })
+        }
+    }
+
     /// Checks that `angles` has one finite entry per section, each within its limit.
     pub fn check_angles(&self, angles: &[f64]) -> Result<(), crate::KinematicsError> {
         use crate::KinematicsError as E;
-        if angles.len() != self.sections.len() {
-            return Err(E::AngleCount { expected: self.sections.len(), got: angles.len() });
-        }
+        self.check_angle_count(angles)?;
         for (i, (&a, s)) in angles.iter().zip(&self.sections).enumerate() {
             if !a.is_finite() {
                 return Err(E::NotFinite { index: i + 1 });

@@ -21,7 +21,7 @@ use nalgebra::{DMatrix, DVector, Isometry3, Point3};
 use thiserror::Error;
 
 use crate::error::KinematicsError;
-use crate::forward::{base_from_tip, point_jacobian};
+use crate::forward::{base_from_tip_unchecked, point_jacobian_unchecked};
 use crate::robot::{Robot, Section};
 use crate::section::{cable_span_derivative, cable_span_length};
 
@@ -174,7 +174,7 @@ pub fn point_bounds(robot: &Robot, tip_from_point: &Isometry3<f64>, options: &Bo
 /// Position of the origin of `tip_from_point` at `angles`, in the base frame.
 #[inline]
 fn position(robot: &Robot, tip_from_point: &Isometry3<f64>, angles: &[f64]) -> Point3<f64> {
-    (base_from_tip(robot, angles) * tip_from_point).translation.vector.into()
+    (base_from_tip_unchecked(robot, angles) * tip_from_point).translation.vector.into()
 }
 
 /// The candidate configurations, and the grid spacing as a fraction of each limit (used to tell
@@ -295,7 +295,7 @@ impl Objective<'_> {
 
     /// Value and exact gradient (from the chain's geometric Jacobian).
     fn value_gradient(&self, a: &[f64]) -> (f64, DVector<f64>) {
-        let jac = point_jacobian(self.robot, a, self.tip_from_point);
+        let jac = point_jacobian_unchecked(self.robot, a, self.tip_from_point);
         let value = self.sign * jac.base_from_point.translation.vector[self.axis];
         let grad = DVector::from_iterator(a.len(), jac.position.row(self.axis).iter().map(|g| self.sign * g));
         (value, grad)

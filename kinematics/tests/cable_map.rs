@@ -2,8 +2,8 @@
 
 mod support;
 
-use support::{cruciform, grid, series_unit};
 use kinematics::{cable_map, KinematicsError};
+use support::{cruciform, grid, series_unit};
 
 #[test]
 fn cable_on_a_neutral_plane_is_still_shortened_to_the_chord() {
@@ -11,7 +11,7 @@ fn cable_on_a_neutral_plane_is_still_shortened_to_the_chord() {
     // 2 (S/α) sin(α/2) − S = 4.46 mm shorter than S. Cable l3 passes section 1 so.
     let robot = series_unit();
     let a = 85f64.to_radians();
-    let d = cable_map::cable_deltas(&robot, &[a, 0.0]);
+    let d = cable_map::cable_deltas(&robot, &[a, 0.0]).unwrap();
     let expected = 2.0 * 50.0 / a * (a / 2.0).sin() - 50.0;
     assert!((expected + 4.46).abs() < 0.01, "hand value {expected}");
     assert!((d[2] - expected).abs() < 1e-12 && (d[3] - expected).abs() < 1e-12);
@@ -23,7 +23,7 @@ fn distal_cables_of_the_cruciform_couple_to_proximal_angles() {
     // with α1 by the chord formula with δ = 15 cos 45°.
     let robot = cruciform();
     let a = 0.6;
-    let l = cable_map::cable_length(&robot, &[a, 0.0, 0.0, 0.0], 4);
+    let l = cable_map::cable_length(&robot, &[a, 0.0, 0.0, 0.0], 4).unwrap();
     let delta = 15.0 * std::f64::consts::FRAC_PI_4.cos();
     let section1 = 2.0 * (50.0 / a - delta) * (a / 2.0).sin() + 10.0;
     assert!((l - (section1 + 64.0 + 60.0)).abs() < 1e-12);
@@ -35,15 +35,15 @@ fn jacobian_matches_central_differences() {
     let g = grid(80f64.to_radians(), 5);
     for &a in &g {
         let q = [a, -0.7 * a, 0.3, a * 0.5];
-        let jac = cable_map::cable_jacobian(&robot, &q);
+        let jac = cable_map::cable_jacobian(&robot, &q).unwrap();
         for j in 0..4 {
             let h = 1e-6;
             let mut qp = q;
             let mut qm = q;
             qp[j] += h;
             qm[j] -= h;
-            let lp = cable_map::cable_lengths(&robot, &qp);
-            let lm = cable_map::cable_lengths(&robot, &qm);
+            let lp = cable_map::cable_lengths(&robot, &qp).unwrap();
+            let lm = cable_map::cable_lengths(&robot, &qm).unwrap();
             for c in 0..8 {
                 let fd = (lp[c] - lm[c]) / (2.0 * h);
                 assert!((jac[(c, j)] - fd).abs() < 1e-6, "cable {c} section {j}");
@@ -60,7 +60,7 @@ fn lengths_to_angles_round_trip() {
         let n = robot.dof();
         for k in 0..g.len().pow(n as u32) {
             let q: Vec<f64> = (0..n).map(|j| g[(k / g.len().pow(j as u32)) % g.len()]).collect();
-            let lengths = cable_map::cable_lengths(&robot, &q);
+            let lengths = cable_map::cable_lengths(&robot, &q).unwrap();
             let back = cable_map::angles_from_lengths(&robot, &lengths, 0.05).expect("consistent lengths");
             for (a, b) in q.iter().zip(&back.angles) {
                 assert!((a - b).abs() < 1e-9, "{q:?} -> {:?}", back.angles);
@@ -74,7 +74,7 @@ fn lengths_to_angles_round_trip() {
 fn slack_pair_is_rejected_and_named() {
     // Both cables of section 2 paid out by 0.3 mm: no shape makes both that long.
     let robot = series_unit();
-    let mut lengths = cable_map::cable_lengths(&robot, &[0.4, 0.0]);
+    let mut lengths = cable_map::cable_lengths(&robot, &[0.4, 0.0]).unwrap();
     lengths[2] += 0.3;
     lengths[3] += 0.3;
     match cable_map::angles_from_lengths(&robot, &lengths, 0.05) {
@@ -86,7 +86,7 @@ fn slack_pair_is_rejected_and_named() {
         other => panic!("expected an inconsistency, got {other:?}"),
     }
     // Within tolerance it passes and reports the residual.
-    let mut lengths = cable_map::cable_lengths(&robot, &[0.4, 0.0]);
+    let mut lengths = cable_map::cable_lengths(&robot, &[0.4, 0.0]).unwrap();
     lengths[0] += 0.01;
     let ok = cable_map::angles_from_lengths(&robot, &lengths, 0.05).expect("within tolerance");
     assert!(ok.residual > 0.0 && ok.residual <= 0.01);
@@ -95,7 +95,7 @@ fn slack_pair_is_rejected_and_named() {
 #[test]
 fn over_tight_pair_is_rejected() {
     let robot = series_unit();
-    let mut lengths = cable_map::cable_lengths(&robot, &[0.0, 0.0]);
+    let mut lengths = cable_map::cable_lengths(&robot, &[0.0, 0.0]).unwrap();
     lengths[0] -= 0.5;
     lengths[1] -= 0.5;
     match cable_map::angles_from_lengths(&robot, &lengths, 0.05) {
@@ -126,7 +126,7 @@ fn lengths_asking_beyond_the_limit_are_named_so() {
         None,
     )
     .unwrap();
-    let lengths = cable_map::cable_lengths(&unlimited, &[95f64.to_radians(), 0.0]);
+    let lengths = cable_map::cable_lengths(&unlimited, &[95f64.to_radians(), 0.0]).unwrap();
     match cable_map::angles_from_lengths(&robot, &lengths, 0.05) {
         Err(KinematicsError::CablesBeyondLimit { section: 1, angle_deg, .. }) => {
             assert!((angle_deg - 95.0).abs() < 1e-6)

@@ -44,7 +44,7 @@ impl SplitMix {
 /// The frame a target refers to, by the public forward kinematics.
 fn frame(robot: &Robot, angles: &[f64], which: IkFrame) -> Isometry3<f64> {
     match which {
-        IkFrame::Tip => forward::base_from_tip(robot, angles),
+        IkFrame::Tip => forward::base_from_tip(robot, angles).unwrap(),
         IkFrame::Tool => forward::base_from_tool(robot, angles).expect("robot has a tool"),
     }
 }
@@ -242,9 +242,9 @@ fn series_unit_point_off_its_surface_is_unreachable_but_close() {
     let mut rng = SplitMix(8);
     for _ in 0..20 {
         let q: Vec<f64> = rng.angles(&robot).iter().map(|a| 0.8 * a).collect();
-        let j = forward::point_jacobian(&robot, &q, &Isometry3::identity());
+        let j = forward::point_jacobian(&robot, &q, &Isometry3::identity()).unwrap();
         let normal = j.position.column(0).cross(&j.position.column(1)).normalize();
-        let p = forward::base_from_tip(&robot, &q).translation.vector + normal;
+        let p = forward::base_from_tip(&robot, &q).unwrap().translation.vector + normal;
         let (distance, _) = expect_unreachable(&robot, &IkTarget::position(p, IkFrame::Tip));
         assert!(distance > 1e-3 && distance <= 1.0 + 1e-9, "{distance}");
     }

@@ -17,12 +17,12 @@ fn sample_points(robot: &kinematics::Robot, q: &[f64]) -> Vec<Vector3<f64>> {
     let n = 60;
     for k in 0..=n {
         let s = robot.straight_length() * k as f64 / n as f64;
-        let f = forward::base_from_backbone(robot, q, s);
+        let f = forward::base_from_backbone(robot, q, s).unwrap();
         for (dx, dy) in [(0.0, 0.0), (r, 0.0), (-r, 0.0), (0.0, r), (0.0, -r)] {
             out.push((f * nalgebra::Point3::new(dx, dy, 0.0)).coords);
         }
     }
-    let tip = forward::base_from_tip(robot, q);
+    let tip = forward::base_from_tip(robot, q).unwrap();
     for p in [
         Vector3::new(0.0, 0.0, TIP_REACH),
         Vector3::new(TIP_REACH * 0.6, 0.0, TIP_REACH * 0.8),

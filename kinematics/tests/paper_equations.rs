@@ -3,8 +3,8 @@
 
 mod support;
 
-use support::{grid, series_unit};
 use kinematics::{cable_map, forward};
+use support::{grid, series_unit};
 
 const S: f64 = 50.0;
 const D1: f64 = 10.0;
@@ -52,7 +52,7 @@ fn configurations() -> Vec<(f64, f64)> {
 fn tip_matches_equations_43_to_45() {
     let robot = series_unit();
     for (a1, a2) in configurations() {
-        let tip = forward::base_from_tip(&robot, &[a1, a2]).translation.vector;
+        let tip = forward::base_from_tip(&robot, &[a1, a2]).unwrap().translation.vector;
         let paper = paper_tip(a1, a2);
         for k in 0..3 {
             assert!((tip[k] - paper[k]).abs() < 1e-9, "axis {k} at ({a1}, {a2}): model {} paper {}", tip[k], paper[k]);
@@ -64,7 +64,7 @@ fn tip_matches_equations_43_to_45() {
 fn cables_match_equations_35_to_42() {
     let robot = series_unit();
     for (a1, a2) in configurations() {
-        let lengths = cable_map::cable_lengths(&robot, &[a1, a2]);
+        let lengths = cable_map::cable_lengths(&robot, &[a1, a2]).unwrap();
         let paper = paper_cables(a1, a2);
         for k in 0..4 {
             assert!((lengths[k] - paper[k]).abs() < 1e-9, "cable {} at ({a1}, {a2})", k + 1);
@@ -77,7 +77,7 @@ fn cable_deltas_match_equations_19_to_24() {
     // Eqs. (19)-(22): Δl = l − (straight length); eqs. (23)/(24) for the first pair.
     let robot = series_unit();
     for (a1, a2) in configurations() {
-        let deltas = cable_map::cable_deltas(&robot, &[a1, a2]);
+        let deltas = cable_map::cable_deltas(&robot, &[a1, a2]).unwrap();
         let dl1 = 2.0 * (S / a1 - R1) * (a1 / 2.0).sin() - S;
         let dl2 = 2.0 * (S / a1 + R1) * (a1 / 2.0).sin() - S;
         assert!((deltas[0] - dl1).abs() < 1e-9 && (deltas[1] - dl2).abs() < 1e-9);
@@ -91,10 +91,10 @@ fn cable_deltas_match_equations_19_to_24() {
 #[test]
 fn straight_unit_matches_equation_13() {
     let robot = series_unit();
-    let tip = forward::base_from_tip(&robot, &[0.0, 0.0]);
+    let tip = forward::base_from_tip(&robot, &[0.0, 0.0]).unwrap();
     assert_eq!(tip.translation.vector, nalgebra::Vector3::new(0.0, 0.0, 2.0 * S + D1 + D2));
     assert_eq!(
-        cable_map::cable_lengths(&robot, &[0.0, 0.0]),
+        cable_map::cable_lengths(&robot, &[0.0, 0.0]).unwrap(),
         vec![S + D1, S + D1, 2.0 * S + D1 + D2, 2.0 * S + D1 + D2]
     );
 }
@@ -104,25 +104,25 @@ fn tip_is_continuous_through_zero() {
     // The model has no 1/α: values just off zero, at zero and on both sides of the series
     // switch agree to first order, with no NaN anywhere.
     let robot = series_unit();
-    let at_zero = forward::base_from_tip(&robot, &[0.0, 0.0]).translation.vector;
+    let at_zero = forward::base_from_tip(&robot, &[0.0, 0.0]).unwrap().translation.vector;
     for &a in &[1e-12, -1e-9, 1e-6, -1e-4, 0.999_999e-3, 1.000_001e-3] {
         for cfg in [[a, 0.0], [0.0, a], [a, -a]] {
-            let tip = forward::base_from_tip(&robot, &cfg).translation.vector;
+            let tip = forward::base_from_tip(&robot, &cfg).unwrap().translation.vector;
             assert!(tip.iter().all(|v| v.is_finite()));
             // |dp/dα| ≤ 124 mm/rad (lever arm of the whole unit), so the tip moves ≤ 2·124·|a|.
             assert!((tip - at_zero).norm() <= 2.0 * 124.0 * a.abs() + 1e-12, "{cfg:?}");
-            let cables = cable_map::cable_lengths(&robot, &cfg);
+            let cables = cable_map::cable_lengths(&robot, &cfg).unwrap();
             assert!(cables.iter().all(|v| v.is_finite()));
         }
     }
     // Across the switch between series and closed form the value is continuous to 1e-12.
     let e = 1e-3;
-    let below = forward::base_from_tip(&robot, &[e * (1.0 - 1e-12), e]).translation.vector;
-    let above = forward::base_from_tip(&robot, &[e * (1.0 + 1e-12), e]).translation.vector;
+    let below = forward::base_from_tip(&robot, &[e * (1.0 - 1e-12), e]).unwrap().translation.vector;
+    let above = forward::base_from_tip(&robot, &[e * (1.0 + 1e-12), e]).unwrap().translation.vector;
     assert!((below - above).norm() < 1e-12);
     // And at small angles the model agrees with the paper's forms where they are still accurate.
     let paper = paper_tip(2e-3, -3e-3);
-    let tip = forward::base_from_tip(&robot, &[2e-3, -3e-3]).translation.vector;
+    let tip = forward::base_from_tip(&robot, &[2e-3, -3e-3]).unwrap().translation.vector;
     assert!((tip - nalgebra::Vector3::from(paper)).norm() < 1e-9);
 }
 
@@ -132,8 +132,8 @@ fn cruciform_reduces_to_the_series_unit_when_unit_two_is_straight() {
     let unit = series_unit();
     let robot = support::cruciform();
     for (a1, a2) in configurations().into_iter().step_by(37) {
-        let unit_tip = forward::base_from_tip(&unit, &[a1, a2]);
-        let tip = forward::base_from_tip(&robot, &[a1, a2, 0.0, 0.0]);
+        let unit_tip = forward::base_from_tip(&unit, &[a1, a2]).unwrap();
+        let tip = forward::base_from_tip(&robot, &[a1, a2, 0.0, 0.0]).unwrap();
         let expected = unit_tip.translation.vector + unit_tip.rotation * nalgebra::Vector3::z() * 124.0;
         assert!((tip.translation.vector - expected).norm() < 1e-9);
     }

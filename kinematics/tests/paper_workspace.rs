@@ -329,7 +329,8 @@ fn check_bounds_against_samples(
     bounds: &WorkspaceBounds,
     approach: f64,
 ) {
-    let at = |a: &[f64]| -> Point3<f64> { (base_from_tip(robot, a) * tip_from_point).translation.vector.into() };
+    let at =
+        |a: &[f64]| -> Point3<f64> { (base_from_tip(robot, a).unwrap() * tip_from_point).translation.vector.into() };
     let mut gaps = [[f64::INFINITY; 2]; 3];
     for angles in random_angles(robot, 200_000, 0x00c0_ffee) {
         let p = at(&angles);
@@ -366,7 +367,7 @@ fn check_kkt_by_differences(robot: &Robot, tip_from_point: &Isometry3<f64>, boun
                 let f = |a: f64| {
                     let mut v = angles.clone();
                     v[i] = a;
-                    sign * (base_from_tip(robot, &v) * tip_from_point).translation.vector[k]
+                    sign * (base_from_tip(robot, &v).unwrap() * tip_from_point).translation.vector[k]
                 };
                 let a = angles[i];
                 let g = (f(a + h) - f(a - h)) / (2.0 * h);
@@ -430,10 +431,75 @@ fn a_much_harder_search_finds_nothing_beyond_the_default_bounds() {
     }
 }
 
+/// The largest of `f` over the box of `robot`'s limits by a method independent of the analysis
+/// (no Jacobian, no Newton step): every node of a grid of `levels` per angle (which holds −limit,
+/// 0 and +limit), then a compass search from the best node: try ±step along each angle (clamped
+/// to the box), keep any gain, halve the step when none, down to 1e-10 rad. Returns the grid's
+/// best value and the search's.
+fn grid_then_compass(robot: &Robot, levels: usize, f: &dyn Fn(&[f64]) -> f64) -> (f64, f64) {
+    let limits: Vec<f64> = robot.sections().iter().map(|s| s.limit).collect();
+    let n = limits.len();
+    let mut best = (f64::NEG_INFINITY, vec![0.0; n]);
+    let mut node = vec![0usize; n];
+    loop {
+        let a: Vec<f64> =
+            node.iter().zip(&limits).map(|(&k, &l)| -l + 2.0 * l * k as f64 / (levels - 1) as f64).collect();
+        let v = f(&a);
+        if v > best.0 {
+            best = (v, a);
+        }
+        // The next node, the first angle counting fastest.
+        let Some(j) = node.iter().position(|&k| k + 1 < levels) else { break };
+        node[j] += 1;
+        node[..j].iter_mut().for_each(|k| *k = 0);
+    }
+    let grid = best.0;
+    let (mut value, mut a) = best;
+    let mut step = 2.0 * limits[0] / (levels - 1) as f64;
+    while step > 1e-10 {
+        let mut gained = false;
+        for j in 0..n {
+            for sign in [1.0, -1.0] {
+                let mut t = a.clone();
+                t[j] = (t[j] + sign * step).clamp(-limits[j], limits[j]);
+                let v = f(&t);
+                if v > value {
+                    (value, a, gained) = (v, t, true);
+                }
+            }
+        }
+        if !gained {
+            step *= 0.5;
+        }
+    }
+    (grid, value)
+}
+
 #[test]
-fn bounds_are_deterministic() {
+fn cruciform_tip_bounds_agree_with_a_grid_and_compass_search() {
+    // An independent expected side for the 4-section robot, which has no closed forms: no
+    // configuration can be beyond an exact bound, so the grid and the search stay inside each
+    // face (1e-9 mm); the search, from the grid's best node, reaches the face to 1e-6 mm.
+    // The grid alone comes within a second-order estimate of each face: it holds the limits,
+    // so an extreme's angles at a limit are on it and the others are within h/2 of a node,
+    // where the first derivatives vanish; the tip's second derivatives along the angles are
+    // at most of the order of the robot's length L, so the gap is about ½ L (N h/2)².
     let robot = cruciform();
-    assert_eq!(tip_bounds(&robot), tip_bounds(&robot));
+    let b = tip_bounds(&robot);
+    let levels = 17;
+    let h = 2.0 * limit() / (levels - 1) as f64;
+    let grid_tolerance = 0.5 * robot.straight_length() * (robot.dof() as f64 * h / 2.0).powi(2);
+    for k in 0..3 {
+        for (side, sign) in [(0, -1.0), (1, 1.0)] {
+            let f = |a: &[f64]| sign * base_from_tip(&robot, a).unwrap().translation.vector[k];
+            let (grid, search) = grid_then_compass(&robot, levels, &f);
+            let face = sign * b.axis(k)[side];
+            let what = format!("axis {k}, side {side}: bound {face}, grid {grid}, search {search}");
+            assert!(grid <= face + 1e-9 && search <= face + 1e-9, "{what}: beyond the bound");
+            assert!(face - grid < grid_tolerance, "{what}: the grid is not within {grid_tolerance} mm");
+            assert!(face - search < 1e-6, "{what}: the search does not reach the bound");
+        }
+    }
 }
 
 #[test]
@@ -444,7 +510,7 @@ fn cable_ranges_contain_samples_and_are_attained() {
         let mut gaps = vec![[f64::INFINITY; 2]; ranges.len()];
         for angles in random_angles(&robot, 100_000, 7) {
             for (c, r) in ranges.iter().enumerate() {
-                let l = cable_length(&robot, &angles, c);
+                let l = cable_length(&robot, &angles, c).unwrap();
                 assert!(
                     l >= r.range[0] - 1e-9 && l <= r.range[1] + 1e-9,
                     "{}: {} = {l} outside {:?}",
@@ -463,8 +529,8 @@ fn cable_ranges_contain_samples_and_are_attained() {
             assert!(gaps[c][0] < approach && gaps[c][1] < approach, "{}: {}: {:?}", robot.name, r.name, gaps[c]);
             robot.check_angles(&r.argmin).unwrap_or_else(|e| panic!("{e}"));
             robot.check_angles(&r.argmax).unwrap_or_else(|e| panic!("{e}"));
-            assert!(close(cable_length(&robot, &r.argmin, c), r.range[0], 1e-12), "{}", r.name);
-            assert!(close(cable_length(&robot, &r.argmax, c), r.range[1], 1e-12), "{}", r.name);
+            assert!(close(cable_length(&robot, &r.argmin, c).unwrap(), r.range[0], 1e-12), "{}", r.name);
+            assert!(close(cable_length(&robot, &r.argmax, c).unwrap(), r.range[1], 1e-12), "{}", r.name);
         }
         // The bounds carry the same ranges.
         assert_eq!(tip_bounds(&robot).cables, ranges);

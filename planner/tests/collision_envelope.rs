@@ -39,7 +39,7 @@ fn assert_covers(robot: &Robot, env: &Envelope, angles: &[f64]) {
     let mut worst = f64::NEG_INFINITY;
     for i in 0..=steps {
         let s = length * i as f64 / steps as f64;
-        let f = base_from_backbone(robot, angles, s);
+        let f = base_from_backbone(robot, angles, s).unwrap();
         for rho in [0.0, 0.5 * r, r] {
             for k in 0..24 {
                 let psi = std::f64::consts::TAU * k as f64 / 24.0;
@@ -111,7 +111,7 @@ fn chord_ends_and_connectors_follow_the_kinematic_frames() {
     for _ in 0..50 {
         let a = random_angles(&robot, &mut rng);
         let caps = env.capsules(&a, &Isometry3::identity());
-        let frames = section_frames(&robot, &a);
+        let frames = section_frames(&robot, &a).unwrap();
         for (i, f) in frames.iter().enumerate() {
             let conn = caps.iter().find(|c| c.part == PartId::Connector(i + 1)).unwrap();
             assert!((conn.a.coords - f.base_from_arc_end.translation.vector).norm() < 1e-9);

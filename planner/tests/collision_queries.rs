@@ -291,3 +291,19 @@ fn pruned_clearance_equals_the_brute_force_minimum() {
         assert!((c.obstacle_distance - brute).abs() < 2e-3, "{} vs {brute}", c.obstacle_distance);
     }
 }
+
+#[test]
+fn a_state_needs_one_angle_per_section() {
+    // The model's `state` is the planner's boundary for configurations: too few or too many
+    // angles are refused with the robot's own count error, never walked over part of the chain.
+    let m = model(Vec::new());
+    for n in [0, 3, 5] {
+        let e = m.state(&vec![0.0; n], 0.0).expect_err("not one angle per section");
+        assert!(
+            matches!(e, planner::collision::CollisionError::Kinematics(kinematics::KinematicsError::AngleCount { expected: 4, got }) if got == n),
+            "{n} angles: {e:?}"
+        );
+        assert!(e.to_string().contains(&format!("expected 4 angles (one per section), got {n}")), "{e}");
+    }
+    assert!(m.state(&[0.0; 4], 0.0).is_ok());
+}

@@ -1,7 +1,8 @@
 //! The clinic layout is feasible, roughly, by the robot's forward kinematics: the tool reaches
 //! above the holder with the swab standing in it, the straight robot on its stage carries the
 //! swab along the mouth corridor, and the tool can hold the swab on the tube's axis and lower
-//! it until the break point reaches the rim. (The motions themselves are a later issue.)
+//! it until the break point reaches the rim. (The motions themselves are planned and tested in
+//! the tasks crate.)
 
 mod support;
 
@@ -37,7 +38,8 @@ fn start_is_within_limits_and_clear() {
     let radius = s.robot.max_body_radius();
     for i in 0..=50 {
         let len = s.robot.straight_length() * f64::from(i) / 50.0;
-        let p = s.world_from_base_at(s.start_stage) * kinematics::forward::backbone_point(&s.robot, &s.start, len);
+        let p =
+            s.world_from_base_at(s.start_stage) * kinematics::forward::backbone_point(&s.robot, &s.start, len).unwrap();
         let (d, w) = nearest(&s.solids, &p);
         assert!(d > radius + s.margin, "backbone at {len:.0} mm is {d:.1} mm from {:?}", w.map(|w| &w.name));
     }
@@ -75,7 +77,7 @@ fn straight_robot_on_the_stage_follows_the_mouth_corridor() {
     let radius = s.robot.max_body_radius();
     for i in 0..=40 {
         let len = s.robot.straight_length() * f64::from(i) / 40.0;
-        let p = s.world_from_base_at(at_wall) * kinematics::forward::backbone_point(&s.robot, &straight, len);
+        let p = s.world_from_base_at(at_wall) * kinematics::forward::backbone_point(&s.robot, &straight, len).unwrap();
         let (d, w) = nearest(&s.solids, &p);
         assert!(d > radius, "at full depth the body at {len:.0} mm is {d:.1} mm from {:?}", w.map(|w| &w.name));
     }

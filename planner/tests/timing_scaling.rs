@@ -78,7 +78,8 @@ fn check_cables(robot: &Robot, traj: &Trajectory, dt: f64, angles_of: impl Fn(&[
     for w in &h[..h.len() - 1] {
         assert!((w - dt).abs() < 1e-9, "uneven sample spacing {w}");
     }
-    let lengths: Vec<Vec<f64>> = resampled.configs.iter().map(|q| cable_lengths(robot, &angles_of(q))).collect();
+    let lengths: Vec<Vec<f64>> =
+        resampled.configs.iter().map(|q| cable_lengths(robot, &angles_of(q)).unwrap()).collect();
     let (mut peak_v, mut peak_a) = (0.0f64, 0.0f64);
     for (c, cable) in robot.cables().iter().enumerate() {
         let drive = cable.drive.expect("drive");
@@ -179,7 +180,7 @@ fn tip_speed_cap_holds_inside_the_zone() {
     let tool = *robot.tip_from_tool().expect("tool");
     // The swab's end 150 mm beyond the suction cup along the tool axis.
     let tip_from_point = tool * Isometry3::translation(0.0, 0.0, 150.0);
-    let point = |q: &[f64]| (base_from_tip(&robot, q) * tip_from_point).translation.vector;
+    let point = |q: &[f64]| (base_from_tip(&robot, q).unwrap() * tip_from_point).translation.vector;
     let path = curve_path();
     // A "mouth" zone: the half-space beyond the middle of the path's x range.
     let xs: Vec<f64> = path.iter().map(|q| point(q).x).collect();

@@ -66,9 +66,9 @@ pub fn run(args: &Args) -> Result<()> {
 fn one(robot: &Robot, text: &str, deg: bool) -> Result<()> {
     let angles = input::angles(text, deg, "angles")?;
     robot.check_angles(&angles)?;
-    let frames = forward::section_frames(robot, &angles);
+    let frames = forward::section_frames(robot, &angles)?;
     let base_from_tip = frames.last().map(|f| f.base_from_end).unwrap_or_default();
-    let lengths = cable_map::cable_lengths(robot, &angles);
+    let lengths = cable_map::cable_lengths(robot, &angles)?;
     let straight = cable_map::straight_lengths(robot);
     let json = FkJson {
         angles: &angles,

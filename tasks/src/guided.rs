@@ -258,7 +258,7 @@ impl<'a> Guide<'a> {
     /// The controlled point and axis at `angles`, `stage` (world frame).
     pub fn pose_of(&self, h: &Handle, angles: &[f64], stage: f64) -> (Point3<f64>, Unit<Vector3<f64>>) {
         let f = self.model.world_from_base_at(stage)
-            * forward::base_from_tip(self.model.robot(), angles)
+            * forward::base_from_tip(self.model.robot(), angles).expect("one angle per section")
             * self.tip_from_tool
             * h.tool_from_point;
         (Point3::from(f.translation.vector), Unit::new_normalize(f.rotation * Vector3::z()))
@@ -302,7 +302,7 @@ impl<'a> Guide<'a> {
             if cost < 1e-14 {
                 break;
             }
-            let pj = forward::point_jacobian(robot, &x, &tip_from_point);
+            let pj = forward::point_jacobian(robot, &x, &tip_from_point).expect("one angle per section");
             let rot = self.model.world_from_base_at(s).rotation;
             let mut j = DMatrix::zeros(6, cols);
             for c in 0..n {

@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use kinematics::forward;
-use support::*;
 use serde_json::Value;
+use support::*;
 use tasks::mcap_export::{write_mcap, McapOptions};
 
 /// Writes the standard fixture; returns the file's bytes and the summary.

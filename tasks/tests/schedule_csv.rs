@@ -22,7 +22,7 @@ fn row(robot: &Robot, t: f64, step: Option<&str>, angles: [f64; 4], stage: Optio
         t,
         step: step.map(str::to_string),
         angles: angles.to_vec(),
-        cables: cable_map::cable_lengths(robot, &angles),
+        cables: cable_map::cable_lengths(robot, &angles).unwrap(),
         stage,
     }
 }
@@ -55,7 +55,7 @@ fn from_trajectory_resamples_and_ends_at_the_end_time() {
     assert_eq!(s.cable_names, names(&robot));
     assert!(!s.has_stage && !s.has_step);
     for r in &s.rows {
-        assert_eq!(r.cables, cable_map::cable_lengths(&robot, &r.angles));
+        assert_eq!(r.cables, cable_map::cable_lengths(&robot, &r.angles).unwrap());
         assert_eq!(r.stage, None);
     }
     assert_eq!(s.rows[3].angles, vec![0.1, -0.2, 0.0, 0.3]);

@@ -179,6 +179,7 @@ fn stage_positions(
     let (min, max) = world.model().config().stage.range();
     let straight = vec![0.0; robot.dof()];
     let tool0 = base_from_tool(robot, &straight)
+        .ok()
         .map(|t| scene.world_from_base * Point3::from(t.translation.vector))
         .unwrap_or_else(|| scene.world_from_base * Point3::origin());
     let d = scene.world_from_base.rotation * stage.direction.into_inner();

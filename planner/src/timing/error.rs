@@ -23,4 +23,8 @@ pub enum TimingError {
     Stalled { node: usize },
     #[error("the sampled trajectory still exceeds a limit by a factor {ratio:.4} after every repair")]
     LimitsNotMet { ratio: f64 },
+    /// The robot model refused a configuration (after [`TimingError::Dimension`] was checked, a
+    /// broken invariant).
+    #[error(transparent)]
+    Kinematics(#[from] kinematics::KinematicsError),
 }

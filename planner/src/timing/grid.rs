@@ -11,6 +11,7 @@ use kinematics::cable_map::cable_jacobian;
 
 use super::limits::TimingLimits;
 use super::scaling::TimingSettings;
+use super::TimingError;
 use crate::space::{Config, PlanningSpace};
 
 /// Smallest spacing used near a corner (mm): below this, a corner is so sharp that the path must
@@ -31,10 +32,16 @@ fn direction(a: &[f64], b: &[f64], len: f64) -> Vec<f64> {
 }
 
 /// Spacing wanted beside the corner at `q` between directions `before` and `after`.
-fn corner_spacing(limits: &TimingLimits, settings: &TimingSettings, q: &[f64], before: &[f64], after: &[f64]) -> f64 {
+fn corner_spacing(
+    limits: &TimingLimits,
+    settings: &TimingSettings,
+    q: &[f64],
+    before: &[f64],
+    after: &[f64],
+) -> Result<f64, TimingError> {
     let mut angles = Vec::new();
     limits.angles(q, &mut angles);
-    let jac = cable_jacobian(limits.robot, &angles);
+    let jac = cable_jacobian(limits.robot, &angles)?;
     let turn: Vec<f64> = before.iter().zip(after).map(|(b, a)| a - b).collect();
     let mut turn_angles = Vec::new();
     limits.angles(&turn, &mut turn_angles);
@@ -52,7 +59,7 @@ fn corner_spacing(limits: &TimingLimits, settings: &TimingSettings, q: &[f64], b
             h = h.min(budget * stage.limit.max_accel / dd);
         }
     }
-    h.max(MIN_STEP)
+    Ok(h.max(MIN_STEP))
 }
 
 /// Arc-length offsets inside a piece of length `len`: spacing `h0` at the start, `h1` at the end,
@@ -89,7 +96,7 @@ pub(crate) fn build_grid(
     path: &[Config],
     limits: &TimingLimits,
     settings: &TimingSettings,
-) -> Grid {
+) -> Result<Grid, TimingError> {
     // Vertices with positive-length pieces between them.
     let mut vertices: Vec<&Config> = Vec::with_capacity(path.len());
     for q in path {
@@ -100,14 +107,14 @@ pub(crate) fn build_grid(
     }
     let mut grid = Grid { s: vec![0.0], q: vec![vertices[0].clone()] };
     if vertices.len() < 2 {
-        return grid;
+        return Ok(grid);
     }
     let lengths: Vec<f64> = vertices.windows(2).map(|w| space.distance(w[0], w[1])).collect();
     let dirs: Vec<Vec<f64>> = vertices.windows(2).zip(&lengths).map(|(w, &l)| direction(w[0], w[1], l)).collect();
     // Spacing at each vertex: at the ends the path is at rest, so no corner.
     let mut spacing = vec![settings.max_step; vertices.len()];
     for k in 1..vertices.len() - 1 {
-        spacing[k] = corner_spacing(limits, settings, vertices[k], &dirs[k - 1], &dirs[k]);
+        spacing[k] = corner_spacing(limits, settings, vertices[k], &dirs[k - 1], &dirs[k])?;
     }
     let mut s0 = 0.0;
     for (k, len) in lengths.iter().enumerate() {
@@ -126,5 +133,5 @@ pub(crate) fn build_grid(
         grid.s.insert(1, 0.5 * s0);
         grid.q.insert(1, space.interpolate(vertices[0], vertices[1], 0.5));
     }
-    grid
+    Ok(grid)
 }

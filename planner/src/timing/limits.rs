@@ -154,22 +154,32 @@ impl<'a> TimingLimits<'a> {
     }
 
     /// Values of every channel at `q`: cable lengths (mm), then the stage position (mm).
-    pub(crate) fn channel_values(&self, q: &[f64], angles: &mut Vec<f64>, out: &mut Vec<f64>) {
+    pub(crate) fn channel_values(
+        &self,
+        q: &[f64],
+        angles: &mut Vec<f64>,
+        out: &mut Vec<f64>,
+    ) -> Result<(), TimingError> {
         self.angles(q, angles);
-        kinematics::cable_map::cable_lengths_into(self.robot, angles, out);
+        kinematics::cable_map::cable_lengths_into(self.robot, angles, out)?;
         if let Some(stage) = &self.stage {
             out.push(q[stage.index]);
         }
+        Ok(())
     }
 
     /// World position of the capped point and its cap at `q` (None when there is no tip limit).
-    pub(crate) fn tip_point(&self, q: &[f64], angles: &mut Vec<f64>) -> Option<(Point3<f64>, Option<f64>)> {
-        let tip = self.tip.as_ref()?;
+    pub(crate) fn tip_point(
+        &self,
+        q: &[f64],
+        angles: &mut Vec<f64>,
+    ) -> Result<Option<(Point3<f64>, Option<f64>)>, TimingError> {
+        let Some(tip) = self.tip.as_ref() else { return Ok(None) };
         self.angles(q, angles);
-        let base = (base_from_tip(self.robot, angles) * tip.tip_from_point).translation.vector;
+        let base = (base_from_tip(self.robot, angles)? * tip.tip_from_point).translation.vector;
         let stage = self.stage.map_or(Vector3::zeros(), |s| s.axis * q[s.index]);
         let p = tip.world_from_base * Point3::from(base) + stage;
         let cap = (tip.zone_cap)(&p, q);
-        Some((p, cap))
+        Ok(Some((p, cap)))
     }
 }

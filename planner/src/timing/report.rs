@@ -101,9 +101,9 @@ pub(crate) fn analyse(
     let mut values: Vec<Vec<f64>> = Vec::with_capacity(n);
     let mut tips: Vec<Option<(Point3<f64>, Option<f64>)>> = Vec::with_capacity(n);
     for q in &trajectory.configs {
-        limits.channel_values(q, &mut angles, &mut row);
+        limits.channel_values(q, &mut angles, &mut row)?;
         values.push(row.clone());
-        tips.push(limits.tip_point(q, &mut angles));
+        tips.push(limits.tip_point(q, &mut angles)?);
     }
     let t = &trajectory.times;
     let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();

@@ -97,11 +97,11 @@ fn profile(grid: &Grid, limits: &TimingLimits) -> Result<Profile, TimingError> {
     let mut values = vec![Vec::with_capacity(n); channels];
     let mut tips = Vec::with_capacity(n);
     for q in &grid.q {
-        limits.channel_values(q, &mut angles, &mut row);
+        limits.channel_values(q, &mut angles, &mut row)?;
         for (c, v) in row.iter().enumerate() {
             values[c].push(*v);
         }
-        tips.push(limits.tip_point(q, &mut angles));
+        tips.push(limits.tip_point(q, &mut angles)?);
     }
     let mut chord = vec![vec![0.0; n.saturating_sub(1)]; channels];
     let mut first = vec![vec![0.0; n]; channels];
@@ -314,7 +314,7 @@ pub fn time_scale(
     settings.validate()?;
     limits.validate()?;
     check_path(space, path, limits)?;
-    let grid = build_grid(space, path, limits, settings);
+    let grid = build_grid(space, path, limits, settings)?;
     let nodes = grid.s.len();
     let prof = profile(&grid, limits)?;
     let mut scales = Scales { speed: vec![1.0; nodes], accel: vec![1.0; nodes] };

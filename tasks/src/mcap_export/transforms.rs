@@ -32,10 +32,10 @@ pub fn transform(time: Time, parent: &str, child: &str, parent_from_child: &Isom
 /// The transforms of the robot at `angles`, its base at `world_from_base`.
 pub fn row_transforms(robot: &Robot, world_from_base: &Isometry3<f64>, angles: &[f64], time: Time) -> FrameTransforms {
     let mut transforms = vec![transform(time, WORLD, BASE, world_from_base)];
-    for (i, f) in forward::section_frames(robot, angles).iter().enumerate() {
+    for (i, f) in forward::section_frames(robot, angles).expect("one angle per section").iter().enumerate() {
         transforms.push(transform(time, BASE, &section_end_frame(i + 1), &f.base_from_end));
     }
-    transforms.push(transform(time, BASE, TIP, &forward::base_from_tip(robot, angles)));
+    transforms.push(transform(time, BASE, TIP, &forward::base_from_tip(robot, angles).expect("one angle per section")));
     let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
     transforms.push(transform(time, TIP, TOOL, &tip_from_tool));
     FrameTransforms { transforms }
@@ -43,5 +43,6 @@ pub fn row_transforms(robot: &Robot, world_from_base: &Isometry3<f64>, angles: &
 
 /// The tool frame in the base frame: the tip when the robot defines no tool.
 pub fn base_from_tool(robot: &Robot, angles: &[f64]) -> Isometry3<f64> {
-    forward::base_from_tool(robot, angles).unwrap_or_else(|| forward::base_from_tip(robot, angles))
+    forward::base_from_tip(robot, angles).expect("one angle per section")
+        * robot.tip_from_tool().copied().unwrap_or_default()
 }

@@ -40,7 +40,7 @@ impl Schedule {
                 return Err(ScheduleError::NonFinite { row, t, column });
             }
             let angles = q[..dof].to_vec();
-            cable_map::cable_lengths_into(robot, &angles, &mut lengths);
+            cable_map::cable_lengths_into(robot, &angles, &mut lengths)?;
             rows.push(ScheduleRow { t, step: None, angles, cables: lengths.clone(), stage: has_stage.then(|| q[dof]) });
         }
         Ok(Schedule {

@@ -35,4 +35,8 @@ pub enum ScheduleError {
     Parse { path: PathBuf, line: usize, column: usize, what: String },
     #[error("cannot encode the schedule as JSON: {0}")]
     Json(#[from] serde_json::Error),
+    /// The cable map refused a configuration (the dimensions were checked first: a broken
+    /// invariant).
+    #[error(transparent)]
+    Kinematics(#[from] kinematics::KinematicsError),
 }

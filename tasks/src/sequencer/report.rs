@@ -182,7 +182,7 @@ fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: 
                     }
                 }
             }
-            cable_map::cable_lengths_into(robot, angles, &mut lengths);
+            cable_map::cable_lengths_into(robot, angles, &mut lengths).expect("`..dof` of the configuration");
             if k > 0 {
                 let dt = tr.times[k] - tr.times[k - 1];
                 for (c, cable) in robot.cables().iter().enumerate() {

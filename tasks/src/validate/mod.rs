@@ -77,6 +77,9 @@ pub enum ValidateError {
     Collision(#[from] CollisionError),
     #[error("the allowed contacts of step `{step}` were resolved against another scene")]
     ForeignAllowedContacts { step: String },
+    /// The cable map refused a row (its shape was checked first: a broken invariant).
+    #[error(transparent)]
+    Kinematics(#[from] kinematics::KinematicsError),
 }
 
 /// Validates `schedule` against `scene`, building the scene's collision model.
@@ -106,7 +109,8 @@ pub fn validate_with(
         let travel_ok = rows::check_travel(stage, schedule, &mut violations);
         row_ok.iter_mut().zip(travel_ok).for_each(|(a, b)| *a &= b);
     }
-    let max_cable_length_error = rows::check_lengths(robot, schedule, options.tolerances.cable_length, &mut violations);
+    let max_cable_length_error =
+        rows::check_lengths(robot, schedule, options.tolerances.cable_length, &mut violations)?;
     if let Some(listed) = options.motor_steps {
         let motor = MotorSteps::from_robot(robot)?;
         rows::check_steps(&motor, schedule, listed, &mut violations);

@@ -1,7 +1,7 @@
 //! Checks of each row on its own: angle limits, stage travel, cable lengths against the angles,
 //! motor steps against the cable lengths.
 
-use kinematics::{cable_map, Robot};
+use kinematics::{cable_map, KinematicsError, Robot};
 use planner::scene::Stage;
 
 use super::report::{Violation, ViolationKind};
@@ -63,11 +63,16 @@ pub(crate) fn check_travel(stage: &Stage, schedule: &Schedule, out: &mut Vec<Vio
 
 /// Every listed cable length against the cable map at the row's angles; returns the largest
 /// difference (mm).
-pub(crate) fn check_lengths(robot: &Robot, schedule: &Schedule, tolerance: f64, out: &mut Vec<Violation>) -> f64 {
+pub(crate) fn check_lengths(
+    robot: &Robot,
+    schedule: &Schedule,
+    tolerance: f64,
+    out: &mut Vec<Violation>,
+) -> Result<f64, KinematicsError> {
     let mut worst: f64 = 0.0;
     let mut expected = Vec::with_capacity(robot.cables().len());
     for r in &schedule.rows {
-        cable_map::cable_lengths_into(robot, &r.angles, &mut expected);
+        cable_map::cable_lengths_into(robot, &r.angles, &mut expected)?;
         for ((name, &listed), &computed) in schedule.cable_names.iter().zip(&r.cables).zip(&expected) {
             let error = (listed - computed).abs();
             // A NaN counts as wrong, not as "no error".
@@ -77,7 +82,7 @@ pub(crate) fn check_lengths(robot: &Robot, schedule: &Schedule, tolerance: f64, 
             }
         }
     }
-    worst
+    Ok(worst)
 }
 
 /// Listed motor steps against those the listed cable lengths give.

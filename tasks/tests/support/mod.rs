@@ -39,7 +39,7 @@ pub fn schedule(scene: &Scene) -> Schedule {
             ScheduleRow {
                 t,
                 step: Some(if t < 1.0 { "grasp".to_string() } else { "insert".to_string() }),
-                cables: cable_lengths(robot, &a),
+                cables: cable_lengths(robot, &a).unwrap(),
                 angles: a,
                 stage: Some(0.0),
             }
