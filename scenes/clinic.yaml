@@ -95,7 +95,7 @@ obstacles:
 
 task:
   # The seed paper's section 5 procedure; step kinds and their parameters are defined by the
-  # task sequencer (tasks crate), read loosely here.
+  # task sequencer (tasks crate); the scene loader keeps them as YAML values.
   - { kind: grasp }
   - { kind: insert }
   - { kind: sample, regions: [posterior_wall, tonsil_left, tonsil_right], strokes: 3 }

@@ -53,7 +53,8 @@ pub struct SceneFile {
     pub table: Option<TableFile>,
     #[serde(default)]
     pub discard_bin: Option<DiscardBinFile>,
-    /// The task's steps in order (read loosely for now).
+    /// The task's steps in order, kept as YAML values: `tasks::task` checks each kind's
+    /// parameters.
     #[serde(default)]
     pub task: Vec<TaskStep>,
     /// What a regression run of the scene must give (scenes/regression/README.md), kept as YAML
