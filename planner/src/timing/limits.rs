@@ -169,11 +169,7 @@ impl<'a> TimingLimits<'a> {
     }
 
     /// World position of the capped point and its cap at `q` (None when there is no tip limit).
-    pub(crate) fn tip_point(
-        &self,
-        q: &[f64],
-        angles: &mut Vec<f64>,
-    ) -> Result<Option<(Point3<f64>, Option<f64>)>, TimingError> {
+    pub(crate) fn tip_point(&self, q: &[f64], angles: &mut Vec<f64>) -> Result<Option<TipPoint>, TimingError> {
         let Some(tip) = self.tip.as_ref() else { return Ok(None) };
         self.angles(q, angles);
         let base = (base_from_tip(self.robot, angles)? * tip.tip_from_point).translation.vector;
@@ -183,3 +179,6 @@ impl<'a> TimingLimits<'a> {
         Ok(Some((p, cap)))
     }
 }
+
+/// The capped point's world position and its speed cap there (None outside every zone).
+pub(crate) type TipPoint = (Point3<f64>, Option<f64>);
