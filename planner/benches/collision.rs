@@ -15,7 +15,7 @@ use planner::collision::{
 use planner::geometry::{Shape, Solid};
 
 fn solid(name: &str, group: &str, pose: Isometry3<f64>, shape: Shape) -> Solid {
-    Solid { name: name.into(), group: group.into(), world_from_shape: pose, shape }
+    Solid::fixed(name, group, pose, shape)
 }
 
 fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {

@@ -1,4 +1,18 @@
-//! Collision model, scene geometry, sampling planners, smoothing and time scaling.
+//! Motion planning for the cruciform continuum robot in a scene: scene files, collisions,
+//! sampling planners, smoothing and time scaling. The whole procedure is planned by the `tasks`
+//! crate (`tasks::Planner`); this crate plans and certifies single motions.
+//!
+//! Where to look (cable lengths and the robot itself are in the `kinematics` crate):
+//! - [`scene`]: scene files, their loader ([`load_scene`] → [`Scene`]) and the head model;
+//! - [`geometry`]: solids in the world frame and the movable [`Rig`]s they belong to;
+//! - [`collision`]: **collision checks** — the body envelope, clearance, the certified motion
+//!   check, and [`SceneCollision`], the model of a loaded scene;
+//! - [`space`]: the planning space (angles and stage position, bounds, metric);
+//! - [`validity`]: the collision model as the samplers' validity checker;
+//! - [`sampling`]: RRT-Connect, RRT* and the lazy PRM (with its roadmap files);
+//! - [`smoothing`]: shortcutting and **the smoothing QP** in certified boxes (`smoothing::qp`);
+//! - [`timing`]: time scaling under cable, stage and swab-tip limits;
+//! - [`pipeline`]: one motion end to end ([`plan_motion`]): resolve, plan, smooth, time, prove.
 
 pub mod collision;
 pub mod geometry;
@@ -9,3 +23,10 @@ pub mod smoothing;
 pub mod space;
 pub mod timing;
 pub mod validity;
+
+pub use collision::{Clearance, CollisionError, CollisionModel, SceneCollision, State, World};
+pub use geometry::{Rig, RigPoses, Shape, Solid};
+pub use pipeline::{plan_motion, MotionRequest, PlanFailure};
+pub use scene::{load_scene, parse_scene, Scene};
+pub use space::{Config, PlanningSpace};
+pub use timing::Trajectory;

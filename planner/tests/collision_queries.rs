@@ -19,7 +19,7 @@ fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
 }
 
 fn solid(name: &str, group: &str, pose: Isometry3<f64>, shape: Shape) -> Solid {
-    Solid { name: name.into(), group: group.into(), world_from_shape: pose, shape }
+    Solid::fixed(name, group, pose, shape)
 }
 
 fn ball(name: &str, group: &str, c: [f64; 3], radius: f64) -> Solid {

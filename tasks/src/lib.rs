@@ -1,9 +1,30 @@
-//! Task model, sequencer, schedules, MCAP export and dry runs of the swab procedure.
+//! The throat-swab procedure: task, steps, sequencer, schedules, and what is made of them.
+//!
+//! Start at [`Planner`]: built once from a scene (`Planner::load("scenes/clinic.yaml")`), it
+//! plans the whole procedure ([`Planner::plan`]) and retreats ([`Planner::abort`]), and moves
+//! the head and the platform without rebuilding its collision world. `examples/plan_clinic.rs`
+//! plans the clinic scene and writes its schedule the way a controller would.
+//!
+//! Where to look:
+//! - [`planner`](crate::planner): the [`Planner`] entry point and its rig poses;
+//! - [`task`]: the scene's task steps, typed;
+//! - [`steps`]: **a step of the procedure** (grasp, insert, sample, break...), one file each;
+//! - [`guided`]: guided, certified segments within a step (inverse kinematics along a line);
+//! - [`sequencer`]: the steps joined into one timed [`Procedure`], and the dry-run reports;
+//! - [`abort`]: the certified retreat from any moment of a schedule;
+//! - [`schedule`]: the **cable-length schedule** (rows, CSV/JSON, motor steps, reading back);
+//! - [`validate`]: the independent schedule validator;
+//! - [`mcap_export`]: the Foxglove recording; [`plot`]: the schedule's SVG;
+//! - [`sweep`]: patient-variation sweeps; [`regression`]: the regression suite and golden files.
+//!
+//! Cable lengths themselves come from `kinematics::cable_map`; collisions from
+//! `planner::collision`.
 
 pub mod abort;
 mod atomic_file;
 pub mod guided;
 pub mod mcap_export;
+pub mod planner;
 pub mod plot;
 pub mod regression;
 pub mod schedule;
@@ -12,3 +33,9 @@ pub mod steps;
 pub mod sweep;
 pub mod task;
 pub mod validate;
+
+pub use abort::{AbortError, Retreat};
+pub use self::planner::{Planner, PlannerError, StepProgress};
+pub use schedule::{Schedule, ScheduleRow};
+pub use sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};
+pub use steps::FailureKind;

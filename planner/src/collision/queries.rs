@@ -26,6 +26,7 @@ use super::envelope::{BodyCapsule, Envelope};
 use super::parts::PartId;
 use super::swab::Swab;
 use super::world::{to_vec, Aabb, World};
+use crate::geometry::Rig;
 use super::CollisionError;
 
 /// The mobile insertion stage: it moves the robot base by `stage` mm along a fixed unit
@@ -220,6 +221,9 @@ pub struct CollisionModel {
     envelope: Envelope,
     config: ModelConfig,
     world: World,
+    /// The base in the platform's frame: the base rides on the platform, so
+    /// `config.world_from_base` is `world_from_platform · platform_from_base`.
+    platform_from_base: Isometry3<f64>,
     /// Link pairs checked for self-collision (links two or more apart).
     self_links: Vec<(usize, usize)>,
     /// Link (0-based) of each part row.
@@ -245,7 +249,18 @@ impl CollisionModel {
         for i in 0..world.len() {
             group_solids[world.group_of(i)].push(i);
         }
-        Ok(Self { robot, envelope, config, world, self_links, link_of_row, group_solids })
+        let platform_from_base = world.rig_poses().world_from_platform.inverse() * config.world_from_base;
+        Ok(Self { robot, envelope, config, world, platform_from_base, self_links, link_of_row, group_solids })
+    }
+
+    /// Moves a rig of the world (see [`World::set_rig_pose`]); moving the platform moves the
+    /// robot's base with it.
+    pub fn set_rig_pose(&mut self, rig: Rig, world_from_rig: &Isometry3<f64>) -> Result<(), CollisionError> {
+        self.world.set_rig_pose(rig, world_from_rig)?;
+        if rig == Rig::Platform {
+            self.config.world_from_base = world_from_rig * self.platform_from_base;
+        }
+        Ok(())
     }
 
     pub fn robot(&self) -> &Robot {

@@ -4,6 +4,7 @@
 use super::{
     AllowedContacts, CollisionError, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State, Swab, World,
 };
+use crate::geometry::{Rig, RigPoses};
 use crate::scene::Scene;
 
 /// Everything needed to ask collision questions about one scene.
@@ -26,7 +27,7 @@ impl SceneCollision {
             None => InsertionStage::fixed(),
         };
         let config = ModelConfig { world_from_base: scene.world_from_base, stage, ..ModelConfig::default() };
-        let model = CollisionModel::new(scene.robot.clone(), config, World::new(&scene.solids)?)?;
+        let model = CollisionModel::new(scene.robot.clone(), config, World::posed(&scene.solids, scene.rigs)?)?;
         let s = &scene.swab;
         let swab = Swab::new(s.tool_from_swab, s.length, s.shaft_radius, s.tip_radius, s.tip_length)?;
         let handle = s.length - s.break_point;
@@ -34,6 +35,19 @@ impl SceneCollision {
         let handle_part = Swab::new(s.tool_from_swab, handle, s.shaft_radius, s.shaft_radius, stub)?;
         let touch_nothing = model.allowed_contacts(scene.margin, Vec::new())?;
         Ok(Self { model, swab, handle_part, touch_nothing })
+    }
+
+    /// Moves the platform (with the robot's base) and the head to `rigs`, without rebuilding
+    /// anything: pair it with [`Scene::posed`] of the same poses.
+    pub fn set_rig_poses(&mut self, rigs: &RigPoses) -> Result<(), CollisionError> {
+        let now = *self.model.world().rig_poses();
+        if now.world_from_platform != rigs.world_from_platform {
+            self.model.set_rig_pose(Rig::Platform, &rigs.world_from_platform)?;
+        }
+        if now.world_from_head != rigs.world_from_head {
+            self.model.set_rig_pose(Rig::Head, &rigs.world_from_head)?;
+        }
+        Ok(())
     }
 
     /// The scene's start (park) state.

@@ -23,7 +23,7 @@ use parry3d::query::details::{
 use parry3d::query::PointQuery;
 use parry3d::shape::{ConvexPolyhedron, Cuboid, Cylinder, Segment, Shape as _, TriMesh, TriMeshFlags};
 
-use crate::geometry::{Shape, Solid};
+use crate::geometry::{Rig, RigPoses, Shape, Solid};
 
 use super::CollisionError;
 
@@ -73,8 +73,8 @@ impl Aabb {
 enum Core {
     /// A ball: centre and radius.
     Point { centre: Vector, radius: f32 },
-    /// A capsule: segment in the world frame and radius.
-    Segment { segment: Segment, radius: f32 },
+    /// A capsule: segment in the world frame, radius and half-length.
+    Segment { segment: Segment, radius: f32, half: f32 },
     /// A convex polytope or cylinder, queried in its own frame.
     Convex { local_from_world: Pose, shape: Convex },
     /// A closed triangle mesh (outward-oriented), queried in its own frame.
@@ -92,16 +92,28 @@ enum Convex {
 struct Entry {
     name: Arc<str>,
     group: usize,
+    rig: Rig,
+    /// The shape in its rig's frame; the world-frame core is `world_from_rig · rig_from_shape`.
+    rig_from_shape: Isometry3<f64>,
     aabb: Aabb,
     core: Core,
 }
 
-/// The static obstacles of a scene, ready for queries.
+/// The obstacles of a scene, ready for queries. Every solid belongs to a [`Rig`]; re-posing a
+/// rig ([`World::set_rig_pose`]) moves its solids' world-frame cores and boxes and nothing else
+/// (polytopes, cylinders and meshes are queried in their own frames, so their hulls and mesh
+/// trees are kept as built).
 #[derive(Debug, Clone)]
 pub struct World {
     solids: Vec<Entry>,
     groups: Vec<Arc<str>>,
+    /// Which solids and groups: kept across re-poses (allowed-contact tables stay valid).
     id: u64,
+    /// Where the rigs are; bumps `revision` on every change.
+    rigs: RigPoses,
+    /// Changes with every re-pose: anything that caches results of this world keys on
+    /// `(id, revision)`.
+    revision: u64,
 }
 
 static NEXT_WORLD_ID: AtomicU64 = AtomicU64::new(1);
@@ -110,7 +122,16 @@ impl World {
     /// Converts the scene's solids (world frame, mm). Names must be unique; every shape must
     /// have positive finite dimensions; a mesh must be closed (each edge shared by exactly two
     /// triangles, in opposite directions).
+    /// Every solid is placed by its `world_from_shape`; the rig poses are recorded as the
+    /// default [`RigPoses`] (use [`World::posed`] for the solids of a loaded scene).
     pub fn new(solids: &[Solid]) -> Result<Self, CollisionError> {
+        Self::posed(solids, RigPoses::default())
+    }
+
+    /// As [`World::new`], recording that the solids were placed with the rigs at `rigs` (each
+    /// solid's `world_from_shape` is `rigs.get(rig) · rig_from_shape`, as the scene loader
+    /// and [`Scene::posed`](crate::scene::Scene::posed) compute it).
+    pub fn posed(solids: &[Solid], rigs: RigPoses) -> Result<Self, CollisionError> {
         let mut groups: Vec<Arc<str>> = Vec::new();
         let mut entries = Vec::with_capacity(solids.len());
         let mut names = std::collections::HashSet::new();
@@ -126,14 +147,78 @@ impl World {
                 }
             };
             let (core, aabb) = convert(s)?;
-            entries.push(Entry { name: s.name.as_str().into(), group, aabb, core });
+            entries.push(Entry {
+                name: s.name.as_str().into(),
+                group,
+                rig: s.rig,
+                rig_from_shape: s.rig_from_shape,
+                aabb,
+                core,
+            });
         }
-        Ok(Self { solids: entries, groups, id: NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed) })
+        Ok(Self { solids: entries, groups, id: NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed), rigs, revision: 0 })
     }
 
     /// A world without obstacles (self-collision only).
     pub fn empty() -> Self {
-        Self { solids: Vec::new(), groups: Vec::new(), id: NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed) }
+        Self {
+            solids: Vec::new(),
+            groups: Vec::new(),
+            id: NEXT_WORLD_ID.fetch_add(1, Ordering::Relaxed),
+            rigs: RigPoses::default(),
+            revision: 0,
+        }
+    }
+
+    /// Moves `rig` (the platform or the head) to `world_from_rig`: recomputes the world-frame
+    /// core and box of each of its solids from `world_from_rig · rig_from_shape`, the formula
+    /// the scene loader places them with, so a re-posed world answers as one built at that
+    /// pose. The room cannot move.
+    pub fn set_rig_pose(&mut self, rig: Rig, world_from_rig: &Isometry3<f64>) -> Result<(), CollisionError> {
+        let iso = world_from_rig;
+        if !(iso.translation.vector.iter().all(|v| v.is_finite()) && iso.rotation.coords.iter().all(|v| v.is_finite())) {
+            return Err(CollisionError::BadParameter(format!("the {rig}'s pose must be finite")));
+        }
+        match rig {
+            Rig::Room => return Err(CollisionError::BadParameter("the room is fixed; only the platform and the head move".into())),
+            Rig::Platform => self.rigs.world_from_platform = *iso,
+            Rig::Head => self.rigs.world_from_head = *iso,
+        }
+        for e in self.solids.iter_mut().filter(|e| e.rig == rig) {
+            place(&mut e.core, &to_pose(&(iso * e.rig_from_shape)));
+            e.aabb = aabb_of(&e.core);
+        }
+        self.revision += 1;
+        Ok(())
+    }
+
+    /// Where the rigs are.
+    pub fn rig_poses(&self) -> &RigPoses {
+        &self.rigs
+    }
+
+    /// Counts the re-poses of this world: 0 as built, +1 for each [`World::set_rig_pose`].
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Rig of solid `i`.
+    pub fn solid_rig(&self, i: usize) -> Option<Rig> {
+        self.solids.get(i).map(|e| e.rig)
+    }
+
+    /// The heap addresses of the built parry shapes (hulls and meshes, with their trees), one
+    /// per such solid: the same after a re-pose, since nothing is rebuilt. For tests.
+    #[doc(hidden)]
+    pub fn shape_addresses(&self) -> Vec<usize> {
+        self.solids
+            .iter()
+            .filter_map(|e| match &e.core {
+                Core::Convex { shape: Convex::Hull(h), .. } => Some(&**h as *const ConvexPolyhedron as usize),
+                Core::Mesh { mesh, .. } => Some(&**mesh as *const TriMesh as usize),
+                _ => None,
+            })
+            .collect()
     }
 
     /// Number of solids.
@@ -196,7 +281,7 @@ impl World {
         let hit = |d: f32, t: f32| if strict { d < t } else { d <= t };
         match &self.solids[i].core {
             Core::Point { centre, radius } => hit(segment.distance_to_local_point(*centre, true), r + radius + gap),
-            Core::Segment { segment: s, radius } => {
+            Core::Segment { segment: s, radius, .. } => {
                 hit(distance_segment_segment(&Pose::IDENTITY, segment, s), r + radius + gap)
             }
             Core::Convex { local_from_world, shape } => {
@@ -217,7 +302,7 @@ impl World {
     pub(crate) fn signed_distance(&self, i: usize, segment: &Segment, r: f32) -> f32 {
         match &self.solids[i].core {
             Core::Point { centre, radius } => segment.distance_to_local_point(*centre, true) - r - radius,
-            Core::Segment { segment: s, radius } => distance_segment_segment(&Pose::IDENTITY, segment, s) - r - radius,
+            Core::Segment { segment: s, radius, .. } => distance_segment_segment(&Pose::IDENTITY, segment, s) - r - radius,
             Core::Convex { local_from_world, shape } => {
                 let local = transform(local_from_world, segment);
                 let d = convex_distance(&local, shape);
@@ -300,16 +385,15 @@ fn convert(s: &Solid) -> Result<(Core, Aabb), CollisionError> {
         }
     };
     let pose = to_pose(iso);
-    let core = match &s.shape {
-        Shape::Ball { radius } => Core::Point { centre: pose.translation, radius: positive(*radius, "radius")? },
+    let mut core = match &s.shape {
+        Shape::Ball { radius } => Core::Point { centre: Vector::ZERO, radius: positive(*radius, "radius")? },
         Shape::Capsule { radius, half_length } => {
             let r = positive(*radius, "radius")?;
             if !(half_length.is_finite() && *half_length >= 0.0) {
                 return Err(bad("half_length must be ≥ 0 mm"));
             }
             let h = *half_length as f32;
-            let segment = Segment::new(pose * Vector::new(0.0, 0.0, -h), pose * Vector::new(0.0, 0.0, h));
-            Core::Segment { segment, radius: r }
+            Core::Segment { segment: Segment::new(Vector::ZERO, Vector::ZERO), radius: r, half: h }
         }
         Shape::Cuboid { half_extents } => {
             let h = half_extents;
@@ -318,14 +402,11 @@ fn convert(s: &Solid) -> Result<(Core, Aabb), CollisionError> {
                 positive(h.y, "half_extents.y")?,
                 positive(h.z, "half_extents.z")?,
             ));
-            Core::Convex { local_from_world: pose.inverse(), shape: Convex::Cuboid(c) }
+            Core::Convex { local_from_world: Pose::IDENTITY, shape: Convex::Cuboid(c) }
         }
         Shape::Cylinder { radius, half_height } => {
             let c = Cylinder::new(positive(*half_height, "half_height")?, positive(*radius, "radius")?);
-            // parry's cylinder runs along y, the scene's along z: rotate y onto z.
-            let world_from_cyl =
-                pose * Pose::from_rotation(parry3d::math::Rot3::from_rotation_x(std::f32::consts::FRAC_PI_2));
-            Core::Convex { local_from_world: world_from_cyl.inverse(), shape: Convex::Cylinder(c) }
+            Core::Convex { local_from_world: Pose::IDENTITY, shape: Convex::Cylinder(c) }
         }
         Shape::ConvexHull { points } => {
             if points.iter().any(|p| !p.coords.iter().all(|v| v.is_finite())) {
@@ -334,16 +415,44 @@ fn convert(s: &Solid) -> Result<(Core, Aabb), CollisionError> {
             let pts: Vec<Vector> = points.iter().map(|p| to_vec(&p.coords)).collect();
             let hull = ConvexPolyhedron::from_convex_hull(&pts)
                 .ok_or_else(|| bad("the hull points are degenerate (need 4 points not in one plane)"))?;
-            Core::Convex { local_from_world: pose.inverse(), shape: Convex::Hull(Box::new(hull)) }
+            Core::Convex { local_from_world: Pose::IDENTITY, shape: Convex::Hull(Box::new(hull)) }
         }
         Shape::TriMesh { vertices, triangles } => {
             let mesh = convert_mesh(vertices, triangles).map_err(|w| bad(&w))?;
-            Core::Mesh { local_from_world: pose.inverse(), mesh: Box::new(mesh) }
+            Core::Mesh { local_from_world: Pose::IDENTITY, mesh: Box::new(mesh) }
         }
     };
-    let aabb = match &core {
+    place(&mut core, &pose);
+    let aabb = aabb_of(&core);
+    Ok((core, aabb))
+}
+
+/// Puts a core's world-frame part where `world_from_shape` says (the shape itself, in its own
+/// frame, is kept).
+fn place(core: &mut Core, pose: &Pose) {
+    match core {
+        Core::Point { centre, .. } => *centre = pose.translation,
+        Core::Segment { segment, half, .. } => {
+            let h = *half;
+            *segment = Segment::new(*pose * Vector::new(0.0, 0.0, -h), *pose * Vector::new(0.0, 0.0, h));
+        }
+        Core::Convex { local_from_world, shape: Convex::Cylinder(_) } => {
+            // parry's cylinder runs along y, the scene's along z: rotate y onto z.
+            let world_from_cyl =
+                *pose * Pose::from_rotation(parry3d::math::Rot3::from_rotation_x(std::f32::consts::FRAC_PI_2));
+            *local_from_world = world_from_cyl.inverse();
+        }
+        Core::Convex { local_from_world, .. } | Core::Mesh { local_from_world, .. } => {
+            *local_from_world = pose.inverse();
+        }
+    }
+}
+
+/// The world-frame box of a placed core, widened by a few ulps for the f32 rounding of its pose.
+fn aabb_of(core: &Core) -> Aabb {
+    let aabb = match core {
         Core::Point { centre, radius } => Aabb::of_capsule(*centre, *centre, *radius),
-        Core::Segment { segment, radius } => Aabb::of_capsule(segment.a, segment.b, *radius),
+        Core::Segment { segment, radius, .. } => Aabb::of_capsule(segment.a, segment.b, *radius),
         Core::Convex { local_from_world, shape } => {
             let world_from_local = local_from_world.inverse();
             let a = match shape {
@@ -358,9 +467,8 @@ fn convert(s: &Solid) -> Result<(Core, Aabb), CollisionError> {
             Aabb { min: a.mins, max: a.maxs }
         }
     };
-    // f32 rounding of the pose: widen the box by a few ulps of its coordinates.
     let pad = Vector::splat(1e-5 * (1.0 + aabb.min.abs().max(aabb.max.abs()).max_element()));
-    Ok((core, Aabb { min: aabb.min - pad, max: aabb.max + pad }))
+    Aabb { min: aabb.min - pad, max: aabb.max + pad }
 }
 
 fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> Result<TriMesh, String> {

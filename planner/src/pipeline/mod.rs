@@ -6,14 +6,18 @@
 //! - [`endpoints`]: start (configuration, scene start, cable lengths) and goal (configuration
 //!   or tool region through the inverse kinematics at a few stage positions);
 //! - [`zone`]: the mouth zone where the swab tip is slowed;
-//! - [`failure`]: the failure kinds.
+//! - [`failure`]: the failure kinds;
+//! - `bench_support`: the fixed queries of the `bench` command and the benches
+//!   ([`mouth_approach`] is the one used elsewhere).
 //!
 //! Determinism: nothing but the time limit depends on the clock; the same scene, request, seed
 //! and iteration limit give the same trajectory bit for bit.
 
+/// The benchmark fixtures (the `bench` command's and the criterion benches' queries); not an API.
+#[doc(hidden)]
+pub mod bench_support;
 pub mod endpoints;
 pub mod failure;
-pub mod queries;
 pub mod zone;
 
 use std::path::PathBuf;
@@ -26,7 +30,9 @@ use rand_chacha::ChaCha8Rng;
 
 pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
 pub use failure::PlanFailure;
-pub use queries::{bench_queries, mouth_approach, NamedQuery, APPROACH_STANDOFF};
+pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
+#[doc(hidden)]
+pub use bench_support::{bench_queries, NamedQuery};
 pub use zone::MouthZone;
 
 use crate::collision::SceneCollision;
@@ -122,7 +128,7 @@ pub struct MotionRequest {
     /// counts against it).
     pub time_limit: Option<Duration>,
     /// Key of the world the PRM's cached checks belong to (e.g. a hash of the scene file);
-    /// `None`: the scene file's path and the swab flag.
+    /// `None`: the scene file's path, the swab flag and the rig poses.
     pub world_key: Option<String>,
     pub settings: PipelineSettings,
 }
@@ -235,8 +241,11 @@ pub fn plan_motion(
         },
         None => None,
     };
-    let key =
-        request.world_key.clone().unwrap_or_else(|| format!("{}#swab={}", scene.source.display(), request.attached));
+    // The rig poses are part of the world: a re-posed head or platform is another world to a
+    // roadmap's cached checks.
+    let key = request.world_key.clone().unwrap_or_else(|| {
+        format!("{}#swab={}#rigs={:016x}", scene.source.display(), request.attached, scene.rigs.fingerprint())
+    });
     let mut plan = plan_between(scene, &world, start, goals, request, time_limit, &key)?;
     plan.times.resolve_ms = resolve_ms;
     Ok(plan)

@@ -7,7 +7,7 @@ use serde::Deserialize;
 use kinematics::file_values::Positive;
 use kinematics::pose::PoseFile;
 
-use super::shapes::{aabb, place, triple};
+use super::shapes::{aabb, place_on_platform, triple};
 use crate::geometry::Solid;
 
 /// The `table` section: a slab (legs are left out; nothing reaches under the table).
@@ -36,7 +36,13 @@ impl TableGeometry {
         let w = f.pose.to_isometry().map_err(|m| ("table.pose".to_string(), m))?;
         let s = triple(&f.size);
         let slab = aabb([-0.5 * s[0], -0.5 * s[1], -s[2]], [0.5 * s[0], 0.5 * s[1], 0.0]);
-        Ok((Self { world_from_table: w, size: s }, vec![place("table", "table", &w, slab)]))
+        Ok((Self { world_from_table: w, size: s }, vec![place_on_platform("table", "table", &w, slab)]))
+    }
+
+    /// The table moved by `world_from_old_world` (the platform's pose when `self` is in the
+    /// file's layout).
+    pub fn transformed(&self, world_from_old_world: &Isometry3<f64>) -> Self {
+        Self { world_from_table: world_from_old_world * self.world_from_table, size: self.size }
     }
 }
 
@@ -86,8 +92,17 @@ impl DiscardBinGeometry {
             ("wall_y_pos", aabb([-hx, hy - t, 0.0], [hx, hy, h])),
             ("wall_y_neg", aabb([-hx, -hy, 0.0], [hx, -hy + t, h])),
         ];
-        let solids = parts.into_iter().map(|(n, p)| place(format!("discard_bin/{n}"), "discard_bin", &w, p)).collect();
-        let g = Self { world_from_bin: w, size: s, wall: t, opening_centre: w * Point3::new(0.0, 0.0, h) };
-        Ok((g, solids))
+        let solids = parts.into_iter().map(|(n, p)| place_on_platform(format!("discard_bin/{n}"), "discard_bin", &w, p)).collect();
+        Ok((Self::at(w, s, t), solids))
+    }
+
+    fn at(world_from_bin: Isometry3<f64>, size: [f64; 3], wall: f64) -> Self {
+        Self { world_from_bin, size, wall, opening_centre: world_from_bin * Point3::new(0.0, 0.0, size[2]) }
+    }
+
+    /// The bin moved by `world_from_old_world` (the platform's pose when `self` is in the
+    /// file's layout).
+    pub fn transformed(&self, world_from_old_world: &Isometry3<f64>) -> Self {
+        Self::at(world_from_old_world * self.world_from_bin, self.size, self.wall)
     }
 }

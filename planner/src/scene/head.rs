@@ -29,7 +29,7 @@ use kinematics::file_values::{Finite, Positive};
 use kinematics::pose::PoseFile;
 
 use super::mesh::MeshFile;
-use super::shapes::{aabb, capsule, hull, place, Part};
+use super::shapes::{aabb, capsule, hull, place_on_head, Part};
 use crate::geometry::{Shape, Solid};
 
 /// The fixed names of the head's regions (`Solid::group`).
@@ -337,9 +337,12 @@ pub struct HeadModel {
     /// `pose · Rz(yaw) · Ry(−pitch)`.
     pub world_from_head: Isometry3<f64>,
     pub landmarks: HeadLandmarks,
+    /// Head-frame quantities the landmarks are placed from.
+    layout: Layout,
 }
 
 /// Head-frame quantities the solids and landmarks share.
+#[derive(Debug, Clone)]
 struct Layout {
     zu: f64,
     zl: f64,
@@ -379,13 +382,38 @@ impl HeadModel {
                     Isometry3::identity(),
                     Shape::TriMesh { vertices: m.mesh.vertices.clone(), triangles: m.mesh.triangles.clone() },
                 );
-                vec![place("head/mesh", HEAD_MESH_GROUP, &world_from_head, part)]
+                vec![place_on_head("head/mesh", HEAD_MESH_GROUP, &world_from_head, part)]
             }
             None => head_solids(p, &l)
                 .into_iter()
-                .map(|(group, name, part)| place(format!("{group}/{name}"), group, &world_from_head, part))
+                .map(|(group, name, part)| place_on_head(format!("{group}/{name}"), group, &world_from_head, part))
                 .collect(),
         };
+        let landmarks = landmarks(p, &l, &world_from_head);
+        Ok((Self { params: p.clone(), world_from_head, landmarks, layout: l }, solids))
+    }
+
+    /// The same head at `world_from_head` (absolute, as [`HeadModel::build`] computes it from
+    /// `pose`, `yaw_deg` and `pitch_deg`): its landmarks recomputed by the loader's formulas, so
+    /// that they are those of a head loaded at that pose. `params.pose` is left as the file
+    /// wrote it; `world_from_head` is what places the head.
+    pub fn with_pose(&self, world_from_head: &Isometry3<f64>) -> Self {
+        Self {
+            params: self.params.clone(),
+            world_from_head: *world_from_head,
+            landmarks: landmarks(&self.params, &self.layout, world_from_head),
+            layout: self.layout.clone(),
+        }
+    }
+
+    /// The head moved by `world_from_old_world`: at `world_from_old_world · world_from_head`.
+    pub fn transformed(&self, world_from_old_world: &Isometry3<f64>) -> Self {
+        self.with_pose(&(world_from_old_world * self.world_from_head))
+    }
+}
+
+/// The landmarks of the head `p` with layout `l` at `world_from_head`.
+fn landmarks(p: &HeadFile, l: &Layout, world_from_head: &Isometry3<f64>) -> HeadLandmarks {
         let w = |x: f64, y: f64, z: f64| world_from_head * Point3::new(x, y, z);
         let n = |x: f64, y: f64, z: f64| Unit::new_normalize(world_from_head.rotation * Vector3::new(x, y, z));
         let mouth_centre = w(0.0, 0.0, 0.0);
@@ -393,8 +421,8 @@ impl HeadModel {
         let to_target = target - mouth_centre;
         let t = &p.tonsils;
         let tonsil_x = l.xw + t.from_wall.0;
-        let tonsil_z = corridor_z_at(&l, tonsil_x);
-        let landmarks = HeadLandmarks {
+        let tonsil_z = corridor_z_at(l, tonsil_x);
+        HeadLandmarks {
             mouth_centre,
             corridor_direction: Unit::new_normalize(to_target),
             corridor_length: to_target.norm(),
@@ -410,9 +438,7 @@ impl HeadModel {
                 point: w(tonsil_x, -0.5 * t.gap.0, tonsil_z),
                 normal: n(0.0, 1.0, 0.0),
             },
-        };
-        Ok((Self { params: p.clone(), world_from_head, landmarks }, solids))
-    }
+        }
 }
 
 /// Height of the corridor axis at depth `x` (head frame, x < 0).

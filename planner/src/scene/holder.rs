@@ -8,7 +8,7 @@ use serde::Deserialize;
 use kinematics::file_values::Positive;
 use kinematics::pose::PoseFile;
 
-use super::shapes::{block_with_hole, place, triple};
+use super::shapes::{block_with_hole, place_on_platform, triple};
 use super::swab::SwabGeometry;
 use crate::geometry::Solid;
 
@@ -46,6 +46,8 @@ pub struct HolderGeometry {
     pub size: [f64; 3],
     pub hole_radius: f64,
     pub hole_depth: f64,
+    /// The waiting swab in the holder's frame.
+    pub holder_from_swab: Isometry3<f64>,
     /// The waiting swab's frame (origin at its handle end, z toward its tip, i.e. down the hole).
     pub world_from_swab: Isometry3<f64>,
     /// The hole's axis point on the top face.
@@ -92,16 +94,40 @@ impl HolderGeometry {
         let holder_from_swab = Isometry3::from_parts(Vector3::new(0.0, 0.0, floor + swab.length).into(), down);
         let solids = block_with_hole(size, half, depth)
             .into_iter()
-            .map(|(n, p)| place(format!("holder/{n}"), "holder", &world_from_holder, p))
+            .map(|(n, p)| place_on_platform(format!("holder/{n}"), "holder", &world_from_holder, p))
             .collect();
-        let geometry = Self {
+        let geometry = Self::at(world_from_holder, size, half, depth, holder_from_swab);
+        Ok((geometry, solids))
+    }
+
+    /// The derived points of a holder at `world_from_holder` (one formula for loading and moving).
+    fn at(
+        world_from_holder: Isometry3<f64>,
+        size: [f64; 3],
+        hole_radius: f64,
+        hole_depth: f64,
+        holder_from_swab: Isometry3<f64>,
+    ) -> Self {
+        Self {
             world_from_holder,
             size,
-            hole_radius: half,
-            hole_depth: depth,
+            hole_radius,
+            hole_depth,
+            holder_from_swab,
             world_from_swab: world_from_holder * holder_from_swab,
             hole_top: world_from_holder * Point3::new(0.0, 0.0, size[2]),
-        };
-        Ok((geometry, solids))
+        }
+    }
+
+    /// The holder moved by `world_from_old_world` (the platform's pose when `self` is in the
+    /// file's layout): its pose is `world_from_old_world · world_from_holder`, its points follow.
+    pub fn transformed(&self, world_from_old_world: &Isometry3<f64>) -> Self {
+        Self::at(
+            world_from_old_world * self.world_from_holder,
+            self.size,
+            self.hole_radius,
+            self.hole_depth,
+            self.holder_from_swab,
+        )
     }
 }

@@ -16,7 +16,7 @@ use super::paths::BaseDirGuard;
 use super::swab::SwabGeometry;
 use super::task::TaskStep;
 use super::tube::TubeGeometry;
-use crate::geometry::{Shape, Solid};
+use crate::geometry::{RigPoses, Shape, Solid};
 
 /// The insertion stage.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,8 +37,11 @@ pub struct Scene {
     pub robot: Robot,
     /// The robot file, when the robot is not inline.
     pub robot_source: Option<PathBuf>,
-    /// The base at stage position 0.
+    /// The base at stage position 0 (`rigs.world_from_platform` · the file's `base`).
     pub world_from_base: Isometry3<f64>,
+    /// Where the platform and the head are. As loaded: the platform at the identity (the file's
+    /// layout) and the head where the file puts it; [`Scene::posed`] moves them.
+    pub rigs: RigPoses,
     pub stage: Option<Stage>,
     /// Start angle of each section (rad).
     pub start: Vec<f64>,
@@ -68,6 +71,26 @@ impl Scene {
                     * Isometry3::from_parts(Translation3::from(s.direction.into_inner() * position), Default::default())
             }
             None => self.world_from_base,
+        }
+    }
+
+    /// The scene with its platform and head at `rigs`. `self` must be the scene as loaded (the
+    /// platform in the file's layout): every platform pose is applied to the file's layout, and
+    /// every derived point (the swab in its holder, the tube's rim, the head's corridor and
+    /// targets, the base) is recomputed by the loader's formulas from the new poses, so the
+    /// result equals, to rounding, the scene whose file writes the moved poses.
+    pub fn posed(&self, rigs: &RigPoses) -> Scene {
+        let p = &rigs.world_from_platform;
+        Scene {
+            world_from_base: p * self.world_from_base,
+            rigs: *rigs,
+            solids: self.solids.iter().map(|s| s.posed(&rigs.get(s.rig))).collect(),
+            holder: self.holder.transformed(p),
+            tube: self.tube.transformed(p),
+            table: self.table.as_ref().map(|t| t.transformed(p)),
+            discard_bin: self.discard_bin.as_ref().map(|b| b.transformed(p)),
+            head: self.head.with_pose(&rigs.world_from_head),
+            ..self.clone()
         }
     }
 
@@ -202,7 +225,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
             };
             err(at, m)
         })?;
-        solids.push(Solid { name: o.name.clone(), group: o.name.clone(), world_from_shape: pose, shape });
+        solids.push(Solid::fixed(o.name.clone(), o.name.clone(), pose, shape));
     }
     // Absurd sizes (1e300 mm) pass the per-field checks but overflow; refuse them here rather
     // than hand non-finite geometry to the collision model.
@@ -231,6 +254,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         robot,
         robot_source,
         world_from_base,
+        rigs: RigPoses { world_from_platform: Isometry3::identity(), world_from_head: head.world_from_head },
         stage,
         start,
         start_stage,

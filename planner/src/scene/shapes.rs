@@ -10,7 +10,7 @@ use kinematics::file_values::{Positive, Vec3};
 use kinematics::pose::PoseFile;
 
 use super::mesh::MeshFile;
-use crate::geometry::{Shape, Solid};
+use crate::geometry::{Rig, Shape, Solid};
 
 /// One named obstacle: a shape at a pose in the world.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
@@ -209,8 +209,20 @@ pub(crate) fn cylinder_z(radius: f64, z0: f64, z1: f64) -> Part {
 }
 
 /// Places a part in the world as a named solid.
-pub(crate) fn place(name: impl Into<String>, group: &str, world_from_frame: &Isometry3<f64>, part: Part) -> Solid {
-    Solid { name: name.into(), group: group.to_string(), world_from_shape: world_from_frame * part.0, shape: part.1 }
+/// A part of a platform object placed by the object's pose in the file's layout (the platform
+/// frame, which is the world frame while the platform is at the identity).
+pub(crate) fn place_on_platform(
+    name: impl Into<String>,
+    group: &str,
+    platform_from_frame: &Isometry3<f64>,
+    part: Part,
+) -> Solid {
+    Solid::on_rig(name, group, Rig::Platform, &Isometry3::identity(), platform_from_frame * part.0, part.1)
+}
+
+/// A part of the head, given in the head frame, placed by `world_from_head`.
+pub(crate) fn place_on_head(name: impl Into<String>, group: &str, world_from_head: &Isometry3<f64>, part: Part) -> Solid {
+    Solid::on_rig(name, group, Rig::Head, world_from_head, part.0, part.1)
 }
 
 /// A block standing on its frame's origin (bottom face centred there, z up) of `size`, with a

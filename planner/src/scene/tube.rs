@@ -14,7 +14,7 @@ use serde::Deserialize;
 use kinematics::file_values::{NonNegative, Positive};
 use kinematics::pose::PoseFile;
 
-use super::shapes::{block_with_hole, cylinder_z, hull, place, triple};
+use super::shapes::{block_with_hole, cylinder_z, hull, place_on_platform, triple};
 use super::swab::SwabGeometry;
 use crate::geometry::Solid;
 
@@ -166,14 +166,13 @@ impl TubeGeometry {
                     pts.push([r * a.cos(), r * a.sin(), z]);
                 }
             }
-            solids.push(place(format!("tube/wall_{k:02}"), "tube", &world_from_tube, hull(&pts)));
+            solids.push(place_on_platform(format!("tube/wall_{k:02}"), "tube", &world_from_tube, hull(&pts)));
         }
-        solids.push(place("tube/bottom", "tube", &world_from_tube, cylinder_z(ro, 0.0, b)));
+        solids.push(place_on_platform("tube/bottom", "tube", &world_from_tube, cylinder_z(ro, 0.0, b)));
         for (n, p) in block_with_hole(rack, hole, rack[2]) {
-            solids.push(place(format!("rack/{n}"), "rack", &world_from_tube, p));
+            solids.push(place_on_platform(format!("rack/{n}"), "rack", &world_from_tube, p));
         }
 
-        let at = |z: f64| world_from_tube * Point3::new(0.0, 0.0, z);
         let geometry = Self {
             world_from_tube,
             inner_radius: ri,
@@ -184,12 +183,30 @@ impl TubeGeometry {
             inner_depth,
             medium_height: f.medium_height.0,
             bottom_clearance: f.bottom_clearance.0,
-            rim_centre: at(h),
-            axis: Unit::new_normalize(world_from_tube.rotation * Vector3::z()),
-            inner_bottom_centre: at(b),
-            medium_surface_centre: at(b + f.medium_height.0),
+            rim_centre: Point3::origin(),
+            axis: Vector3::z_axis(),
+            inner_bottom_centre: Point3::origin(),
+            medium_surface_centre: Point3::origin(),
             rack_size: rack,
-        };
+        }
+        .placed(world_from_tube);
         Ok((geometry, solids))
+    }
+
+    /// This tube with its pose set to `world_from_tube` and its points recomputed from it.
+    fn placed(mut self, world_from_tube: Isometry3<f64>) -> Self {
+        let at = |z: f64| world_from_tube * Point3::new(0.0, 0.0, z);
+        self.world_from_tube = world_from_tube;
+        self.rim_centre = at(self.height);
+        self.axis = Unit::new_normalize(world_from_tube.rotation * Vector3::z());
+        self.inner_bottom_centre = at(self.bottom_thickness);
+        self.medium_surface_centre = at(self.bottom_thickness + self.medium_height);
+        self
+    }
+
+    /// The tube (and its rack) moved by `world_from_old_world` (the platform's pose when `self`
+    /// is in the file's layout).
+    pub fn transformed(&self, world_from_old_world: &Isometry3<f64>) -> Self {
+        self.clone().placed(world_from_old_world * self.world_from_tube)
     }
 }

@@ -1,0 +1,146 @@
+//! The entry point: a [`Planner`] built once from a scene, owning its collision world, that
+//! plans the procedure (and retreats) as often as asked and re-poses the patient's head and the
+//! robot's platform without rebuilding anything.
+//!
+//! The world's solids sit in three rigs ([`Rig`]): the room (fixed), the platform (the robot's
+//! base, the swab holder, the tube and rack, the table and the discard bin) and the head. A
+//! re-pose moves one rig's solids, the base with the platform, and recomputes the scene's
+//! derived geometry (the head's corridor and targets, the swab in its holder, the tube's rim...)
+//! by the loader's formulas, so the steps plan against the moved head or platform exactly as
+//! they would against a scene file that wrote the new poses.
+
+use std::path::Path;
+
+use nalgebra::Isometry3;
+use thiserror::Error;
+
+use kinematics::FileError;
+use planner::collision::{CollisionError, SceneCollision};
+use planner::geometry::{Rig, RigPoses};
+use planner::scene::{load_scene, Scene};
+
+use crate::abort::{plan_abort, AbortError, Retreat};
+use crate::schedule::Schedule;
+use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceOptions};
+
+/// Why a planner could not be built or re-posed.
+#[derive(Debug, Error)]
+pub enum PlannerError {
+    /// The scene file is missing or malformed.
+    #[error(transparent)]
+    Scene(#[from] FileError),
+    /// The scene's solids, robot or swab do not make a collision model.
+    #[error("building the collision model: {0}")]
+    Collision(#[source] CollisionError),
+    /// A rig pose that cannot be applied (not finite).
+    #[error("moving the {rig}: {source}")]
+    Pose {
+        rig: Rig,
+        #[source]
+        source: CollisionError,
+    },
+}
+
+/// Where the procedure has got to: step `index` (1-based) of `count`, of kind `kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StepProgress<'a> {
+    pub index: usize,
+    pub count: usize,
+    pub kind: &'a str,
+}
+
+/// A scene ready to plan: the scene as loaded (the platform in the file's layout), the scene
+/// at the current rig poses and its collision model, built once.
+#[derive(Debug, Clone)]
+pub struct Planner {
+    /// The scene as loaded: every re-pose starts from it, so poses never accumulate rounding.
+    layout: Scene,
+    /// `layout` at the current rig poses.
+    scene: Scene,
+    collision: SceneCollision,
+}
+
+impl Planner {
+    /// Reads a scene file and builds its planner.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, PlannerError> {
+        Self::from_scene(load_scene(path)?)
+    }
+
+    /// Builds the planner of a loaded scene (as [`load_scene`] returns it).
+    pub fn from_scene(scene: Scene) -> Result<Self, PlannerError> {
+        let collision = SceneCollision::new(&scene).map_err(PlannerError::Collision)?;
+        Ok(Self { scene: scene.clone(), layout: scene, collision })
+    }
+
+    /// Plans the scene's whole task (see [`crate::sequencer`]).
+    pub fn plan(&self, options: &SequenceOptions) -> Result<Procedure, Box<ProcedureFailure>> {
+        plan_procedure(&self.scene, &self.collision, options, &mut |_, _, _| {})
+    }
+
+    /// As [`Planner::plan`], telling `progress` as each step starts.
+    pub fn plan_with_progress(
+        &self,
+        options: &SequenceOptions,
+        progress: &mut dyn FnMut(StepProgress<'_>),
+    ) -> Result<Procedure, Box<ProcedureFailure>> {
+        plan_procedure(&self.scene, &self.collision, options, &mut |index, count, kind| {
+            progress(StepProgress { index, count, kind })
+        })
+    }
+
+    /// A certified retreat from the state of `schedule` at time `at` (see [`crate::abort`]).
+    pub fn abort(&self, schedule: &Schedule, at: f64, options: &SequenceOptions) -> Result<Retreat, AbortError> {
+        plan_abort(&self.scene, &self.collision, schedule, at, options)
+    }
+
+    /// The scene at the current rig poses.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The scene as loaded (the platform in the file's layout, the head where the file put it).
+    pub fn layout(&self) -> &Scene {
+        &self.layout
+    }
+
+    /// The collision model at the current rig poses.
+    pub fn collision(&self) -> &SceneCollision {
+        &self.collision
+    }
+
+    /// Where the platform and the head are.
+    pub fn rig_poses(&self) -> &RigPoses {
+        &self.scene.rigs
+    }
+
+    /// `world_from_head`, absolute (as the loader computes it from the file's `head.pose`,
+    /// `yaw_deg` and `pitch_deg`).
+    pub fn head_pose(&self) -> &Isometry3<f64> {
+        &self.scene.rigs.world_from_head
+    }
+
+    /// `world_from_platform`: the identity is the scene file's layout.
+    pub fn platform_pose(&self) -> &Isometry3<f64> {
+        &self.scene.rigs.world_from_platform
+    }
+
+    /// Moves the head to `world_from_head` (absolute).
+    pub fn set_head_pose(&mut self, world_from_head: Isometry3<f64>) -> Result<(), PlannerError> {
+        let rigs = RigPoses { world_from_head, ..self.scene.rigs };
+        self.set_rig_poses(rigs, Rig::Head)
+    }
+
+    /// Moves the platform, and with it the robot's base, the holder, the tube and rack, the
+    /// table and the bin, to `world_from_platform` (identity = the scene file's layout).
+    pub fn set_platform_pose(&mut self, world_from_platform: Isometry3<f64>) -> Result<(), PlannerError> {
+        let rigs = RigPoses { world_from_platform, ..self.scene.rigs };
+        self.set_rig_poses(rigs, Rig::Platform)
+    }
+
+    fn set_rig_poses(&mut self, rigs: RigPoses, rig: Rig) -> Result<(), PlannerError> {
+        // The world checks the pose first, so a bad pose leaves the planner as it was.
+        self.collision.set_rig_poses(&rigs).map_err(|source| PlannerError::Pose { rig, source })?;
+        self.scene = self.layout.posed(&rigs);
+        Ok(())
+    }
+}
