@@ -125,8 +125,20 @@ pub struct Solid {
 
 impl Solid {
     /// A solid fixed in the room (its rig frame is the world frame).
-    pub fn fixed(name: impl Into<String>, group: impl Into<String>, world_from_shape: Isometry3<f64>, shape: Shape) -> Self {
-        Self { name: name.into(), group: group.into(), rig: Rig::Room, rig_from_shape: world_from_shape, world_from_shape, shape }
+    pub fn fixed(
+        name: impl Into<String>,
+        group: impl Into<String>,
+        world_from_shape: Isometry3<f64>,
+        shape: Shape,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            group: group.into(),
+            rig: Rig::Room,
+            rig_from_shape: world_from_shape,
+            world_from_shape,
+            shape,
+        }
     }
 
     /// A solid of `rig`, placed by the rig's pose.

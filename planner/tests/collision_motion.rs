@@ -21,7 +21,12 @@ fn swab() -> Swab {
 
 /// A 0.5 mm plate (thin along x) at `centre`, in group "plate".
 fn plate(centre: Vector3<f64>, half_y: f64, half_z: f64) -> Solid {
-    Solid::fixed("plate", "plate", Isometry3::translation(centre.x, centre.y, centre.z), Shape::Cuboid { half_extents: Vector3::new(0.25, half_y, half_z) })
+    Solid::fixed(
+        "plate",
+        "plate",
+        Isometry3::translation(centre.x, centre.y, centre.z),
+        Shape::Cuboid { half_extents: Vector3::new(0.25, half_y, half_z) },
+    )
 }
 
 /// The straight robot on a stage along x; the swab (z 263..413) is the only part that reaches
@@ -105,7 +110,12 @@ fn free_motions_are_accepted_and_every_state_keeps_the_margin() {
     assert!(!r.free && r.failure.unwrap().reason == FailureReason::Margin);
     // A graze: a plate parallel to the motion, 2.25 mm from the swab all along, 0.25 mm more
     // than the margin. Free, with many checks but finitely many; a small budget is unproven.
-    let side = Solid::fixed("side", "plate", Isometry3::translation(50.0, 1.5 + 2.25 + 0.25, 360.0), Shape::Cuboid { half_extents: Vector3::new(60.0, 0.25, 60.0) });
+    let side = Solid::fixed(
+        "side",
+        "plate",
+        Isometry3::translation(50.0, 1.5 + 2.25 + 0.25, 360.0),
+        Shape::Cuboid { half_extents: Vector3::new(60.0, 0.25, 60.0) },
+    );
     let g = stage_model(vec![side]);
     let rules_g = g.allowed_contacts(2.0, vec![]).unwrap();
     let (a, b) = (g.state(&[0.0; 4], 0.0).unwrap(), g.state(&[0.0; 4], 50.0).unwrap());
@@ -137,7 +147,12 @@ fn rules_for(m: &CollisionModel) -> planner::collision::AllowedContacts {
 fn allowed_contact_motion_fails_only_beyond_the_allowance() {
     // A wall above the swab; the tip may press up to 1 mm into it. The stage here moves along
     // z (toward the wall): pressing 0.5 mm is free, 1.5 mm fails with Allowance.
-    let wall = Solid::fixed("wall", "posterior_wall", Isometry3::translation(0.0, 0.0, 420.0), Shape::Cuboid { half_extents: Vector3::new(20.0, 20.0, 5.0) });
+    let wall = Solid::fixed(
+        "wall",
+        "posterior_wall",
+        Isometry3::translation(0.0, 0.0, 420.0),
+        Shape::Cuboid { half_extents: Vector3::new(20.0, 20.0, 5.0) },
+    );
     let stage = InsertionStage::new(Vector3::z(), -20.0, 20.0).unwrap();
     let m =
         CollisionModel::new(cruciform(), ModelConfig { stage, ..ModelConfig::default() }, World::new(&[wall]).unwrap())

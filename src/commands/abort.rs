@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
-use tasks::abort::{plan_abort, AbortError};
+use tasks::abort::AbortError;
 use tasks::schedule::{ReadOptions, Schedule};
 use tasks::sequencer::SequenceOptions;
 
@@ -55,12 +55,13 @@ struct Summary {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let scene = planner.scene();
     let file = Schedule::read_csv(&args.schedule, &scene.robot, ReadOptions { stage: Some(scene.stage.is_some()) })
         .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
         .context("reading the schedule")?;
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
-    let retreat = match plan_abort(&scene, &collision, &file.schedule, args.at, &options) {
+    let retreat = match planner.abort(&file.schedule, args.at, &options) {
         Ok(r) => r,
         Err(e @ AbortError::Invalid(_)) => return Err(InvalidInput(e.to_string()).into()),
         Err(e @ AbortError::NoRetreat { .. }) => {

@@ -54,7 +54,8 @@ fn quantile(values: &mut [f64], p: f64) -> f64 {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
     if args.queries == 0 || args.seeds == 0 || args.iterations == 0 {
         return Err(InvalidInput("--queries, --seeds and --iterations must be at least 1".into()).into());
     }

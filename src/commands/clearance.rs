@@ -39,7 +39,8 @@ struct ClearanceJson {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
     match &args.angles {
         Some(text) => one(&scene, &collision, text, args),
         None => input::for_each_stdin_line(|line| one(&scene, &collision, line, args)),

@@ -31,8 +31,9 @@ struct DryRun<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
-    let (reports, error) = match super::run::plan(&scene, &collision, args.seed) {
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
+    let (reports, error) = match super::run::plan(&planner, args.seed) {
         Ok(p) => {
             let mut reports = step_reports(&scene, &collision, &p.steps, &[], None);
             let options = tasks::sequencer::SequenceOptions { seed: args.seed, ..Default::default() };

@@ -198,7 +198,8 @@ fn request(args: &Args, dof: usize) -> Result<MotionRequest> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
     let request = request(args, scene.robot.dof())?;
     match plan_motion(&scene, &collision, &request) {
         Ok(plan) => success(&scene, &plan, args),

@@ -9,7 +9,7 @@ use kinematics::temp_files;
 use serde::Serialize;
 use tasks::mcap_export::{write_mcap, McapOptions};
 use tasks::schedule::WriteOptions;
-use tasks::sequencer::{plan_procedure, step_reports, Procedure, SequenceOptions, StepReport};
+use tasks::sequencer::{step_reports, Procedure, SequenceOptions, StepReport};
 
 use crate::output::print_json;
 
@@ -58,12 +58,11 @@ pub fn progress(i: usize, n: usize, kind: &str) {
 
 /// Plans the scene's procedure; a failed step is a "no solution" error naming it.
 pub fn plan(
-    scene: &planner::scene::Scene,
-    collision: &planner::collision::SceneCollision,
+    planner: &tasks::Planner,
     seed: u64,
 ) -> Result<Procedure, (anyhow::Error, Box<tasks::sequencer::ProcedureFailure>)> {
     let options = SequenceOptions { seed, ..SequenceOptions::default() };
-    plan_procedure(scene, collision, &options, &mut progress).map_err(|f| {
+    planner.plan_with_progress(&options, &mut |p| progress(p.index, p.count, p.kind)).map_err(|f| {
         let e: anyhow::Error = match &f.error {
             tasks::sequencer::SequenceError::Task(t) => crate::exit::InvalidInput(t.to_string()).into(),
             tasks::sequencer::SequenceError::Step { .. } => crate::exit::NoSolution(f.error.to_string()).into(),
@@ -74,8 +73,9 @@ pub fn plan(
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
-    let procedure = match plan(&scene, &collision, args.seed) {
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
+    let procedure = match plan(&planner, args.seed) {
         Ok(p) => p,
         Err((e, f)) => {
             print_json(&serde_json::json!({

@@ -3,14 +3,15 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use planner::collision::SceneCollision;
-use planner::scene::Scene;
+use tasks::{Planner, PlannerError};
 
-/// Loads a scene file and builds its collision model.
-pub fn load(path: &Path) -> Result<(Scene, SceneCollision)> {
+/// Loads a scene file and builds its planner (the scene and its collision model).
+pub fn load(path: &Path) -> Result<Planner> {
     let scene = planner::scene::load_scene(path)?;
-    let collision = SceneCollision::new(&scene)
-        .map_err(|e| crate::exit::InvalidInput(format!("{}: {e}", path.display())))
-        .context("building the collision model")?;
-    Ok((scene, collision))
+    Planner::from_scene(scene)
+        .map_err(|e| match e {
+            PlannerError::Collision(e) => crate::exit::InvalidInput(format!("{}: {e}", path.display())),
+            other => crate::exit::InvalidInput(format!("{}: {other}", path.display())),
+        })
+        .context("building the collision model")
 }

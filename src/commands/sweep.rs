@@ -103,7 +103,8 @@ impl Progress {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, _) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let scene = planner.scene();
     let settings = SweepSettings {
         seed: args.seed,
         variants: usize::try_from(args.variants).map_err(|_| InvalidInput("--variants is too large".into()))?,

@@ -35,7 +35,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use serde::Serialize;
 use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
-use tasks::sequencer::{plan_procedure, SequenceOptions};
+use tasks::sequencer::SequenceOptions;
 use tasks::validate::{validate_with, ValidateError, ValidateOptions, ValidationReport, Violation};
 
 use crate::exit::{InvalidInput, NoSolution};
@@ -74,7 +74,8 @@ struct ReportJson<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
     let options = ReadOptions { stage: Some(scene.stage.is_some()) };
     let file = Schedule::read_csv(&args.schedule, &scene.robot, options).map_err(invalid_schedule)?;
     // The per-step rules of the scene's procedure: what each step name holds and may touch.
@@ -87,7 +88,8 @@ pub fn run(args: &Args) -> Result<()> {
             .into());
         }
         let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
-        let planned = plan_procedure(&scene, &collision, &options, &mut |_, _, _| {})
+        let planned = planner
+            .plan(&options)
             .map_err(|f| NoSolution(format!("planning the procedure for its rules: {}", f.error)))?;
         Some(planned.phases)
     } else {

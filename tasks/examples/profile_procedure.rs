@@ -3,13 +3,11 @@
 use std::path::Path;
 use std::time::Instant;
 
-use planner::collision::SceneCollision;
-use tasks::sequencer::{plan_procedure, SequenceOptions};
+use tasks::{Planner, SequenceOptions};
 
 fn main() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/clinic.yaml");
-    let scene = planner::scene::load_scene(&path).expect("clinic.yaml");
-    let collision = SceneCollision::new(&scene).expect("collision model");
+    let planner = Planner::load(&path).expect("clinic.yaml");
     let options = SequenceOptions::default();
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(10);
     let mut last = Instant::now();
@@ -17,9 +15,9 @@ fn main() {
     for _ in 0..n {
         let mut steps = Vec::new();
         let t0 = Instant::now();
-        let r = plan_procedure(&scene, &collision, &options, &mut |i, _, k| {
+        let r = planner.plan_with_progress(&options, &mut |p| {
             let now = Instant::now();
-            steps.push((i, k.to_string(), now - last));
+            steps.push((p.index, p.kind.to_string(), now - last));
             last = now;
         });
         times.push(t0.elapsed());

@@ -34,8 +34,8 @@ pub mod sweep;
 pub mod task;
 pub mod validate;
 
-pub use abort::{AbortError, Retreat};
 pub use self::planner::{Planner, PlannerError, StepProgress};
+pub use abort::{AbortError, Retreat};
 pub use schedule::{Schedule, ScheduleRow};
 pub use sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};
 pub use steps::FailureKind;

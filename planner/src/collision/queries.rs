@@ -26,8 +26,8 @@ use super::envelope::{BodyCapsule, Envelope};
 use super::parts::PartId;
 use super::swab::Swab;
 use super::world::{to_vec, Aabb, World};
-use crate::geometry::Rig;
 use super::CollisionError;
+use crate::geometry::Rig;
 
 /// The mobile insertion stage: it moves the robot base by `stage` mm along a fixed unit
 /// `direction` of the base frame, within `[min, max]`.

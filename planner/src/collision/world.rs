@@ -176,11 +176,16 @@ impl World {
     /// pose. The room cannot move.
     pub fn set_rig_pose(&mut self, rig: Rig, world_from_rig: &Isometry3<f64>) -> Result<(), CollisionError> {
         let iso = world_from_rig;
-        if !(iso.translation.vector.iter().all(|v| v.is_finite()) && iso.rotation.coords.iter().all(|v| v.is_finite())) {
+        if !(iso.translation.vector.iter().all(|v| v.is_finite()) && iso.rotation.coords.iter().all(|v| v.is_finite()))
+        {
             return Err(CollisionError::BadParameter(format!("the {rig}'s pose must be finite")));
         }
         match rig {
-            Rig::Room => return Err(CollisionError::BadParameter("the room is fixed; only the platform and the head move".into())),
+            Rig::Room => {
+                return Err(CollisionError::BadParameter(
+                    "the room is fixed; only the platform and the head move".into(),
+                ))
+            }
             Rig::Platform => self.rigs.world_from_platform = *iso,
             Rig::Head => self.rigs.world_from_head = *iso,
         }
@@ -302,7 +307,9 @@ impl World {
     pub(crate) fn signed_distance(&self, i: usize, segment: &Segment, r: f32) -> f32 {
         match &self.solids[i].core {
             Core::Point { centre, radius } => segment.distance_to_local_point(*centre, true) - r - radius,
-            Core::Segment { segment: s, radius, .. } => distance_segment_segment(&Pose::IDENTITY, segment, s) - r - radius,
+            Core::Segment { segment: s, radius, .. } => {
+                distance_segment_segment(&Pose::IDENTITY, segment, s) - r - radius
+            }
             Core::Convex { local_from_world, shape } => {
                 let local = transform(local_from_world, segment);
                 let d = convex_distance(&local, shape);

@@ -28,11 +28,11 @@ use nalgebra::{Isometry3, Point3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
-pub use failure::PlanFailure;
-pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
 #[doc(hidden)]
 pub use bench_support::{bench_queries, NamedQuery};
+pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
+pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
+pub use failure::PlanFailure;
 pub use zone::MouthZone;
 
 use crate::collision::SceneCollision;

@@ -92,7 +92,10 @@ impl DiscardBinGeometry {
             ("wall_y_pos", aabb([-hx, hy - t, 0.0], [hx, hy, h])),
             ("wall_y_neg", aabb([-hx, -hy, 0.0], [hx, -hy + t, h])),
         ];
-        let solids = parts.into_iter().map(|(n, p)| place_on_platform(format!("discard_bin/{n}"), "discard_bin", &w, p)).collect();
+        let solids = parts
+            .into_iter()
+            .map(|(n, p)| place_on_platform(format!("discard_bin/{n}"), "discard_bin", &w, p))
+            .collect();
         Ok((Self::at(w, s, t), solids))
     }
 

@@ -414,31 +414,31 @@ impl HeadModel {
 
 /// The landmarks of the head `p` with layout `l` at `world_from_head`.
 fn landmarks(p: &HeadFile, l: &Layout, world_from_head: &Isometry3<f64>) -> HeadLandmarks {
-        let w = |x: f64, y: f64, z: f64| world_from_head * Point3::new(x, y, z);
-        let n = |x: f64, y: f64, z: f64| Unit::new_normalize(world_from_head.rotation * Vector3::new(x, y, z));
-        let mouth_centre = w(0.0, 0.0, 0.0);
-        let target = world_from_head * l.target;
-        let to_target = target - mouth_centre;
-        let t = &p.tonsils;
-        let tonsil_x = l.xw + t.from_wall.0;
-        let tonsil_z = corridor_z_at(l, tonsil_x);
-        HeadLandmarks {
-            mouth_centre,
-            corridor_direction: Unit::new_normalize(to_target),
-            corridor_length: to_target.norm(),
-            uvula_tip: w(l.sp_end.0, 0.0, l.uvula_tip_z),
-            posterior_wall: SamplingTarget { region: "posterior_wall", point: target, normal: n(1.0, 0.0, 0.0) },
-            tonsil_left: SamplingTarget {
-                region: "tonsil_left",
-                point: w(tonsil_x, 0.5 * t.gap.0, tonsil_z),
-                normal: n(0.0, -1.0, 0.0),
-            },
-            tonsil_right: SamplingTarget {
-                region: "tonsil_right",
-                point: w(tonsil_x, -0.5 * t.gap.0, tonsil_z),
-                normal: n(0.0, 1.0, 0.0),
-            },
-        }
+    let w = |x: f64, y: f64, z: f64| world_from_head * Point3::new(x, y, z);
+    let n = |x: f64, y: f64, z: f64| Unit::new_normalize(world_from_head.rotation * Vector3::new(x, y, z));
+    let mouth_centre = w(0.0, 0.0, 0.0);
+    let target = world_from_head * l.target;
+    let to_target = target - mouth_centre;
+    let t = &p.tonsils;
+    let tonsil_x = l.xw + t.from_wall.0;
+    let tonsil_z = corridor_z_at(l, tonsil_x);
+    HeadLandmarks {
+        mouth_centre,
+        corridor_direction: Unit::new_normalize(to_target),
+        corridor_length: to_target.norm(),
+        uvula_tip: w(l.sp_end.0, 0.0, l.uvula_tip_z),
+        posterior_wall: SamplingTarget { region: "posterior_wall", point: target, normal: n(1.0, 0.0, 0.0) },
+        tonsil_left: SamplingTarget {
+            region: "tonsil_left",
+            point: w(tonsil_x, 0.5 * t.gap.0, tonsil_z),
+            normal: n(0.0, -1.0, 0.0),
+        },
+        tonsil_right: SamplingTarget {
+            region: "tonsil_right",
+            point: w(tonsil_x, -0.5 * t.gap.0, tonsil_z),
+            normal: n(0.0, 1.0, 0.0),
+        },
+    }
 }
 
 /// Height of the corridor axis at depth `x` (head frame, x < 0).

@@ -221,7 +221,12 @@ pub(crate) fn place_on_platform(
 }
 
 /// A part of the head, given in the head frame, placed by `world_from_head`.
-pub(crate) fn place_on_head(name: impl Into<String>, group: &str, world_from_head: &Isometry3<f64>, part: Part) -> Solid {
+pub(crate) fn place_on_head(
+    name: impl Into<String>,
+    group: &str,
+    world_from_head: &Isometry3<f64>,
+    part: Part,
+) -> Solid {
     Solid::on_rig(name, group, Rig::Head, world_from_head, part.0, part.1)
 }
 

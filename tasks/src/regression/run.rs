@@ -5,12 +5,12 @@ use std::time::Instant;
 
 use kinematics::file_error::read_text;
 use kinematics::FileError;
-use planner::collision::SceneCollision;
 use serde_yaml::Value;
 
 use super::expect::{parse_expectation, Bounds, Expectation, ExpectedOutcome, INVALID_SCENE};
+use crate::planner::{Planner, PlannerError};
 use crate::schedule::WriteOptions;
-use crate::sequencer::{plan_procedure, step_reports, SequenceError, SequenceOptions, StepReport};
+use crate::sequencer::{step_reports, SequenceError, SequenceOptions, StepReport};
 use crate::steps::FailureKind;
 
 /// What a run gave.
@@ -134,9 +134,13 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
         }
     };
     let expectation = parse_expectation(scene.expect.as_ref().ok_or_else(missing)?, path, &text)?;
-    let collision = match SceneCollision::new(&scene) {
-        Ok(c) => c,
+    let planner = match Planner::from_scene(scene) {
+        Ok(p) => p,
         Err(e) => {
+            let e = match e {
+                PlannerError::Collision(c) => c.to_string(),
+                other => other.to_string(),
+            };
             let reason = format!("{}: building the collision model: {e}", path.display());
             if expectation.outcome != ExpectedOutcome::InvalidScene {
                 return Err(FileError::new(path, "", format!("building the collision model: {e}")));
@@ -150,7 +154,8 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
         iterations: expectation.iterations.unwrap_or(defaults.iterations),
         ..defaults
     };
-    let (observed, steps, csv) = match plan_procedure(&scene, &collision, &options, &mut |_, _, _| {}) {
+    let (scene, collision) = (planner.scene(), planner.collision());
+    let (observed, steps, csv) = match planner.plan(&options) {
         Ok(p) => {
             let reports = step_reports(&scene, &collision, &p.steps, &[], None);
             match p.schedule.to_csv(&WriteOptions::default()) {

@@ -1,5 +1,5 @@
 //! Running a sweep: every (variant, margin) pair on all cores (rayon), each the whole procedure
-//! of [`plan_procedure`] on the scene with that patient's head at that margin.
+//! of [`Planner::plan`] on the scene with that patient's head at that margin.
 //!
 //! A run's outcome depends on (scene, seed, variant, margin) only: the patients come from their
 //! own streams ([`super::patient`]), every run plans with the same `SequenceOptions::seed`, and
@@ -16,7 +16,8 @@ use planner::scene::Scene;
 use super::patient::{patients, Patient, Sex};
 use super::variant;
 use crate::guided::GuideOptions;
-use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceError, SequenceOptions};
+use crate::planner::{Planner, PlannerError};
+use crate::sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};
 use crate::steps::{Context, FailureKind};
 use crate::task::{parse_task, TaskError};
 
@@ -165,10 +166,15 @@ fn scene_failure(kind: FailureKind) -> impl FnOnce(String) -> Failure {
 /// One patient at one margin.
 fn run_one(at_margin: &Scene, patient: &Patient, options: &SequenceOptions) -> Result<Success, Failure> {
     let scene = variant::apply(at_margin, patient).map_err(scene_failure(FailureKind::Infeasible))?;
-    let collision = SceneCollision::new(&scene)
-        .map_err(|e| scene_failure(FailureKind::Internal)(format!("building the collision model: {e}")))?;
-    let procedure = plan_procedure(&scene, &collision, options, &mut |_, _, _| {}).map_err(|f| failure_of(&f))?;
-    let (min_clearance, closest) = min_clearance(&scene, &collision, &procedure);
+    let planner = Planner::from_scene(scene).map_err(|e| {
+        let e = match e {
+            PlannerError::Collision(c) => c.to_string(),
+            other => other.to_string(),
+        };
+        scene_failure(FailureKind::Internal)(format!("building the collision model: {e}"))
+    })?;
+    let procedure = planner.plan(options).map_err(|f| failure_of(&f))?;
+    let (min_clearance, closest) = min_clearance(planner.scene(), planner.collision(), &procedure);
     Ok(Success { min_clearance, closest, duration_s: procedure.schedule.duration() })
 }
 
