@@ -59,7 +59,7 @@ pub fn run(args: &Args) -> Result<()> {
     if args.queries == 0 || args.seeds == 0 || args.iterations == 0 {
         return Err(InvalidInput("--queries, --seeds and --iterations must be at least 1".into()).into());
     }
-    let queries: Vec<_> = bench_queries(&scene).into_iter().take(args.queries).collect();
+    let queries: Vec<_> = bench_queries(scene).into_iter().take(args.queries).collect();
     let planners = [PlannerChoice::RrtConnect, PlannerChoice::RrtStar, PlannerChoice::Prm { roadmap: None }];
     let mut rows = Vec::new();
     for planner in &planners {
@@ -73,7 +73,7 @@ pub fn run(args: &Args) -> Result<()> {
                 r.seed = seed;
                 r.iterations = args.iterations;
                 runs += 1;
-                if let Ok(plan) = plan_motion(&scene, &collision, &r) {
+                if let Ok(plan) = plan_motion(scene, collision, &r) {
                     plan_ms.push(plan.times.resolve_ms + plan.times.planning_ms);
                     smooth_ms.push(plan.times.smoothing_ms);
                     lengths.push(plan.path_length);

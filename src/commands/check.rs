@@ -59,7 +59,7 @@ struct CheckJson {
 pub fn run(args: &Args) -> Result<()> {
     let planner = super::scene::load(&args.scene)?;
     let (scene, collision) = (planner.scene(), planner.collision());
-    let start = collision.start_state(&scene).map_err(|e| crate::exit::InvalidInput(format!("start_deg: {e}")))?;
+    let start = collision.start_state(scene).map_err(|e| crate::exit::InvalidInput(format!("start_deg: {e}")))?;
     let c = collision.model.clearance(&start, None, &collision.touch_nothing);
     let mut objects: Vec<ObjectJson> = Vec::new();
     let mut head_regions = Vec::new();

@@ -42,8 +42,8 @@ pub fn run(args: &Args) -> Result<()> {
     let planner = super::scene::load(&args.scene)?;
     let (scene, collision) = (planner.scene(), planner.collision());
     match &args.angles {
-        Some(text) => one(&scene, &collision, text, args),
-        None => input::for_each_stdin_line(|line| one(&scene, &collision, line, args)),
+        Some(text) => one(scene, collision, text, args),
+        None => input::for_each_stdin_line(|line| one(scene, collision, line, args)),
     }
 }
 

@@ -35,12 +35,12 @@ pub fn run(args: &Args) -> Result<()> {
     let (scene, collision) = (planner.scene(), planner.collision());
     let (reports, error) = match super::run::plan(&planner, args.seed) {
         Ok(p) => {
-            let mut reports = step_reports(&scene, &collision, &p.steps, &[], None);
+            let mut reports = step_reports(scene, collision, &p.steps, &[], None);
             let options = tasks::sequencer::SequenceOptions { seed: args.seed, ..Default::default() };
-            tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &p, &options);
+            tasks::sequencer::add_retreats(&mut reports, scene, collision, &p, &options);
             (reports, None)
         }
-        Err((e, f)) => (step_reports(&scene, &collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
+        Err((e, f)) => (step_reports(scene, collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
     };
     let duration: f64 = reports.iter().map(|r| r.duration_s).sum();
     if args.json {

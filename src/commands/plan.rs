@@ -201,8 +201,8 @@ pub fn run(args: &Args) -> Result<()> {
     let planner = super::scene::load(&args.scene)?;
     let (scene, collision) = (planner.scene(), planner.collision());
     let request = request(args, scene.robot.dof())?;
-    match plan_motion(&scene, &collision, &request) {
-        Ok(plan) => success(&scene, &plan, args),
+    match plan_motion(scene, collision, &request) {
+        Ok(plan) => success(scene, &plan, args),
         Err(PlanFailure::InvalidRequest(what)) => Err(InvalidInput(what).into()),
         Err(f @ PlanFailure::Internal(_)) => Err(anyhow::anyhow!("{f}")),
         Err(f) => {

@@ -86,15 +86,15 @@ pub fn run(args: &Args) -> Result<()> {
             return Err(e);
         }
     };
-    let mut reports = step_reports(&scene, &collision, &procedure.steps, &[], None);
+    let mut reports = step_reports(scene, collision, &procedure.steps, &[], None);
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
-    tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &procedure, &options);
+    tasks::sequencer::add_retreats(&mut reports, scene, collision, &procedure, &options);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let tmp = |name: &str| args.out.join(format!(".{name}.tmp-{}", std::process::id()));
     // Every temporary name is registered before anything is written, so a stop (time limit,
     // interrupt: crate::deadline) removes whichever of them exist.
     temp_files::with_lock(|r| FILES.iter().for_each(|f| r.register(&tmp(f))));
-    let result = write_all(args, &scene, &procedure, &reports, &tmp);
+    let result = write_all(args, scene, &procedure, &reports, &tmp);
     let mcap_messages = match result {
         Ok(n) => n,
         Err(e) => {

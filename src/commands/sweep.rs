@@ -121,11 +121,11 @@ pub fn run(args: &Args) -> Result<()> {
         tasks::sweep::run::threads()
     );
     let began = Instant::now();
-    let outcomes = run_sweep(&scene, &settings, &|o| progress.finished(o));
+    let outcomes = run_sweep(scene, &settings, &|o| progress.finished(o));
     progress.finish();
     let outcomes = outcomes.map_err(invalid)?;
     eprintln!("swabplan: sweep: {runs} runs in {:.1} s", began.elapsed().as_secs_f64());
-    let refusals = tasks::sweep::run::loader_refusals(&scene, &margins);
+    let refusals = tasks::sweep::run::loader_refusals(scene, &margins);
     let summary = summarise(&outcomes, settings.variants, settings.seed, scene.margin, &refusals);
     if args.json {
         return print_json(&SweepJson { scene: args.scene.display().to_string(), summary: &summary });

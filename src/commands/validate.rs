@@ -107,7 +107,7 @@ pub fn run(args: &Args) -> Result<()> {
         motor_steps: file.motor_steps.as_deref(),
         ..ValidateOptions::default()
     };
-    let report = validate_with(&scene, &collision, &file.schedule, &validate).map_err(|e| match e {
+    let report = validate_with(scene, collision, &file.schedule, &validate).map_err(|e| match e {
         // The file read, but does not fit this robot or scene: still invalid input.
         ValidateError::Shape(_) | ValidateError::Schedule(_) => {
             anyhow::Error::new(InvalidInput(format!("{}: {e}", args.schedule.display())))

@@ -157,7 +157,7 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
     let (scene, collision) = (planner.scene(), planner.collision());
     let (observed, steps, csv) = match planner.plan(&options) {
         Ok(p) => {
-            let reports = step_reports(&scene, &collision, &p.steps, &[], None);
+            let reports = step_reports(scene, collision, &p.steps, &[], None);
             match p.schedule.to_csv(&WriteOptions::default()) {
                 Ok(csv) => (Observed::Success, reports, Some(csv)),
                 Err(e) => {
@@ -169,7 +169,7 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
             }
         }
         Err(f) => {
-            let reports = step_reports(&scene, &collision, &f.steps, &f.kinds, Some(&f.error));
+            let reports = step_reports(scene, collision, &f.steps, &f.kinds, Some(&f.error));
             let kind = f.error.failure_kind();
             let (index, step, reason) = match &f.error {
                 SequenceError::Step { index, kind, reason, .. } => (*index, kind.to_string(), reason.clone()),
