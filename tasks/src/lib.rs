@@ -6,7 +6,7 @@
 //! plans the clinic scene and writes its schedule the way a controller would.
 //!
 //! Where to look:
-//! - [`planner`](crate::planner): the [`Planner`] entry point and its rig poses;
+//! - [`planner`]: the [`Planner`] entry point and its rig poses;
 //! - [`task`]: the scene's task steps, typed;
 //! - [`steps`]: **a step of the procedure** (grasp, insert, sample, break...), one file each;
 //! - [`guided`]: guided, certified segments within a step (inverse kinematics along a line);

@@ -51,6 +51,26 @@ pub struct StepProgress<'a> {
 
 /// A scene ready to plan: the scene as loaded (the platform in the file's layout), the scene
 /// at the current rig poses and its collision model, built once.
+///
+/// As a controller uses it (`examples/plan_clinic.rs` is the same as a program):
+///
+/// ```
+/// use tasks::{Planner, SequenceOptions};
+///
+/// let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
+/// let mut planner = Planner::load(scene)?;
+/// let procedure = planner.plan(&SequenceOptions::default()).map_err(|f| f.error)?;
+/// let out = std::env::temp_dir().join(format!("planner-doc-{}.csv", std::process::id()));
+/// procedure.schedule.write_csv(&out)?;
+/// assert!(procedure.schedule.duration() > 0.0 && !procedure.schedule.rows.is_empty());
+/// # std::fs::remove_file(&out)?;
+///
+/// // The patient moved 5 mm to their left: re-pose the head, nothing is rebuilt.
+/// let shift = nalgebra::Translation3::new(0.0, 5.0, 0.0);
+/// planner.set_head_pose(nalgebra::Isometry3::from_parts(shift, Default::default()) * planner.head_pose())?;
+/// assert_eq!(planner.collision().model.world().revision(), 1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct Planner {
     /// The scene as loaded: every re-pose starts from it, so poses never accumulate rounding.

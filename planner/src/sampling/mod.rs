@@ -2,15 +2,15 @@
 //!
 //! - [`query`]: what a query asks ([`Query`], [`Goal`], [`Limits`]) and returns ([`Plan`],
 //!   [`PlanStats`], [`PlanError`]);
-//! - [`rrt_connect`]: the default planner, bidirectional and fast;
-//! - [`rrt_star`]: anytime, asymptotically optimal in path length (optionally with a clearance
+//! - [`mod@rrt_connect`]: the default planner, bidirectional and fast;
+//! - [`mod@rrt_star`]: anytime, asymptotically optimal in path length (optionally with a clearance
 //!   term), returning the best path found within the limits;
 //! - [`prm`]: a lazily checked roadmap reused across queries, with [`roadmap_file`] to save it
 //!   and load it back against a new scene;
 //! - [`rng`], [`nearest`], [`steer`]: the seeded generator, nearest neighbours, extension step.
 //!
 //! All planners return the raw path (shortcutting belongs to `smoothing`). Every edge of a
-//! returned path has passed [`Validity::motion_is_valid`](crate::space::Validity::motion_is_valid);
+//! returned path has passed [`Validity::motion_is_valid`];
 //! steps are proposed in the space's metric, longer where the free radius allows, never trusted
 //! by interpolation. With a fixed seed and iteration limit, results are reproducible bit for bit.
 

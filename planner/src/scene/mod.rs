@@ -1,7 +1,7 @@
 //! Scene files: the YAML format, its loader and the parametric head model.
 //!
 //! Where to look:
-//! - [`file`]: the file's top level (robot, base, stage, start, margin, sections);
+//! - [`mod@file`]: the file's top level (robot, base, stage, start, margin, sections);
 //! - [`load`]: [`load_scene`] / [`parse_scene`] and the resulting [`Scene`];
 //! - [`head`]: the parametric head, its named regions and landmarks (corridor, targets);
 //! - [`swab`], [`holder`], [`tube`], [`furniture`]: the procedure's objects;

@@ -1,7 +1,7 @@
 //! Path post-processing: bounded shortcutting and QP smoothing inside certified-free convex regions.
 //!
 //! Where to look:
-//! - [`shortcut`]: random or sweeping shortcuts, each proven with `motion_is_valid`;
+//! - [`mod@shortcut`]: random or sweeping shortcuts, each proven with `motion_is_valid`;
 //! - [`resample`]: path length, points along a path, resampling into knots by the metric;
 //! - [`regions`]: axis-aligned boxes inside the certified weighted-L1 ball of a configuration;
 //! - [`cost`]: the smoothness cost (squared second and third differences of the knots);

@@ -2,7 +2,7 @@
 //! space (the collision certificate covers exactly those straight pieces), and only the timing
 //! s(t) along its metric arc length is chosen.
 //!
-//! Algorithm (TOPP-RA style, on the grid of [`super::grid`]): with `x = ṡ²` at each node and a
+//! Algorithm (TOPP-RA style, on the grid of `timing::grid`): with `x = ṡ²` at each node and a
 //! constant `u = s̈` on each interval (`x_{i+1} = x_i + 2 Δs_i u_i`), every drive f gives
 //! `|f'·ṡ| ≤ v` and `|f''·x + f'·u| ≤ a`, where f' and f'' are finite differences of f along
 //! the grid (they include the corners and the curvature of the cable map); the capped point gives

@@ -157,7 +157,7 @@ fn one_line(s: &str) -> String {
 
 /// Compares a stored golden text with a fresh one; on a difference, says where: the first line
 /// that differs (1-based), with both versions. Numbers agree within
-/// [`GOLDEN_RELATIVE_TOLERANCE`] (see [`lines_agree`]): the golden files are recorded on one
+/// [`GOLDEN_RELATIVE_TOLERANCE`] (see `lines_agree`): the golden files are recorded on one
 /// machine and checked on others, whose libm may round a last bit differently; the runs on one
 /// machine are compared byte for byte by the determinism test instead.
 pub fn compare_golden(stored: &str, fresh: &str) -> Result<(), String> {

@@ -25,7 +25,7 @@ pub enum Observed {
         reason: String,
     },
     /// The loader or the collision model refused the scene; the reason names the file by its
-    /// name only (see [`SceneRun::reason`]).
+    /// name only (see [`Observed::reason`]).
     InvalidScene {
         reason: String,
     },

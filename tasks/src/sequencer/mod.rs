@@ -1,7 +1,7 @@
 //! The task sequencer: the steps of `tasks::steps` joined into one timed procedure.
 //!
 //! Where to look:
-//! - [`sequence`]: each step from the end of the one before: the free motion to its entry
+//! - [`mod@sequence`]: each step from the end of the one before: the free motion to its entry
 //!   (`planner::pipeline`), then its guided segments, time-scaled;
 //! - [`procedure`]: the whole procedure as one trajectory and schedule, with its events;
 //! - [`report`]: the dry-run report per step.

@@ -3,7 +3,7 @@
 //! Geometry: the swab stands in the tube with its break point level with the rim (after
 //! `tube`). Lean: the swab turns about its tip end until the break point reaches the rim's
 //! inner edge on the side of the lever direction d (the shaft touching the rim there, by
-//! [`RIM_CONTACT`](super::RIM_CONTACT) at most). Bend: the handle part turns about the break
+//! [`RIM_CONTACT`] at most). Bend: the handle part turns about the break
 //! point by the break angle, its handle end moving further toward d, over the rim's edge; the
 //! tip part stays where the lean left it, hanging in the tube (checked: its axis segment with
 //! the tip's radius stays within the modelled bore and above the inner bottom). The bend is

@@ -5,7 +5,7 @@
 //! [`APPROACH`] mm above that on the same axis. Segments: the guided descent onto the handle
 //! (empty-handed, touching nothing), then the lift along the hole's axis until the tip end is
 //! the margin + [`LIFT_CLEARANCE`] above the holder's top (the tip may touch the hole's floor
-//! it rests on, by [`HOLDER_REST`](super::HOLDER_REST)).
+//! it rests on, by [`HOLDER_REST`]).
 
 use nalgebra::{Point3, Unit, Vector3};
 use planner::collision::{AllowedContact, PartId};

@@ -13,7 +13,7 @@
 //! of the window, then the passes (length L, alternating, `strokes` of them), half a pass back
 //! to the middle; lift off; back to the corridor's end, touching nothing. Press, strokes and
 //! lift-off allow only `swab_tip` against that region, by the press depth +
-//! [`PRESS_TOLERANCE`](super::PRESS_TOLERANCE).
+//! [`PRESS_TOLERANCE`].
 
 use nalgebra::{Point3, Vector3};
 use planner::collision::{AllowedContact, PartId, State};
