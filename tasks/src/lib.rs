@@ -7,7 +7,6 @@
 //!
 //! Where to look:
 //! - [`planner`]: the [`Planner`] entry point and its rig poses;
-//! - [`task`]: the scene's task steps, typed;
 //! - [`steps`]: **a step of the procedure** (grasp, insert, sample, break...), one file each;
 //! - [`guided`]: guided, certified segments within a step (inverse kinematics along a line);
 //! - [`sequencer`]: the steps joined into one timed [`Procedure`], and the dry-run reports;
@@ -21,7 +20,6 @@
 //! `planner::collision`.
 
 pub mod abort;
-mod atomic_file;
 pub mod guided;
 pub mod mcap_export;
 pub mod planner;
@@ -31,7 +29,6 @@ pub mod schedule;
 pub mod sequencer;
 pub mod steps;
 pub mod sweep;
-pub mod task;
 pub mod validate;
 
 pub use self::planner::{Planner, PlannerError, StepProgress};

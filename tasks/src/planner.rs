@@ -14,7 +14,7 @@ use std::path::Path;
 use nalgebra::Isometry3;
 use thiserror::Error;
 
-use kinematics::FileError;
+use files::FileError;
 use planner::collision::{CollisionError, SceneCollision};
 use planner::geometry::{Rig, RigPoses};
 use planner::scene::{load_scene, Scene};
@@ -109,8 +109,16 @@ impl Planner {
     }
 
     /// A certified retreat from the state of `schedule` at time `at` (see [`crate::abort`]).
-    pub fn abort(&self, schedule: &Schedule, at: f64, options: &SequenceOptions) -> Result<Retreat, AbortError> {
-        plan_abort(&self.scene, &self.collision, schedule, at, options)
+    /// `procedure` is this planner's plan of the task the schedule follows (what is held at
+    /// `at` comes from it, never from the schedule's phase names).
+    pub fn abort(
+        &self,
+        procedure: &Procedure,
+        schedule: &Schedule,
+        at: f64,
+        options: &SequenceOptions,
+    ) -> Result<Retreat, AbortError> {
+        plan_abort(&self.scene, &self.collision, procedure, schedule, at, options)
     }
 
     /// The scene at the current rig poses.

@@ -2,8 +2,8 @@
 //!
 //! - [`query`]: what a query asks ([`Query`], [`Goal`], [`Limits`]) and returns ([`Plan`],
 //!   [`PlanStats`], [`PlanError`]);
-//! - [`mod@rrt_connect`]: the default planner, bidirectional and fast;
-//! - [`mod@rrt_star`]: anytime, asymptotically optimal in path length (optionally with a clearance
+//! - [`rrt_connect`](mod@rrt_connect): the default planner, bidirectional and fast;
+//! - [`rrt_star`](mod@rrt_star): anytime, asymptotically optimal in path length (optionally with a clearance
 //!   term), returning the best path found within the limits;
 //! - [`prm`]: a lazily checked roadmap reused across queries, with [`roadmap_file`] to save it
 //!   and load it back against a new scene;

@@ -6,8 +6,8 @@ use schemars::JsonSchema;
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
-use kinematics::file_values::{Finite, NonNegative, Positive, Vec3};
-use kinematics::pose::PoseFile;
+use files::values::{Finite, NonNegative, Positive, Vec3};
+use files::PoseFile;
 use kinematics::robot_file::RobotFile;
 
 use super::furniture::{DiscardBinFile, TableFile};
@@ -53,7 +53,7 @@ pub struct SceneFile {
     pub table: Option<TableFile>,
     #[serde(default)]
     pub discard_bin: Option<DiscardBinFile>,
-    /// The task's steps in order (read loosely for now).
+    /// The task's steps in order, as written (typed and checked by the loader).
     #[serde(default)]
     pub task: Vec<TaskStep>,
     /// What a regression run of the scene must give (scenes/regression/README.md), kept as YAML

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, Unit, Vector3};
 
-use kinematics::file_error::{parse_yaml, read_text};
-use kinematics::{FileError, Robot};
+use files::error::{parse_yaml, read_text};
+use files::FileError;
+use kinematics::Robot;
 
 use super::file::{RobotRef, SceneFile};
 use super::furniture::{DiscardBinGeometry, TableGeometry};
@@ -14,7 +15,7 @@ use super::head::HeadModel;
 use super::holder::HolderGeometry;
 use super::paths::BaseDirGuard;
 use super::swab::SwabGeometry;
-use super::task::TaskStep;
+use super::task::{parse_task, Step};
 use super::tube::TubeGeometry;
 use crate::geometry::{RigPoses, Shape, Solid};
 
@@ -56,7 +57,8 @@ pub struct Scene {
     pub table: Option<TableGeometry>,
     pub discard_bin: Option<DiscardBinGeometry>,
     pub head: HeadModel,
-    pub task: Vec<TaskStep>,
+    /// The task's steps, typed, with their defaults.
+    pub task: Vec<Step>,
     /// The file's `expect` block (a regression expectation, read by `tasks::regression`), as
     /// YAML.
     pub expect: Option<serde_yaml::Value>,
@@ -249,6 +251,15 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         }
     }
 
+    let task = parse_task(&f.task).map_err(|e| {
+        let located = FileError::new(path, e.path(), e.message());
+        if e.at_key() {
+            located.located_at_key_in(text)
+        } else {
+            located.located_in(text)
+        }
+    })?;
+
     Ok(Scene {
         source: path.to_path_buf(),
         robot,
@@ -266,7 +277,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         table,
         discard_bin,
         head,
-        task: f.task,
+        task,
         expect: f.expect,
     })
 }

@@ -10,9 +10,10 @@
 //! machine's core count.
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
+
+use files::TempFile;
 
 use mcap::records::MessageHeader;
 use nalgebra::Isometry3;
@@ -41,6 +42,22 @@ pub fn write_mcap(
     let events = check_events(events, options.epoch_ns)?;
     let plan = Plan::new(scene, schedule, &rows, &events)?;
     write_atomic(path, |out| plan.write(out, options))
+}
+
+/// [`write_mcap`] into `out`, which the caller commits (several files that must appear
+/// together: `files::commit_all`); the summary's `bytes` is left 0.
+pub fn write_mcap_into<W: Write + std::io::Seek>(
+    out: &mut W,
+    scene: &Scene,
+    schedule: &Schedule,
+    events: &[Event],
+    options: &McapOptions,
+) -> Result<McapSummary, McapError> {
+    check_options(options)?;
+    let rows = check_schedule(scene, schedule, options.epoch_ns)?;
+    let events = check_events(events, options.epoch_ns)?;
+    let plan = Plan::new(scene, schedule, &rows, &events)?;
+    plan.write(out, options)
 }
 
 fn check_options(o: &McapOptions) -> Result<(), McapError> {
@@ -121,7 +138,7 @@ fn check_events(events: &[Event], epoch_ns: u64) -> Result<Vec<TimedEvent<'_>>, 
     for (index, event) in events.iter().enumerate() {
         let ns = log_time(event.t, epoch_ns).ok_or_else(|| McapError::BadEvent {
             index,
-            name: event.name.clone(),
+            name: event.kind.name().to_string(),
             what: format!("t = {} s: expected a finite time ≥ 0 s", event.t),
         })?;
         out.push(TimedEvent { ns, event });
@@ -230,7 +247,7 @@ impl<'a> Plan<'a> {
                 PoseInFrame { timestamp: time, frame_id: WORLD.into(), pose: Pose::from_mm(&self.world_from_tool[i]) };
             out.write(TOOL, ns, &tool)?;
 
-            let step = row.step.clone().unwrap_or_default();
+            let step = row.step.map(|p| p.to_string()).unwrap_or_default();
             let angles = Angles {
                 timestamp: time,
                 step: step.clone(),
@@ -306,7 +323,11 @@ impl<W: Write + std::io::Seek> Output<W> {
     }
 
     fn event(&mut self, e: &TimedEvent<'_>) -> Result<(), McapError> {
-        let m = EventMessage { timestamp: stamp(e.ns), name: e.event.name.clone(), detail: e.event.detail.clone() };
+        let m = EventMessage {
+            timestamp: stamp(e.ns),
+            name: e.event.kind.name().to_string(),
+            detail: e.event.description.clone(),
+        };
         self.write(EVENTS, e.ns, &m)
     }
 
@@ -318,19 +339,16 @@ impl<W: Write + std::io::Seek> Output<W> {
     }
 }
 
-/// Runs `write` on a temporary file beside `path`, then renames it over `path`; on any error
-/// the temporary file is removed and `path` is left as it was.
+/// Runs `write` on a temporary file beside `path`, then renames it over `path`
+/// (`files::atomic`); on any error the temporary file is removed and `path` is left as it was.
 fn write_atomic(
     path: &Path,
-    write: impl FnOnce(&mut BufWriter<File>) -> Result<McapSummary, McapError>,
+    write: impl FnOnce(&mut TempFile) -> Result<McapSummary, McapError>,
 ) -> Result<McapSummary, McapError> {
     let io = |source| McapError::Io { path: path.to_path_buf(), source };
-    crate::atomic_file::write_via_temp(path, io, |file| {
-        let mut out = BufWriter::new(file);
-        let mut summary = write(&mut out)?;
-        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        summary.bytes = file.metadata().map_err(io)?.len();
-        Ok(summary)
-    })
+    let mut file = TempFile::create(path).map_err(io)?;
+    let mut summary = write(&mut file)?;
+    summary.bytes = file.flushed_len().map_err(io)?;
+    file.commit().map_err(io)?;
+    Ok(summary)
 }

@@ -19,7 +19,6 @@ use crate::guided::GuideOptions;
 use crate::planner::{Planner, PlannerError};
 use crate::sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};
 use crate::steps::{Context, FailureKind};
-use crate::task::{parse_task, TaskError};
 
 /// The step name of a failure before any step could be planned: the head model refused the
 /// patient's head (a corridor gap too narrow for the swab tip and the margin, say), or the
@@ -49,8 +48,6 @@ pub enum SweepError {
     BadMargin(f64),
     #[error("the scene's head is a mesh: a sweep varies the parametric head's parameters")]
     MeshHead,
-    #[error("the scene's task: {0}")]
-    Task(#[from] TaskError),
 }
 
 /// A run that planned the whole procedure.
@@ -121,7 +118,6 @@ pub fn run_sweep(
     if scene.head.params.mesh.is_some() {
         return Err(SweepError::MeshHead);
     }
-    parse_task(&scene.task)?;
     let margins = margins(scene.margin, &settings.margins)?;
     let scenes: Vec<Scene> = margins.iter().map(|&m| variant::at_margin(scene, m)).collect();
     let people = patients(settings.seed, settings.variants);
@@ -184,7 +180,6 @@ fn failure_of(f: &ProcedureFailure) -> Failure {
         SequenceError::Step { index, kind: step, reason, .. } => {
             Failure { index: *index, step: step.to_string(), kind, reason: reason.clone() }
         }
-        SequenceError::Task(e) => Failure { index: 0, step: "task".into(), kind, reason: e.to_string() },
         SequenceError::Internal(e) => Failure { index: 0, step: PROCEDURE_STEP.into(), kind, reason: e.clone() },
     }
 }
