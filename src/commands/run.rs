@@ -99,7 +99,7 @@ pub fn run(args: &Args) -> Result<()> {
             TempFile::create(&target).with_context(|| format!("writing {}", target.display()))
         })
         .collect::<Result<Vec<_>>>()?;
-    let mcap_messages = write_all(args, &scene, &procedure, &reports, &mut outputs)?;
+    let mcap_messages = write_all(args, scene, &procedure, &reports, &mut outputs)?;
     crate::deadline::test_pause_before_rename();
     // All five renames under one lock of the registry: a stop sees all of them or none.
     files::commit_all(outputs).with_context(|| format!("writing the files of {}", args.out.display()))?;
