@@ -51,6 +51,13 @@ impl FileError {
         }
         self
     }
+
+    /// As [`located_in`](Self::located_in), but at the field's key rather than its value: for a
+    /// key that should not be there (a misspelt parameter), whose value is beside the point.
+    pub fn located_at_key_in(mut self, text: &str) -> Self {
+        self.location = crate::yaml_locate::locate_key(text, &self.path);
+        self.located_in(text)
+    }
 }
 
 /// Parses YAML text into `T`, turning any failure into a located [`FileError`] naming `file`.

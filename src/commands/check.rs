@@ -57,8 +57,9 @@ struct CheckJson {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
-    let start = collision.start_state(&scene).map_err(|e| crate::exit::InvalidInput(format!("start_deg: {e}")))?;
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
+    let start = collision.start_state(scene).map_err(|e| crate::exit::InvalidInput(format!("start_deg: {e}")))?;
     let c = collision.model.clearance(&start, None, &collision.touch_nothing);
     let mut objects: Vec<ObjectJson> = Vec::new();
     let mut head_regions = Vec::new();
@@ -89,7 +90,7 @@ pub fn run(args: &Args) -> Result<()> {
         objects,
         head_regions,
         solids: scene.solids.len(),
-        task_steps: scene.task.iter().map(|t| t.kind.clone()).collect(),
+        task_steps: scene.task.iter().map(|t| t.kind().name().to_string()).collect(),
         start: StartJson {
             angles: scene.start.clone(),
             stage: scene.start_stage,

@@ -9,7 +9,7 @@ use files::TempFile;
 use serde::Serialize;
 use tasks::mcap_export::{write_mcap_into, McapOptions};
 use tasks::schedule::WriteOptions;
-use tasks::sequencer::{plan_procedure, step_reports, Procedure, SequenceOptions, StepReport};
+use tasks::sequencer::{step_reports, Procedure, SequenceOptions, StepReport};
 
 use crate::output::print_json;
 
@@ -58,14 +58,12 @@ pub fn progress(i: usize, n: usize, kind: &str) {
 
 /// Plans the scene's procedure; a failed step is a "no solution" error naming it.
 pub fn plan(
-    scene: &planner::scene::Scene,
-    collision: &planner::collision::SceneCollision,
+    planner: &tasks::Planner,
     seed: u64,
 ) -> Result<Procedure, (anyhow::Error, Box<tasks::sequencer::ProcedureFailure>)> {
     let options = SequenceOptions { seed, ..SequenceOptions::default() };
-    plan_procedure(scene, collision, &options, &mut progress).map_err(|f| {
+    planner.plan_with_progress(&options, &mut |p| progress(p.index, p.count, p.kind)).map_err(|f| {
         let e: anyhow::Error = match &f.error {
-            tasks::sequencer::SequenceError::Task(t) => crate::exit::InvalidInput(t.to_string()).into(),
             tasks::sequencer::SequenceError::Step { .. } => crate::exit::NoSolution(f.error.to_string()).into(),
             other => anyhow::anyhow!("{other}"),
         };
@@ -74,8 +72,9 @@ pub fn plan(
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
-    let procedure = match plan(&scene, &collision, args.seed) {
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
+    let procedure = match plan(&planner, args.seed) {
         Ok(p) => p,
         Err((e, f)) => {
             print_json(&serde_json::json!({
@@ -86,9 +85,9 @@ pub fn run(args: &Args) -> Result<()> {
             return Err(e);
         }
     };
-    let mut reports = step_reports(&scene, &collision, &procedure.steps, &[], None);
+    let mut reports = step_reports(scene, collision, &procedure.steps, &[], None);
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
-    tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &procedure, &options);
+    tasks::sequencer::add_retreats(&mut reports, scene, collision, &procedure, &options);
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     // Every temporary file is created (and registered) before anything is written, so a stop
     // (time limit, interrupt: crate::deadline) removes all of them; dropped on an error, they
@@ -100,7 +99,7 @@ pub fn run(args: &Args) -> Result<()> {
             TempFile::create(&target).with_context(|| format!("writing {}", target.display()))
         })
         .collect::<Result<Vec<_>>>()?;
-    let mcap_messages = write_all(args, &scene, &procedure, &reports, &mut outputs)?;
+    let mcap_messages = write_all(args, scene, &procedure, &reports, &mut outputs)?;
     crate::deadline::test_pause_before_rename();
     // All five renames under one lock of the registry: a stop sees all of them or none.
     files::commit_all(outputs).with_context(|| format!("writing the files of {}", args.out.display()))?;
@@ -111,7 +110,7 @@ pub fn run(args: &Args) -> Result<()> {
         steps: procedure.steps.len(),
         duration_s: procedure.schedule.duration(),
         rows: procedure.schedule.rows.len(),
-        events: procedure.events.iter().map(|e| (e.name.as_str(), e.t)).collect(),
+        events: procedure.events.iter().map(|e| (e.kind.name(), e.t)).collect(),
         mcap_messages,
         out: args.out.display().to_string(),
         files: FILES.to_vec(),

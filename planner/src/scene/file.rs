@@ -53,8 +53,7 @@ pub struct SceneFile {
     pub table: Option<TableFile>,
     #[serde(default)]
     pub discard_bin: Option<DiscardBinFile>,
-    /// The task's steps in order, kept as YAML values: `tasks::task` checks each kind's
-    /// parameters.
+    /// The task's steps in order, as written (typed and checked by the loader).
     #[serde(default)]
     pub task: Vec<TaskStep>,
     /// What a regression run of the scene must give (scenes/regression/README.md), kept as YAML

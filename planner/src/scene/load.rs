@@ -15,9 +15,9 @@ use super::head::HeadModel;
 use super::holder::HolderGeometry;
 use super::paths::BaseDirGuard;
 use super::swab::SwabGeometry;
-use super::task::TaskStep;
+use super::task::{parse_task, Step};
 use super::tube::TubeGeometry;
-use crate::geometry::{Shape, Solid};
+use crate::geometry::{RigPoses, Shape, Solid};
 
 /// The insertion stage.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,8 +38,11 @@ pub struct Scene {
     pub robot: Robot,
     /// The robot file, when the robot is not inline.
     pub robot_source: Option<PathBuf>,
-    /// The base at stage position 0.
+    /// The base at stage position 0 (`rigs.world_from_platform` · the file's `base`).
     pub world_from_base: Isometry3<f64>,
+    /// Where the platform and the head are. As loaded: the platform at the identity (the file's
+    /// layout) and the head where the file puts it; [`Scene::posed`] moves them.
+    pub rigs: RigPoses,
     pub stage: Option<Stage>,
     /// Start angle of each section (rad).
     pub start: Vec<f64>,
@@ -54,7 +57,8 @@ pub struct Scene {
     pub table: Option<TableGeometry>,
     pub discard_bin: Option<DiscardBinGeometry>,
     pub head: HeadModel,
-    pub task: Vec<TaskStep>,
+    /// The task's steps, typed, with their defaults.
+    pub task: Vec<Step>,
     /// The file's `expect` block (a regression expectation, read by `tasks::regression`), as
     /// YAML.
     pub expect: Option<serde_yaml::Value>,
@@ -69,6 +73,26 @@ impl Scene {
                     * Isometry3::from_parts(Translation3::from(s.direction.into_inner() * position), Default::default())
             }
             None => self.world_from_base,
+        }
+    }
+
+    /// The scene with its platform and head at `rigs`. `self` must be the scene as loaded (the
+    /// platform in the file's layout): every platform pose is applied to the file's layout, and
+    /// every derived point (the swab in its holder, the tube's rim, the head's corridor and
+    /// targets, the base) is recomputed by the loader's formulas from the new poses, so the
+    /// result equals, to rounding, the scene whose file writes the moved poses.
+    pub fn posed(&self, rigs: &RigPoses) -> Scene {
+        let p = &rigs.world_from_platform;
+        Scene {
+            world_from_base: p * self.world_from_base,
+            rigs: *rigs,
+            solids: self.solids.iter().map(|s| s.posed(&rigs.get(s.rig))).collect(),
+            holder: self.holder.transformed(p),
+            tube: self.tube.transformed(p),
+            table: self.table.as_ref().map(|t| t.transformed(p)),
+            discard_bin: self.discard_bin.as_ref().map(|b| b.transformed(p)),
+            head: self.head.with_pose(&rigs.world_from_head),
+            ..self.clone()
         }
     }
 
@@ -203,7 +227,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
             };
             err(at, m)
         })?;
-        solids.push(Solid { name: o.name.clone(), group: o.name.clone(), world_from_shape: pose, shape });
+        solids.push(Solid::fixed(o.name.clone(), o.name.clone(), pose, shape));
     }
     // Absurd sizes (1e300 mm) pass the per-field checks but overflow; refuse them here rather
     // than hand non-finite geometry to the collision model.
@@ -227,11 +251,21 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         }
     }
 
+    let task = parse_task(&f.task).map_err(|e| {
+        let located = FileError::new(path, e.path(), e.message());
+        if e.at_key() {
+            located.located_at_key_in(text)
+        } else {
+            located.located_in(text)
+        }
+    })?;
+
     Ok(Scene {
         source: path.to_path_buf(),
         robot,
         robot_source,
         world_from_base,
+        rigs: RigPoses { world_from_platform: Isometry3::identity(), world_from_head: head.world_from_head },
         stage,
         start,
         start_stage,
@@ -243,7 +277,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         table,
         discard_bin,
         head,
-        task: f.task,
+        task,
         expect: f.expect,
     })
 }

@@ -5,12 +5,12 @@ use std::time::Instant;
 
 use files::error::read_text;
 use files::FileError;
-use planner::collision::SceneCollision;
 use serde_yaml::Value;
 
 use super::expect::{parse_expectation, Bounds, Expectation, ExpectedOutcome, INVALID_SCENE};
+use crate::planner::{Planner, PlannerError};
 use crate::schedule::WriteOptions;
-use crate::sequencer::{plan_procedure, step_reports, SequenceError, SequenceOptions, StepReport};
+use crate::sequencer::{step_reports, SequenceError, SequenceOptions, StepReport};
 use crate::steps::FailureKind;
 
 /// What a run gave.
@@ -134,9 +134,13 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
         }
     };
     let expectation = parse_expectation(scene.expect.as_ref().ok_or_else(missing)?, path, &text)?;
-    let collision = match SceneCollision::new(&scene) {
-        Ok(c) => c,
+    let planner = match Planner::from_scene(scene) {
+        Ok(p) => p,
         Err(e) => {
+            let e = match e {
+                PlannerError::Collision(c) => c.to_string(),
+                other => other.to_string(),
+            };
             let reason = format!("{}: building the collision model: {e}", path.display());
             if expectation.outcome != ExpectedOutcome::InvalidScene {
                 return Err(FileError::new(path, "", format!("building the collision model: {e}")));
@@ -150,9 +154,10 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
         iterations: expectation.iterations.unwrap_or(defaults.iterations),
         ..defaults
     };
-    let (observed, steps, csv) = match plan_procedure(&scene, &collision, &options, &mut |_, _, _| {}) {
+    let (scene, collision) = (planner.scene(), planner.collision());
+    let (observed, steps, csv) = match planner.plan(&options) {
         Ok(p) => {
-            let reports = step_reports(&scene, &collision, &p.steps, &[], None);
+            let reports = step_reports(scene, collision, &p.steps, &[], None);
             match p.schedule.to_csv(&WriteOptions::default()) {
                 Ok(csv) => (Observed::Success, reports, Some(csv)),
                 Err(e) => {
@@ -164,11 +169,10 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
             }
         }
         Err(f) => {
-            let reports = step_reports(&scene, &collision, &f.steps, &f.kinds, Some(&f.error));
+            let reports = step_reports(scene, collision, &f.steps, &f.kinds, Some(&f.error));
             let kind = f.error.failure_kind();
             let (index, step, reason) = match &f.error {
                 SequenceError::Step { index, kind, reason, .. } => (*index, kind.to_string(), reason.clone()),
-                SequenceError::Task(e) => (0, "task".to_string(), e.to_string()),
                 SequenceError::Internal(e) => (f.steps.len() + 1, "procedure".to_string(), e.clone()),
             };
             (Observed::Failure { kind, index, step, reason }, reports, None)

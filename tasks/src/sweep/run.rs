@@ -1,5 +1,5 @@
 //! Running a sweep: every (variant, margin) pair on all cores (rayon), each the whole procedure
-//! of [`plan_procedure`] on the scene with that patient's head at that margin.
+//! of [`Planner::plan`] on the scene with that patient's head at that margin.
 //!
 //! A run's outcome depends on (scene, seed, variant, margin) only: the patients come from their
 //! own streams ([`super::patient`]), every run plans with the same `SequenceOptions::seed`, and
@@ -16,9 +16,9 @@ use planner::scene::Scene;
 use super::patient::{patients, Patient, Sex};
 use super::variant;
 use crate::guided::GuideOptions;
-use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceError, SequenceOptions};
+use crate::planner::{Planner, PlannerError};
+use crate::sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};
 use crate::steps::{Context, FailureKind};
-use crate::task::{parse_task, TaskError};
 
 /// The step name of a failure before any step could be planned: the head model refused the
 /// patient's head (a corridor gap too narrow for the swab tip and the margin, say), or the
@@ -48,8 +48,6 @@ pub enum SweepError {
     BadMargin(f64),
     #[error("the scene's head is a mesh: a sweep varies the parametric head's parameters")]
     MeshHead,
-    #[error("the scene's task: {0}")]
-    Task(#[from] TaskError),
 }
 
 /// A run that planned the whole procedure.
@@ -120,7 +118,6 @@ pub fn run_sweep(
     if scene.head.params.mesh.is_some() {
         return Err(SweepError::MeshHead);
     }
-    parse_task(&scene.task)?;
     let margins = margins(scene.margin, &settings.margins)?;
     let scenes: Vec<Scene> = margins.iter().map(|&m| variant::at_margin(scene, m)).collect();
     let people = patients(settings.seed, settings.variants);
@@ -164,12 +161,16 @@ fn scene_failure(kind: FailureKind) -> impl FnOnce(String) -> Failure {
 
 /// One patient at one margin.
 fn run_one(at_margin: &Scene, patient: &Patient, options: &SequenceOptions) -> Result<Success, Failure> {
-    let scene =
-        variant::apply(at_margin, patient).map_err(|e| scene_failure(FailureKind::Infeasible)(e.to_string()))?;
-    let collision = SceneCollision::new(&scene)
-        .map_err(|e| scene_failure(FailureKind::Internal)(format!("building the collision model: {e}")))?;
-    let procedure = plan_procedure(&scene, &collision, options, &mut |_, _, _| {}).map_err(|f| failure_of(&f))?;
-    let (min_clearance, closest) = min_clearance(&scene, &collision, &procedure);
+    let scene = variant::apply(at_margin, patient).map_err(|e| scene_failure(FailureKind::Infeasible)(e.to_string()))?;
+    let planner = Planner::from_scene(scene).map_err(|e| {
+        let e = match e {
+            PlannerError::Collision(c) => c.to_string(),
+            other => other.to_string(),
+        };
+        scene_failure(FailureKind::Internal)(format!("building the collision model: {e}"))
+    })?;
+    let procedure = planner.plan(options).map_err(|f| failure_of(&f))?;
+    let (min_clearance, closest) = min_clearance(planner.scene(), planner.collision(), &procedure);
     Ok(Success { min_clearance, closest, duration_s: procedure.schedule.duration() })
 }
 
@@ -179,7 +180,6 @@ fn failure_of(f: &ProcedureFailure) -> Failure {
         SequenceError::Step { index, kind: step, reason, .. } => {
             Failure { index: *index, step: step.to_string(), kind, reason: reason.clone() }
         }
-        SequenceError::Task(e) => Failure { index: 0, step: "task".into(), kind, reason: e.to_string() },
         SequenceError::Internal(e) => Failure { index: 0, step: PROCEDURE_STEP.into(), kind, reason: e.clone() },
     }
 }
