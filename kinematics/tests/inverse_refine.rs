@@ -3,9 +3,9 @@
 //! straight robot on its own axis (hand-worked: only the stage moves the tip along the axis),
 //! clamped limits, and its errors.
 
-mod common_robots;
+mod support;
 
-use common_robots::cruciform;
+use support::cruciform;
 use kinematics::forward;
 use kinematics::inverse::{refine, PointTarget, PrismaticBase, RefineOptions};
 use kinematics::KinematicsError;
@@ -38,7 +38,7 @@ fn tip_from_point() -> Isometry3<f64> {
 /// forward kinematics and the stage's definition (the base translated by s · direction).
 fn target_of(angles: &[f64], stage: f64, direction: &Vector3<f64>, with_axis: bool) -> PointTarget {
     let robot = cruciform();
-    let frame = forward::base_from_tip(&robot, angles) * tip_from_point();
+    let frame = forward::base_from_tip(&robot, angles).unwrap() * tip_from_point();
     PointTarget {
         tip_from_point: tip_from_point(),
         position: frame.translation.vector + direction.normalize() * stage,
@@ -66,7 +66,7 @@ fn round_trip_with_a_known_stage_position() {
         let fit = refine(&robot, &stage, &target, &options, &seed, s0 + 3.0 * rng.signed()).unwrap();
         assert!(fit.converged, "{i}: {fit:?}");
         // Independently: the public FK of the result, moved by the stage.
-        let f = forward::base_from_tip(&robot, &fit.angles) * tip_from_point();
+        let f = forward::base_from_tip(&robot, &fit.angles).unwrap() * tip_from_point();
         let p = f.translation.vector + direction.normalize() * fit.stage;
         assert!((p - target.position).norm() < 1e-8, "{i}: {}", (p - target.position).norm());
         assert!((forward::z_axis(&f) - target.axis.unwrap().into_inner()).norm() < 1e-10);
@@ -126,7 +126,7 @@ fn a_fixed_base_at_a_seed_stage_is_the_shifted_target() {
     let fit = refine(&robot, &fixed, &target, &RefineOptions::default(), &seed, 0.0).unwrap();
     assert_eq!(fit.stage, 12.0);
     assert!(fit.converged, "{fit:?}");
-    let f = forward::base_from_tip(&robot, &fit.angles) * tip_from_point();
+    let f = forward::base_from_tip(&robot, &fit.angles).unwrap() * tip_from_point();
     assert!((f.translation.vector + direction * 12.0 - target.position).norm() < 1e-8);
 }
 
@@ -147,7 +147,7 @@ fn limits_are_respected() {
     let beyond = [95f64.to_radians(), 0.0, 0.0, 0.0];
     let target = PointTarget {
         tip_from_point: Isometry3::identity(),
-        position: forward::base_from_tip(&robot, &beyond).translation.vector,
+        position: forward::base_from_tip(&robot, &beyond).unwrap().translation.vector,
         axis: None,
     };
     let fit = refine(&robot, &PrismaticBase::fixed(), &target, &RefineOptions::default(), &[1.4, 0.0, 0.0, 0.0], 0.0)

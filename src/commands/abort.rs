@@ -10,9 +10,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
-use tasks::abort::{plan_abort, AbortError};
+use tasks::abort::AbortError;
 use tasks::schedule::{ReadOptions, Schedule};
-use tasks::sequencer::{plan_procedure, SequenceOptions};
+use tasks::sequencer::SequenceOptions;
 
 use crate::exit::{InvalidInput, NoSolution};
 use crate::output::print_json;
@@ -58,7 +58,8 @@ struct Summary {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let scene = planner.scene();
     let file = Schedule::read_csv(
         &args.schedule,
         &scene.robot,
@@ -69,13 +70,14 @@ pub fn run(args: &Args) -> Result<()> {
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     // What is held at T comes from the scene's task planned with the seed, which the schedule
     // must follow row by row.
-    let procedure = plan_procedure(&scene, &collision, &options, &mut |_, _, _| {})
+    let procedure = planner
+        .plan(&options)
         .map_err(|f| NoSolution(format!("planning the scene's task to know what is held: {}", f.error)))?;
     procedure
         .check_phases(&file, &args.schedule)
         .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
         .context("reading the schedule")?;
-    let retreat = match plan_abort(&scene, &collision, &procedure, &file.schedule, args.at, &options) {
+    let retreat = match planner.abort(&procedure, &file.schedule, args.at, &options) {
         Ok(r) => r,
         Err(e @ AbortError::Invalid(_)) => return Err(InvalidInput(e.to_string()).into()),
         Err(e @ AbortError::NoRetreat { .. }) => {

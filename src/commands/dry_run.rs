@@ -32,15 +32,16 @@ struct DryRun<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
-    let (reports, error) = match super::run::plan(&scene, &collision, args.seed) {
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
+    let (reports, error) = match super::run::plan(&planner, args.seed) {
         Ok(p) => {
-            let mut reports = step_reports(&scene, &collision, &p.steps, &[], None);
+            let mut reports = step_reports(scene, collision, &p.steps, &[], None);
             let options = tasks::sequencer::SequenceOptions { seed: args.seed, ..Default::default() };
-            tasks::sequencer::add_retreats(&mut reports, &scene, &collision, &p, &options);
+            tasks::sequencer::add_retreats(&mut reports, scene, collision, &p, &options);
             (reports, None)
         }
-        Err((e, f)) => (step_reports(&scene, &collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
+        Err((e, f)) => (step_reports(scene, collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
     };
     // Whole ticks summed as ticks: the exact total, as every other output prints it.
     let duration = DEFAULT_CONTROL_PERIOD.total(reports.iter().map(|r| r.duration_s));

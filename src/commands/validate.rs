@@ -38,7 +38,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use serde::Serialize;
 use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
-use tasks::sequencer::{plan_procedure, Phase, SequenceOptions};
+use tasks::sequencer::{Phase, SequenceOptions};
 use tasks::validate::{validate_with, ValidateError, ValidateOptions, ValidationReport, Violation};
 
 use crate::exit::{InvalidInput, NoSolution};
@@ -77,7 +77,8 @@ struct ReportJson<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (scene, collision) = super::scene::load(&args.scene)?;
+    let planner = super::scene::load(&args.scene)?;
+    let (scene, collision) = (planner.scene(), planner.collision());
     let options = ReadOptions { stage: Some(scene.stage.is_some()), period: None };
     let file = Schedule::read_csv(&args.schedule, &scene.robot, options).map_err(invalid_schedule)?;
     // The per-step rules of the scene's procedure: what each step name holds and may touch.
@@ -90,7 +91,8 @@ pub fn run(args: &Args) -> Result<()> {
             .into());
         }
         let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
-        let planned = plan_procedure(&scene, &collision, &options, &mut |_, _, _| {})
+        let planned = planner
+            .plan(&options)
             .map_err(|f| NoSolution(format!("planning the procedure for its rules: {}", f.error)))?;
         // Every row's phase must be the planned one: the rules below are the plan's, per phase.
         planned.check_phases(&file, &args.schedule).map_err(invalid_schedule)?;
@@ -118,7 +120,7 @@ pub fn run(args: &Args) -> Result<()> {
         motor_steps: file.motor_steps.as_deref(),
         ..ValidateOptions::default()
     };
-    let report = validate_with(&scene, &collision, &file.schedule, &validate).map_err(|e| match e {
+    let report = validate_with(scene, collision, &file.schedule, &validate).map_err(|e| match e {
         // The file read, but does not fit this robot or scene: still invalid input.
         ValidateError::Shape(_) | ValidateError::Schedule(_) => {
             anyhow::Error::new(InvalidInput(format!("{}: {e}", args.schedule.display())))

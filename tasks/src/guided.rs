@@ -269,7 +269,7 @@ impl<'a> Guide<'a> {
     /// The controlled point and axis at `angles`, `stage` (world frame).
     pub fn pose_of(&self, h: &Handle, angles: &[f64], stage: f64) -> (Point3<f64>, Unit<Vector3<f64>>) {
         let f = self.model.world_from_base_at(stage)
-            * forward::base_from_tip(self.model.robot(), angles)
+            * forward::base_from_tip(self.model.robot(), angles).expect("one angle per section")
             * self.tip_from_tool
             * h.tool_from_point;
         (Point3::from(f.translation.vector), Unit::new_normalize(f.rotation * Vector3::z()))

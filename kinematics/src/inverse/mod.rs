@@ -23,7 +23,7 @@
 //!
 //! ```
 //! # use kinematics::{forward, inverse::{solve, IkFrame, IkOptions, IkTarget}};
-//! # let robot = kinematics::parse_robot(include_str!("../../scenes/robots/cruciform.yaml"),
+//! # let robot = kinematics::parse_robot(include_str!("../../../scenes/robots/cruciform.yaml"),
 //! #     std::path::Path::new("cruciform.yaml")).unwrap();
 //! // A reachable tool pose, and its axis with a 5° cone.
 //! let pose = forward::base_from_tool(&robot, &[0.3, -0.5, 0.8, 0.2]).unwrap();
@@ -198,7 +198,7 @@ mod tests {
         for angles in [[0.0, 0.0, 0.0], [0.4, -1.1, 1.4], [-1.48, 1e-5, -0.2]] {
             s.angles.copy_from_slice(&angles);
             evaluate(&problem, &mut s);
-            let reference = forward::point_jacobian(&r, &angles, &tool);
+            let reference = forward::point_jacobian(&r, &angles, &tool).unwrap();
             // Different but equivalent formulas: equal to rounding.
             assert!((s.position - reference.base_from_point.translation.vector).norm() < 1e-12);
             assert!((s.axis - forward::z_axis(&reference.base_from_point)).norm() < 1e-14);

@@ -75,7 +75,7 @@ struct Candidate {
 fn candidate(solver: &Solver, options: &IkOptions) -> Candidate {
     let problem = solver.problem;
     let angles = solver.current.angles.clone();
-    let frame = forward::base_from_tip(problem.robot, &angles) * problem.tip_from_point;
+    let frame = forward::base_from_tip_unchecked(problem.robot, &angles) * problem.tip_from_point;
     let position_error = (frame.translation.vector - problem.target).norm();
     let axis_error = problem.axis.map(|(a, _)| {
         let u = forward::z_axis(&frame);

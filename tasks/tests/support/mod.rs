@@ -41,7 +41,7 @@ pub fn schedule(scene: &Scene) -> Schedule {
             ScheduleRow {
                 t,
                 step: Some(if t < 1.0 { Phase::Step(StepKind::Grasp) } else { Phase::Step(StepKind::Insert) }),
-                cables: cable_lengths(robot, &a),
+                cables: cable_lengths(robot, &a).unwrap(),
                 angles: a,
                 stage: Some(0.0),
             }
