@@ -5,11 +5,11 @@
 
 mod support;
 
-use support::cruciform;
 use kinematics::forward;
 use kinematics::inverse::{refine, PointTarget, PrismaticBase, RefineOptions};
 use kinematics::KinematicsError;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use support::cruciform;
 
 /// SplitMix64: a fixed stream of uniform numbers in [0, 1).
 struct SplitMix(u64);

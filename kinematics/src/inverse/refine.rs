@@ -230,7 +230,8 @@ pub fn refine(
     let x = &solver.current.angles;
     let angles = x[..n].to_vec();
     let s = if stage.moves() { x[n] } else { seed_stage };
-    let frame = stage.base_from_moved_base(s) * forward::base_from_tip_unchecked(robot, &angles) * target.tip_from_point;
+    let frame =
+        stage.base_from_moved_base(s) * forward::base_from_tip_unchecked(robot, &angles) * target.tip_from_point;
     let position_error = (frame.translation.vector - target.position).norm();
     let axis_error = target.axis.map(|a| {
         let u = forward::z_axis(&frame);

@@ -161,7 +161,8 @@ fn scene_failure(kind: FailureKind) -> impl FnOnce(String) -> Failure {
 
 /// One patient at one margin.
 fn run_one(at_margin: &Scene, patient: &Patient, options: &SequenceOptions) -> Result<Success, Failure> {
-    let scene = variant::apply(at_margin, patient).map_err(|e| scene_failure(FailureKind::Infeasible)(e.to_string()))?;
+    let scene =
+        variant::apply(at_margin, patient).map_err(|e| scene_failure(FailureKind::Infeasible)(e.to_string()))?;
     let planner = Planner::from_scene(scene).map_err(|e| {
         let e = match e {
             PlannerError::Collision(c) => c.to_string(),
