@@ -8,6 +8,7 @@
 //! - [`forward`]: forward kinematics, backbone points, the tip Jacobian and the lever arms;
 //! - [`cable_map`]: cable lengths from angles, their Jacobian, and angles back from lengths;
 //! - [`inverse`]: inverse kinematics (tip or tool position, optional axis cone);
+//! - [`travel`]: the length of the curve a point traces along a configuration path;
 //! - [`workspace`]: exact reachable bounds, cable-length ranges and point clouds (the CSV and
 //!   SVG output is the program's);
 //! - [`error`]: [`KinematicsError`] (queries) and [`ModelError`] (robot invariants);
@@ -23,6 +24,7 @@ pub mod robot;
 pub mod robot_file;
 pub mod section;
 pub(crate) mod small_angle;
+pub mod travel;
 pub mod workspace;
 
 pub use error::{KinematicsError, ModelError};

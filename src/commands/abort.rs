@@ -41,6 +41,7 @@ struct Leg {
     step: String,
     duration_s: f64,
     path_length: f64,
+    tip_travel_mm: f64,
 }
 
 #[derive(Serialize)]
@@ -100,6 +101,7 @@ pub fn run(args: &Args) -> Result<()> {
                 step: p.phase.to_string(),
                 duration_s: p.trajectory.duration(),
                 path_length: p.length,
+                tip_travel_mm: p.tip_travel_mm,
             })
             .collect(),
         rows: retreat.schedule.rows.len(),

@@ -40,6 +40,7 @@ struct PlannerJson {
     smoothing_ms_median: f64,
     smoothing_ms_p95: f64,
     path_length_median: f64,
+    tip_travel_mm_median: f64,
     queries: Vec<&'static str>,
 }
 
@@ -63,7 +64,8 @@ pub fn run(args: &Args) -> Result<()> {
     let planners = [PlannerChoice::RrtConnect, PlannerChoice::RrtStar, PlannerChoice::Prm { roadmap: None }];
     let mut rows = Vec::new();
     for planner in &planners {
-        let (mut plan_ms, mut smooth_ms, mut lengths) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut plan_ms, mut smooth_ms, mut lengths, mut travels) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut runs = 0;
         for q in &queries {
             for seed in 0..args.seeds {
@@ -77,6 +79,7 @@ pub fn run(args: &Args) -> Result<()> {
                     plan_ms.push(plan.times.resolve_ms + plan.times.planning_ms);
                     smooth_ms.push(plan.times.smoothing_ms);
                     lengths.push(plan.path_length);
+                    travels.push(plan.tip_travel_mm);
                 }
             }
         }
@@ -91,6 +94,7 @@ pub fn run(args: &Args) -> Result<()> {
             smoothing_ms_median: quantile(&mut smooth_ms, 0.5),
             smoothing_ms_p95: quantile(&mut smooth_ms, 0.95),
             path_length_median: quantile(&mut lengths, 0.5),
+            tip_travel_mm_median: quantile(&mut travels, 0.5),
             queries: queries.iter().map(|q| q.name).collect(),
         });
     }

@@ -63,8 +63,8 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 
 fn table(reports: &[StepReport]) -> Result<()> {
     print_line(&format!(
-        "{:>2}  {:<8} {:>8} {:>9} {:>9}  {:<28} {:>14}  {:<32} result",
-        "#", "step", "time s", "path mm", "clear mm", "closest", "cable mm/s", "contacts (mm)"
+        "{:>2}  {:<8} {:>8} {:>9} {:>9} {:>9}  {:<28} {:>14}  {:<32} result",
+        "#", "step", "time s", "tip mm", "bound mm", "clear mm", "closest", "cable mm/s", "contacts (mm)"
     ))?;
     for r in reports {
         let closest = r.closest.as_ref().map_or_else(|| "-".into(), |[a, b]| format!("{a}/{b}"));
@@ -82,10 +82,11 @@ fn table(reports: &[StepReport]) -> Result<()> {
             None => r.result.to_string(),
         };
         print_line(&format!(
-            "{:>2}  {:<8} {:>8.2} {:>9.1} {:>9}  {:<28} {:>14}  {:<32} {result}",
+            "{:>2}  {:<8} {:>8.2} {:>9.1} {:>9.1} {:>9}  {:<28} {:>14}  {:<32} {result}",
             r.index,
             r.step,
             r.duration_s,
+            r.tip_travel_mm,
             r.path_length,
             opt(r.min_clearance, 2),
             closest,

@@ -209,6 +209,7 @@ pub fn plan_abort(
             event_at_end: None,
             trajectory,
             length: 0.0,
+            tip_travel_mm: 0.0,
             peak_cable_speed: None,
         });
     }

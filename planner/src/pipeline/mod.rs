@@ -7,6 +7,7 @@
 //!   or tool region through the inverse kinematics at a few stage positions);
 //! - [`zone`]: the mouth zone where the swab tip is slowed;
 //! - [`failure`]: the failure kinds;
+//! - [`travel`]: the swab tip's travel along an executed motion (mm);
 //! - `bench_support`: the fixed queries of the `bench` command and the benches
 //!   ([`mouth_approach`] is the one used elsewhere).
 //!
@@ -18,6 +19,7 @@
 pub mod bench_support;
 pub mod endpoints;
 pub mod failure;
+pub mod travel;
 pub mod zone;
 
 use std::path::PathBuf;
@@ -33,6 +35,7 @@ pub use bench_support::{bench_queries, NamedQuery};
 pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
 pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
 pub use failure::PlanFailure;
+pub use travel::tip_travel_mm;
 pub use zone::MouthZone;
 
 use crate::collision::SceneCollision;
@@ -177,6 +180,9 @@ pub struct MotionPlan {
     /// The final geometric path (metric length `path_length`, mm).
     pub path: Vec<Config>,
     pub path_length: f64,
+    /// How far the swab's tip (or the tool's origin when nothing is held) travels along the
+    /// trajectory's samples (mm; see [`travel`]).
+    pub tip_travel_mm: f64,
     pub timed: TimedTrajectory,
     /// Smallest clearance (mm) over the certified checks of the trajectory's sample segments.
     pub min_clearance: f64,
@@ -294,6 +300,7 @@ pub fn plan_between(
     let t3 = Instant::now();
     let (min_clearance, verified_segments) = verify_trajectory(world, &timed.trajectory)?;
     let verify_ms = ms(t3.elapsed());
+    let tip_travel_mm = tip_travel_mm(scene, world.swab(), &timed.trajectory.configs);
 
     Ok(MotionPlan {
         planner: request.planner.name(),
@@ -306,6 +313,7 @@ pub fn plan_between(
         smoothing,
         path,
         path_length,
+        tip_travel_mm,
         timed,
         min_clearance,
         verified_segments,

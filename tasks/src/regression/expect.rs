@@ -7,6 +7,7 @@
 //!   reason_contains: "out of reach"   # failures only: a substring of the reason
 //!   duration_s: [13, 90]              # bounds, inclusive, each optional
 //!   path_length: [388, 12000]         # mm, summed over the steps (the reports' metric)
+//!   tip_travel_mm: [100, 2000]        # mm, the swab tip's travel summed over the steps
 //!   min_clearance: [2, 3.01]          # mm, the smallest over the steps' reports
 //!   seed: 0                           # the planner's seed (default 0)
 //!   iterations: 10000                 # each free motion's iteration limit (default 10000)
@@ -25,8 +26,16 @@ use planner::scene::task::KINDS;
 pub const EXTRA_STEPS: [&str; 3] = ["start", "task", "procedure"];
 
 /// The keys of an `expect` block.
-pub const KEYS: [&str; 7] =
-    ["outcome", "reason_contains", "duration_s", "path_length", "min_clearance", "seed", "iterations"];
+pub const KEYS: [&str; 8] = [
+    "outcome",
+    "reason_contains",
+    "duration_s",
+    "path_length",
+    "tip_travel_mm",
+    "min_clearance",
+    "seed",
+    "iterations",
+];
 
 /// What a scene's run must give.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,6 +76,8 @@ pub struct Expectation {
     pub duration_s: Option<Bounds>,
     /// Bounds on the planned steps' total metric path length (mm).
     pub path_length: Option<Bounds>,
+    /// Bounds on the planned steps' total swab-tip travel (mm).
+    pub tip_travel_mm: Option<Bounds>,
     /// Bounds on the smallest clearance over the planned steps (mm).
     pub min_clearance: Option<Bounds>,
     pub seed: u64,
@@ -112,6 +123,7 @@ pub fn parse_expectation(value: &Value, file: &Path, text: &str) -> Result<Expec
     };
     let duration_s = bounds("duration_s")?;
     let path_length = bounds("path_length")?;
+    let tip_travel_mm = bounds("tip_travel_mm")?;
     let min_clearance = bounds("min_clearance")?;
     let seed = match map.get("seed") {
         None => 0,
@@ -124,7 +136,16 @@ pub fn parse_expectation(value: &Value, file: &Path, text: &str) -> Result<Expec
             _ => return Err(err("expect.iterations", "expected a whole number ≥ 1".into())),
         },
     };
-    Ok(Expectation { outcome, reason_contains, duration_s, path_length, min_clearance, seed, iterations })
+    Ok(Expectation {
+        outcome,
+        reason_contains,
+        duration_s,
+        path_length,
+        tip_travel_mm,
+        min_clearance,
+        seed,
+        iterations,
+    })
 }
 
 fn outcome(v: &Value, err: &dyn Fn(&str, String) -> FileError) -> Result<ExpectedOutcome, FileError> {

@@ -56,6 +56,8 @@ pub struct Measured {
     pub duration_s: f64,
     /// Sum of the steps' metric path lengths (mm).
     pub path_length: f64,
+    /// Sum of the steps' swab-tip travels (mm).
+    pub tip_travel_mm: f64,
     /// The smallest of the steps' smallest clearances (mm), each step's allowed pairs left out.
     pub min_clearance: Option<f64>,
 }
@@ -114,7 +116,7 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
             expectation,
             observed: Observed::InvalidScene { reason: strip_dir(&reason, path) },
             steps: Vec::new(),
-            measured: Measured { duration_s: 0.0, path_length: 0.0, min_clearance: None },
+            measured: Measured { duration_s: 0.0, path_length: 0.0, tip_travel_mm: 0.0, min_clearance: None },
             csv: None,
             elapsed_ms: ms(t0),
         })
@@ -183,6 +185,7 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
     let measured = Measured {
         duration_s: ok().map(|r| r.duration_s).fold(0.0, |a, b| a + b),
         path_length: ok().map(|r| r.path_length).fold(0.0, |a, b| a + b),
+        tip_travel_mm: ok().map(|r| r.tip_travel_mm).fold(0.0, |a, b| a + b),
         min_clearance: ok().filter_map(|r| r.min_clearance).reduce(f64::min),
     };
     Ok(SceneRun { path: path.to_path_buf(), name, expectation, observed, steps, measured, csv, elapsed_ms: ms(t0) })
@@ -233,6 +236,7 @@ pub fn check(expected: &Expectation, observed: &Observed, measured: &Measured) -
     };
     within("duration", &expected.duration_s, Some(measured.duration_s), "s");
     within("path length", &expected.path_length, Some(measured.path_length), "mm");
+    within("tip travel", &expected.tip_travel_mm, Some(measured.tip_travel_mm), "mm");
     within("min clearance", &expected.min_clearance, measured.min_clearance, "mm");
     out
 }
@@ -247,13 +251,14 @@ mod tests {
             reason_contains: None,
             duration_s: None,
             path_length: None,
+            tip_travel_mm: None,
             min_clearance: None,
             seed: 0,
             iterations: None,
         }
     }
 
-    const M: Measured = Measured { duration_s: 10.0, path_length: 500.0, min_clearance: Some(2.5) };
+    const M: Measured = Measured { duration_s: 10.0, path_length: 500.0, tip_travel_mm: 50.0, min_clearance: Some(2.5) };
 
     fn failure(kind: FailureKind, step: &str, reason: &str) -> Observed {
         Observed::Failure { kind, index: 3, step: step.into(), reason: reason.into() }
@@ -264,6 +269,7 @@ mod tests {
         let mut e = expectation(ExpectedOutcome::Success);
         e.duration_s = Some([10.0, 10.0]);
         e.path_length = Some([0.0, 500.0]);
+        e.tip_travel_mm = Some([50.0, 60.0]);
         e.min_clearance = Some([2.5, 3.0]);
         assert_eq!(check(&e, &Observed::Success, &M), Vec::<String>::new());
         let mut f = expectation(ExpectedOutcome::Failure { kind: FailureKind::NoPath, step: "move".into() });
@@ -290,6 +296,7 @@ mod tests {
         let mut b = success.clone();
         b.duration_s = Some([0.0, 9.999]);
         b.path_length = Some([500.001, 600.0]);
+        b.tip_travel_mm = Some([10.0, 49.9]);
         b.min_clearance = Some([2.0, 2.4]);
         let got = check(&b, &Observed::Success, &M);
         assert_eq!(
@@ -297,6 +304,7 @@ mod tests {
             vec![
                 "duration 10.000 s outside [0, 9.999]".to_string(),
                 "path length 500.000 mm outside [500.001, 600]".to_string(),
+                "tip travel 50.000 mm outside [10, 49.9]".to_string(),
                 "min clearance 2.500 mm outside [2, 2.4]".to_string(),
             ]
         );

@@ -43,6 +43,9 @@ pub struct StepReport {
     pub duration_s: f64,
     /// Metric path length of its motions (mm).
     pub path_length: f64,
+    /// How far the swab's tip (the tool's origin when nothing is held) travels over its
+    /// motions (mm), by forward kinematics along the executed samples.
+    pub tip_travel_mm: f64,
     /// Smallest clearance over its samples (mm), the step's allowed pairs left out.
     pub min_clearance: Option<f64>,
     pub closest: Option<[String; 2]>,
@@ -131,6 +134,7 @@ pub fn step_reports(
         failure: None,
         duration_s: 0.0,
         path_length: 0.0,
+        tip_travel_mm: 0.0,
         min_clearance: None,
         closest: None,
         peak_cable_speed: None,
@@ -212,6 +216,7 @@ fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: 
         failure: None,
         duration_s: m.duration(),
         path_length: m.pieces.iter().map(|p| p.length).sum(),
+        tip_travel_mm: m.pieces.iter().map(|p| p.tip_travel_mm).sum(),
         min_clearance: min.as_ref().map(|(d, _)| *d).filter(|d| d.is_finite()),
         closest: min.and_then(|(_, p)| p),
         peak_cable_speed: peak.as_ref().map(|(_, v, _)| *v),

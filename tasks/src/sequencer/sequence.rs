@@ -118,6 +118,8 @@ pub struct Piece {
     pub trajectory: Trajectory,
     /// Metric path length (mm).
     pub length: f64,
+    /// How far the held part's far end (the swab's tip), or the tool's origin, travels (mm).
+    pub tip_travel_mm: f64,
     /// Peak cable speed the time scaling measured, and its limit (mm/s).
     pub peak_cable_speed: Option<(f64, f64)>,
 }
@@ -387,6 +389,7 @@ impl Sequencer<'_> {
             allowed: self.collision.touch_nothing.clone(),
             trajectory,
             length: 0.0,
+            tip_travel_mm: 0.0,
             peak_cable_speed: None,
         })
     }
@@ -495,6 +498,7 @@ impl<'a> SegmentTiming<'a> {
             allowed: self.collision.touch_nothing.clone(),
             trajectory: plan.trajectory().clone(),
             length: plan.path_length,
+            tip_travel_mm: plan.tip_travel_mm,
             peak_cable_speed: plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
         };
         Ok(FreeMotion { piece: Some(piece), goal: plan.goal_index, min_clearance: plan.min_clearance })
@@ -532,6 +536,8 @@ impl<'a> SegmentTiming<'a> {
         };
         let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("time scaling: {e}"))?;
         let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
+        let tip_travel_mm =
+            planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &timed.trajectory.configs);
         Ok(Some(Piece {
             label: label.clone(),
             phase,
@@ -540,6 +546,7 @@ impl<'a> SegmentTiming<'a> {
             allowed: allowed.clone(),
             trajectory: timed.trajectory,
             length,
+            tip_travel_mm,
             peak_cable_speed: peak,
         }))
     }
