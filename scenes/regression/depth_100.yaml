@@ -78,5 +78,5 @@ task:
 expect:
   outcome: success
   duration_s: [11, 90]
-  path_length: [410, 12000]
+  displacement_bound_mm: [410, 12000]
   min_clearance: [2, 3.01]

@@ -81,5 +81,5 @@ task:
 expect:
   outcome: success
   duration_s: [10, 90]
-  path_length: [365, 12000]
+  displacement_bound_mm: [365, 12000]
   min_clearance: [2, 3.01]

@@ -30,5 +30,5 @@ task:
 expect:
   outcome: success
   duration_s: [2.4, 20]
-  path_length: [760, 5000]
+  displacement_bound_mm: [760, 5000]
   min_clearance: [2, 3000]

@@ -40,7 +40,7 @@ struct Leg {
     label: String,
     step: String,
     duration_s: f64,
-    path_length: f64,
+    displacement_bound_mm: f64,
     tip_travel_mm: f64,
 }
 
@@ -100,7 +100,7 @@ pub fn run(args: &Args) -> Result<()> {
                 label: p.label.clone(),
                 step: p.phase.to_string(),
                 duration_s: p.trajectory.duration(),
-                path_length: p.length,
+                displacement_bound_mm: p.displacement_bound_mm,
                 tip_travel_mm: p.tip_travel_mm,
             })
             .collect(),

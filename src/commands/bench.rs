@@ -39,7 +39,7 @@ struct PlannerJson {
     planning_ms_p95: f64,
     smoothing_ms_median: f64,
     smoothing_ms_p95: f64,
-    path_length_median: f64,
+    displacement_bound_mm_median: f64,
     tip_travel_mm_median: f64,
     queries: Vec<&'static str>,
 }
@@ -78,7 +78,7 @@ pub fn run(args: &Args) -> Result<()> {
                 if let Ok(plan) = plan_motion(scene, collision, &r) {
                     plan_ms.push(plan.times.resolve_ms + plan.times.planning_ms);
                     smooth_ms.push(plan.times.smoothing_ms);
-                    lengths.push(plan.path_length);
+                    lengths.push(plan.displacement_bound_mm);
                     travels.push(plan.tip_travel_mm);
                 }
             }
@@ -93,7 +93,7 @@ pub fn run(args: &Args) -> Result<()> {
             planning_ms_p95: quantile(&mut plan_ms, 0.95),
             smoothing_ms_median: quantile(&mut smooth_ms, 0.5),
             smoothing_ms_p95: quantile(&mut smooth_ms, 0.95),
-            path_length_median: quantile(&mut lengths, 0.5),
+            displacement_bound_mm_median: quantile(&mut lengths, 0.5),
             tip_travel_mm_median: quantile(&mut travels, 0.5),
             queries: queries.iter().map(|q| q.name).collect(),
         });
@@ -117,7 +117,7 @@ pub fn run(args: &Args) -> Result<()> {
             r.planning_ms_p95,
             r.smoothing_ms_median,
             r.smoothing_ms_p95,
-            r.path_length_median
+            r.displacement_bound_mm_median
         ))?;
     }
     print_line(&format!(

@@ -87,7 +87,7 @@ fn table(reports: &[StepReport]) -> Result<()> {
             r.step,
             r.duration_s,
             r.tip_travel_mm,
-            r.path_length,
+            r.displacement_bound_mm,
             opt(r.min_clearance, 2),
             closest,
             cable,

@@ -48,7 +48,7 @@ struct SceneJson {
     step: Option<String>,
     reason: Option<String>,
     duration_s: Option<f64>,
-    path_length: Option<f64>,
+    displacement_bound_mm: Option<f64>,
     tip_travel_mm: Option<f64>,
     min_clearance: Option<f64>,
     seed: Option<u64>,
@@ -165,7 +165,7 @@ fn judged(args: &Args, file: &Path, run: &SceneRun) -> Result<SceneJson> {
         step,
         reason: run.observed.reason().map(str::to_string),
         duration_s: planned.then_some(run.measured.duration_s),
-        path_length: planned.then_some(run.measured.path_length),
+        displacement_bound_mm: planned.then_some(run.measured.displacement_bound_mm),
         tip_travel_mm: planned.then_some(run.measured.tip_travel_mm),
         min_clearance: run.measured.min_clearance,
         seed: Some(run.expectation.seed),
@@ -188,7 +188,7 @@ fn invalid(file: &Path, why: String) -> SceneJson {
         step: None,
         reason: None,
         duration_s: None,
-        path_length: None,
+        displacement_bound_mm: None,
         tip_travel_mm: None,
         min_clearance: None,
         seed: None,
@@ -206,7 +206,7 @@ fn table(rows: &[SceneJson]) -> Result<()> {
     let g = rows.iter().filter_map(|r| r.got.as_ref().map(String::len)).max().unwrap_or(3).max(3);
     print_line(&format!(
         "{:<w$}  {:<e$}  {:<g$}  {:>7}  {:>8}  {:>8}  {:>7}  result",
-        "scene", "expected", "got", "time s", "path mm", "clear mm", "plan ms"
+        "scene", "expected", "got", "time s", "bound mm", "clear mm", "plan ms"
     ))?;
     let num = |v: Option<f64>, d: usize| v.map_or_else(|| "-".to_string(), |x| format!("{x:.d$}"));
     for r in rows {
@@ -221,7 +221,7 @@ fn table(rows: &[SceneJson]) -> Result<()> {
             r.expected.as_deref().unwrap_or("-"),
             r.got.as_deref().unwrap_or("-"),
             num(r.duration_s, 2),
-            num(r.path_length, 1),
+            num(r.displacement_bound_mm, 1),
             num(r.min_clearance, 2),
             num(r.planning_ms, 0),
         ))?;

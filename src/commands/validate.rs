@@ -14,7 +14,7 @@
 //! With `--json`, one line of JSON:
 //!
 //! ```text
-//! {"schema_version":1,"scene":..,"schedule":..,"attached":bool,"procedure":bool,"valid":bool,
+//! {"schema_version":2,"scene":..,"schedule":..,"attached":bool,"procedure":bool,"valid":bool,
 //!  "violations":[{"t":s,"t_end":s?,"kind":..,"what":..,"value":x|null,"limit":x|null,"pair":[a,b]?}],
 //!  "summary":{"duration":s,"rows":n,"motions_checked":n,"clearance_checks":n,"margin":mm,
 //!             "min_clearance":{"mm":x,"t":s,"t_end":s,"pair":[a,b]|null}|null,

@@ -208,7 +208,7 @@ pub fn plan_abort(
             allowed: collision.touch_nothing.clone(),
             event_at_end: None,
             trajectory,
-            length: 0.0,
+            displacement_bound_mm: 0.0,
             tip_travel_mm: 0.0,
             peak_cable_speed: None,
         });

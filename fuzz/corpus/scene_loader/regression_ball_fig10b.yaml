@@ -32,5 +32,5 @@ task:
 expect:
   outcome: success
   duration_s: [2.0, 20]
-  path_length: [710, 5000]
+  displacement_bound_mm: [710, 5000]
   min_clearance: [2, 187]

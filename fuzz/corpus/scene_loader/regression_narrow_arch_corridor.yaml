@@ -73,5 +73,5 @@ task:
 expect:
   outcome: success
   duration_s: [12, 90]
-  path_length: [385, 12000]
+  displacement_bound_mm: [385, 12000]
   min_clearance: [2, 2.51]

@@ -177,9 +177,9 @@ pub struct MotionPlan {
     pub raw_path: Vec<Config>,
     pub planner_stats: PlanStats,
     pub smoothing: SmoothingReport,
-    /// The final geometric path (metric length `path_length`, mm).
+    /// The final geometric path (metric length `displacement_bound_mm`, mm).
     pub path: Vec<Config>,
-    pub path_length: f64,
+    pub displacement_bound_mm: f64,
     /// How far the swab's tip (or the tool's origin when nothing is held) travels along the
     /// trajectory's samples (mm; see [`travel`]).
     pub tip_travel_mm: f64,
@@ -291,10 +291,10 @@ pub fn plan_between(
         .map_err(|e| PlanFailure::Internal(format!("smoothing: {e}")))?;
     let smoothing_ms = ms(t1.elapsed());
     let path = smoothing.path.clone();
-    let path_length = crate::sampling::path_length(&space, &path);
+    let displacement_bound_mm = crate::sampling::path_length(&space, &path);
 
     let t2 = Instant::now();
-    let timed = time_scale_path(scene, world, &space, &path, path_length, request)?;
+    let timed = time_scale_path(scene, world, &space, &path, displacement_bound_mm, request)?;
     let timing_ms = ms(t2.elapsed());
 
     let t3 = Instant::now();
@@ -312,7 +312,7 @@ pub fn plan_between(
         planner_stats: plan.stats,
         smoothing,
         path,
-        path_length,
+        displacement_bound_mm,
         tip_travel_mm,
         timed,
         min_clearance,

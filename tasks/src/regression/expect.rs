@@ -6,7 +6,7 @@
 //!   outcome: success                  # or { failure: KIND, step: STEP } or invalid_scene
 //!   reason_contains: "out of reach"   # failures only: a substring of the reason
 //!   duration_s: [13, 90]              # bounds, inclusive, each optional
-//!   path_length: [388, 12000]         # mm, summed over the steps (the reports' metric)
+//!   displacement_bound_mm: [388, 12000]         # mm, summed over the steps (the reports' metric)
 //!   tip_travel_mm: [100, 2000]        # mm, the swab tip's travel summed over the steps
 //!   min_clearance: [2, 3.01]          # mm, the smallest over the steps' reports
 //!   seed: 0                           # the planner's seed (default 0)
@@ -30,7 +30,7 @@ pub const KEYS: [&str; 8] = [
     "outcome",
     "reason_contains",
     "duration_s",
-    "path_length",
+    "displacement_bound_mm",
     "tip_travel_mm",
     "min_clearance",
     "seed",
@@ -75,7 +75,7 @@ pub struct Expectation {
     /// Bounds on the planned steps' total duration (s).
     pub duration_s: Option<Bounds>,
     /// Bounds on the planned steps' total metric path length (mm).
-    pub path_length: Option<Bounds>,
+    pub displacement_bound_mm: Option<Bounds>,
     /// Bounds on the planned steps' total swab-tip travel (mm).
     pub tip_travel_mm: Option<Bounds>,
     /// Bounds on the smallest clearance over the planned steps (mm).
@@ -122,7 +122,7 @@ pub fn parse_expectation(value: &Value, file: &Path, text: &str) -> Result<Expec
         Ok(Some(b))
     };
     let duration_s = bounds("duration_s")?;
-    let path_length = bounds("path_length")?;
+    let displacement_bound_mm = bounds("displacement_bound_mm")?;
     let tip_travel_mm = bounds("tip_travel_mm")?;
     let min_clearance = bounds("min_clearance")?;
     let seed = match map.get("seed") {
@@ -140,7 +140,7 @@ pub fn parse_expectation(value: &Value, file: &Path, text: &str) -> Result<Expec
         outcome,
         reason_contains,
         duration_s,
-        path_length,
+        displacement_bound_mm,
         tip_travel_mm,
         min_clearance,
         seed,
@@ -210,13 +210,13 @@ mod tests {
     fn reads_every_field() {
         let e = parse(
             "  outcome: { failure: no_path, step: move }\n  reason_contains: iterations\n  duration_s: [0, 1.5]\n  \
-             path_length: [1, 2]\n  min_clearance: [2, 3]\n  seed: 7\n  iterations: 300\n",
+             displacement_bound_mm: [1, 2]\n  min_clearance: [2, 3]\n  seed: 7\n  iterations: 300\n",
         )
         .unwrap();
         assert_eq!(e.outcome, ExpectedOutcome::Failure { kind: FailureKind::NoPath, step: "move".into() });
         assert_eq!(e.reason_contains.as_deref(), Some("iterations"));
         assert_eq!(
-            (e.duration_s, e.path_length, e.min_clearance),
+            (e.duration_s, e.displacement_bound_mm, e.min_clearance),
             (Some([0.0, 1.5]), Some([1.0, 2.0]), Some([2.0, 3.0]))
         );
         assert_eq!((e.seed, e.iterations), (7, Some(300)));
@@ -235,7 +235,7 @@ mod tests {
             ),
             ("  outcome: { failure: no_path, step: wipe }\n", "s.yaml:3:38: expect.outcome.step: expected a step kind"),
             ("  outcome: success\n  duration_s: [3, 1]\n", "s.yaml:4:15: expect.duration_s: expected lo ≤ hi"),
-            ("  outcome: success\n  path_length: [1]\n", "s.yaml:4:16: expect.path_length: expected [lo, hi], got 1"),
+            ("  outcome: success\n  displacement_bound_mm: [1]\n", "s.yaml:4:16: expect.displacement_bound_mm: expected [lo, hi], got 1"),
             ("  outcome: success\n  min_clearance: [1, .nan]\n", "s.yaml:4:18: expect.min_clearance: expected finite"),
             ("  outcome: success\n  durations: [1, 2]\n", "s.yaml:4:14: expect.durations: unknown field"),
             ("  outcome: success\n  reason_contains: x\n", "s.yaml:4:20: expect.reason_contains: a successful run"),

@@ -65,8 +65,8 @@ pub fn golden_text(run: &SceneRun) -> String {
             let clearance = r.min_clearance.map_or_else(|| "-".to_string(), |c| format!("{c:.6}"));
             let _ = write!(
                 out,
-                ": duration_s {:.6}, path_length {:.6}, min_clearance {clearance}",
-                r.duration_s, r.path_length
+                ": duration_s {:.6}, displacement_bound_mm {:.6}, min_clearance {clearance}",
+                r.duration_s, r.displacement_bound_mm
             );
         }
         out.push('\n');
@@ -76,8 +76,8 @@ pub fn golden_text(run: &SceneRun) -> String {
         let clearance = m.min_clearance.map_or_else(|| "-".to_string(), |c| format!("{c:.6}"));
         let _ = writeln!(
             out,
-            "total: duration_s {:.6}, path_length {:.6}, min_clearance {clearance}",
-            m.duration_s, m.path_length
+            "total: duration_s {:.6}, displacement_bound_mm {:.6}, min_clearance {clearance}",
+            m.duration_s, m.displacement_bound_mm
         );
     }
     if let Some(csv) = &run.csv {

@@ -55,7 +55,7 @@ pub struct Measured {
     /// Sum of the steps' durations (s).
     pub duration_s: f64,
     /// Sum of the steps' metric path lengths (mm).
-    pub path_length: f64,
+    pub displacement_bound_mm: f64,
     /// Sum of the steps' swab-tip travels (mm).
     pub tip_travel_mm: f64,
     /// The smallest of the steps' smallest clearances (mm), each step's allowed pairs left out.
@@ -116,7 +116,7 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
             expectation,
             observed: Observed::InvalidScene { reason: strip_dir(&reason, path) },
             steps: Vec::new(),
-            measured: Measured { duration_s: 0.0, path_length: 0.0, tip_travel_mm: 0.0, min_clearance: None },
+            measured: Measured { duration_s: 0.0, displacement_bound_mm: 0.0, tip_travel_mm: 0.0, min_clearance: None },
             csv: None,
             elapsed_ms: ms(t0),
         })
@@ -184,7 +184,7 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
     // Folded from +0.0: `sum` starts at -0.0, which would print as "-0.000" for no step.
     let measured = Measured {
         duration_s: ok().map(|r| r.duration_s).fold(0.0, |a, b| a + b),
-        path_length: ok().map(|r| r.path_length).fold(0.0, |a, b| a + b),
+        displacement_bound_mm: ok().map(|r| r.displacement_bound_mm).fold(0.0, |a, b| a + b),
         tip_travel_mm: ok().map(|r| r.tip_travel_mm).fold(0.0, |a, b| a + b),
         min_clearance: ok().filter_map(|r| r.min_clearance).reduce(f64::min),
     };
@@ -235,7 +235,7 @@ pub fn check(expected: &Expectation, observed: &Observed, measured: &Measured) -
         }
     };
     within("duration", &expected.duration_s, Some(measured.duration_s), "s");
-    within("path length", &expected.path_length, Some(measured.path_length), "mm");
+    within("displacement bound", &expected.displacement_bound_mm, Some(measured.displacement_bound_mm), "mm");
     within("tip travel", &expected.tip_travel_mm, Some(measured.tip_travel_mm), "mm");
     within("min clearance", &expected.min_clearance, measured.min_clearance, "mm");
     out
@@ -250,7 +250,7 @@ mod tests {
             outcome,
             reason_contains: None,
             duration_s: None,
-            path_length: None,
+            displacement_bound_mm: None,
             tip_travel_mm: None,
             min_clearance: None,
             seed: 0,
@@ -258,7 +258,7 @@ mod tests {
         }
     }
 
-    const M: Measured = Measured { duration_s: 10.0, path_length: 500.0, tip_travel_mm: 50.0, min_clearance: Some(2.5) };
+    const M: Measured = Measured { duration_s: 10.0, displacement_bound_mm: 500.0, tip_travel_mm: 50.0, min_clearance: Some(2.5) };
 
     fn failure(kind: FailureKind, step: &str, reason: &str) -> Observed {
         Observed::Failure { kind, index: 3, step: step.into(), reason: reason.into() }
@@ -268,7 +268,7 @@ mod tests {
     fn a_run_that_meets_its_expectation_has_no_mismatch() {
         let mut e = expectation(ExpectedOutcome::Success);
         e.duration_s = Some([10.0, 10.0]);
-        e.path_length = Some([0.0, 500.0]);
+        e.displacement_bound_mm = Some([0.0, 500.0]);
         e.tip_travel_mm = Some([50.0, 60.0]);
         e.min_clearance = Some([2.5, 3.0]);
         assert_eq!(check(&e, &Observed::Success, &M), Vec::<String>::new());
@@ -295,7 +295,7 @@ mod tests {
 
         let mut b = success.clone();
         b.duration_s = Some([0.0, 9.999]);
-        b.path_length = Some([500.001, 600.0]);
+        b.displacement_bound_mm = Some([500.001, 600.0]);
         b.tip_travel_mm = Some([10.0, 49.9]);
         b.min_clearance = Some([2.0, 2.4]);
         let got = check(&b, &Observed::Success, &M);
@@ -303,7 +303,7 @@ mod tests {
             got,
             vec![
                 "duration 10.000 s outside [0, 9.999]".to_string(),
-                "path length 500.000 mm outside [500.001, 600]".to_string(),
+                "displacement bound 500.000 mm outside [500.001, 600]".to_string(),
                 "tip travel 50.000 mm outside [10, 49.9]".to_string(),
                 "min clearance 2.500 mm outside [2, 2.4]".to_string(),
             ]

@@ -42,7 +42,7 @@ pub struct StepReport {
     pub failure: Option<&'static str>,
     pub duration_s: f64,
     /// Metric path length of its motions (mm).
-    pub path_length: f64,
+    pub displacement_bound_mm: f64,
     /// How far the swab's tip (the tool's origin when nothing is held) travels over its
     /// motions (mm), by forward kinematics along the executed samples.
     pub tip_travel_mm: f64,
@@ -133,7 +133,7 @@ pub fn step_reports(
         reason,
         failure: None,
         duration_s: 0.0,
-        path_length: 0.0,
+        displacement_bound_mm: 0.0,
         tip_travel_mm: 0.0,
         min_clearance: None,
         closest: None,
@@ -215,7 +215,7 @@ fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: 
         reason: None,
         failure: None,
         duration_s: m.duration(),
-        path_length: m.pieces.iter().map(|p| p.length).sum(),
+        displacement_bound_mm: m.pieces.iter().map(|p| p.displacement_bound_mm).sum(),
         tip_travel_mm: m.pieces.iter().map(|p| p.tip_travel_mm).sum(),
         min_clearance: min.as_ref().map(|(d, _)| *d).filter(|d| d.is_finite()),
         closest: min.and_then(|(_, p)| p),

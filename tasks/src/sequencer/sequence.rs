@@ -117,7 +117,7 @@ pub struct Piece {
     /// From t = 0, at rest at both ends.
     pub trajectory: Trajectory,
     /// Metric path length (mm).
-    pub length: f64,
+    pub displacement_bound_mm: f64,
     /// How far the held part's far end (the swab's tip), or the tool's origin, travels (mm).
     pub tip_travel_mm: f64,
     /// Peak cable speed the time scaling measured, and its limit (mm/s).
@@ -388,7 +388,7 @@ impl Sequencer<'_> {
             event_at_end: None,
             allowed: self.collision.touch_nothing.clone(),
             trajectory,
-            length: 0.0,
+            displacement_bound_mm: 0.0,
             tip_travel_mm: 0.0,
             peak_cable_speed: None,
         })
@@ -497,7 +497,7 @@ impl<'a> SegmentTiming<'a> {
             event_at_end: None,
             allowed: self.collision.touch_nothing.clone(),
             trajectory: plan.trajectory().clone(),
-            length: plan.path_length,
+            displacement_bound_mm: plan.displacement_bound_mm,
             tip_travel_mm: plan.tip_travel_mm,
             peak_cable_speed: plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
         };
@@ -545,7 +545,7 @@ impl<'a> SegmentTiming<'a> {
             event_at_end: *event_at_end,
             allowed: allowed.clone(),
             trajectory: timed.trajectory,
-            length,
+            displacement_bound_mm: length,
             tip_travel_mm,
             peak_cable_speed: peak,
         }))
