@@ -2,7 +2,8 @@
 
 use serde::Serialize;
 
-pub const SCHEMA_VERSION: u32 = 1;
+/// The one version of every JSON object printed or written (see [`tasks::SCHEMA_VERSION`]).
+pub use tasks::SCHEMA_VERSION;
 
 /// Wraps a payload so that `schema_version` leads the printed object.
 #[derive(Serialize)]

@@ -121,7 +121,7 @@ fn from_inside_sample_the_swab_backs_out_along_the_corridor_to_park() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     assert_eq!(v["success"], true);
     assert_eq!(v["from_step"], "sample");
     assert!(v["duration_s"].as_f64().is_some_and(|d| d > 0.0));

@@ -38,7 +38,7 @@ fn fk_prints_the_documented_keys() {
     let out = swabplan(&["fk", "--robot", UNIT, "--angles", "30,-20", "--deg"], None);
     assert_eq!(out.status.code(), Some(0));
     let v = &json_lines(&out)[0];
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     let a = v["angles"].as_array().unwrap();
     assert!((a[0].as_f64().unwrap() - 30f64.to_radians()).abs() < 1e-15);
     // Eq. (44) by hand for y: R2(1 − cos α2) + d2 sin α2 at α2 = −20°.
@@ -128,7 +128,7 @@ fn cables_round_trip_and_inconsistent_lengths() {
     let out = swabplan(&["cables", "--robot", UNIT, "--lengths", &text], None);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v = &json_lines(&out)[0];
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     assert!((v["angles"][0].as_f64().unwrap() - a1).abs() < 1e-9);
     assert!((v["angles"][1].as_f64().unwrap() - a2).abs() < 1e-9);
     assert!(v["residual"].as_f64().unwrap() < 1e-9);
@@ -156,7 +156,7 @@ fn workspace_prints_bounds_and_writes_the_files() {
     );
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v = &json_lines(&out)[0];
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     // Eq. (13): the straight unit is the highest tip; eq. (44) at 85° the widest y.
     assert!((v["z"][1].as_f64().unwrap() - 124.0).abs() < 1e-9);
     let a = 85f64.to_radians();
@@ -188,7 +188,7 @@ fn ik_reaches_a_forward_kinematics_target_and_reports_unreachable_ones() {
     );
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let s = &json_lines(&out)[0];
-    assert_eq!(s["schema_version"], 1);
+    assert_eq!(s["schema_version"], tasks::SCHEMA_VERSION);
     assert!(s["position_error"].as_f64().unwrap() <= 1e-6);
     assert!(s["axis_error_deg"].as_f64().unwrap() <= 5.0 + 1e-6);
     // Check the answer with fk, independently of ik's own report.

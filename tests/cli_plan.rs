@@ -91,7 +91,7 @@ fn plan_around_the_ball_prints_the_summary() {
     let out = plan_to(&out_file, "1");
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json(&out);
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     assert_eq!(v["success"], true);
     assert_eq!(v["planner"], "rrt-connect");
     assert_eq!(v["seed"], 1);
@@ -170,7 +170,7 @@ fn failure(args: &[&str], kind: &str, within: Duration) -> serde_json::Value {
     assert!(t.elapsed() < within, "{kind}: took {:?}", t.elapsed());
     assert_eq!(out.status.code(), Some(3), "{kind}: {}", String::from_utf8_lossy(&out.stderr));
     let v = json(&out);
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     assert_eq!(v["success"], false);
     assert_eq!(v["kind"], kind, "{v}");
     assert!(!v["reason"].as_str().unwrap().is_empty());
@@ -342,7 +342,7 @@ fn bench_prints_a_table_and_json() {
     let rows: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(rows.len(), 3);
     for r in &rows {
-        assert_eq!(r["schema_version"], 1);
+        assert_eq!(r["schema_version"], tasks::SCHEMA_VERSION);
         assert_eq!(r["success_rate"], 1.0);
         assert_eq!(r["runs"], 2);
     }

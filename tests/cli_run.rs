@@ -33,7 +33,7 @@ fn run_writes_every_file_and_the_same_seed_gives_the_same_bytes() {
     let out = run_into(&a, "7");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json(&out);
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     assert_eq!(v["success"], true);
     assert_eq!(v["steps"], 8);
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -80,7 +80,7 @@ fn a_tube_out_of_reach_fails_at_the_tube_step_with_status_3_and_no_files() {
     let dry = swabplan(&["dry-run", scene.to_str().expect("path"), "--json"]);
     assert_eq!(dry.status.code(), Some(3));
     let v = json(&dry);
-    assert_eq!((v["schema_version"].clone(), v["success"].clone()), (1.into(), false.into()));
+    assert_eq!((v["schema_version"].clone(), v["success"].clone()), (tasks::SCHEMA_VERSION.into(), false.into()));
     assert_eq!(v["steps"][4]["result"], "failed");
     assert_eq!(v["steps"][4]["failure"], "unreachable");
     let _ = std::fs::remove_dir_all(&dir);
@@ -106,7 +106,7 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
         let path = format!("scenes/variants/{name}.yaml");
         let out = swabplan(&["dry-run", &path, "--json"]);
         let v = json(&out);
-        assert_eq!(v["schema_version"], 1);
+        assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
         match want {
             None => assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr)),
             Some((step, reason)) => {

@@ -40,7 +40,7 @@ fn check_summarises_the_clinic() {
     let out = swabplan(&["check", "scenes/clinic.yaml"]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json(&out);
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     assert_eq!(v["valid"], true);
     assert_eq!(v["head_regions"].as_array().unwrap().len(), 16);
     assert_eq!(v["margin"], 2.0);
@@ -128,7 +128,7 @@ fn schema_is_a_json_schema_of_the_scene_format() {
     let out = swabplan(&["schema"]);
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     for key in ["robot", "base", "stage", "head", "swab", "holder", "tube", "margin", "task"] {
         assert!(v["properties"].get(key).is_some(), "{key}");
     }

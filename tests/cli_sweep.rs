@@ -27,7 +27,7 @@ fn json_has_every_key_and_every_margin_asked_for() {
     let out = sweep(&["scenes/clinic.yaml", "--variants", "3", "--margins", "1,3", "--json"], None);
     assert!(out.status.success(), "{}", stderr(&out));
     let v = json(&out);
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     for key in ["scene", "variants", "success_rate", "by_margin", "failures", "clearance", "margin", "by_sex"] {
         assert!(v.get(key).is_some(), "{key} missing: {v}");
     }

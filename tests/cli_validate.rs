@@ -90,7 +90,7 @@ fn a_slow_hand_made_schedule_is_valid() {
     let out = swabplan(&["validate", scene.to_str().unwrap(), csv.to_str().unwrap(), "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json(&out);
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     assert_eq!(v["valid"], true);
     assert_eq!(v["violations"], serde_json::json!([]));
     assert_eq!(v["summary"]["duration"], 5.0);

@@ -246,7 +246,7 @@ fn suite_passes_prints_json_with_schema_version_and_exits_0() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v = lines(&out);
     assert_eq!(v.len(), 4, "three scenes and the summary");
-    assert!(v.iter().all(|o| o["schema_version"] == 1));
+    assert!(v.iter().all(|o| o["schema_version"] == tasks::SCHEMA_VERSION));
     let by: BTreeMap<&str, &serde_json::Value> =
         v[..3].iter().map(|o| (o["scene"].as_str().expect("scene"), o)).collect();
     assert_eq!(by["tube_before_grasp"]["got"], "precondition@tube");

@@ -31,6 +31,11 @@ pub mod steps;
 pub mod sweep;
 pub mod validate;
 
+/// The version of every JSON object the program prints or writes (`schema_version`): bumped by
+/// a renamed or removed key, or a changed meaning or unit; an added key does not bump it (see
+/// README.md). 2: `path_length` became `displacement_bound_mm`.
+pub const SCHEMA_VERSION: u32 = 2;
+
 pub use self::planner::{Planner, PlannerError, StepProgress};
 pub use abort::{AbortError, Retreat};
 pub use schedule::{Schedule, ScheduleRow};

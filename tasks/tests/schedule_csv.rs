@@ -258,7 +258,7 @@ fn json_form_matches_the_csv_columns() {
         ],
     };
     let v = s.to_json(&WriteOptions::default()).unwrap();
-    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["schema_version"], tasks::SCHEMA_VERSION);
     let columns: Vec<&str> = v["columns"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
     assert_eq!(columns, s.columns(false).iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(columns[..3], ["t", "step", "alpha1"]);

@@ -1,7 +1,7 @@
 //! The JSON form of a schedule, the same table as the CSV:
 //!
 //! ```json
-//! {"schema_version":1,"columns":["t","alpha1",...,"c1",...,"stage"],"rows":[[0.0,0.0,...],...]}
+//! {"schema_version":2,"columns":["t","alpha1",...,"c1",...,"stage"],"rows":[[0.0,0.0,...],...]}
 //! ```
 //!
 //! `columns` are the CSV header's names in order (see [`super::layout`]); each row is an array
@@ -17,7 +17,7 @@ use super::layout::Cell;
 use super::{Schedule, ScheduleError, WriteOptions};
 
 /// The version of this layout.
-pub const JSON_SCHEMA_VERSION: u32 = 1;
+pub const JSON_SCHEMA_VERSION: u32 = crate::SCHEMA_VERSION;
 
 impl Schedule {
     /// The JSON value of the schedule.
