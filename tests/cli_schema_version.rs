@@ -25,7 +25,8 @@ fn lines(args: &[&str]) -> Vec<serde_json::Value> {
 fn every_quick_command_prints_the_current_schema_version() {
     const UNIT: &str = "scenes/robots/series-unit.yaml";
     let fk = lines(&["fk", "--robot", UNIT, "--angles", "30,-20", "--deg"]);
-    let tip: Vec<String> = fk[0]["tip"]["position"].as_array().expect("fk's tip").iter().map(|x| x.to_string()).collect();
+    let tip: Vec<String> =
+        fk[0]["tip"]["position"].as_array().expect("fk's tip").iter().map(|x| x.to_string()).collect();
     let cables: Vec<String> = fk[0]["cables"]
         .as_array()
         .expect("fk's cables")

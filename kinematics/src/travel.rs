@@ -19,9 +19,7 @@ where
     F: FnMut(&[f64]) -> Point3<f64>,
 {
     let mut q = Vec::new();
-    path.windows(2)
-        .map(|w| segment_travel(w[0].as_ref(), w[1].as_ref(), rel_tol, &mut q, &mut point))
-        .sum()
+    path.windows(2).map(|w| segment_travel(w[0].as_ref(), w[1].as_ref(), rel_tol, &mut q, &mut point)).sum()
 }
 
 fn segment_travel<F: FnMut(&[f64]) -> Point3<f64>>(

@@ -64,8 +64,7 @@ pub fn run(args: &Args) -> Result<()> {
     let planners = [PlannerChoice::RrtConnect, PlannerChoice::RrtStar, PlannerChoice::Prm { roadmap: None }];
     let mut rows = Vec::new();
     for planner in &planners {
-        let (mut plan_ms, mut smooth_ms, mut lengths, mut travels) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut plan_ms, mut smooth_ms, mut lengths, mut travels) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut runs = 0;
         for q in &queries {
             for seed in 0..args.seeds {

@@ -16,7 +16,7 @@
 
 use kinematics::forward::lever_arms;
 
-use super::queries::{CollisionModel, State};
+use super::model::{CollisionModel, State};
 use super::swab::Swab;
 
 /// Lever arms (mm/rad) for one robot with one (or no) attached swab.

@@ -6,22 +6,22 @@
 //! - [`swab`]: the swab's shaft and tip capsules once it is grasped;
 //! - [`world`]: the obstacle set (the only place scene solids become parry shapes);
 //! - [`allowed`]: per-step allowed contacts and the margin;
-//! - [`queries`]: the model, states, `in_collision`, `keeps_margin` and `clearance`;
+//! - [`model`]: the collision model ([`CollisionModel`]), its states, `in_collision`, `keeps_margin` and `clearance`;
 //! - [`displacement`]: how far any robot or swab point can move between two states;
 //! - [`motion`]: the certified (clearance-stepped) motion check;
 //! - [`scene_model`]: the model of a loaded scene.
 //!
 //! Units: millimetres and radians. Public types use nalgebra `f64`; parry3d (glam `f32`) is
-//! used inside [`world`] and [`queries`] only. f32 rounding of coordinates of a few hundred mm
+//! used inside [`world`] and [`model`] only. f32 rounding of coordinates of a few hundred mm
 //! is about 3e-5 mm, and parry's GJK/EPA tolerances are of order 1e-4 mm: the margin of
 //! [`AllowedContacts`] must cover this (any margin ≥ 0.01 mm does).
 
 pub mod allowed;
 pub mod displacement;
 pub mod envelope;
+pub mod model;
 pub mod motion;
 pub mod parts;
-pub mod queries;
 pub mod scene_model;
 pub mod swab;
 pub mod world;
@@ -29,9 +29,9 @@ pub mod world;
 pub use allowed::{AllowedContact, AllowedContacts};
 pub use displacement::DisplacementBound;
 pub use envelope::{BodyCapsule, Envelope};
+pub use model::{Clearance, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State};
 pub use motion::{FailureReason, MotionCheck, MotionFailure, MotionOptions};
 pub use parts::PartId;
-pub use queries::{Clearance, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State};
 pub use scene_model::{pair_names, SceneCollision};
 pub use swab::Swab;
 pub use world::World;

@@ -22,7 +22,7 @@
 
 use super::allowed::AllowedContacts;
 use super::displacement::DisplacementBound;
-use super::queries::{Clearance, CollisionModel, Pair, State};
+use super::model::{Clearance, CollisionModel, Pair, State};
 use super::swab::Swab;
 
 /// Options of [`CollisionModel::check_motion`].

@@ -235,7 +235,10 @@ mod tests {
             ),
             ("  outcome: { failure: no_path, step: wipe }\n", "s.yaml:3:38: expect.outcome.step: expected a step kind"),
             ("  outcome: success\n  duration_s: [3, 1]\n", "s.yaml:4:15: expect.duration_s: expected lo ≤ hi"),
-            ("  outcome: success\n  displacement_bound_mm: [1]\n", "s.yaml:4:16: expect.displacement_bound_mm: expected [lo, hi], got 1"),
+            (
+                "  outcome: success\n  displacement_bound_mm: [1]\n",
+                "s.yaml:4:16: expect.displacement_bound_mm: expected [lo, hi], got 1",
+            ),
             ("  outcome: success\n  min_clearance: [1, .nan]\n", "s.yaml:4:18: expect.min_clearance: expected finite"),
             ("  outcome: success\n  durations: [1, 2]\n", "s.yaml:4:14: expect.durations: unknown field"),
             ("  outcome: success\n  reason_contains: x\n", "s.yaml:4:20: expect.reason_contains: a successful run"),

@@ -258,7 +258,8 @@ mod tests {
         }
     }
 
-    const M: Measured = Measured { duration_s: 10.0, displacement_bound_mm: 500.0, tip_travel_mm: 50.0, min_clearance: Some(2.5) };
+    const M: Measured =
+        Measured { duration_s: 10.0, displacement_bound_mm: 500.0, tip_travel_mm: 50.0, min_clearance: Some(2.5) };
 
     fn failure(kind: FailureKind, step: &str, reason: &str) -> Observed {
         Observed::Failure { kind, index: 3, step: step.into(), reason: reason.into() }
