@@ -7,6 +7,7 @@
 //!   or tool region through the inverse kinematics at a few stage positions);
 //! - [`zone`]: the mouth zone where the swab tip is slowed;
 //! - [`failure`]: the failure kinds;
+//! - [`travel`]: the swab tip's travel along an executed motion (mm);
 //! - `bench_support`: the fixed queries of the `bench` command and the benches
 //!   ([`mouth_approach`] is the one used elsewhere).
 //!
@@ -18,6 +19,7 @@
 pub mod bench_support;
 pub mod endpoints;
 pub mod failure;
+pub mod travel;
 pub mod zone;
 
 use std::path::PathBuf;
@@ -33,6 +35,7 @@ pub use bench_support::{bench_queries, NamedQuery};
 pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
 pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
 pub use failure::PlanFailure;
+pub use travel::tip_travel_mm;
 pub use zone::MouthZone;
 
 use crate::collision::SceneCollision;
@@ -174,9 +177,12 @@ pub struct MotionPlan {
     pub raw_path: Vec<Config>,
     pub planner_stats: PlanStats,
     pub smoothing: SmoothingReport,
-    /// The final geometric path (metric length `path_length`, mm).
+    /// The final geometric path (metric length `displacement_bound_mm`, mm).
     pub path: Vec<Config>,
-    pub path_length: f64,
+    pub displacement_bound_mm: f64,
+    /// How far the swab's tip (or the tool's origin when nothing is held) travels along the
+    /// trajectory's samples (mm; see [`travel`]).
+    pub tip_travel_mm: f64,
     pub timed: TimedTrajectory,
     /// Smallest clearance (mm) over the certified checks of the trajectory's sample segments.
     pub min_clearance: f64,
@@ -285,15 +291,16 @@ pub fn plan_between(
         .map_err(|e| PlanFailure::Internal(format!("smoothing: {e}")))?;
     let smoothing_ms = ms(t1.elapsed());
     let path = smoothing.path.clone();
-    let path_length = crate::sampling::path_length(&space, &path);
+    let displacement_bound_mm = crate::sampling::path_length(&space, &path);
 
     let t2 = Instant::now();
-    let timed = time_scale_path(scene, world, &space, &path, path_length, request)?;
+    let timed = time_scale_path(scene, world, &space, &path, displacement_bound_mm, request)?;
     let timing_ms = ms(t2.elapsed());
 
     let t3 = Instant::now();
     let (min_clearance, verified_segments) = verify_trajectory(world, &timed.trajectory)?;
     let verify_ms = ms(t3.elapsed());
+    let tip_travel_mm = tip_travel_mm(scene, world.swab(), &timed.trajectory.configs);
 
     Ok(MotionPlan {
         planner: request.planner.name(),
@@ -305,7 +312,8 @@ pub fn plan_between(
         planner_stats: plan.stats,
         smoothing,
         path,
-        path_length,
+        displacement_bound_mm,
+        tip_travel_mm,
         timed,
         min_clearance,
         verified_segments,
