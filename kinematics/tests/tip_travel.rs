@@ -4,12 +4,12 @@
 //! L = d1 + S + d2 (the rest of the robot, straight), whose length is integrated here by
 //! Simpson's rule on the analytic speed |dp/dα|.
 
-mod common_robots;
+mod support;
 
-use common_robots::series_unit;
 use kinematics::forward::base_from_tip;
 use kinematics::travel::point_travel;
 use nalgebra::Point3;
+use support::series_unit;
 
 const S: f64 = 50.0;
 const L: f64 = 10.0 + 50.0 + 14.0;
@@ -32,7 +32,7 @@ fn simpson(a: f64, b: f64, n: usize) -> f64 {
 
 fn tip(q: &[f64]) -> Point3<f64> {
     static ROBOT: std::sync::OnceLock<kinematics::Robot> = std::sync::OnceLock::new();
-    base_from_tip(ROBOT.get_or_init(series_unit), q) * Point3::origin()
+    base_from_tip(ROBOT.get_or_init(series_unit), q).unwrap() * Point3::origin()
 }
 
 #[test]

@@ -15,11 +15,11 @@ fn a_stage_only_motion_of_the_straight_robot_moves_the_tip_by_the_stage_distance
     assert!(scene.stage.is_some(), "the clinic robot is on a stage");
     let path = vec![vec![0.0, 0.0, 0.0, 0.0, 0.0], vec![0.0, 0.0, 0.0, 0.0, 70.0]];
     for held in [None, Some(&collision.swab)] {
-        let got = tip_travel_mm(&scene, held, &path);
+        let got = tip_travel_mm(&scene, held, &path).unwrap();
         assert!((got - 70.0).abs() < 1e-9, "held {}: {got}", held.is_some());
     }
     let back = vec![vec![0.0; 5], vec![0.0, 0.0, 0.0, 0.0, 70.0], vec![0.0, 0.0, 0.0, 0.0, 20.0]];
-    assert!((tip_travel_mm(&scene, Some(&collision.swab), &back) - 120.0).abs() < 1e-9);
+    assert!((tip_travel_mm(&scene, Some(&collision.swab), &back).unwrap() - 120.0).abs() < 1e-9);
 }
 
 #[test]
@@ -28,7 +28,7 @@ fn bending_moves_the_swab_tip_further_than_the_tool() {
     let scene = load_scene(Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/clinic.yaml")).expect("clinic");
     let collision = SceneCollision::new(&scene).expect("collision model");
     let path = vec![vec![0.0; 5], vec![0.5, 0.0, 0.0, 0.0, 0.0]];
-    let tool = tip_travel_mm(&scene, None, &path);
-    let swab = tip_travel_mm(&scene, Some(&collision.swab), &path);
+    let tool = tip_travel_mm(&scene, None, &path).unwrap();
+    let swab = tip_travel_mm(&scene, Some(&collision.swab), &path).unwrap();
     assert!(tool > 0.0 && swab > tool, "tool {tool} mm, swab tip {swab} mm");
 }

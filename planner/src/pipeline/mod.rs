@@ -300,7 +300,8 @@ pub fn plan_between(
     let t3 = Instant::now();
     let (min_clearance, verified_segments) = verify_trajectory(world, &timed.trajectory)?;
     let verify_ms = ms(t3.elapsed());
-    let tip_travel_mm = tip_travel_mm(scene, world.swab(), &timed.trajectory.configs);
+    let tip_travel_mm = tip_travel_mm(scene, world.swab(), &timed.trajectory.configs)
+        .map_err(|e| PlanFailure::Internal(format!("tip travel: {e}")))?;
 
     Ok(MotionPlan {
         planner: request.planner.name(),

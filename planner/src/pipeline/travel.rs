@@ -5,6 +5,7 @@
 
 use kinematics::forward::base_from_tip;
 use kinematics::travel::point_travel;
+use kinematics::KinematicsError;
 use nalgebra::{Isometry3, Point3};
 
 use crate::collision::Swab;
@@ -17,22 +18,26 @@ pub const TRAVEL_REL_TOL: f64 = 1e-6;
 /// The tip travel (mm) along `path` (angles, then the stage when the scene has one), `held`
 /// the part in the tool (see the module documentation). Measured in the base frame: the stage
 /// translates the whole robot along its base-frame direction, and a rigid transform to the
-/// world keeps lengths.
-pub fn tip_travel_mm(scene: &Scene, held: Option<&Swab>, path: &[Config]) -> f64 {
+/// world keeps lengths. A configuration of the wrong length is an error.
+pub fn tip_travel_mm(scene: &Scene, held: Option<&Swab>, path: &[Config]) -> Result<f64, KinematicsError> {
     let robot = &scene.robot;
     let dof = robot.dof();
+    let expected = dof + usize::from(scene.stage.is_some());
+    if let Some(q) = path.iter().find(|q| q.len() != expected) {
+        return Err(KinematicsError::AngleCount { expected, got: q.len() });
+    }
     let tip_from_tool = robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
     let tip_from_point = match held {
         Some(s) => tip_from_tool * s.tool_from_swab() * Isometry3::translation(0.0, 0.0, s.length()),
         None => tip_from_tool,
     };
     let stage = scene.stage.as_ref().map(|s| s.direction.into_inner());
-    point_travel(path, TRAVEL_REL_TOL, |q| {
-        let angles = q.get(..dof).unwrap_or(q);
-        let p = base_from_tip(robot, angles) * tip_from_point * Point3::origin();
+    Ok(point_travel(path, TRAVEL_REL_TOL, |q| {
+        // Every configuration's length is checked above.
+        let p = base_from_tip(robot, &q[..dof]).expect("one angle per section") * tip_from_point * Point3::origin();
         match (stage, q.get(dof)) {
             (Some(d), Some(s)) => p + d * *s,
             _ => p,
         }
-    })
+    }))
 }

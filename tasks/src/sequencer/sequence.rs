@@ -553,7 +553,8 @@ impl<'a> SegmentTiming<'a> {
         let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("time scaling: {e}"))?;
         let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
         let tip_travel_mm =
-            planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &timed.trajectory.configs);
+            planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &timed.trajectory.configs)
+                .map_err(|e| format!("tip travel: {e}"))?;
         Ok(Some(Piece {
             label: label.clone(),
             phase,
