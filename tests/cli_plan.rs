@@ -95,7 +95,15 @@ fn plan_around_the_ball_prints_the_summary() {
     assert_eq!(v["success"], true);
     assert_eq!(v["planner"], "rrt-connect");
     assert_eq!(v["seed"], 1);
-    for key in ["planning_ms", "smoothing_ms", "path_length", "duration_s", "min_clearance", "max_cable_speed"] {
+    for key in [
+        "planning_ms",
+        "smoothing_ms",
+        "displacement_bound_mm",
+        "tip_travel_mm",
+        "duration_s",
+        "min_clearance",
+        "max_cable_speed",
+    ] {
         assert!(v[key].as_f64().is_some_and(|x| x.is_finite() && x >= 0.0), "{key}: {v}");
     }
     assert!(v["min_clearance"].as_f64().unwrap() >= 2.0, "the scene's margin: {v}");

@@ -35,7 +35,10 @@ fn scene_with(name: &str, extra: &str, obstacles: &str) -> Scene {
     if !obstacles.is_empty() {
         text.push_str(&format!("obstacles:\n{obstacles}"));
     }
-    let file = dir.join(format!("{name}.yaml"));
+    // One file per call: tests run in parallel and several build the same scene.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let file = dir.join(format!("{name}-{n}.yaml"));
     std::fs::write(&file, text).unwrap();
     load_scene(&file).unwrap()
 }

@@ -250,7 +250,7 @@ mod tests {
             ("  outcome: success\n  duration_s: [3, 1]\n", "s.yaml:4:15: expect.duration_s: expected lo ≤ hi"),
             (
                 "  outcome: success\n  displacement_bound_mm: [1]\n",
-                "s.yaml:4:16: expect.displacement_bound_mm: expected [lo, hi], got 1",
+                "s.yaml:4:26: expect.displacement_bound_mm: expected [lo, hi], got 1",
             ),
             ("  outcome: success\n  min_clearance: [1, .nan]\n", "s.yaml:4:18: expect.min_clearance: expected finite"),
             ("  outcome: success\n  durations: [1, 2]\n", "s.yaml:4:14: expect.durations: unknown field"),

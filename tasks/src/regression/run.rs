@@ -311,7 +311,7 @@ mod tests {
             ]
         );
         let none = Measured { min_clearance: None, ..M };
-        assert_eq!(check(&b, &Observed::Success, &none).len(), 3);
+        assert_eq!(check(&b, &Observed::Success, &none).len(), 4);
 
         let inv = expectation(ExpectedOutcome::InvalidScene);
         assert!(check(&inv, &Observed::InvalidScene { reason: "s.yaml:1:1: x".into() }, &M).is_empty());
