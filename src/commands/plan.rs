@@ -43,11 +43,11 @@ pub struct Args {
     /// follow: the stage position (mm; the start's stage when left out).
     #[arg(long, allow_hyphen_values = true)]
     to: Option<String>,
-    /// Goal tool pose X,Y,Z[,UX,UY,UZ] in world coordinates (mm): the tool origin, and
+    /// Goal tool pose `X,Y,Z[,UX,UY,UZ]` in world coordinates (mm): the tool origin, and
     /// optionally the direction of its axis.
     #[arg(long, allow_hyphen_values = true)]
     to_tool: Option<String>,
-    /// Goal for the held swab's tip end X,Y,Z[,UX,UY,UZ] in world coordinates (mm), optionally
+    /// Goal for the held swab's tip end `X,Y,Z[,UX,UY,UZ]` in world coordinates (mm), optionally
     /// with the swab's axis (handle to tip); implies --attached. Tolerances as for --to-tool.
     #[arg(long, allow_hyphen_values = true)]
     to_swab_tip: Option<String>,

@@ -2,9 +2,9 @@
 //! solves [`solve`], [`solve_from`], [`solve_all`]), and the local [`refine`] of a point and
 //! axis from a seed over the angles and an optional prismatic base axis ([`PrismaticBase`]).
 //!
-//! In this module: [`chain`] (the problem, forward kinematics and Jacobian, residuals),
-//! [`iteration`] (the bounded Levenberg–Marquardt iteration every solve shares),
-//! [`multistart`] (the global solves' starts and unreachable report), [`refine`](mod@refine)
+//! In this module: `chain` (the problem, forward kinematics and Jacobian, residuals),
+//! `iteration` (the bounded Levenberg–Marquardt iteration every solve shares),
+//! `multistart` (the global solves' starts and unreachable report), `refine`
 //! (the local solve and the stage).
 //!
 //! The solver is a bounded Levenberg–Marquardt iteration on the position residual (mm) plus,
