@@ -4,7 +4,7 @@
 
 mod support;
 
-use support::swabplan;
+use support::{first_step_cell, swabplan};
 
 use std::path::PathBuf;
 
@@ -236,20 +236,6 @@ fn from_every_second_of_the_clinic_procedure_a_certified_retreat_reaches_park() 
         certified(&retreat(at));
         at += 1.0;
     }
-}
-
-/// The 1-based line and column of the `step` cell (the second) of the first row whose phase is
-/// `phase`, read from the CSV text itself: line 1 is the header, row k is on line k + 1.
-fn first_step_cell(text: &str, phase: &str) -> (usize, usize) {
-    text.lines()
-        .enumerate()
-        .skip(1)
-        .find_map(|(i, line)| {
-            let mut cells = line.split(',');
-            let t = cells.next()?;
-            (cells.next()? == phase).then(|| (i + 1, t.chars().count() + 2))
-        })
-        .unwrap_or_else(|| panic!("no row in phase `{phase}`"))
 }
 
 fn abort_file(file: &std::path::Path, at: f64) -> std::process::Output {

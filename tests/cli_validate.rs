@@ -3,7 +3,7 @@
 
 mod support;
 
-use support::swabplan;
+use support::{first_step_cell, swabplan};
 
 use std::path::PathBuf;
 use std::process::Output;
@@ -167,20 +167,6 @@ fn validate(file: &std::path::Path, extra: &[&str]) -> Output {
     let mut args = vec!["validate", "scenes/clinic.yaml", file.to_str().unwrap(), "--json"];
     args.extend_from_slice(extra);
     swabplan(&args)
-}
-
-/// The 1-based line and column of the `step` cell (the second) of the first row whose phase is
-/// `phase`, read from the CSV text itself: line 1 is the header, row k is on line k + 1.
-fn first_step_cell(text: &str, phase: &str) -> (usize, usize) {
-    text.lines()
-        .enumerate()
-        .skip(1)
-        .find_map(|(i, line)| {
-            let mut cells = line.split(',');
-            let t = cells.next()?;
-            (cells.next()? == phase).then(|| (i + 1, t.chars().count() + 2))
-        })
-        .unwrap_or_else(|| panic!("no row in phase `{phase}`"))
 }
 
 #[test]

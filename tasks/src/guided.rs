@@ -250,9 +250,7 @@ impl<'a> Guide<'a> {
     pub fn new(model: &'a CollisionModel, options: GuideOptions) -> Result<Self, GuidedError> {
         let tip_from_tool =
             *model.robot().tip_from_tool().ok_or(CollisionError::Kinematics(kinematics::KinematicsError::NoTool))?;
-        let stage = &model.config().stage;
-        let (lo, hi) = stage.range();
-        let stage = PrismaticBase::new(stage.direction().into_inner(), lo, hi).map_err(CollisionError::Kinematics)?;
+        let stage = model.config().stage;
         Ok(Self { model, tip_from_tool, stage, options })
     }
 

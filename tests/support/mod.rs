@@ -1,4 +1,6 @@
-//! What the program's integration tests share: running the `swabplan` binary.
+//! What the program's integration tests share: running the `swabplan` binary, reading its CSV.
+// Each test binary uses its own part of this module.
+#![allow(dead_code)]
 
 use std::process::{Command, Output};
 
@@ -9,4 +11,18 @@ pub fn swabplan(args: &[&str]) -> Output {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("the binary runs")
+}
+
+/// The 1-based line and column of the `step` cell (the second) of the first row whose phase is
+/// `phase`, read from the CSV text itself: line 1 is the header, row k is on line k + 1.
+pub fn first_step_cell(text: &str, phase: &str) -> (usize, usize) {
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .find_map(|(i, line)| {
+            let mut cells = line.split(',');
+            let t = cells.next()?;
+            (cells.next()? == phase).then(|| (i + 1, t.chars().count() + 2))
+        })
+        .unwrap_or_else(|| panic!("no row in phase `{phase}`"))
 }

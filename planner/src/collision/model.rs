@@ -14,7 +14,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Translation3, Unit, Vector3};
+use nalgebra::{Isometry3, Translation3, Vector3};
 use parry3d::math::Pose;
 use parry3d::query::details::distance_segment_segment;
 use parry3d::shape::Segment;
@@ -30,41 +30,9 @@ use super::CollisionError;
 use crate::geometry::Rig;
 
 /// The mobile insertion stage: it moves the robot base by `stage` mm along a fixed unit
-/// `direction` of the base frame, within `[min, max]`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct InsertionStage {
-    direction: Unit<Vector3<f64>>,
-    min: f64,
-    max: f64,
-}
-
-impl InsertionStage {
-    /// A stage along `direction` (base frame; normalised here) with travel `[min, max]` mm.
-    pub fn new(direction: Vector3<f64>, min: f64, max: f64) -> Result<Self, CollisionError> {
-        let n = direction.norm();
-        if !(n.is_finite() && n > 1e-9) {
-            return Err(CollisionError::BadParameter("the stage direction must be a non-zero finite vector".into()));
-        }
-        if !(min.is_finite() && max.is_finite() && min <= max) {
-            return Err(CollisionError::BadParameter(format!("the stage travel [{min}, {max}] mm is not a range")));
-        }
-        Ok(Self { direction: Unit::new_unchecked(direction / n), min, max })
-    }
-
-    /// A stage that does not move (travel [0, 0] along the base z axis).
-    pub fn fixed() -> Self {
-        Self { direction: Vector3::z_axis(), min: 0.0, max: 0.0 }
-    }
-
-    pub fn direction(&self) -> &Unit<Vector3<f64>> {
-        &self.direction
-    }
-
-    /// The travel `(min, max)` (mm).
-    pub fn range(&self) -> (f64, f64) {
-        (self.min, self.max)
-    }
-}
+/// `direction` of the base frame, within `[min, max]`. The same type as the inverse
+/// kinematics' prismatic base axis, so the guided paths solve with the model's own stage.
+pub type InsertionStage = kinematics::inverse::PrismaticBase;
 
 /// Placement and envelope parameters of a [`CollisionModel`].
 #[derive(Debug, Clone, PartialEq)]
@@ -304,7 +272,7 @@ impl CollisionModel {
 
     /// The base frame at stage position `stage`: `world_from_base · Translation(direction · stage)`.
     pub fn world_from_base_at(&self, stage: f64) -> Isometry3<f64> {
-        self.config.world_from_base * Translation3::from(self.config.stage.direction.into_inner() * stage)
+        self.config.world_from_base * Translation3::from(self.config.stage.direction().into_inner() * stage)
     }
 
     /// The capsules of the robot and the attached swab at `state`, in the world frame (f64).

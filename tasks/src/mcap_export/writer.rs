@@ -37,11 +37,7 @@ pub fn write_mcap(
     events: &[Event],
     options: &McapOptions,
 ) -> Result<McapSummary, McapError> {
-    check_options(options)?;
-    let rows = check_schedule(scene, schedule, options.epoch_ns)?;
-    let events = check_events(events, options.epoch_ns)?;
-    let plan = Plan::new(scene, schedule, &rows, &events)?;
-    write_atomic(path, |out| plan.write(out, options))
+    write_atomic(path, |out| write_mcap_into(out, scene, schedule, events, options))
 }
 
 /// [`write_mcap`] into `out`, which the caller commits (several files that must appear
