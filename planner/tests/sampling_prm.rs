@@ -201,7 +201,10 @@ fn bad_files_are_rejected() {
         Err(RoadmapError::DimensionMismatch { file: 2, space: 4 })
     ));
     let text = String::from_utf8(bytes).unwrap().replace("swabplan-roadmap", "something-else");
-    assert!(matches!(LazyPrm::load(text.as_bytes(), &w.space, "x"), Err(RoadmapError::Invalid(_))));
+    assert!(matches!(
+        LazyPrm::load(text.as_bytes(), &w.space, "x"),
+        Err(RoadmapError::Format { format, version: 1 }) if format == "something-else"
+    ));
     // Another space of the same dimension: loads, with every check forgotten.
     let mut bytes = Vec::new();
     let mut prm = roadmap(&w, 9, 50);

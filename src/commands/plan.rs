@@ -204,7 +204,7 @@ pub fn run(args: &Args) -> Result<()> {
     let request = request(args, scene.robot.dof())?;
     match plan_motion(scene, collision, &request) {
         Ok(plan) => success(scene, &plan, args),
-        Err(PlanFailure::InvalidRequest(what)) => Err(InvalidInput(what).into()),
+        Err(PlanFailure::InvalidRequest(what)) => Err(InvalidInput(what.to_string()).into()),
         Err(f @ PlanFailure::Internal(_)) => Err(anyhow::anyhow!("{f}")),
         Err(f) => {
             print_json(&FailureJson { success: false, kind: f.kind(), reason: f.to_string() })?;

@@ -40,11 +40,24 @@ pub struct Args {
     json: bool,
 }
 
-fn parse_margin(text: &str) -> Result<f64, String> {
+/// A `--margins` value that is not a margin (clap prints it after the argument's name).
+#[derive(Debug, thiserror::Error)]
+enum MarginError {
+    #[error("`{text}` is not a number; expected margins in mm such as 1,2,3.5")]
+    NotANumber {
+        text: String,
+        #[source]
+        source: std::num::ParseFloatError,
+    },
+    #[error("`{text}`: expected a finite margin of at least 0 mm")]
+    OutOfRange { text: String },
+}
+
+fn parse_margin(text: &str) -> Result<f64, MarginError> {
     let t = text.trim();
-    let m: f64 = t.parse().map_err(|_| format!("`{t}` is not a number; expected margins in mm such as 1,2,3.5"))?;
+    let m: f64 = t.parse().map_err(|source| MarginError::NotANumber { text: t.to_string(), source })?;
     if !(m.is_finite() && m >= 0.0) {
-        return Err(format!("`{t}`: expected a finite margin of at least 0 mm"));
+        return Err(MarginError::OutOfRange { text: t.to_string() });
     }
     Ok(m + 0.0) // -0 is 0
 }

@@ -25,18 +25,19 @@
 use nalgebra::{Point3, Unit};
 use thiserror::Error;
 
-use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision, State};
+use planner::collision::{AllowedContact, AllowedContacts, CollisionError, PartId, SceneCollision, State};
+use planner::pipeline::PlanFailure;
 use planner::scene::Scene;
 use planner::space::Config;
-use planner::timing::{ControlPeriod, Trajectory};
+use planner::timing::{ControlPeriod, TimingError, Trajectory};
 
 use crate::guided::{line, pivot_line, AxisRule, Waypoint};
 use crate::schedule::Schedule;
-use crate::sequencer::sequence::{SegmentTiming, DEPART};
-use crate::sequencer::{assemble, Phase, Piece, Procedure, SequenceOptions};
+use crate::sequencer::sequence::{SegmentTiming, SegmentTimingError, DEPART};
+use crate::sequencer::{assemble, AssemblyError, Phase, Piece, Procedure, SequenceOptions};
 use crate::steps::sample::LIFT_GAP;
 use crate::steps::tube::ABOVE_RIM;
-use crate::steps::{Context, Holding, Segment, PRESS_TOLERANCE, RIM_CONTACT};
+use crate::steps::{Context, Holding, Segment, StepFailure, PRESS_TOLERANCE, RIM_CONTACT};
 use planner::scene::task::{InsertParams, Step, StepKind};
 
 /// Phase of the retreat's guided rows, and of its free motion's.
@@ -51,16 +52,98 @@ const ON_AXIS_ANGLE: f64 = 0.02;
 const LIFT_EXTRA: [f64; 7] = [0.0, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0];
 
 /// Why there is no retreat.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Error)]
 pub enum AbortError {
     /// The request is wrong (a time outside the schedule, a schedule without step names).
-    #[error("{0}")]
-    Invalid(String),
+    #[error(transparent)]
+    Invalid(#[from] AbortRequestError),
     /// No retreat found.
     #[error("no retreat from `{step}` at {at} s: {reason}")]
-    NoRetreat { step: Phase, at: f64, reason: String },
+    NoRetreat {
+        step: Phase,
+        at: f64,
+        #[source]
+        reason: RetreatError,
+    },
+    /// Something that should not fail did.
     #[error("internal: {0}")]
-    Internal(String),
+    Internal(#[source] AbortInternal),
+}
+
+/// Why an abort request does not fit its schedule or procedure.
+#[derive(Debug, Error)]
+pub enum AbortRequestError {
+    #[error("the schedule has no rows")]
+    NoRows,
+    /// `at` is more than half a control period before the first row or after the last.
+    #[error("time {at} s is outside the schedule ({first} to {last} s, to half a control period of {period} s)")]
+    Outside { at: f64, first: f64, last: f64, period: f64 },
+    #[error("the schedule has no `step` column: what is held is not known")]
+    NoStepColumn,
+    /// The row's phase is not the planned procedure's at its time.
+    #[error("the schedule's row at {t} s is in phase `{found}`, the planned procedure's in `{planned}`")]
+    PhaseMismatch { t: f64, found: Phase, planned: Phase },
+    #[error("the schedule's row at {t} s is past the planned procedure's end: what is held is not known")]
+    PastEnd { t: f64 },
+    #[error("the schedule does not fit the scene's robot and stage")]
+    Dimension,
+    /// The schedule's configuration at `at` is not a state of the robot (beyond its limits).
+    #[error("{0}")]
+    State(#[source] CollisionError),
+}
+
+/// Why no certified retreat was found from a valid starting point.
+#[derive(Debug, Error)]
+pub enum RetreatError {
+    /// The contacts a guided leg allows are not valid for the scene.
+    #[error("{0}")]
+    Contacts(#[source] StepFailure),
+    /// A guided leg cannot be followed or certified.
+    #[error("{0}")]
+    Leg(#[source] StepFailure),
+    /// Lifting the tip off the target it touches fails.
+    #[error("lift off the target: {0}")]
+    LiftOff(#[source] StepFailure),
+    /// The longest lift off the target tried still ends within the margin.
+    #[error("lift off the target: lifted {lifted:.1} mm, still within the margin")]
+    LiftTooShort { lifted: f64 },
+    /// The guided legs' end (or the start, without them) keeps no margin, so the free motion
+    /// to park cannot start there.
+    #[error(
+        "the retreat's {} does not keep the margin ({clearance:.3} mm{}): no free motion can start there",
+        if *.guided { "guided end" } else { "start" },
+        .pair.as_ref().map_or_else(String::new, |[a, b]| format!(", {a} against {b}"))
+    )]
+    NotFree { guided: bool, clearance: f64, pair: Option<[String; 2]> },
+    /// A guided leg's time scaling.
+    #[error("{label}: {source}")]
+    Timing {
+        label: String,
+        #[source]
+        source: SegmentTimingError,
+    },
+    /// The free motion to park.
+    #[error("free motion to park: {0}")]
+    FreeMotion(#[source] PlanFailure),
+}
+
+/// What failed in the abort planner where nothing should (the failure kind `internal`).
+#[derive(Debug, Error)]
+pub enum AbortInternal {
+    #[error("{0}")]
+    ControlPeriod(#[source] TimingError),
+    /// The steps' context (the swab's handle part, the guide's robot model).
+    #[error("{0}")]
+    Context(#[source] StepFailure),
+    /// The scene's park configuration is not a state of the collision model.
+    #[error("{0}")]
+    Park(#[source] CollisionError),
+    /// The one-tick hold at park is not a trajectory.
+    #[error("{0}")]
+    Hold(#[source] TimingError),
+    /// The legs do not join into one trajectory and schedule.
+    #[error("{0}")]
+    Assembly(#[source] AssemblyError),
 }
 
 /// A planned retreat.
@@ -94,15 +177,10 @@ impl Retreat {
 pub fn state_at(schedule: &Schedule, at: f64, period: ControlPeriod) -> Result<(Config, Phase, f64, f64), AbortError> {
     let rows = &schedule.rows;
     let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
-        return Err(AbortError::Invalid("the schedule has no rows".into()));
+        return Err(AbortRequestError::NoRows.into());
     };
     let outside = || {
-        AbortError::Invalid(format!(
-            "time {at} s is outside the schedule ({} to {} s, to half a control period of {} s)",
-            first.t,
-            last.t,
-            period.as_seconds()
-        ))
+        AbortError::from(AbortRequestError::Outside { at, first: first.t, last: last.t, period: period.as_seconds() })
     };
     let tick = period.nearest(at).ok_or_else(outside)?;
     let (Some(k_first), Some(k_last)) = (period.nearest(first.t), period.nearest(last.t)) else {
@@ -116,7 +194,7 @@ pub fn state_at(schedule: &Schedule, at: f64, period: ControlPeriod) -> Result<(
     let j = rows.iter().position(|r| period.nearest(r.t).is_some_and(|k| k >= tick)).unwrap_or(rows.len() - 1);
     let row = &rows[j];
     let Some(step) = row.step else {
-        return Err(AbortError::Invalid("the schedule has no `step` column: what is held is not known".into()));
+        return Err(AbortRequestError::NoStepColumn.into());
     };
     let config = |r: &crate::schedule::ScheduleRow| {
         let mut q = r.angles.clone();
@@ -144,31 +222,26 @@ pub fn plan_abort(
     at: f64,
     options: &SequenceOptions,
 ) -> Result<Retreat, AbortError> {
-    let period = ControlPeriod::from_seconds(options.period).map_err(|e| AbortError::Internal(e.to_string()))?;
+    let period = ControlPeriod::from_seconds(options.period)
+        .map_err(|e| AbortError::Internal(AbortInternal::ControlPeriod(e)))?;
     let (q, step, row_t, at) = state_at(schedule, at, period)?;
     // What is held comes from the planned motion of that row.
     let holding = match procedure.span_at(row_t) {
         Some(span) if span.phase == step => span.holding,
         Some(span) => {
-            return Err(AbortError::Invalid(format!(
-                "the schedule's row at {row_t} s is in phase `{step}`, the planned procedure's in `{}`",
-                span.phase
-            )))
+            return Err(AbortRequestError::PhaseMismatch { t: row_t, found: step, planned: span.phase }.into())
         }
-        None => {
-            return Err(AbortError::Invalid(format!(
-                "the schedule's row at {row_t} s is past the planned procedure's end: what is held is not known"
-            )))
-        }
+        None => return Err(AbortRequestError::PastEnd { t: row_t }.into()),
     };
     let dof = scene.robot.dof();
     if q.len() != dof + usize::from(scene.stage.is_some()) {
-        return Err(AbortError::Invalid("the schedule does not fit the scene's robot and stage".into()));
+        return Err(AbortRequestError::Dimension.into());
     }
     let stage = if scene.stage.is_some() { q[dof] } else { scene.start_stage };
-    let start = collision.model.state(&q[..dof], stage).map_err(|e| AbortError::Invalid(e.to_string()))?;
-    let ctx = Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(e.to_string()))?;
-    let no = |reason: String| AbortError::NoRetreat { step, at, reason };
+    let start = collision.model.state(&q[..dof], stage).map_err(AbortRequestError::State)?;
+    let ctx =
+        Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
+    let no = |reason: RetreatError| AbortError::NoRetreat { step, at, reason };
     let planner = Planner { ctx: &ctx, scene, collision, options };
     use StepKind as K;
     let segments = match step {
@@ -193,20 +266,13 @@ pub fn plan_abort(
             here = s.clone();
         }
     }
-    let park = collision.start_state(scene).map_err(|e| AbortError::Internal(e.to_string()))?;
+    let park = collision.start_state(scene).map_err(|e| AbortError::Internal(AbortInternal::Park(e)))?;
     if !ctx.free(&here, holding) {
         let c = collision.model.clearance(&here, ctx.attached(holding), &collision.touch_nothing);
         let pair = c.closest.as_ref().map(planner::collision::pair_names);
-        return Err(no(format!(
-            "the retreat's {} does not keep the margin ({:.3} mm{}): no free motion can start there",
-            if segments.is_empty() { "start" } else { "guided end" },
-            c.distance,
-            pair.map_or_else(String::new, |[a, b]| format!(", {a} against {b}"))
-        )));
+        return Err(no(RetreatError::NotFree { guided: !segments.is_empty(), clearance: c.distance, pair }));
     }
-    if let Some((p, clearance)) =
-        planner.free_motion(&here, &park, holding).map_err(|e| no(format!("free motion to park: {e}")))?
-    {
+    if let Some((p, clearance)) = planner.free_motion(&here, &park, holding).map_err(no)? {
         min_clearance = min_clearance.min(clearance);
         pieces.push(p);
     }
@@ -217,7 +283,7 @@ pub fn plan_abort(
     if pieces.is_empty() {
         // Already parked: hold still for one control period.
         let trajectory = Trajectory::new(vec![0.0, period.seconds(1)], vec![first.clone(), first.clone()])
-            .map_err(|e| AbortError::Internal(e.to_string()))?;
+            .map_err(|e| AbortError::Internal(AbortInternal::Hold(e)))?;
         pieces.push(Piece {
             label: "hold at park".into(),
             phase: RETREAT_PARK,
@@ -232,7 +298,7 @@ pub fn plan_abort(
     }
     let all: Vec<&Piece> = pieces.iter().collect();
     let assembly = assemble(&scene.robot, scene.stage.is_some(), options.period, first, &all)
-        .map_err(|e| AbortError::Internal(e.to_string()))?;
+        .map_err(|e| AbortError::Internal(AbortInternal::Assembly(e)))?;
     Ok(Retreat {
         from_step: step,
         at,
@@ -253,12 +319,12 @@ struct Planner<'a> {
 }
 
 impl Planner<'_> {
-    fn none(&self) -> Result<AllowedContacts, String> {
-        self.ctx.allowed(Vec::new()).map_err(|e| e.to_string())
+    fn none(&self) -> Result<AllowedContacts, RetreatError> {
+        self.ctx.allowed(Vec::new()).map_err(RetreatError::Contacts)
     }
 
     /// The sampling contacts of the task (every sample step's regions, their press depth).
-    fn sample_contacts(&self) -> Result<AllowedContacts, String> {
+    fn sample_contacts(&self) -> Result<AllowedContacts, RetreatError> {
         let mut entries: Vec<AllowedContact> = Vec::new();
         for s in &self.scene.task {
             if let Step::Sample(p) = s {
@@ -269,7 +335,7 @@ impl Planner<'_> {
         }
         entries.sort_by(|a, b| a.group.cmp(&b.group).then(b.max_penetration.total_cmp(&a.max_penetration)));
         entries.dedup_by(|a, b| a.group == b.group);
-        self.ctx.allowed(entries).map_err(|e| e.to_string())
+        self.ctx.allowed(entries).map_err(RetreatError::Contacts)
     }
 
     fn standoff(&self) -> f64 {
@@ -288,12 +354,12 @@ impl Planner<'_> {
         waypoints: &[Waypoint],
         holding: Holding,
         allowed: AllowedContacts,
-    ) -> Result<Segment, String> {
-        self.ctx.segment(label, handle, from, waypoints, holding, allowed).map_err(|e| e.to_string())
+    ) -> Result<Segment, StepFailure> {
+        self.ctx.segment(label, handle, from, waypoints, holding, allowed)
     }
 
     /// Out of the mouth (see the module documentation).
-    fn out_of_mouth(&self, start: &State, sampling: bool) -> Result<Vec<Segment>, String> {
+    fn out_of_mouth(&self, start: &State, sampling: bool) -> Result<Vec<Segment>, RetreatError> {
         let scene = self.scene;
         let lm = &scene.head.landmarks;
         let tip = self.ctx.swab_tip();
@@ -353,9 +419,9 @@ impl Planner<'_> {
                                 lifted = Some((seg, to));
                                 break;
                             }
-                            _ => last_error = Some(format!("lifted {d:.1} mm, still within the margin")),
+                            _ => last_error = Some(RetreatError::LiftTooShort { lifted: d }),
                         },
-                        Err(e) => last_error = Some(e),
+                        Err(e) => last_error = Some(RetreatError::LiftOff(e)),
                     }
                 }
                 match (lifted, last_error) {
@@ -364,20 +430,15 @@ impl Planner<'_> {
                         segs.push(seg);
                         c = to;
                     }
-                    (None, Some(e)) if !free => return Err(format!("lift off the target: {e}")),
+                    (None, Some(e)) if !free => return Err(e),
                     _ => {}
                 }
             }
             let home = lm.corridor_point(depth);
             let home_centre = home - lm.corridor_direction.into_inner() * r;
-            let seg = self.segment(
-                "back to the corridor",
-                &tip,
-                &state,
-                &centres(c, home_centre),
-                Holding::Swab,
-                self.none()?,
-            )?;
+            let seg = self
+                .segment("back to the corridor", &tip, &state, &centres(c, home_centre), Holding::Swab, self.none()?)
+                .map_err(RetreatError::Leg)?;
             state = seg.states.last().cloned().unwrap_or(state);
             segs.push(seg);
         }
@@ -392,14 +453,16 @@ impl Planner<'_> {
         if !sampling && (!on_axis || along <= -self.standoff() + 1e-6) {
             return Ok(segs);
         }
-        let seg = self.segment(
-            "out along the corridor",
-            &tip,
-            &state,
-            &line(here.point, out, AxisRule::Fixed(lm.corridor_direction), step),
-            Holding::Swab,
-            self.none()?,
-        )?;
+        let seg = self
+            .segment(
+                "out along the corridor",
+                &tip,
+                &state,
+                &line(here.point, out, AxisRule::Fixed(lm.corridor_direction), step),
+                Holding::Swab,
+                self.none()?,
+            )
+            .map_err(RetreatError::Leg)?;
         segs.push(seg);
         Ok(segs)
     }
@@ -407,7 +470,7 @@ impl Planner<'_> {
     /// Away from the swab holder along its hole's axis (see the module documentation): back up
     /// to the grasp's approach height empty-handed, or on with the lift until the swab's tip
     /// end is clear of the holder, the tip allowed to rest on the hole's floor as in the lift.
-    fn off_the_holder(&self, start: &State, holding: Holding) -> Result<Vec<Segment>, String> {
+    fn off_the_holder(&self, start: &State, holding: Holding) -> Result<Vec<Segment>, RetreatError> {
         let scene = self.scene;
         let world_from_tool = scene.holder.world_from_swab * scene.swab.tool_from_swab.inverse();
         let down = Unit::new_normalize(world_from_tool.rotation * nalgebra::Vector3::z());
@@ -422,7 +485,7 @@ impl Planner<'_> {
                 scene.holder.hole_depth + scene.margin + crate::steps::grasp::LIFT_CLEARANCE,
                 self.ctx
                     .allowed(vec![AllowedContact::new(PartId::SwabTip, "holder", crate::steps::HOLDER_REST)])
-                    .map_err(|e| e.to_string())?,
+                    .map_err(RetreatError::Contacts)?,
             ),
         };
         if raised >= want {
@@ -442,13 +505,13 @@ impl Planner<'_> {
         (from, to): (Waypoint, Point3<f64>),
         holding: Holding,
         allowed: AllowedContacts,
-    ) -> Result<Vec<Segment>, String> {
+    ) -> Result<Vec<Segment>, RetreatError> {
         let waypoints = line(from.point, to, AxisRule::Fixed(from.axis), self.ctx.guide.options.step);
-        Ok(vec![self.segment(label, handle, start, &waypoints, holding, allowed)?])
+        Ok(vec![self.segment(label, handle, start, &waypoints, holding, allowed).map_err(RetreatError::Leg)?])
     }
 
     /// Up the tube's axis (see the module documentation).
-    fn up_the_tube(&self, start: &State, holding: Holding, phase: Phase) -> Result<Vec<Segment>, String> {
+    fn up_the_tube(&self, start: &State, holding: Holding, phase: Phase) -> Result<Vec<Segment>, RetreatError> {
         let scene = self.scene;
         let tube = &scene.tube;
         let up = tube.axis.into_inner();
@@ -470,7 +533,7 @@ impl Planner<'_> {
                     AllowedContact::new(PartId::SwabShaft, "tube", RIM_CONTACT),
                     AllowedContact::new(PartId::SwabTip, "tube", RIM_CONTACT),
                 ])
-                .map_err(|e| e.to_string())?
+                .map_err(RetreatError::Contacts)?
         };
         self.straight("up the tube's axis", &handle, start, (here, to), holding, allowed)
     }
@@ -480,7 +543,7 @@ impl Planner<'_> {
     }
 
     /// The free motion to `goal` with its smallest clearance; `None` when already there.
-    fn free_motion(&self, from: &State, goal: &State, holding: Holding) -> Result<Option<(Piece, f64)>, String> {
+    fn free_motion(&self, from: &State, goal: &State, holding: Holding) -> Result<Option<(Piece, f64)>, RetreatError> {
         let m = self
             .timing()
             .free_motion(
@@ -490,13 +553,13 @@ impl Planner<'_> {
                 self.options.seed,
                 ("free motion to park", RETREAT_PARK),
             )
-            .map_err(|e| e.to_string())?;
+            .map_err(RetreatError::FreeMotion)?;
         Ok(m.piece.map(|p| (p, m.min_clearance)))
     }
 
     /// A guided leg's states time-scaled as the sequencer times its segments; `None` when it does
     /// not move.
-    fn timed(&self, seg: &Segment) -> Result<Option<Piece>, String> {
-        self.timing().timed(seg, RETREAT).map_err(|e| format!("{}: {e}", seg.label))
+    fn timed(&self, seg: &Segment) -> Result<Option<Piece>, RetreatError> {
+        self.timing().timed(seg, RETREAT).map_err(|source| RetreatError::Timing { label: seg.label.clone(), source })
     }
 }

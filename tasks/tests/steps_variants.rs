@@ -6,12 +6,12 @@ use planner::collision::SceneCollision;
 use planner::scene::load_scene;
 use planner::scene::task::Step;
 use tasks::guided::GuideOptions;
-use tasks::steps::{plan_step, Context, Holding, Progress};
+use tasks::steps::{plan_step, Context, Holding, Progress, StepError};
 
 const VARIANTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/variants");
 
-/// The outcome of insert, sample, retract on a variant: Ok, or the failing step's message.
-fn run(name: &str) -> Result<(), String> {
+/// The outcome of insert, sample, retract on a variant: Ok, or the failing step.
+fn run(name: &str) -> Result<(), StepError> {
     let scene = load_scene(format!("{VARIANTS}/{name}.yaml")).unwrap_or_else(|e| panic!("{e}"));
     let col = SceneCollision::new(&scene).expect("collision model");
     let ctx = Context::new(&scene, &col, GuideOptions::default()).expect("context");
@@ -20,7 +20,7 @@ fn run(name: &str) -> Result<(), String> {
     let steps: &[Step] = &scene.task;
     for (i, s) in steps.iter().enumerate() {
         if matches!(s, Step::Insert(_) | Step::Sample(_) | Step::Retract) {
-            let plan = plan_step(&ctx, &mut p, i + 1, s).map_err(|e| e.to_string())?;
+            let plan = plan_step(&ctx, &mut p, i + 1, s)?;
             for seg in &plan.segments {
                 assert!(seg.certificate.motions + 1 == seg.states.len(), "{name}: {} not wholly certified", seg.label);
             }
@@ -51,7 +51,7 @@ fn every_variant_succeeds_or_names_its_reason() {
     ];
     let mut report = Vec::new();
     for (name, want) in expected {
-        let got = run(name);
+        let got = run(name).map_err(|e| e.to_string());
         report.push(format!("{name}: {}", got.as_ref().map_or_else(|e| e.clone(), |_| "ok".into())));
         match (want, &got) {
             (None, Ok(())) => {}

@@ -39,11 +39,37 @@ pub use world::World;
 use kinematics::KinematicsError;
 use thiserror::Error;
 
+/// Why a triangle mesh cannot be a solid of the collision model.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum MeshSolidError {
+    #[error("the mesh has no triangles")]
+    NoTriangles,
+    #[error("mesh vertices must be finite")]
+    NotFinite,
+    #[error("triangle {triangle:?} refers to a vertex beyond the {vertices} given")]
+    VertexIndex { triangle: [u32; 3], vertices: usize },
+    #[error("the mesh is not closed and consistently oriented (edge {a}-{b}); a solid needs a closed surface")]
+    NotClosed { a: u32, b: u32 },
+    #[error("the mesh encloses no volume")]
+    NoVolume,
+    #[error("parry rejected the mesh: {0:?}")]
+    Rejected(#[source] parry3d::shape::TriMeshBuilderError),
+    #[error("parry rejected the mesh topology: {0:?}")]
+    Topology(#[source] parry3d::shape::TopologyError),
+}
+
 /// What is wrong with an input of the collision model.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum CollisionError {
     #[error("solid `{name}`: {what}")]
     BadSolid { name: String, what: String },
+    /// A triangle-mesh solid that is not a closed, oriented surface parry accepts.
+    #[error("solid `{name}`: {source}")]
+    BadMesh {
+        name: String,
+        #[source]
+        source: MeshSolidError,
+    },
     #[error("two solids are named `{0}`; solid names must be unique")]
     DuplicateSolid(String),
     #[error("unknown part `{name}`: expected section1..section{dof}, connector1..connector{dof}, tool, swab_shaft or swab_tip")]

@@ -25,7 +25,7 @@ use parry3d::shape::{ConvexPolyhedron, Cuboid, Cylinder, Segment, Shape as _, Tr
 
 use crate::geometry::{Rig, RigPoses, Shape, Solid};
 
-use super::CollisionError;
+use super::{CollisionError, MeshSolidError};
 
 /// An axis-aligned box in f32 (world frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -425,7 +425,8 @@ fn convert(s: &Solid) -> Result<(Core, Aabb), CollisionError> {
             Core::Convex { local_from_world: Pose::IDENTITY, shape: Convex::Hull(Box::new(hull)) }
         }
         Shape::TriMesh { vertices, triangles } => {
-            let mesh = convert_mesh(vertices, triangles).map_err(|w| bad(&w))?;
+            let mesh = convert_mesh(vertices, triangles)
+                .map_err(|source| CollisionError::BadMesh { name: s.name.clone(), source })?;
             Core::Mesh { local_from_world: Pose::IDENTITY, mesh: Box::new(mesh) }
         }
     };
@@ -478,15 +479,15 @@ fn aabb_of(core: &Core) -> Aabb {
     Aabb { min: aabb.min - pad, max: aabb.max + pad }
 }
 
-fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> Result<TriMesh, String> {
+fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> Result<TriMesh, MeshSolidError> {
     if triangles.is_empty() {
-        return Err("the mesh has no triangles".into());
+        return Err(MeshSolidError::NoTriangles);
     }
     if vertices.iter().any(|p| !p.coords.iter().all(|v| v.is_finite())) {
-        return Err("mesh vertices must be finite".into());
+        return Err(MeshSolidError::NotFinite);
     }
     if let Some(t) = triangles.iter().find(|t| t.iter().any(|&i| i as usize >= vertices.len())) {
-        return Err(format!("triangle {t:?} refers to a vertex beyond the {} given", vertices.len()));
+        return Err(MeshSolidError::VertexIndex { triangle: *t, vertices: vertices.len() });
     }
     // Closed: every directed edge appears once and its reverse once.
     let mut edges: HashMap<(u32, u32), usize> = HashMap::new();
@@ -497,9 +498,7 @@ fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> R
     }
     for (&(a, b), &n) in &edges {
         if n != 1 || edges.get(&(b, a)) != Some(&1) {
-            return Err(format!(
-                "the mesh is not closed and consistently oriented (edge {a}-{b}); a solid needs a closed surface"
-            ));
+            return Err(MeshSolidError::NotClosed { a, b });
         }
     }
     let verts: Vec<Vector> = vertices.iter().map(|p| to_vec(&p.coords)).collect();
@@ -512,7 +511,7 @@ fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> R
         })
         .sum();
     if volume == 0.0 {
-        return Err("the mesh encloses no volume".into());
+        return Err(MeshSolidError::NoVolume);
     }
     let mut tris = triangles.to_vec();
     if volume < 0.0 {
@@ -520,7 +519,7 @@ fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> R
             t.swap(1, 2);
         }
     }
-    let mut mesh = TriMesh::new(verts, tris).map_err(|e| format!("parry rejected the mesh: {e:?}"))?;
-    mesh.set_flags(TriMeshFlags::ORIENTED).map_err(|e| format!("parry rejected the mesh topology: {e:?}"))?;
+    let mut mesh = TriMesh::new(verts, tris).map_err(MeshSolidError::Rejected)?;
+    mesh.set_flags(TriMeshFlags::ORIENTED).map_err(MeshSolidError::Topology)?;
     Ok(mesh)
 }

@@ -8,7 +8,7 @@ use kinematics::inverse::{solve_all, IkFrame, IkOptions, IkTarget};
 use kinematics::{KinematicsError, Robot};
 use nalgebra::{Point3, Translation3, Vector3};
 
-use super::failure::PlanFailure;
+use super::failure::{PlanFailure, RequestError};
 use crate::collision::pair_names;
 use crate::scene::Scene;
 use crate::space::Config;
@@ -71,19 +71,18 @@ pub(crate) fn full_config(
     world: &CollisionValidity<'_>,
     values: &[f64],
     default_stage: f64,
-    what: &str,
+    what: &'static str,
 ) -> Result<Config, PlanFailure> {
     let dof = world.model().dof();
     let q = match (values.len(), world.has_stage()) {
         (n, _) if n == dof => world.config(values, default_stage),
         (n, true) if n == dof + 1 => values.to_vec(),
-        (n, stage) => {
-            let also = if stage { format!(" (or {} with the stage position)", dof + 1) } else { String::new() };
-            return Err(PlanFailure::InvalidRequest(format!("{what}: expected {dof} angles{also}, got {n} values")));
+        (found, with_stage) => {
+            return Err(RequestError::AngleCount { what, dof, with_stage, found }.into());
         }
     };
     let stage = if world.has_stage() { q[dof] } else { world.model().config().stage.range().0 };
-    world.model().state(&q[..dof], stage).map_err(|e| PlanFailure::InvalidRequest(format!("{what}: {e}")))?;
+    world.model().state(&q[..dof], stage).map_err(|source| RequestError::State { what, source })?;
     Ok(q)
 }
 
@@ -100,7 +99,7 @@ pub fn resolve_start(scene: &Scene, world: &CollisionValidity<'_>, start: &Start
                 KinematicsError::CablesBeyondLimit { .. } => {
                     PlanFailure::Unreachable { what: format!("start: {e}"), distance: 0.0 }
                 }
-                other => PlanFailure::InvalidRequest(format!("start cable lengths: {other}")),
+                other => RequestError::StartCables(other).into(),
             })?;
             let mut v = inverse.angles;
             if let (true, Some(s)) = (world.has_stage(), stage) {
@@ -109,7 +108,7 @@ pub fn resolve_start(scene: &Scene, world: &CollisionValidity<'_>, start: &Start
             full_config(world, &v, scene.start_stage, "start")?
         }
     };
-    let c = world.clearance(&q).ok_or_else(|| PlanFailure::InvalidRequest("start: outside the limits".into()))?;
+    let c = world.clearance(&q).ok_or(RequestError::StartOutsideLimits)?;
     if !c.margin_ok {
         let pair = c.allowed_closest.as_ref().filter(|_| c.allowed_slack < 0.0).or(c.closest.as_ref());
         return Err(PlanFailure::StartInCollision { pair: pair.map(pair_names), clearance: c.distance });
@@ -133,8 +132,7 @@ pub fn resolve_goal(
         }
         GoalSpec::Tool(region) => tool_goals(scene, &scene.robot, world, region, start, settings)?,
         GoalSpec::SwabTip(region) => {
-            let robot =
-                swab_tip_robot(scene).map_err(|e| PlanFailure::InvalidRequest(format!("swab tip goal: {e}")))?;
+            let robot = swab_tip_robot(scene)?;
             tool_goals(scene, &robot, world, region, start, settings)?
         }
     };
@@ -203,8 +201,8 @@ fn stage_positions(
 
 /// The scene's robot with its "tool" moved to the held swab's tip end, so that the inverse
 /// kinematics of a tool target solves for the swab tip.
-fn swab_tip_robot(scene: &Scene) -> Result<Robot, String> {
-    let tip_from_tool = scene.robot.tip_from_tool().copied().ok_or("the robot defines no tool to hold the swab")?;
+fn swab_tip_robot(scene: &Scene) -> Result<Robot, RequestError> {
+    let tip_from_tool = scene.robot.tip_from_tool().copied().ok_or(RequestError::NoTool)?;
     let swab = &scene.swab;
     let tool_from_tip_end = swab.tool_from_swab * Translation3::new(0.0, 0.0, swab.length);
     Robot::new(
@@ -213,7 +211,7 @@ fn swab_tip_robot(scene: &Scene) -> Result<Robot, String> {
         scene.robot.cables().to_vec(),
         Some(tip_from_tool * tool_from_tip_end),
     )
-    .map_err(|e| e.to_string())
+    .map_err(RequestError::SwabTipRobot)
 }
 
 fn tool_goals(
@@ -224,12 +222,11 @@ fn tool_goals(
     start: &[f64],
     settings: &GoalSettings,
 ) -> Result<Vec<Config>, PlanFailure> {
-    let bad = |what: &str| PlanFailure::InvalidRequest(format!("tool goal: {what}"));
     if !(region.position_tolerance.is_finite() && region.position_tolerance > 0.0) {
-        return Err(bad("the position tolerance must be a positive number of mm"));
+        return Err(RequestError::PositionTolerance.into());
     }
     if !(region.axis_tolerance.is_finite() && region.axis_tolerance >= 0.0) {
-        return Err(bad("the axis tolerance must be an angle ≥ 0"));
+        return Err(RequestError::AxisTolerance.into());
     }
     let options = IkOptions {
         position_tolerance: region.position_tolerance,
@@ -251,7 +248,7 @@ fn tool_goals(
                     closest = Some((distance, what));
                 }
             }
-            Err(e) => return Err(bad(&e.to_string())),
+            Err(e) => return Err(RequestError::ToolGoal(e).into()),
         }
     }
     if out.is_empty() {

@@ -34,7 +34,7 @@ use rand_chacha::ChaCha8Rng;
 pub use bench_support::{bench_queries, NamedQuery};
 pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
 pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
-pub use failure::PlanFailure;
+pub use failure::{PipelineError, PlanFailure, RequestError};
 pub use travel::tip_travel_mm;
 pub use zone::MouthZone;
 
@@ -288,7 +288,7 @@ pub fn plan_between(
     let t1 = Instant::now();
     let mut rng = ChaCha8Rng::seed_from_u64(request.seed);
     let smoothing = smooth_path(&space, &plan.path, world, &request.settings.smoothing, &mut rng)
-        .map_err(|e| PlanFailure::Internal(format!("smoothing: {e}")))?;
+        .map_err(PipelineError::Smoothing)?;
     let smoothing_ms = ms(t1.elapsed());
     let path = smoothing.path.clone();
     let displacement_bound_mm = crate::sampling::path_length(&space, &path);
@@ -300,8 +300,8 @@ pub fn plan_between(
     let t3 = Instant::now();
     let (min_clearance, verified_segments) = verify_trajectory(world, &timed.trajectory)?;
     let verify_ms = ms(t3.elapsed());
-    let tip_travel_mm = tip_travel_mm(scene, world.swab(), &timed.trajectory.configs)
-        .map_err(|e| PlanFailure::Internal(format!("tip travel: {e}")))?;
+    let tip_travel_mm =
+        tip_travel_mm(scene, world.swab(), &timed.trajectory.configs).map_err(PipelineError::TipTravel)?;
 
     Ok(MotionPlan {
         planner: request.planner.name(),
@@ -325,28 +325,20 @@ pub fn plan_between(
 
 fn map_plan_error(e: PlanError, limit: Option<Duration>) -> PlanFailure {
     match e {
-        PlanError::StartInvalid { reason } => {
-            PlanFailure::StartInCollision { pair: None, clearance: f64::NAN }.with_note(reason)
+        // The pipeline checks start and goals itself, so these only arise if a planner
+        // disagrees: an internal failure that keeps the planner's reason when it gave one.
+        e @ (PlanError::StartInvalid { reason: Some(_) } | PlanError::GoalInvalid { reason: Some(_) }) => {
+            PipelineError::Endpoint(e).into()
         }
-        PlanError::GoalInvalid { reason } => {
-            PlanFailure::GoalInCollision { candidates: 0, pair: None, clearance: f64::NAN }.with_note(reason)
+        PlanError::StartInvalid { reason: None } => PlanFailure::StartInCollision { pair: None, clearance: f64::NAN },
+        PlanError::GoalInvalid { reason: None } => {
+            PlanFailure::GoalInCollision { candidates: 0, pair: None, clearance: f64::NAN }
         }
         PlanError::NoPath { iterations, closest } => PlanFailure::NoPath { iterations, closest },
         PlanError::TimeLimit { iterations, closest } => {
             PlanFailure::TimeLimit { iterations, closest, limit_ms: limit.map_or(0, |d| d.as_millis()) }
         }
-        PlanError::BadQuery(what) => PlanFailure::InvalidRequest(what),
-    }
-}
-
-impl PlanFailure {
-    // The pipeline checks start and goals itself, so these only arise if a planner disagrees;
-    // keep its note rather than lose it.
-    fn with_note(self, note: Option<String>) -> Self {
-        match note {
-            Some(n) => PlanFailure::Internal(format!("{self} ({n})")),
-            None => self,
-        }
+        e @ PlanError::BadQuery(_) => RequestError::Query(e).into(),
     }
 }
 
@@ -368,7 +360,7 @@ fn run_planner(
         PlannerChoice::Prm { roadmap } => {
             let mut prm = match roadmap {
                 Some(path) if path.exists() => LazyPrm::load_file(path, space, world_key)
-                    .map_err(|e| PlanFailure::InvalidRequest(format!("{}: {e}", path.display())))?,
+                    .map_err(|source| RequestError::Roadmap { path: path.clone(), source })?,
                 _ => {
                     let mut p = LazyPrm::new(space.clone(), PrmOptions { seed: request.seed, ..Default::default() });
                     p.set_world(world_key);
@@ -386,7 +378,7 @@ fn run_planner(
 
 /// Saves through a temporary file and a rename, so a crash never leaves half a roadmap.
 fn save_roadmap(prm: &LazyPrm, path: &std::path::Path) -> Result<(), PlanFailure> {
-    prm.save_file(path).map_err(|e| PlanFailure::Internal(format!("saving the roadmap {}: {e}", path.display())))
+    Ok(prm.save_file(path).map_err(|source| PipelineError::RoadmapSave { path: path.to_path_buf(), source })?)
 }
 
 /// The time scaling's limits for this scene and swab, and its settings for this path.
@@ -398,9 +390,8 @@ fn time_scale_path(
     length: f64,
     request: &MotionRequest,
 ) -> Result<TimedTrajectory, PlanFailure> {
-    let fail = |e: &dyn std::fmt::Display| PlanFailure::Internal(format!("time scaling: {e}"));
     let robot: &Robot = &scene.robot;
-    let mut limits = TimingLimits::from_robot(robot).map_err(|e| fail(&e))?;
+    let mut limits = TimingLimits::from_robot(robot).map_err(PipelineError::TimeScaling)?;
     if let Some(stage) = &scene.stage {
         limits = limits.with_stage(StageLimits {
             index: robot.dof(),
@@ -424,7 +415,7 @@ fn time_scale_path(
     // refinement keeps the corners exact whatever the base step.
     let max_step = (length / s.grid_steps).clamp(s.min_grid_step, s.max_grid_step);
     let settings = TimingSettings { period: s.period, max_step, safety: s.timing_safety, ..TimingSettings::default() };
-    time_scale(space, path, &limits, &settings).map_err(|e| fail(&e))
+    Ok(time_scale(space, path, &limits, &settings).map_err(PipelineError::TimeScaling)?)
 }
 
 /// Proves every segment between consecutive samples (the controller interpolates linearly
@@ -433,19 +424,13 @@ fn verify_trajectory(world: &CollisionValidity<'_>, trajectory: &Trajectory) -> 
     let mut min_clearance = f64::INFINITY;
     let configs = &trajectory.configs;
     if configs.len() == 1 {
-        let c =
-            world.clearance(&configs[0]).ok_or_else(|| PlanFailure::Internal("sample 0 is out of limits".into()))?;
+        let c = world.clearance(&configs[0]).ok_or(PipelineError::SampleOutOfLimits)?;
         return Ok((c.distance, 0));
     }
     for (k, w) in configs.windows(2).enumerate() {
-        let check = world.check_motion(&w[0], &w[1]).ok_or_else(|| {
-            PlanFailure::Internal(format!("trajectory sample {k} or {} is outside the limits", k + 1))
-        })?;
+        let check = world.check_motion(&w[0], &w[1]).ok_or(PipelineError::SegmentOutOfLimits { segment: k })?;
         if !check.free {
-            return Err(PlanFailure::Internal(format!(
-                "trajectory segment {k} (t = {:.3} s) fails the certified motion check",
-                trajectory.times[k]
-            )));
+            return Err(PipelineError::NotCertified { segment: k, t: trajectory.times[k] }.into());
         }
         min_clearance = min_clearance.min(check.min_clearance);
     }

@@ -34,9 +34,33 @@ pub enum RoadmapError {
     /// The file is not valid JSON of the expected shape.
     #[error("roadmap file: {0}")]
     Json(#[from] serde_json::Error),
-    /// The file parses but its content is inconsistent.
-    #[error("roadmap file: {0}")]
-    Invalid(String),
+    /// Another format or format version.
+    #[error("roadmap file: expected format `{FORMAT}` version {VERSION}, found `{format}` version {version}")]
+    Format { format: String, version: u32 },
+    /// The space's lower bounds, upper bounds and weights differ in length.
+    #[error("roadmap file: space bounds and weights differ in length")]
+    SpaceLengths,
+    /// A node with the wrong number of coordinates, or one that is not finite.
+    #[error("roadmap file: node {index} must have {dim} finite coordinates")]
+    Node { index: usize, dim: usize },
+    /// An edge joining a node to itself or to one the file does not have.
+    #[error("roadmap file: edge {id} joins nodes {a} and {b} of {nodes}")]
+    Edge { id: usize, a: u32, b: u32, nodes: usize },
+    /// A status string (`node_status` or `edge_status`) with a character other than `u`, `v`, `x`.
+    #[error("roadmap file: {field}: unknown status `{found}`")]
+    Status { field: &'static str, found: char },
+    /// A status string whose length is not the number of its nodes or edges.
+    #[error("roadmap file: {field}: {found} entries for {expected} items")]
+    StatusCount { field: &'static str, found: usize, expected: usize },
+    /// The generator's key is not 64 hexadecimal digits.
+    #[error("roadmap file: rng key must be 64 hex digits")]
+    RngKey,
+    /// The generator's word position is not a decimal u128.
+    #[error("roadmap file: rng word_pos: {0}")]
+    WordPos(#[source] std::num::ParseIntError),
+    /// `max_edge` is zero, negative or NaN.
+    #[error("roadmap file: max_edge must be positive")]
+    MaxEdge,
     /// The file's space has another dimension than the one asked for.
     #[error("roadmap file has dimension {file}, the planning space has {space}")]
     DimensionMismatch {
@@ -96,18 +120,18 @@ fn status_char(s: Status) -> char {
     }
 }
 
-fn parse_status(s: &str, n: usize, what: &str) -> Result<Vec<Status>, RoadmapError> {
+fn parse_status(s: &str, n: usize, field: &'static str) -> Result<Vec<Status>, RoadmapError> {
     let out: Vec<Status> = s
         .chars()
         .map(|c| match c {
             'u' => Ok(Status::Unknown),
             'v' => Ok(Status::Valid),
             'x' => Ok(Status::Invalid),
-            other => Err(RoadmapError::Invalid(format!("{what}: unknown status `{other}`"))),
+            found => Err(RoadmapError::Status { field, found }),
         })
         .collect::<Result<_, _>>()?;
     if out.len() != n {
-        return Err(RoadmapError::Invalid(format!("{what}: {} entries for {n} items", out.len())));
+        return Err(RoadmapError::StatusCount { field, found: out.len(), expected: n });
     }
     Ok(out)
 }
@@ -164,14 +188,11 @@ impl LazyPrm {
     pub fn load(reader: impl Read, space: &PlanningSpace, world: &str) -> Result<Self, RoadmapError> {
         let file: RoadmapFile = serde_json::from_reader(BufReader::new(reader))?;
         if file.format != FORMAT || file.version != VERSION {
-            return Err(RoadmapError::Invalid(format!(
-                "expected format `{FORMAT}` version {VERSION}, found `{}` version {}",
-                file.format, file.version
-            )));
+            return Err(RoadmapError::Format { format: file.format, version: file.version });
         }
         let dim = file.space.lower.len();
         if file.space.upper.len() != dim || file.space.weights.len() != dim {
-            return Err(RoadmapError::Invalid("space bounds and weights differ in length".into()));
+            return Err(RoadmapError::SpaceLengths);
         }
         if dim != space.dim() {
             return Err(RoadmapError::DimensionMismatch { file: dim, space: space.dim() });
@@ -180,7 +201,7 @@ impl LazyPrm {
         let mut points = PointSet::with_capacity(dim, n);
         for (i, q) in file.nodes.iter().enumerate() {
             if q.len() != dim || !q.iter().all(|v| v.is_finite()) {
-                return Err(RoadmapError::Invalid(format!("node {i} must have {dim} finite coordinates")));
+                return Err(RoadmapError::Node { index: i, dim });
             }
             points.push(q);
         }
@@ -191,7 +212,7 @@ impl LazyPrm {
         for (id, (&[a, b], &status)) in file.edges.iter().zip(&edge_status).enumerate() {
             let (ua, ub) = (a as usize, b as usize);
             if ua >= n || ub >= n || ua == ub {
-                return Err(RoadmapError::Invalid(format!("edge {id} joins nodes {a} and {b} of {n}")));
+                return Err(RoadmapError::Edge { id, a, b, nodes: n });
             }
             let length = space.distance(points.get(ua), points.get(ub));
             edges.push(Edge { a, b, length, status });
@@ -199,11 +220,10 @@ impl LazyPrm {
             adjacency[ub].push(id as u32);
         }
         let key = parse_key(&file.rng.key)?;
-        let word_pos =
-            file.rng.word_pos.parse::<u128>().map_err(|e| RoadmapError::Invalid(format!("rng word_pos: {e}")))?;
+        let word_pos = file.rng.word_pos.parse::<u128>().map_err(RoadmapError::WordPos)?;
         let o = &file.options;
         if o.max_edge.is_some_and(|m| m.is_nan() || m <= 0.0) {
-            return Err(RoadmapError::Invalid("max_edge must be positive".into()));
+            return Err(RoadmapError::MaxEdge);
         }
         let options = PrmOptions { seed: o.seed, neighbors: o.neighbors, batch: o.batch, max_edge: o.max_edge };
         let same_space =
@@ -233,7 +253,7 @@ impl LazyPrm {
 }
 
 fn parse_key(hex: &str) -> Result<[u8; 32], RoadmapError> {
-    let bad = || RoadmapError::Invalid("rng key must be 64 hex digits".into());
+    let bad = || RoadmapError::RngKey;
     if hex.len() != 64 || !hex.is_ascii() {
         return Err(bad());
     }

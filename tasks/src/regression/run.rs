@@ -175,7 +175,7 @@ pub fn run_scene(path: &Path) -> Result<SceneRun, FileError> {
             let kind = f.error.failure_kind();
             let (index, step, reason) = match &f.error {
                 SequenceError::Step { index, kind, reason, .. } => (*index, kind.to_string(), reason.clone()),
-                SequenceError::Internal(e) => (f.steps.len() + 1, "procedure".to_string(), e.clone()),
+                SequenceError::Internal(e) => (f.steps.len() + 1, "procedure".to_string(), e.to_string()),
             };
             (Observed::Failure { kind, index, step, reason }, reports, None)
         }

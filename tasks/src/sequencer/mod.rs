@@ -22,4 +22,6 @@ pub use event::{Event, EventKind};
 pub use phase::{Phase, UnknownPhase};
 pub use procedure::{plan_procedure, Procedure, ProcedureFailure, Span};
 pub use report::{add_retreats, step_reports, RetreatReport, StepReport};
-pub use sequence::{sequence, Piece, SequenceError, SequenceOptions, Sequenced, StepMotion};
+pub use sequence::{
+    sequence, Piece, SegmentTimingError, SequenceError, SequenceInternal, SequenceOptions, Sequenced, StepMotion,
+};

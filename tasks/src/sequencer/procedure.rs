@@ -15,7 +15,7 @@ use planner::timing::{ControlPeriod, Tick, Trajectory};
 use super::assembly::assemble;
 use super::event::Event;
 use super::phase::Phase;
-use super::sequence::{sequence, Piece, SequenceError, SequenceOptions, StepMotion};
+use super::sequence::{sequence, Piece, SequenceError, SequenceInternal, SequenceOptions, StepMotion};
 use crate::schedule::{Schedule, ScheduleError, ScheduleFile};
 use crate::steps::Holding;
 
@@ -122,7 +122,7 @@ impl Procedure {
 }
 
 /// A failed procedure: the error, and the steps planned before it.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct ProcedureFailure {
     pub error: SequenceError,
     pub steps: Vec<StepMotion>,
@@ -141,12 +141,12 @@ pub fn plan_procedure(
         return Err(Box::new(ProcedureFailure { error, steps: seq.steps, kinds: seq.kinds }));
     }
     let steps = seq.steps;
-    let fail = |e: String, steps: Vec<StepMotion>| {
+    let fail = |e: SequenceInternal, steps: Vec<StepMotion>| {
         Box::new(ProcedureFailure { error: SequenceError::Internal(e), steps, kinds: Vec::new() })
     };
     let start = match collision.start_state(scene) {
         Ok(s) => s,
-        Err(e) => return Err(fail(e.to_string(), steps)),
+        Err(e) => return Err(fail(SequenceInternal::Start(e), steps)),
     };
     let mut first: Config = start.angles().to_vec();
     if scene.stage.is_some() {
@@ -155,7 +155,7 @@ pub fn plan_procedure(
     let pieces: Vec<&Piece> = steps.iter().flat_map(|m| &m.pieces).collect();
     let assembly = match assemble(&scene.robot, scene.stage.is_some(), options.period, first, &pieces) {
         Ok(a) => a,
-        Err(e) => return Err(fail(e.to_string(), steps)),
+        Err(e) => return Err(fail(SequenceInternal::Assembly(e), steps)),
     };
     let mut spans = Vec::with_capacity(pieces.len());
     let mut events = Vec::new();
@@ -182,7 +182,7 @@ pub fn plan_procedure(
             Ok(a) => {
                 resolved.insert(phase, (holding, a));
             }
-            Err(e) => return Err(fail(format!("allowed contacts of `{phase}`: {e}"), steps)),
+            Err(source) => return Err(fail(SequenceInternal::PhaseContacts { phase, source }, steps)),
         }
     }
     Ok(Procedure {

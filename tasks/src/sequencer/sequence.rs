@@ -15,18 +15,21 @@
 use nalgebra::{Isometry3, Point3};
 use thiserror::Error;
 
-use planner::collision::{AllowedContact, AllowedContacts, SceneCollision, State};
+use kinematics::KinematicsError;
+use planner::collision::{AllowedContact, AllowedContacts, CollisionError, SceneCollision, State};
 use planner::pipeline::{
-    plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, PipelineSettings, PlanFailure, StartSpec,
+    plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, PipelineError, PipelineSettings, PlanFailure,
+    StartSpec,
 };
 use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
-    time_scale, ControlPeriod, DriveLimit, StageLimits, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory,
-    DEFAULT_MOUTH_TIP_SPEED,
+    time_scale, ControlPeriod, DriveLimit, StageLimits, TimingError, TimingLimits, TimingSettings, TipSpeedLimit,
+    Trajectory, DEFAULT_MOUTH_TIP_SPEED,
 };
 use planner::validity::CollisionValidity;
 
+use super::assembly::AssemblyError;
 use super::event::EventKind;
 use super::phase::Phase;
 use crate::guided::{line, AxisRule, GuideOptions};
@@ -63,15 +66,54 @@ impl Default for SequenceOptions {
 }
 
 /// Why the procedure could not be planned.
-#[derive(Debug, Clone, PartialEq, Error)]
+#[derive(Debug, Error)]
 pub enum SequenceError {
     /// A step has no plan: its index (1-based; 0 for the start), kind, why in a form a program
     /// can match (see [`FailureKind`]) and the reason.
     #[error("step {index} (`{kind}`): {reason}")]
     Step { index: usize, kind: &'static str, failure: FailureKind, reason: String },
-    /// Something that should not fail did (the time scaling of a certified segment, say).
+    /// Something that should not fail did (see [`SequenceInternal`]).
     #[error("internal: {0}")]
-    Internal(String),
+    Internal(#[source] SequenceInternal),
+}
+
+/// What failed in the sequencer where nothing should (the failure kind `internal`).
+#[derive(Debug, Error)]
+pub enum SequenceInternal {
+    /// The options' control period is not a positive, representable number of seconds.
+    #[error("{0}")]
+    ControlPeriod(#[source] TimingError),
+    /// A dwell whose duration no whole number of ticks covers (not finite, or too long).
+    #[error("a dwell of {seconds} s has no whole number of ticks")]
+    DwellTicks { seconds: f64 },
+    /// The dwell's samples do not make a trajectory.
+    #[error("{0}")]
+    DwellTrajectory(#[source] TimingError),
+    /// The scene's start configuration is not a state of the collision model.
+    #[error("{0}")]
+    Start(#[source] CollisionError),
+    /// The steps' timed motions do not join into one trajectory and schedule.
+    #[error("{0}")]
+    Assembly(#[source] AssemblyError),
+    /// The contacts allowed in a phase (the union of its motions') are not valid together.
+    #[error("allowed contacts of `{phase}`: {source}")]
+    PhaseContacts {
+        phase: Phase,
+        #[source]
+        source: CollisionError,
+    },
+}
+
+/// Why a guided segment could not be time-scaled ([`SegmentTiming::timed`]).
+#[derive(Debug, Error)]
+pub enum SegmentTimingError {
+    /// The robot's cable limits do not make timing limits.
+    #[error("{0}")]
+    Limits(#[source] TimingError),
+    #[error("time scaling: {0}")]
+    TimeScaling(#[source] TimingError),
+    #[error("tip travel: {0}")]
+    TipTravel(#[source] KinematicsError),
 }
 
 impl SequenceError {
@@ -143,7 +185,7 @@ impl StepMotion {
 }
 
 /// The steps planned, and the failure that stopped the sequence, if any.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Sequenced {
     pub steps: Vec<StepMotion>,
     pub failure: Option<SequenceError>,
@@ -165,7 +207,7 @@ pub fn sequence(
     let period = match ControlPeriod::from_seconds(options.period) {
         Ok(p) => p,
         Err(e) => {
-            out.failure = Some(SequenceError::Internal(e.to_string()));
+            out.failure = Some(SequenceError::Internal(SequenceInternal::ControlPeriod(e)));
             return out;
         }
     };
@@ -389,14 +431,12 @@ impl Sequencer<'_> {
     /// Holding still for `seconds`, rounded up to whole ticks (at least one).
     fn dwell(&self, at: &State, seconds: f64, kind: StepKind, holding: Holding) -> Result<Piece, SequenceError> {
         let q = self.config(at);
-        let n = self
-            .period
-            .ceil(seconds)
-            .ok_or_else(|| SequenceError::Internal(format!("a dwell of {seconds} s has no whole number of ticks")))?
-            .max(1);
+        let n =
+            self.period.ceil(seconds).ok_or(SequenceError::Internal(SequenceInternal::DwellTicks { seconds }))?.max(1);
         let times: Vec<f64> = (0..=n).map(|k| self.period.seconds(k)).collect();
         let configs = vec![q; times.len()];
-        let trajectory = Trajectory::new(times, configs).map_err(|e| SequenceError::Internal(e.to_string()))?;
+        let trajectory = Trajectory::new(times, configs)
+            .map_err(|e| SequenceError::Internal(SequenceInternal::DwellTrajectory(e)))?;
         Ok(Piece {
             label: "dwell".into(),
             phase: Phase::of(kind, holding),
@@ -456,9 +496,9 @@ impl<'a> SegmentTiming<'a> {
         &'z self,
         holding: Holding,
         zone_cap: planner::timing::ZoneCap<'z>,
-    ) -> Result<TimingLimits<'z>, String> {
+    ) -> Result<TimingLimits<'z>, SegmentTimingError> {
         let robot = &self.scene.robot;
-        let mut limits = TimingLimits::from_robot(robot).map_err(|e| e.to_string())?;
+        let mut limits = TimingLimits::from_robot(robot).map_err(SegmentTimingError::Limits)?;
         if let Some(stage) = &self.scene.stage {
             limits = limits.with_stage(StageLimits {
                 index: robot.dof(),
@@ -493,7 +533,7 @@ impl<'a> SegmentTiming<'a> {
             return Ok(FreeMotion { piece: None, goal, min_clearance: f64::INFINITY });
         }
         let Some(first) = configs.first() else {
-            return Err(PlanFailure::Internal("a free motion needs a goal".into()));
+            return Err(PipelineError::Invariant("a free motion needs a goal").into());
         };
         let mut request = MotionRequest::new(StartSpec::Config(start.clone()), GoalSpec::Config(first.clone()));
         request.attached = holding != Holding::Nothing;
@@ -522,7 +562,7 @@ impl<'a> SegmentTiming<'a> {
 
     /// A guided segment's states, time-scaled (stage, cable and mouth-zone tip limits), its rows
     /// named `phase`, carrying the segment's event; `None` when they do not move.
-    pub(crate) fn timed(&self, seg: &Segment, phase: Phase) -> Result<Option<Piece>, String> {
+    pub(crate) fn timed(&self, seg: &Segment, phase: Phase) -> Result<Option<Piece>, SegmentTimingError> {
         let Segment { label, states, holding, allowed, event_at_end, .. } = seg;
         let holding = *holding;
         let world = self.world(holding);
@@ -550,11 +590,11 @@ impl<'a> SegmentTiming<'a> {
             safety: defaults.timing_safety,
             ..TimingSettings::default()
         };
-        let timed = time_scale(space, &path, &limits, &settings).map_err(|e| format!("time scaling: {e}"))?;
+        let timed = time_scale(space, &path, &limits, &settings).map_err(SegmentTimingError::TimeScaling)?;
         let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
         let tip_travel_mm =
             planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &timed.trajectory.configs)
-                .map_err(|e| format!("tip travel: {e}"))?;
+                .map_err(SegmentTimingError::TipTravel)?;
         Ok(Some(Piece {
             label: label.clone(),
             phase,

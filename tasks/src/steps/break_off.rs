@@ -25,6 +25,22 @@ use planner::scene::task::{BreakParams, Step};
 /// How far the break point may be from the rim's level when the step starts (mm).
 pub const LEVEL_TOLERANCE: f64 = 0.5;
 
+/// Where the tip part leaves the tube's bore ([`tip_part_inside`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum TipPartOutside {
+    /// Part of it is `height` mm above the rim.
+    #[error("the tip part sticks {height:.2} mm out of the tube")]
+    SticksOut { height: f64 },
+    /// It reaches `reach` mm from the tube's axis (its radius included) `depth` mm below the
+    /// rim, beyond the modelled bore's radius `bore`.
+    #[error(
+        "the tip part reaches {reach:.2} mm from the tube's axis {depth:.1} mm below the rim, beyond the bore ({bore:.2} mm)"
+    )]
+    BeyondBore { reach: f64, depth: f64, bore: f64 },
+    #[error("the tip part reaches the tube's bottom")]
+    Bottom,
+}
+
 /// Whether the tip part, the segment from the break point `b` to the tip end `e`, lies in the
 /// bore with its radii: the shaft's radius near the break point, the tip's over the tip.
 pub fn tip_part_inside(
@@ -34,7 +50,7 @@ pub fn tip_part_inside(
     shaft_r: f64,
     tip_r: f64,
     tip_len: f64,
-) -> Result<(), String> {
+) -> Result<(), TipPartOutside> {
     let up = tube.axis.into_inner();
     let len = (e - b).norm();
     for i in 0..=100 {
@@ -45,18 +61,13 @@ pub fn tip_part_inside(
         let radial = (rel - up * h).norm();
         let r = if (1.0 - t) * len <= tip_len { tip_r } else { shaft_r };
         if h > 1e-6 {
-            return Err(format!("the tip part sticks {h:.2} mm out of the tube"));
+            return Err(TipPartOutside::SticksOut { height: h });
         }
         if radial + r > tube.modelled_inner_radius + 1e-6 {
-            return Err(format!(
-                "the tip part reaches {:.2} mm from the tube's axis {:.1} mm below the rim, beyond the bore ({:.2} mm)",
-                radial + r,
-                -h,
-                tube.modelled_inner_radius
-            ));
+            return Err(TipPartOutside::BeyondBore { reach: radial + r, depth: -h, bore: tube.modelled_inner_radius });
         }
         if -h + r > tube.inner_depth {
-            return Err("the tip part reaches the tube's bottom".into());
+            return Err(TipPartOutside::Bottom);
         }
     }
     Ok(())

@@ -181,7 +181,7 @@ fn failure_of(f: &ProcedureFailure) -> Failure {
         SequenceError::Step { index, kind: step, reason, .. } => {
             Failure { index: *index, step: step.to_string(), kind, reason: reason.clone() }
         }
-        SequenceError::Internal(e) => Failure { index: 0, step: PROCEDURE_STEP.into(), kind, reason: e.clone() },
+        SequenceError::Internal(e) => Failure { index: 0, step: PROCEDURE_STEP.into(), kind, reason: e.to_string() },
     }
 }
 
