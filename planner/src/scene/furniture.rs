@@ -5,7 +5,7 @@ use schemars::JsonSchema;
 use serde::Deserialize;
 
 use files::values::Positive;
-use files::PoseFile;
+use files::{PoseError, PoseFile};
 
 use super::shapes::{aabb, place_on_platform, triple};
 use crate::geometry::Solid;
@@ -32,8 +32,9 @@ pub struct TableGeometry {
 }
 
 impl TableGeometry {
-    pub fn build(f: &TableFile) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let w = f.pose.to_isometry().map_err(|m| ("table.pose".to_string(), m.to_string()))?;
+    /// The table and its slab; the only error is its pose (field `table.pose`).
+    pub fn build(f: &TableFile) -> Result<(Self, Vec<Solid>), PoseError> {
+        let w = f.pose.to_isometry()?;
         let s = triple(&f.size);
         let slab = aabb([-0.5 * s[0], -0.5 * s[1], -s[2]], [0.5 * s[0], 0.5 * s[1], 0.0]);
         Ok((Self { world_from_table: w, size: s }, vec![place_on_platform("table", "table", &w, slab)]))
@@ -76,13 +77,34 @@ pub struct DiscardBinGeometry {
     pub opening_centre: Point3<f64>,
 }
 
+/// What is wrong with the discard bin's parameters; [`DiscardBinError::field`] names the field.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum DiscardBinError {
+    #[error("{0}")]
+    Pose(#[source] PoseError),
+    #[error("the walls leave no room inside the bin")]
+    Walls,
+}
+
+impl DiscardBinError {
+    /// The offending field (`discard_bin.pose` or `discard_bin.wall`).
+    pub fn field(&self) -> String {
+        match self {
+            DiscardBinError::Pose(_) => "discard_bin.pose",
+            DiscardBinError::Walls => "discard_bin.wall",
+        }
+        .to_string()
+    }
+}
+
 impl DiscardBinGeometry {
-    pub fn build(f: &DiscardBinFile) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let w = f.pose.to_isometry().map_err(|m| ("discard_bin.pose".to_string(), m.to_string()))?;
+    /// The bin and its walls; [`DiscardBinError::field`] names the field.
+    pub fn build(f: &DiscardBinFile) -> Result<(Self, Vec<Solid>), DiscardBinError> {
+        let w = f.pose.to_isometry().map_err(DiscardBinError::Pose)?;
         let s = triple(&f.size);
         let t = f.wall.0;
         if 2.0 * t >= s[0].min(s[1]) || t >= s[2] {
-            return Err(("discard_bin.wall".into(), "the walls leave no room inside the bin".into()));
+            return Err(DiscardBinError::Walls);
         }
         let (hx, hy, h) = (0.5 * s[0], 0.5 * s[1], s[2]);
         let parts = [

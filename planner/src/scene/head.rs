@@ -28,7 +28,7 @@ use serde::Deserialize;
 use files::values::{Finite, Positive};
 use files::PoseFile;
 
-use super::mesh::MeshFile;
+use super::mesh::{MeshDefect, MeshFile};
 use super::shapes::{aabb, capsule, hull, place_on_head, Part};
 use crate::geometry::{Shape, Solid};
 
@@ -360,24 +360,71 @@ struct Layout {
     target: Point3<f64>,
 }
 
-type Fail = (String, String);
+/// What is wrong with a head's parameters; [`HeadError::field`] names the `head` field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HeadError {
+    #[error("{0}")]
+    Pose(#[source] files::PoseError),
+    #[error("{0}")]
+    Mesh(#[source] MeshDefect),
+    #[error("expected more than half the lips' thickness")]
+    LipsHeight,
+    #[error("expected more than the lips' thickness")]
+    MouthWidth,
+    #[error("two molar rows must fit inside the arch width")]
+    MolarWidth,
+    #[error("expected at least the teeth's crown height")]
+    HardPalateHeight,
+    #[error("expected an angle below 90 degrees")]
+    SoftPalateAngle,
+    #[error("expected more than half the uvula's width")]
+    UvulaLength,
+    /// The soft palate and uvula reach the posterior wall; `min_depth` is the least oral depth.
+    #[error("the soft palate and uvula reach the posterior wall; expected a depth above {min_depth:.1} mm")]
+    OralDepth { min_depth: f64 },
+    /// The gap under the uvula is narrower than the swab tip with the margin (`needed`).
+    #[error("the gap between the uvula's tip and the tongue is {gap:.1} mm; the swab tip with the margin needs {needed:.1} mm")]
+    UvulaGap { gap: f64, needed: f64 },
+    /// A gap the corridor passes (`field`, under `head`) is narrower than `needed`.
+    #[error("{gap} mm is too narrow for the swab tip with the margin ({needed:.1} mm)")]
+    Narrow { field: &'static str, gap: f64, needed: f64 },
+    #[error("the tongue would not fit in the mouth")]
+    TongueBase,
+}
 
-fn fail<T>(field: &str, message: String) -> Result<T, Fail> {
-    Err((format!("head.{field}"), message))
+impl HeadError {
+    /// The offending field (`head.mouth.height`, ...).
+    pub fn field(&self) -> String {
+        let name = match self {
+            HeadError::Pose(_) => "pose",
+            HeadError::Mesh(_) => "mesh",
+            HeadError::LipsHeight => "lips.height",
+            HeadError::MouthWidth => "mouth.width",
+            HeadError::MolarWidth => "teeth.molar_width",
+            HeadError::HardPalateHeight => "hard_palate.height",
+            HeadError::SoftPalateAngle => "soft_palate.angle_deg",
+            HeadError::UvulaLength => "uvula.length",
+            HeadError::OralDepth { .. } => "oral_depth",
+            HeadError::UvulaGap { .. } => "mouth.height",
+            HeadError::Narrow { field, .. } => field,
+            HeadError::TongueBase => "tongue.base_from_wall",
+        };
+        format!("head.{name}")
+    }
 }
 
 impl HeadModel {
     /// Builds the model and its solids. `clearance` is the swab tip radius plus the margin: the
     /// gaps the corridor passes must be at least twice that.
-    pub fn build(p: &HeadFile, clearance: f64) -> Result<(Self, Vec<Solid>), Fail> {
-        let pose = p.pose.to_isometry().map_err(|m| ("head.pose".to_string(), m.to_string()))?;
+    pub fn build(p: &HeadFile, clearance: f64) -> Result<(Self, Vec<Solid>), HeadError> {
+        let pose = p.pose.to_isometry().map_err(HeadError::Pose)?;
         let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), p.yaw_deg.0.to_radians())
             * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -p.pitch_deg.0.to_radians());
         let world_from_head = pose * Isometry3::from_parts(Translation3::identity(), turn);
         let l = layout(p, clearance)?;
         let solids = match &p.mesh {
             Some(m) => {
-                m.mesh.check_closed().map_err(|e| ("head.mesh".to_string(), e.to_string()))?;
+                m.mesh.check_closed().map_err(HeadError::Mesh)?;
                 let part = (
                     Isometry3::identity(),
                     Shape::TriMesh { vertices: m.mesh.vertices.clone(), triangles: m.mesh.triangles.clone() },
@@ -446,7 +493,7 @@ fn corridor_z_at(l: &Layout, x: f64) -> f64 {
     l.target.z * x / l.target.x
 }
 
-fn layout(p: &HeadFile, clearance: f64) -> Result<Layout, Fail> {
+fn layout(p: &HeadFile, clearance: f64) -> Result<Layout, HeadError> {
     let h = p.mouth.height.0;
     let (zu, zl) = (0.5 * h, -0.5 * h);
     let xi = -p.lips.thickness.0;
@@ -454,47 +501,35 @@ fn layout(p: &HeadFile, clearance: f64) -> Result<Layout, Fail> {
     let t = &p.teeth;
     let (hp, sp) = (&p.hard_palate, &p.soft_palate);
     if p.lips.height.0 <= 0.5 * p.lips.thickness.0 {
-        return fail("lips.height", "expected more than half the lips' thickness".into());
+        return Err(HeadError::LipsHeight);
     }
     if p.mouth.width.0 <= p.lips.thickness.0 {
-        return fail("mouth.width", "expected more than the lips' thickness".into());
+        return Err(HeadError::MouthWidth);
     }
     if t.molar_width.0 * 2.0 >= t.arch_width.0 {
-        return fail("teeth.molar_width", "two molar rows must fit inside the arch width".into());
+        return Err(HeadError::MolarWidth);
     }
     if hp.height.0 < t.crown_height.0 {
-        return fail("hard_palate.height", "expected at least the teeth's crown height".into());
+        return Err(HeadError::HardPalateHeight);
     }
     if sp.angle_deg.0 >= 90.0 {
-        return fail("soft_palate.angle_deg", "expected an angle below 90 degrees".into());
+        return Err(HeadError::SoftPalateAngle);
     }
     let hp_back = (xi - t.incisor_thickness.0 - hp.length.0, zu + hp.height.0);
     let a = sp.angle_deg.0.to_radians();
     let sp_end = (hp_back.0 - sp.length.0 * a.cos(), hp_back.1 - sp.length.0 * a.sin());
     let uv = &p.uvula;
     if uv.length.0 <= 0.5 * uv.width.0 {
-        return fail("uvula.length", "expected more than half the uvula's width".into());
+        return Err(HeadError::UvulaLength);
     }
     if sp_end.0 - 0.5 * uv.width.0 <= xw {
-        return fail(
-            "oral_depth",
-            format!(
-                "the soft palate and uvula reach the posterior wall; expected a depth above {:.1} mm",
-                p.oral_depth.0 + xw - sp_end.0 + 0.5 * uv.width.0
-            ),
-        );
+        return Err(HeadError::OralDepth { min_depth: p.oral_depth.0 + xw - sp_end.0 + 0.5 * uv.width.0 });
     }
     let uvula_tip_z = sp_end.1 - uv.length.0;
     let dorsum_z = zl + p.tongue.dorsum_height.0;
     let gap = uvula_tip_z - dorsum_z;
     if gap < 2.0 * clearance {
-        return fail(
-            "mouth.height",
-            format!(
-                "the gap between the uvula's tip and the tongue is {gap:.1} mm; the swab tip with the margin needs {:.1} mm",
-                2.0 * clearance
-            ),
-        );
+        return Err(HeadError::UvulaGap { gap, needed: 2.0 * clearance });
     }
     for (field, g) in [
         ("palatoglossal_arches.gap", p.palatoglossal_arches.gap.0),
@@ -502,14 +537,11 @@ fn layout(p: &HeadFile, clearance: f64) -> Result<Layout, Fail> {
         ("posterior_wall.palatopharyngeal_gap", p.posterior_wall.palatopharyngeal_gap.0),
     ] {
         if g < 2.0 * clearance {
-            return fail(
-                field,
-                format!("{g} mm is too narrow for the swab tip with the margin ({:.1} mm)", 2.0 * clearance),
-            );
+            return Err(HeadError::Narrow { field, gap: g, needed: 2.0 * clearance });
         }
     }
     if p.tongue.base_from_wall.0 + 10.0 >= p.oral_depth.0 {
-        return fail("tongue.base_from_wall", "the tongue would not fit in the mouth".into());
+        return Err(HeadError::TongueBase);
     }
     let via_z = 0.5 * (uvula_tip_z + dorsum_z);
     let target = Point3::new(xw, 0.0, via_z * xw / sp_end.0);

@@ -54,40 +54,53 @@ pub struct HolderGeometry {
     pub hole_top: Point3<f64>,
 }
 
+/// What is wrong with the swab holder's parameters; [`HolderError::field`] names the field.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum HolderError {
+    #[error("{0}")]
+    Pose(#[source] files::PoseError),
+    #[error("the hole (side {side}) must be narrower than the block")]
+    HoleWiderThanBlock { side: f64 },
+    #[error("the hole must be shallower than the block ({height} mm)")]
+    HoleDeeperThanBlock { height: f64 },
+    /// Lifting the swab out needs the swab tip radius plus the margin (`needed`).
+    #[error("expected at least the swab tip radius plus the margin, {needed} mm")]
+    HoleTooNarrow { needed: f64 },
+    #[error("the hole must be shallower than the swab's break point ({break_point} mm from the tip)")]
+    HoleBelowBreakPoint { break_point: f64 },
+}
+
+impl HolderError {
+    /// The offending field (`holder.hole_radius`, ...).
+    pub fn field(&self) -> String {
+        let name = match self {
+            HolderError::Pose(_) => "pose",
+            HolderError::HoleWiderThanBlock { .. } | HolderError::HoleTooNarrow { .. } => "hole_radius",
+            HolderError::HoleDeeperThanBlock { .. } | HolderError::HoleBelowBreakPoint { .. } => "hole_depth",
+        };
+        format!("holder.{name}")
+    }
+}
+
 impl HolderGeometry {
-    /// The geometry and its solids (group `holder`); `Err((field, message))` names the field.
-    pub fn build(f: &HolderFile, swab: &SwabGeometry, margin: f64) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let world_from_holder = f.pose.to_isometry().map_err(|m| ("holder.pose".to_string(), m.to_string()))?;
+    /// The geometry and its solids (group `holder`); [`HolderError::field`] names the field.
+    pub fn build(f: &HolderFile, swab: &SwabGeometry, margin: f64) -> Result<(Self, Vec<Solid>), HolderError> {
+        let world_from_holder = f.pose.to_isometry().map_err(HolderError::Pose)?;
         let size = triple(&f.size);
         let (half, depth) = (f.hole_radius.0, f.hole_depth.0);
         if 2.0 * half >= size[0].min(size[1]) {
-            return Err((
-                "holder.hole_radius".into(),
-                format!("the hole (side {}) must be narrower than the block", 2.0 * half),
-            ));
+            return Err(HolderError::HoleWiderThanBlock { side: 2.0 * half });
         }
         if depth >= size[2] {
-            return Err((
-                "holder.hole_depth".into(),
-                format!("the hole must be shallower than the block ({} mm)", size[2]),
-            ));
+            return Err(HolderError::HoleDeeperThanBlock { height: size[2] });
         }
         // Lifting the swab out must be possible without touching the hole's walls.
         if half < swab.tip_radius + margin {
-            return Err((
-                "holder.hole_radius".into(),
-                format!("expected at least the swab tip radius plus the margin, {} mm", swab.tip_radius + margin),
-            ));
+            return Err(HolderError::HoleTooNarrow { needed: swab.tip_radius + margin });
         }
         // The handle must stand out of the hole far enough to be gripped above the break point.
         if depth >= swab.break_point {
-            return Err((
-                "holder.hole_depth".into(),
-                format!(
-                    "the hole must be shallower than the swab's break point ({} mm from the tip)",
-                    swab.break_point
-                ),
-            ));
+            return Err(HolderError::HoleBelowBreakPoint { break_point: swab.break_point });
         }
         let floor = size[2] - depth;
         let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);

@@ -10,13 +10,13 @@ use files::FileError;
 use kinematics::Robot;
 
 use super::file::{RobotRef, SceneFile};
-use super::furniture::{DiscardBinGeometry, TableGeometry};
-use super::head::HeadModel;
-use super::holder::HolderGeometry;
+use super::furniture::{DiscardBinError, DiscardBinGeometry, TableGeometry};
+use super::head::{HeadError, HeadModel};
+use super::holder::{HolderError, HolderGeometry};
 use super::paths::BaseDirGuard;
-use super::swab::SwabGeometry;
+use super::swab::{SwabError, SwabGeometry};
 use super::task::{parse_task, Step};
-use super::tube::TubeGeometry;
+use super::tube::{TubeError, TubeGeometry};
 use crate::geometry::{RigPoses, Shape, Solid};
 
 /// The insertion stage.
@@ -120,10 +120,26 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, FileError> {
     build(file, text, path)
 }
 
+/// A scene part's build error that names its field (`head.mouth.height`...).
+trait NamesField: std::fmt::Display {
+    fn field(&self) -> String;
+}
+
+macro_rules! names_field {
+    ($($t:ty),*) => {
+        $(impl NamesField for $t {
+            fn field(&self) -> String {
+                <$t>::field(self)
+            }
+        })*
+    };
+}
+names_field!(SwabError, HeadError, HolderError, TubeError, DiscardBinError);
+
 fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
     // Post-parse checks know their field; `located_in` finds its line and column in the text.
     let err = |field: String, message: String| FileError::new(path, field, message).located_in(text);
-    let pair = |(field, message): (String, String)| err(field, message);
+    let located = |e: &dyn NamesField| err(e.field(), e.to_string());
 
     let (robot, robot_source) = match f.robot {
         RobotRef::File(file) => (kinematics::load_robot(&file.path)?, Some(file.path)),
@@ -186,15 +202,15 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
     }
 
     let margin = f.margin.0;
-    let swab = SwabGeometry::from_file(&f.swab).map_err(|e| pair((e.field(), e.to_string())))?;
-    let (head, mut solids) = HeadModel::build(&f.head, swab.tip_radius + margin).map_err(pair)?;
-    let (holder, s) = HolderGeometry::build(&f.holder, &swab, margin).map_err(pair)?;
+    let swab = SwabGeometry::from_file(&f.swab).map_err(|e| located(&e))?;
+    let (head, mut solids) = HeadModel::build(&f.head, swab.tip_radius + margin).map_err(|e| located(&e))?;
+    let (holder, s) = HolderGeometry::build(&f.holder, &swab, margin).map_err(|e| located(&e))?;
     solids.extend(s);
-    let (tube, s) = TubeGeometry::build(&f.tube, &swab, margin).map_err(pair)?;
+    let (tube, s) = TubeGeometry::build(&f.tube, &swab, margin).map_err(|e| located(&e))?;
     solids.extend(s);
     let table = match &f.table {
         Some(t) => {
-            let (g, s) = TableGeometry::build(t).map_err(pair)?;
+            let (g, s) = TableGeometry::build(t).map_err(|e| err("table.pose".into(), e.to_string()))?;
             solids.extend(s);
             Some(g)
         }
@@ -202,7 +218,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
     };
     let discard_bin = match &f.discard_bin {
         Some(b) => {
-            let (g, s) = DiscardBinGeometry::build(b).map_err(pair)?;
+            let (g, s) = DiscardBinGeometry::build(b).map_err(|e| located(&e))?;
             solids.extend(s);
             Some(g)
         }

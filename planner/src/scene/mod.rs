@@ -26,11 +26,11 @@ pub mod task;
 pub mod tube;
 
 pub use file::{SceneFile, DEFAULT_MARGIN};
-pub use furniture::{DiscardBinGeometry, TableGeometry};
-pub use head::{HeadLandmarks, HeadModel, SamplingTarget, HEAD_MESH_GROUP, HEAD_REGIONS};
-pub use holder::HolderGeometry;
+pub use furniture::{DiscardBinError, DiscardBinGeometry, TableGeometry};
+pub use head::{HeadError, HeadLandmarks, HeadModel, SamplingTarget, HEAD_MESH_GROUP, HEAD_REGIONS};
+pub use holder::{HolderError, HolderGeometry};
 pub use load::{load_scene, parse_scene, Scene, Stage};
 pub use schema::scene_json_schema;
-pub use swab::SwabGeometry;
+pub use swab::{SwabError, SwabGeometry};
 pub use task::{Region, Step, StepKind, TaskError, TaskStep};
-pub use tube::{TubeGeometry, TUBE_WALL_PIECES};
+pub use tube::{TubeError, TubeGeometry, TUBE_WALL_PIECES};

@@ -109,50 +109,81 @@ pub struct TubeGeometry {
     pub rack_size: [f64; 3],
 }
 
+/// What is wrong with the tube's or its rack's parameters; [`TubeError::field`] names the field.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum TubeError {
+    #[error("{0}")]
+    Pose(#[source] files::PoseError),
+    #[error("expected less than the outer radius {outer} mm")]
+    InnerRadius { outer: f64 },
+    #[error("expected less than the height {height} mm")]
+    BottomThickness { height: f64 },
+    #[error("expected at most the inner depth {inner_depth} mm")]
+    MediumHeight { inner_depth: f64 },
+    #[error(
+        "the swab's tip-to-break length {break_point} mm plus the bottom clearance {bottom_clearance} mm does not fit \
+         the tube's inner depth {inner_depth} mm"
+    )]
+    TooShallow { break_point: f64, bottom_clearance: f64, inner_depth: f64 },
+    /// The polygonal bore (`modelled` mm) is narrower than the swab tip with the margin.
+    #[error("the bore {modelled:.2} mm (as modelled) must take the swab tip radius plus the margin, {needed} mm")]
+    BoreTooNarrow { modelled: f64, needed: f64 },
+    #[error("the rack must be lower than the tube ({height} mm)")]
+    RackTooHigh { height: f64 },
+    #[error("the rack must be wider than its hole ({hole:.1} mm)")]
+    RackTooNarrow { hole: f64 },
+}
+
+impl TubeError {
+    /// The offending field (`tube.inner_radius`, ...).
+    pub fn field(&self) -> String {
+        let name = match self {
+            TubeError::Pose(_) => "pose",
+            TubeError::InnerRadius { .. } | TubeError::BoreTooNarrow { .. } => "inner_radius",
+            TubeError::BottomThickness { .. } => "bottom_thickness",
+            TubeError::MediumHeight { .. } => "medium_height",
+            TubeError::TooShallow { .. } => "height",
+            TubeError::RackTooHigh { .. } | TubeError::RackTooNarrow { .. } => "rack.size",
+        };
+        format!("tube.{name}")
+    }
+}
+
 impl TubeGeometry {
     /// The geometry and its solids (groups `tube` and `rack`).
-    pub fn build(f: &TubeFile, swab: &SwabGeometry, margin: f64) -> Result<(Self, Vec<Solid>), (String, String)> {
-        let world_from_tube = f.pose.to_isometry().map_err(|m| ("tube.pose".to_string(), m.to_string()))?;
+    /// The geometry and its solids; [`TubeError::field`] names the field.
+    pub fn build(f: &TubeFile, swab: &SwabGeometry, margin: f64) -> Result<(Self, Vec<Solid>), TubeError> {
+        let world_from_tube = f.pose.to_isometry().map_err(TubeError::Pose)?;
         let (ri, ro, h, b) = (f.inner_radius.0, f.outer_radius.0, f.height.0, f.bottom_thickness.0);
-        let bad = |field: &str, m: String| Err((format!("tube.{field}"), m));
         if ri >= ro {
-            return bad("inner_radius", format!("expected less than the outer radius {ro} mm"));
+            return Err(TubeError::InnerRadius { outer: ro });
         }
         if b >= h {
-            return bad("bottom_thickness", format!("expected less than the height {h} mm"));
+            return Err(TubeError::BottomThickness { height: h });
         }
         let inner_depth = h - b;
         if f.medium_height.0 > inner_depth {
-            return bad("medium_height", format!("expected at most the inner depth {inner_depth} mm"));
+            return Err(TubeError::MediumHeight { inner_depth });
         }
         if swab.break_point + f.bottom_clearance.0 > inner_depth {
-            return bad(
-                "height",
-                format!(
-                    "the swab's tip-to-break length {} mm plus the bottom clearance {} mm does not fit the tube's \
-                     inner depth {inner_depth} mm",
-                    swab.break_point, f.bottom_clearance.0
-                ),
-            );
+            return Err(TubeError::TooShallow {
+                break_point: swab.break_point,
+                bottom_clearance: f.bottom_clearance.0,
+                inner_depth,
+            });
         }
         let cos = (PI / TUBE_WALL_PIECES as f64).cos();
         let modelled = ri * cos;
         if swab.tip_radius + margin > modelled {
-            return bad(
-                "inner_radius",
-                format!(
-                    "the bore {modelled:.2} mm (as modelled) must take the swab tip radius plus the margin, {} mm",
-                    swab.tip_radius + margin
-                ),
-            );
+            return Err(TubeError::BoreTooNarrow { modelled, needed: swab.tip_radius + margin });
         }
         let rack = triple(&f.rack.size);
         let hole = ro / cos + f.rack.clearance.0;
         if rack[2] >= h {
-            return bad("rack.size", format!("the rack must be lower than the tube ({h} mm)"));
+            return Err(TubeError::RackTooHigh { height: h });
         }
         if 2.0 * hole >= rack[0].min(rack[1]) {
-            return bad("rack.size", format!("the rack must be wider than its hole ({:.1} mm)", 2.0 * hole));
+            return Err(TubeError::RackTooNarrow { hole: 2.0 * hole });
         }
 
         let mut solids = Vec::new();

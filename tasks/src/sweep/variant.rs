@@ -23,7 +23,7 @@ use files::values::{Finite, Positive, Vec3};
 use files::FileError;
 use planner::geometry::Solid;
 use planner::scene::head::HeadFile;
-use planner::scene::{parse_scene, HeadModel, Scene, HEAD_MESH_GROUP, HEAD_REGIONS};
+use planner::scene::{parse_scene, HeadError, HeadModel, Scene, HEAD_MESH_GROUP, HEAD_REGIONS};
 
 use super::patient::Patient;
 
@@ -55,11 +55,12 @@ pub fn head_params(nominal: &HeadFile, p: &Patient) -> HeadFile {
 }
 
 /// Why a patient's head cannot be built.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VariantError {
-    /// The head model's refusal: the offending `head` field and what is wrong with it.
-    #[error("{field}: {message}")]
-    Head { field: String, message: String },
+    /// The head model's refusal: the offending `head` field ([`HeadError::field`]) and what is
+    /// wrong with it.
+    #[error("{field}: {0}", field = .0.field())]
+    Head(#[source] HeadError),
     #[error("head: the head's landmarks are not finite")]
     NotFinite,
     #[error("head.mesh: a head given as a mesh cannot be varied")]
@@ -71,8 +72,8 @@ pub enum VariantError {
 /// apply), its solids in place of the scene's head solids (first, as the loader puts them).
 /// `Err` is the head model's refusal.
 pub fn with_head(scene: &Scene, params: &HeadFile) -> Result<Scene, VariantError> {
-    let (head, head_solids) = HeadModel::build(params, scene.swab.tip_radius + scene.margin)
-        .map_err(|(field, message)| VariantError::Head { field, message })?;
+    let (head, head_solids) =
+        HeadModel::build(params, scene.swab.tip_radius + scene.margin).map_err(VariantError::Head)?;
     if head.landmarks.targets().iter().any(|t| !t.point.iter().all(|c| c.is_finite())) {
         return Err(VariantError::NotFinite);
     }
