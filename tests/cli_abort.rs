@@ -11,15 +11,15 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use planner::collision::{MotionOptions, SceneCollision};
-use planner::scene::{load_scene, Scene};
-use tasks::abort::{plan_abort, Retreat, RETREAT_PARK};
+use planner::scene::Scene;
+use tasks::abort::{Retreat, RETREAT_PARK};
 use tasks::schedule::{ReadOptions, Schedule};
-use tasks::sequencer::{plan_procedure, Procedure, SequenceOptions};
+use tasks::sequencer::{Procedure, SequenceOptions};
 use tasks::steps::{Context, Holding};
+use tasks::Planner;
 
 struct Planned {
-    scene: Scene,
-    collision: SceneCollision,
+    planner: Planner,
     procedure: Procedure,
     schedule: PathBuf,
     /// (start, end) of `sample` and of `tube`.
@@ -32,9 +32,8 @@ fn planned() -> &'static Planned {
     static P: OnceLock<Planned> = OnceLock::new();
     P.get_or_init(|| {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/clinic.yaml");
-        let scene = load_scene(&path).expect("scene");
-        let collision = SceneCollision::new(&scene).expect("collision");
-        let p = plan_procedure(&scene, &collision, &SequenceOptions::default(), &mut |_, _, _| {}).expect("planned");
+        let planner = Planner::load(&path).expect("scene");
+        let p = planner.plan(&SequenceOptions::default()).expect("planned");
         let interval = |kind: &str| {
             let m = p.steps.iter().find(|m| m.plan.step.kind().name() == kind).expect("step");
             p.step_interval(m.plan.index).expect("interval")
@@ -44,39 +43,48 @@ fn planned() -> &'static Planned {
         let schedule = dir.join("schedule.csv");
         p.schedule.write_csv(&schedule).expect("written");
         let (sample, tube, duration) = (interval("sample"), interval("tube"), p.schedule.duration());
-        Planned { scene, collision, procedure: p, schedule, sample, tube, duration }
+        Planned { planner, procedure: p, schedule, sample, tube, duration }
     })
+}
+
+impl Planned {
+    fn scene(&self) -> &Scene {
+        self.planner.scene()
+    }
+
+    fn collision(&self) -> &SceneCollision {
+        self.planner.collision()
+    }
 }
 
 fn retreat(at: f64) -> Retreat {
     let p = planned();
-    let file = Schedule::read_csv(&p.schedule, &p.scene.robot, ReadOptions::default()).expect("read");
+    let file = Schedule::read_csv(&p.schedule, &p.scene().robot, ReadOptions::default()).expect("read");
     p.procedure.check_phases(&file, &p.schedule).expect("the schedule is the procedure's");
-    plan_abort(&p.scene, &p.collision, &p.procedure, &file.schedule, at, &SequenceOptions::default())
-        .expect("a retreat")
+    p.planner.abort(&p.procedure, &file.schedule, at, &SequenceOptions::default()).expect("a retreat")
 }
 
 /// Every consecutive pair of every leg's timed samples passes the certified check.
 fn certified(r: &Retreat) {
     let p = planned();
-    let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
-    let dof = p.scene.robot.dof();
+    let ctx = Context::new(p.scene(), p.collision(), Default::default()).expect("context");
+    let dof = p.scene().robot.dof();
     for piece in &r.pieces {
         let held = ctx.attached(piece.holding);
         let states: Vec<_> = piece
             .trajectory
             .configs
             .iter()
-            .map(|q| p.collision.model.state(&q[..dof], q[dof]).expect("state"))
+            .map(|q| p.collision().model.state(&q[..dof], q[dof]).expect("state"))
             .collect();
         for (k, w) in states.windows(2).enumerate() {
-            let c = p.collision.model.check_motion(&w[0], &w[1], held, &piece.allowed, &MotionOptions::default());
+            let c = p.collision().model.check_motion(&w[0], &w[1], held, &piece.allowed, &MotionOptions::default());
             assert!(c.free, "{}: motion {k} not certified: {:?}", piece.label, c.failure);
         }
     }
     // Ends at park.
     let last = r.trajectory.configs.last().expect("configs");
-    let park = p.collision.start_state(&p.scene).expect("park");
+    let park = p.collision().start_state(p.scene()).expect("park");
     assert!(last[..dof].iter().zip(park.angles()).all(|(a, b)| (a - b).abs() < 1e-6), "{last:?}");
     assert!((last[dof] - park.stage()).abs() < 1e-6);
     assert_eq!(r.pieces.last().map(|x| x.phase), Some(RETREAT_PARK));
@@ -90,13 +98,13 @@ fn from_inside_sample_the_swab_backs_out_along_the_corridor_to_park() {
     assert_eq!(r.from_step.to_string(), "sample");
     assert_eq!(r.holding, Holding::Swab);
     certified(&r);
-    let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
-    let lm = &p.scene.head.landmarks;
+    let ctx = Context::new(p.scene(), p.collision(), Default::default()).expect("context");
+    let lm = &p.scene().head.landmarks;
     let out = r.pieces.iter().find(|x| x.label == "out along the corridor").expect("the corridor leg");
-    let dof = p.scene.robot.dof();
+    let dof = p.scene().robot.dof();
     let mut along = Vec::new();
     for q in &out.trajectory.configs {
-        let s = p.collision.model.state(&q[..dof], q[dof]).expect("state");
+        let s = p.collision().model.state(&q[..dof], q[dof]).expect("state");
         let tip = ctx.here(&ctx.swab_tip(), &s);
         let rel = tip.point - lm.mouth_centre;
         let a = rel.dot(&lm.corridor_direction);
@@ -126,7 +134,7 @@ fn from_inside_sample_the_swab_backs_out_along_the_corridor_to_park() {
     assert_eq!(v["from_step"], "sample");
     assert!(v["duration_s"].as_f64().is_some_and(|d| d > 0.0));
     assert!(v["min_clearance"].as_f64().is_some());
-    let file = Schedule::read_csv(&csv, &p.scene.robot, ReadOptions::default()).expect("the retreat's schedule");
+    let file = Schedule::read_csv(&csv, &p.scene().robot, ReadOptions::default()).expect("the retreat's schedule");
     assert_eq!(file.schedule.rows.last().and_then(|r| r.step), Some(RETREAT_PARK));
 }
 
@@ -137,17 +145,17 @@ fn from_inside_tube_the_swab_leaves_the_tube_upward() {
     let r = retreat(at);
     assert_eq!(r.from_step.to_string(), "tube");
     certified(&r);
-    let ctx = Context::new(&p.scene, &p.collision, Default::default()).expect("context");
-    let up = p.scene.tube.axis.into_inner();
+    let ctx = Context::new(p.scene(), p.collision(), Default::default()).expect("context");
+    let up = p.scene().tube.axis.into_inner();
     let leg = r.pieces.iter().find(|x| x.label == "up the tube's axis").expect("the tube leg");
-    let dof = p.scene.robot.dof();
+    let dof = p.scene().robot.dof();
     let heights: Vec<f64> = leg
         .trajectory
         .configs
         .iter()
         .map(|q| {
-            let s = p.collision.model.state(&q[..dof], q[dof]).expect("state");
-            let tip = ctx.here(&ctx.swab_tip(), &s).point - p.scene.tube.rim_centre;
+            let s = p.collision().model.state(&q[..dof], q[dof]).expect("state");
+            let tip = ctx.here(&ctx.swab_tip(), &s).point - p.scene().tube.rim_centre;
             let h = tip.dot(&up);
             assert!((tip - up * h).norm() < 0.2, "the tip leaves the tube's axis");
             h
@@ -155,7 +163,7 @@ fn from_inside_tube_the_swab_leaves_the_tube_upward() {
         .collect();
     assert!(heights.windows(2).all(|w| w[1] >= w[0] - 1e-6), "the tip only moves up");
     assert!(heights.first().is_some_and(|h| *h < 0.0), "starts inside: {heights:?}");
-    assert!(heights.last().is_some_and(|h| *h > p.scene.margin), "ends above the rim: {heights:?}");
+    assert!(heights.last().is_some_and(|h| *h > p.scene().margin), "ends above the rim: {heights:?}");
 }
 
 #[test]
@@ -202,7 +210,7 @@ fn the_dry_run_reports_the_retreat_of_every_step_inside_the_mouth() {
 /// Start and end time of the schedule's rows named `step`.
 fn rows_named(step: &str) -> (f64, f64) {
     let p = planned();
-    let file = Schedule::read_csv(&p.schedule, &p.scene.robot, ReadOptions::default()).expect("read");
+    let file = Schedule::read_csv(&p.schedule, &p.scene().robot, ReadOptions::default()).expect("read");
     let times: Vec<f64> = file
         .schedule
         .rows

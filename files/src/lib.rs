@@ -4,17 +4,20 @@
 //!   reader that produces it ([`parse_yaml`], [`load_yaml`], [`read_text`]);
 //! - [`values`]: checked values of user files ([`Positive`], [`NonNegative`], [`Finite`],
 //!   [`LimitDeg`], [`AtLeastOne`], [`Vec3`]), rejected at their own line and column;
-//! - [`pose`]: [`PoseFile`], a rigid pose as written in user files, and [`PoseError`];
+//! - `pose`: [`PoseFile`], a rigid pose as written in user files, and [`PoseError`];
 //! - [`atomic`]: writing a file whole or not at all ([`write_atomic`], [`TempFile`],
 //!   [`commit_all`] for several files that appear together);
 //! - [`temp_files`]: the process-wide registry of temporary output files, emptied by the
 //!   program when it stops early (time limit, interrupt);
 //! - `schema` (private): JSON Schema of the checked values;
 //! - `yaml_locate` (private): where a field path stands in YAML text.
+//!
+//! A module in `code` rather than a link is private: its public types are re-exported where
+//! the list names them.
 
 pub mod atomic;
 pub mod error;
-pub mod pose;
+mod pose;
 mod schema;
 pub mod temp_files;
 pub mod values;

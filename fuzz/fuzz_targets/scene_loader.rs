@@ -1,5 +1,6 @@
-//! Fuzz target: any bytes as a scene file. The loader and the collision world built from a
-//! loaded scene must never panic; errors are fine.
+//! Fuzz target: any bytes as a scene file. The loader and the planner built from a loaded
+//! scene (`tasks::Planner::from_scene`, which builds its collision world) must never panic;
+//! errors are fine.
 //!
 //! The input is parsed as if it were `scenes/fuzz-input.yaml`, so relative paths resolve against
 //! `scenes/` and inputs close to the shipped scenes reach the robot file (`robots/...`), the
@@ -17,6 +18,6 @@ fuzz_target!(|data: &[u8]| {
     // Invalid UTF-8 is reported by `load_scene` before parsing; lossy text reaches the parser.
     let text = String::from_utf8_lossy(data);
     if let Ok(scene) = planner::scene::parse_scene(&text, Path::new(SCENE_PATH)) {
-        let _ = planner::collision::SceneCollision::new(&scene);
+        let _ = tasks::Planner::from_scene(scene);
     }
 });

@@ -1,6 +1,6 @@
 //! Kinematics of the cable-driven cruciform continuum robot (constant-curvature sections).
 //!
-//! - [`robot`]: the robot model ([`Robot`], [`Section`], [`Cable`], [`CableDrive`]) and its
+//! - `robot`: the robot model ([`Robot`], [`Section`], [`Cable`], [`CableDrive`]) and its
 //!   invariants;
 //! - [`robot_file`]: the YAML robot description ([`load_robot`], [`parse_robot`]) and its error
 //!   messages (the file plumbing is in the `files` crate);
@@ -11,16 +11,19 @@
 //! - [`travel`]: the length of the curve a point traces along a configuration path;
 //! - [`workspace`]: exact reachable bounds, cable-length ranges and point clouds (the CSV and
 //!   SVG output is the program's);
-//! - [`error`]: [`KinematicsError`] (queries) and [`ModelError`] (robot invariants);
+//! - `error`: [`KinematicsError`] (queries) and [`ModelError`] (robot invariants);
 //! - `small_angle` (private): sin(x)/x and (1 − cos x)/x, exact and smooth through zero.
 //!
 //! Units: millimetres and radians. Frames are named by what they map (`base_from_tip`).
+//!
+//! A module in `code` rather than a link is private: its public types are re-exported where
+//! the list names them.
 
 pub mod cable_map;
-pub mod error;
+mod error;
 pub mod forward;
 pub mod inverse;
-pub mod robot;
+mod robot;
 pub mod robot_file;
 pub mod section;
 pub(crate) mod small_angle;

@@ -13,6 +13,9 @@
 //! - [`smoothing`]: shortcutting and **the smoothing QP** in certified boxes (`smoothing::qp`);
 //! - [`timing`]: time scaling under cable, stage and swab-tip limits;
 //! - [`pipeline`]: one motion end to end ([`plan_motion`]): resolve, plan, smooth, time, prove.
+//!
+//! A module in `code` rather than a link is private: its public types are re-exported where
+//! the list names them.
 
 pub mod collision;
 pub mod geometry;

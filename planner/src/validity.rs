@@ -5,7 +5,7 @@
 //! arms (robot, tool and the held swab), the stage weighs 1. So a metric distance `r` from `q`
 //! moves no robot or swab point farther than `r`, and the distance between two robot points
 //! changes by at most `2r` (both move; [`DisplacementBound::relative`]). The free radius follows
-//! the motion check's cover radius (see [`crate::collision::motion`]) with the motion's own
+//! the motion check's cover radius (see `collision::motion`) with the motion's own
 //! bounds replaced by these worst cases: `min(c_obs − m, (c_self − m)/2, slack)`.
 
 use std::sync::atomic::{AtomicUsize, Ordering};

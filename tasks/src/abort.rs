@@ -214,7 +214,7 @@ pub fn state_at(schedule: &Schedule, at: f64, period: ControlPeriod) -> Result<(
 
 /// Plans the retreat from the schedule's state at `at` (see the module documentation);
 /// `procedure` is the scene's task planned with `options.seed`, which `schedule` follows.
-pub fn plan_abort(
+pub(crate) fn plan_abort(
     scene: &Scene,
     collision: &SceneCollision,
     procedure: &Procedure,

@@ -6,7 +6,7 @@
 //! plans the clinic scene and writes its schedule the way a controller would.
 //!
 //! Where to look:
-//! - [`planner`]: the [`Planner`] entry point and its rig poses;
+//! - `planner`: the [`Planner`] entry point and its rig poses;
 //! - [`steps`]: **a step of the procedure** (grasp, insert, sample, break...), one file each;
 //! - [`guided`]: guided, certified segments within a step (inverse kinematics along a line);
 //! - [`sequencer`]: the steps joined into one timed [`Procedure`], and the dry-run reports;
@@ -18,11 +18,14 @@
 //!
 //! Cable lengths themselves come from `kinematics::cable_map`; collisions from
 //! `planner::collision`.
+//!
+//! A module in `code` rather than a link is private: its public types are re-exported where
+//! the list names them.
 
 pub mod abort;
 pub mod guided;
 pub mod mcap_export;
-pub mod planner;
+mod planner;
 pub mod plot;
 pub mod regression;
 pub mod schedule;

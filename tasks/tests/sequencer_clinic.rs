@@ -5,12 +5,13 @@
 use std::sync::OnceLock;
 
 use planner::collision::{AllowedContacts, SceneCollision};
-use planner::scene::{load_scene, Scene, StepKind};
+use planner::scene::{Scene, StepKind};
 use tasks::mcap_export::{write_mcap, McapOptions};
-use tasks::sequencer::{plan_procedure, step_reports, EventKind, Phase, Procedure, SequenceOptions};
+use tasks::sequencer::{step_reports, EventKind, Phase, Procedure, SequenceOptions};
 use tasks::steps::break_off::tip_part_inside;
 use tasks::steps::Holding;
 use tasks::validate::{validate_with, ValidateOptions};
+use tasks::Planner;
 
 const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
 
@@ -23,11 +24,9 @@ struct Planned {
 fn planned() -> &'static Planned {
     static P: OnceLock<Planned> = OnceLock::new();
     P.get_or_init(|| {
-        let scene = load_scene(CLINIC).unwrap_or_else(|e| panic!("{e}"));
-        let collision = SceneCollision::new(&scene).expect("collision model");
-        let procedure = plan_procedure(&scene, &collision, &SequenceOptions::default(), &mut |_, _, _| {})
-            .unwrap_or_else(|f| panic!("{}", f.error));
-        Planned { scene, collision, procedure }
+        let planner = Planner::load(CLINIC).unwrap_or_else(|e| panic!("{e}"));
+        let procedure = planner.plan(&SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
+        Planned { scene: planner.scene().clone(), collision: planner.collision().clone(), procedure }
     })
 }
 

@@ -3,28 +3,28 @@
 //! Where to look:
 //! - [`envelope`]: the robot body as capsules over chords of each arc, with the proven bound;
 //! - [`parts`]: the named robot and swab parts and which pairs count as adjacent;
-//! - [`swab`]: the swab's shaft and tip capsules once it is grasped;
-//! - [`world`]: the obstacle set (the only place scene solids become parry shapes);
-//! - [`allowed`]: per-step allowed contacts and the margin;
-//! - [`model`]: the collision model ([`CollisionModel`]), its states, `in_collision`, `keeps_margin` and `clearance`;
-//! - [`displacement`]: how far any robot or swab point can move between two states;
-//! - [`motion`]: the certified (clearance-stepped) motion check;
-//! - [`scene_model`]: the model of a loaded scene.
+//! - `swab`: the swab's shaft and tip capsules once it is grasped;
+//! - `world`: the obstacle set (the only place scene solids become parry shapes);
+//! - `allowed`: per-step allowed contacts and the margin;
+//! - `model`: the collision model ([`CollisionModel`]), its states, `in_collision`, `keeps_margin` and `clearance`;
+//! - `displacement`: how far any robot or swab point can move between two states;
+//! - `motion`: the certified (clearance-stepped) motion check;
+//! - `scene_model`: the model of a loaded scene.
 //!
 //! Units: millimetres and radians. Public types use nalgebra `f64`; parry3d (glam `f32`) is
-//! used inside [`world`] and [`model`] only. f32 rounding of coordinates of a few hundred mm
+//! used inside `world` and `model` only. f32 rounding of coordinates of a few hundred mm
 //! is about 3e-5 mm, and parry's GJK/EPA tolerances are of order 1e-4 mm: the margin of
 //! [`AllowedContacts`] must cover this (any margin ≥ 0.01 mm does).
 
-pub mod allowed;
-pub mod displacement;
+mod allowed;
+mod displacement;
 pub mod envelope;
-pub mod model;
-pub mod motion;
+mod model;
+mod motion;
 pub mod parts;
-pub mod scene_model;
-pub mod swab;
-pub mod world;
+mod scene_model;
+mod swab;
+mod world;
 
 pub use allowed::{AllowedContact, AllowedContacts};
 pub use displacement::DisplacementBound;

@@ -3,24 +3,23 @@
 //! limits), and prove the sampled trajectory collision-free segment by segment.
 //!
 //! Where to look:
-//! - [`endpoints`]: start (configuration, scene start, cable lengths) and goal (configuration
+//! - `endpoints`: start (configuration, scene start, cable lengths) and goal (configuration
 //!   or tool region through the inverse kinematics at a few stage positions);
-//! - [`zone`]: the mouth zone where the swab tip is slowed;
-//! - [`failure`]: the failure kinds;
-//! - [`travel`]: the swab tip's travel along an executed motion (mm);
-//! - `bench_support`: the fixed queries of the `bench` command and the benches
-//!   ([`mouth_approach`] is the one used elsewhere).
+//! - `zone`: the mouth zone where the swab tip is slowed;
+//! - `failure`: the failure kinds;
+//! - `travel`: the swab tip's travel along an executed motion (mm);
+//! - `bench_support`: the fixed queries of the `bench` command, the criterion benches and
+//!   the clinic pipeline test (`bench_queries`, re-exported `#[doc(hidden)]`: a fixture, not
+//!   an API; [`mouth_approach`] is the one used elsewhere).
 //!
 //! Determinism: nothing but the time limit depends on the clock; the same scene, request, seed
 //! and iteration limit give the same trajectory bit for bit.
 
-/// The benchmark fixtures (the `bench` command's and the criterion benches' queries); not an API.
-#[doc(hidden)]
-pub mod bench_support;
-pub mod endpoints;
-pub mod failure;
-pub mod travel;
-pub mod zone;
+mod bench_support;
+mod endpoints;
+mod failure;
+mod travel;
+mod zone;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -30,6 +29,8 @@ use nalgebra::{Isometry3, Point3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// The benchmark fixtures (the `bench` command's, the benches' and a test's queries): hidden,
+/// not an API.
 #[doc(hidden)]
 pub use bench_support::{bench_queries, NamedQuery};
 pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
@@ -181,7 +182,7 @@ pub struct MotionPlan {
     pub path: Vec<Config>,
     pub displacement_bound_mm: f64,
     /// How far the swab's tip (or the tool's origin when nothing is held) travels along the
-    /// trajectory's samples (mm; see [`travel`]).
+    /// trajectory's samples (mm; see `travel`).
     pub tip_travel_mm: f64,
     pub timed: TimedTrajectory,
     /// Smallest clearance (mm) over the certified checks of the trajectory's sample segments.

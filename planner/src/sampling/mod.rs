@@ -1,13 +1,13 @@
 //! Sampling-based planners over the planning space: RRT-Connect, an asymptotically optimal RRT*, and a lazy PRM.
 //!
-//! - [`query`]: what a query asks ([`Query`], [`Goal`], [`Limits`]) and returns ([`Plan`],
+//! - `query`: what a query asks ([`Query`], [`Goal`], [`Limits`]) and returns ([`Plan`],
 //!   [`PlanStats`], [`PlanError`]);
 //! - [`rrt_connect`](mod@rrt_connect): the default planner, bidirectional and fast;
 //! - [`rrt_star`](mod@rrt_star): anytime, asymptotically optimal in path length (optionally with a clearance
 //!   term), returning the best path found within the limits;
-//! - [`prm`]: a lazily checked roadmap reused across queries, with [`roadmap_file`] to save it
+//! - [`prm`]: a lazily checked roadmap reused across queries, with `roadmap_file` to save it
 //!   and load it back against a new scene;
-//! - [`rng`], [`nearest`], [`steer`]: the seeded generator, nearest neighbours, extension step.
+//! - [`rng`], `nearest`, `steer`: the seeded generator, nearest neighbours, extension step.
 //!
 //! All planners return the raw path (shortcutting belongs to `smoothing`). Every edge of a
 //! returned path has passed [`Validity::motion_is_valid`];
@@ -16,15 +16,15 @@
 
 mod counted;
 mod endpoints;
-pub mod nearest;
+mod nearest;
 pub mod prm;
-pub mod query;
+mod query;
 pub mod rng;
-pub mod roadmap_file;
+mod roadmap_file;
 pub mod rrt_connect;
 pub mod rrt_star;
 mod search;
-pub mod steer;
+mod steer;
 
 pub use prm::{LazyPrm, PrmOptions};
 pub use query::{path_length, Goal, Limits, Plan, PlanError, PlanStats, Query};

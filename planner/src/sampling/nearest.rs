@@ -32,20 +32,10 @@ impl PointSet {
         Self { dim, coords: Vec::with_capacity(dim * capacity) }
     }
 
-    /// Dimension of the points.
-    pub fn dim(&self) -> usize {
-        self.dim
-    }
-
     /// Number of points.
     #[inline]
     pub fn len(&self) -> usize {
         self.coords.len().checked_div(self.dim).unwrap_or(0)
-    }
-
-    /// Whether the set is empty.
-    pub fn is_empty(&self) -> bool {
-        self.coords.is_empty()
     }
 
     /// Appends a point (of the set's dimension) and returns its index.

@@ -9,7 +9,7 @@
 //!
 //! The cache belongs to one world, named by a key the caller chooses (e.g. a scene hash):
 //! [`LazyPrm::set_world`] with another key forgets every cached result, and so does loading a
-//! saved roadmap against another world ([`super::roadmap_file`]); nodes and edges are then
+//! saved roadmap against another world (`roadmap_file`); nodes and edges are then
 //! re-checked lazily as queries use them.
 //!
 //! Determinism: the roadmap owns its seeded generator (saved with it), nodes and edges live in

@@ -24,7 +24,7 @@ pub struct RrtConnectOptions {
     pub seed: u64,
     /// Base extension step in the space's metric (mm); `None`: a tenth of the space's diameter.
     pub step: Option<f64>,
-    /// Let a node with free radius `c` reach up to `max(step, c)` (see [`super::steer`]).
+    /// Let a node with free radius `c` reach up to `max(step, c)` (see `steer`).
     pub clearance_step: bool,
     /// Try the straight segment from the start to each goal before growing trees: one motion
     /// check often solves an approach in free space.

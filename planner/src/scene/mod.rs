@@ -1,29 +1,29 @@
 //! Scene files: the YAML format, its loader and the parametric head model.
 //!
 //! Where to look:
-//! - [`file`](mod@file): the file's top level (robot, base, stage, start, margin, sections);
-//! - [`load`]: [`load_scene`] / [`parse_scene`] and the resulting [`Scene`];
+//! - `file`: the file's top level (robot, base, stage, start, margin, sections);
+//! - `load`: [`load_scene`] / [`parse_scene`] and the resulting [`Scene`];
 //! - [`head`]: the parametric head, its named regions and landmarks (corridor, targets);
-//! - [`swab`], [`holder`], [`tube`], [`furniture`]: the procedure's objects;
-//! - [`shapes`]: obstacle shapes and the convex-piece builders; [`mesh`]: OBJ/STL reading;
+//! - `swab`, `holder`, `tube`, `furniture`: the procedure's objects;
+//! - `shapes`: obstacle shapes and the convex-piece builders; `mesh`: OBJ/STL reading;
 //! - [`task`]: the task model (typed steps, their kinds and parameters), read with the scene;
-//!   [`schema`]: the JSON Schema.
+//!   `schema`: the JSON Schema.
 //!
 //! The format is documented field by field in scenes/README.md. Units: mm, and degrees in the
 //! file where a field's name ends in `_deg` (radians once loaded).
 
-pub mod file;
-pub mod furniture;
+mod file;
+mod furniture;
 pub mod head;
-pub mod holder;
-pub mod load;
-pub mod mesh;
-pub mod paths;
-pub mod schema;
-pub mod shapes;
-pub mod swab;
+mod holder;
+mod load;
+mod mesh;
+mod paths;
+mod schema;
+mod shapes;
+mod swab;
 pub mod task;
-pub mod tube;
+mod tube;
 
 pub use file::{SceneFile, DEFAULT_MARGIN};
 pub use furniture::{DiscardBinError, DiscardBinGeometry, TableGeometry};

@@ -2,21 +2,21 @@
 //!
 //! Where to look:
 //! - [`shortcut`](mod@shortcut): random or sweeping shortcuts, each proven with `motion_is_valid`;
-//! - [`resample`]: path length, points along a path, resampling into knots by the metric;
-//! - [`regions`]: axis-aligned boxes inside the certified weighted-L1 ball of a configuration;
-//! - [`cost`]: the smoothness cost (squared second and third differences of the knots);
-//! - [`qp`]: the clarabel problem over the knots;
-//! - [`pipeline`]: shortcut, resample, regions, QP, re-check, shrink, fall back.
+//! - `resample`: path length, points along a path, resampling into knots by the metric;
+//! - `regions`: axis-aligned boxes inside the certified weighted-L1 ball of a configuration;
+//! - `cost`: the smoothness cost (squared second and third differences of the knots);
+//! - `qp`: the clarabel problem over the knots;
+//! - `pipeline`: shortcut, resample, regions, QP, re-check, shrink, fall back.
 //!
 //! Guarantee: every path this module returns has each of its segments either on a segment of the
 //! input path or proven by `motion_is_valid`; the input is verified first unless told otherwise.
 
-pub mod cost;
-pub mod error;
-pub mod pipeline;
-pub mod qp;
-pub mod regions;
-pub mod resample;
+mod cost;
+mod error;
+mod pipeline;
+mod qp;
+mod regions;
+mod resample;
 pub mod shortcut;
 
 pub use cost::{acceleration_cost, jerk_cost};

@@ -1,22 +1,22 @@
 //! Time scaling: timestamps that respect cable, stage and swab-tip speed and acceleration limits.
 //!
 //! Where to look:
-//! - [`limits`]: the cable drives (from the robot), the stage, the tip speed cap in zones;
-//! - [`scaling`]: the grid pass (TOPP-RA style) along the piecewise-linear path, sampling at the
+//! - `limits`: the cable drives (from the robot), the stage, the tip speed cap in zones;
+//! - `scaling`: the grid pass (TOPP-RA style) along the piecewise-linear path, sampling at the
 //!   control period, repair of what the samples still exceed;
-//! - [`trajectory`]: the sampled trajectory and resampling at another period;
-//! - [`report`]: peaks of every limit measured on the samples;
-//! - [`ticks`]: the time base, whole ticks of the control period ([`ControlPeriod`], [`Tick`]).
+//! - `trajectory`: the sampled trajectory and resampling at another period;
+//! - `report`: peaks of every limit measured on the samples;
+//! - `ticks`: the time base, whole ticks of the control period ([`ControlPeriod`], [`Tick`]).
 //!
 //! Units: mm, rad, s. The geometric path is never changed: samples lie on its straight pieces.
 
-pub mod error;
+mod error;
 mod grid;
-pub mod limits;
-pub mod report;
-pub mod scaling;
-pub mod ticks;
-pub mod trajectory;
+mod limits;
+mod report;
+mod scaling;
+mod ticks;
+mod trajectory;
 
 pub use error::TimingError;
 pub use limits::{DriveLimit, StageLimits, TimingLimits, TipSpeedLimit, ZoneCap, DEFAULT_MOUTH_TIP_SPEED};

@@ -67,8 +67,6 @@ pub struct Quaternion {
 }
 
 impl Quaternion {
-    pub const IDENTITY: Self = Self { x: 0.0, y: 0.0, z: 0.0, w: 1.0 };
-
     pub fn from_unit(q: &UnitQuaternion<f64>) -> Self {
         let c = q.coords; // nalgebra stores [i, j, k, w]
         Self { x: c.x, y: c.y, z: c.z, w: c.w }
@@ -82,8 +80,6 @@ pub struct Pose {
 }
 
 impl Pose {
-    pub const IDENTITY: Self = Self { position: Vector3 { x: 0.0, y: 0.0, z: 0.0 }, orientation: Quaternion::IDENTITY };
-
     /// A pose whose translation is in millimetres.
     pub fn from_mm(iso: &Isometry3<f64>) -> Self {
         Self { position: Vector3::from_mm(&iso.translation.vector), orientation: Quaternion::from_unit(&iso.rotation) }
@@ -231,15 +227,6 @@ impl SceneEntity {
     pub fn with_metadata(mut self, key: &str, value: &str) -> Self {
         self.metadata.push(KeyValuePair { key: key.to_string(), value: value.to_string() });
         self
-    }
-
-    /// Whether it draws nothing.
-    pub fn is_empty(&self) -> bool {
-        self.cubes.is_empty()
-            && self.spheres.is_empty()
-            && self.cylinders.is_empty()
-            && self.lines.is_empty()
-            && self.triangles.is_empty()
     }
 }
 

@@ -3,28 +3,28 @@
 //! ([`crate::sequencer::Event`]).
 //!
 //! Where to look:
-//! - [`writer`]: [`write_mcap`] (and [`write_mcap_into`] an open file), channels and schemas,
+//! - `writer`: [`write_mcap`] (and [`write_mcap_into`] an open file), channels and schemas,
 //!   message order, the atomic write;
-//! - [`schemas`]: topics, schema names and the JSON schema texts compiled in;
-//! - [`messages`]: the serde types of the messages (Foxglove's and swabplan's own);
-//! - [`transforms`]: the `/tf` frame tree of one row;
-//! - [`scene_entities`]: scene solids, robot body and swab as Foxglove scene primitives;
-//! - [`swab_timeline`]: where the swab is at each row (holder, tool, broken, released);
-//! - [`error`]: what can go wrong.
+//! - `schemas`: topics, schema names and the JSON schema texts compiled in;
+//! - `messages`: the serde types of the messages (Foxglove's and swabplan's own);
+//! - `transforms`: the `/tf` frame tree of one row;
+//! - `scene_entities`: scene solids, robot body and swab as Foxglove scene primitives;
+//! - `swab_timeline`: where the swab is at each row (holder, tool, broken, released);
+//! - `error`: what can go wrong.
 //!
 //! Units in the file: metres and quaternions for geometry (the planner's millimetres are
-//! converted in [`messages`]); joint-space channels keep the schedule's units, named in their
+//! converted in `messages`); joint-space channels keep the schedule's units, named in their
 //! field names (`angles_rad`, `lengths_mm`, `stage_mm`). Times are the schedule's `t` from a
 //! fixed epoch ([`McapOptions::epoch_ns`], default 0), never the wall clock, so the same input
 //! gives the same bytes.
 
-pub mod error;
-pub mod messages;
-pub mod scene_entities;
-pub mod schemas;
-pub mod swab_timeline;
-pub mod transforms;
-pub mod writer;
+mod error;
+mod messages;
+mod scene_entities;
+mod schemas;
+mod swab_timeline;
+mod transforms;
+mod writer;
 
 pub use error::McapError;
 pub use swab_timeline::{SwabPhase, SwabTimeline};

@@ -2,20 +2,20 @@
 //! angles, every cable's length and the stage position, written as CSV and JSON.
 //!
 //! Where to look:
-//! - [`build`]: a schedule from a trajectory, resampled at the control period;
-//! - [`layout`]: the column order shared by both file forms;
-//! - [`csv`]: the CSV writer; [`read`]: the strict CSV reader;
-//! - [`json`]: the JSON form;
-//! - [`steps`]: motor steps per cable and their sign convention;
-//! - [`error`]: what can go wrong.
+//! - `build`: a schedule from a trajectory, resampled at the control period;
+//! - `layout`: the column order shared by both file forms;
+//! - `csv`: the CSV writer; [`read`]: the strict CSV reader;
+//! - `json`: the JSON form;
+//! - `steps`: motor steps per cable and their sign convention;
+//! - `error`: what can go wrong.
 
-pub mod build;
-pub mod csv;
-pub mod error;
-pub mod json;
-pub mod layout;
+mod build;
+mod csv;
+mod error;
+mod json;
+mod layout;
 pub mod read;
-pub mod steps;
+mod steps;
 
 pub use build::{DEFAULT_CONTROL_PERIOD, DEFAULT_PERIOD};
 pub use csv::WriteOptions;

@@ -1,7 +1,7 @@
 //! The strict CSV reader: a schedule file, written by [`Schedule::write_csv`] or by hand, checked
 //! against the robot it is for.
 //!
-//! Accepted: exactly the layout of [`super::layout`] for this robot (`t`, optional `step`,
+//! Accepted: exactly the layout of `layout` for this robot (`t`, optional `step`,
 //! `alpha1..alphaN`, the robot's cable names in order, optional `stage`, optional `<cable>_steps`
 //! for every cable); cells separated by `,` with no surrounding whitespace and no quoting; `\n`
 //! or `\r\n` line ends; a final newline or none. A `step` cell is a phase's name

@@ -1,27 +1,28 @@
 //! The task sequencer: the steps of `tasks::steps` joined into one timed procedure.
 //!
 //! Where to look:
-//! - [`mod@sequence`]: each step from the end of the one before: the free motion to its entry
+//! - `sequence`: each step from the end of the one before: the free motion to its entry
 //!   (`planner::pipeline`), then its guided segments, time-scaled;
-//! - [`phase`]: [`Phase`], the schedule's step name of a motion;
-//! - [`event`]: [`Event`] and [`EventKind`], set by the motion that causes them;
-//! - [`assembly`]: [`assemble`], timed motions joined into one trajectory and schedule (used by
+//! - `phase`: [`Phase`], the schedule's step name of a motion;
+//! - `event`: [`Event`] and [`EventKind`], set by the motion that causes them;
+//! - `assembly`: [`assemble`], timed motions joined into one trajectory and schedule (used by
 //!   the procedure and the abort planner);
-//! - [`procedure`]: the whole procedure as one trajectory and schedule, with its events;
-//! - [`report`]: the dry-run report per step.
+//! - `procedure`: the whole procedure as one trajectory and schedule, with its events;
+//! - `report`: the dry-run report per step.
 
-pub mod assembly;
-pub mod event;
-pub mod phase;
-pub mod procedure;
-pub mod report;
-pub mod sequence;
+mod assembly;
+mod event;
+mod phase;
+mod procedure;
+mod report;
+pub(crate) mod sequence;
 
 pub use assembly::{assemble, Assembly, AssemblyError};
 pub use event::{Event, EventKind};
 pub use phase::{Phase, UnknownPhase};
-pub use procedure::{plan_procedure, Procedure, ProcedureFailure, Span};
-pub use report::{add_retreats, step_reports, RetreatReport, StepReport};
+pub(crate) use procedure::plan_procedure;
+pub use procedure::{Procedure, ProcedureFailure, Span};
+pub use report::{add_retreats, step_reports, RetreatReport, StepReport, RETREAT_SAMPLES};
 pub use sequence::{
-    sequence, Piece, SegmentTimingError, SequenceError, SequenceInternal, SequenceOptions, Sequenced, StepMotion,
+    Piece, SegmentTimingError, SequenceError, SequenceInternal, SequenceOptions, Sequenced, StepMotion,
 };

@@ -130,7 +130,7 @@ pub struct ProcedureFailure {
 }
 
 /// Plans the scene's whole task (see the module documentation).
-pub fn plan_procedure(
+pub(crate) fn plan_procedure(
     scene: &Scene,
     collision: &SceneCollision,
     options: &SequenceOptions,

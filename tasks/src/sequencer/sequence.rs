@@ -104,7 +104,7 @@ pub enum SequenceInternal {
     },
 }
 
-/// Why a guided segment could not be time-scaled ([`SegmentTiming::timed`]).
+/// Why a guided segment could not be time-scaled (`SegmentTiming::timed`).
 #[derive(Debug, Error)]
 pub enum SegmentTimingError {
     /// The robot's cable limits do not make timing limits.
@@ -194,7 +194,7 @@ pub struct Sequenced {
 }
 
 /// Plans the scene's task, step by step; stops at the first failure.
-pub fn sequence(
+pub(crate) fn sequence(
     scene: &Scene,
     collision: &SceneCollision,
     options: &SequenceOptions,

@@ -16,15 +16,15 @@
 //! - release, park, move, dwell: no guided segment.
 
 pub mod break_off;
-pub mod dwell;
-pub mod grasp;
-pub mod insert;
-pub mod move_to;
-pub mod park;
-pub mod release;
-pub mod retract;
-pub mod sample;
-pub mod tube;
+mod dwell;
+pub(crate) mod grasp;
+pub(crate) mod insert;
+mod move_to;
+mod park;
+mod release;
+mod retract;
+pub(crate) mod sample;
+pub(crate) mod tube;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use thiserror::Error;

@@ -7,12 +7,12 @@
 //! - [`variant`]: a patient applied to a loaded scene's head, and the scene at another margin;
 //! - [`run`]: every (variant, margin) run in parallel, its success, failing step and reason, or
 //!   smallest clearance;
-//! - [`summary`]: success rates, failures grouped by step and normalised reason, clearance
+//! - `summary`: success rates, failures grouped by step and normalised reason, clearance
 //!   distribution.
 
 pub mod patient;
 pub mod run;
-pub mod summary;
+mod summary;
 pub mod variant;
 
 pub use patient::{patients, Patient, Sex};

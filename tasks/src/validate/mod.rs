@@ -9,18 +9,18 @@
 //! - cable lengths against the cable map at the row's angles, within
 //!   [`Tolerances::cable_length`] (default 1e-6 mm); listed motor steps against the lengths;
 //! - speed and acceleration of every cable with drive limits, and of the stage, by finite
-//!   differences, at rest before the start and after the end ([`rates`]);
-//! - certified clearance of the motion between consecutive rows ([`clearance`]), with the
+//!   differences, at rest before the start and after the end (`rates`);
+//! - certified clearance of the motion between consecutive rows (`clearance`), with the
 //!   scene's margin and no contact allowed, or the step's table from a hook; what the tool
 //!   holds (the whole swab, the handle part after the break, nothing) by a flag or a per-step
 //!   hook.
 //!
-//! Where to look: [`report`] for the output, [`rows`], [`rates`], [`clearance`] for the checks.
+//! Where to look: [`report`] for the output, `rows`, `rates`, `clearance` for the checks.
 
-pub mod clearance;
-pub mod rates;
+mod clearance;
+mod rates;
 pub mod report;
-pub mod rows;
+mod rows;
 
 use planner::collision::{AllowedContacts, CollisionError, MotionOptions, SceneCollision};
 use planner::scene::Scene;

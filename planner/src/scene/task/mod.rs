@@ -2,7 +2,7 @@
 //! written) turned into typed [`Step`]s with their defaults when the scene is loaded, every
 //! error located at its entry's field (`task[2].strokes`).
 //!
-//! Where to look: [`entry`]: one entry as written, and its JSON Schema; `parse`: reading an
+//! Where to look: `entry`: one entry as written, and its JSON Schema; `parse`: reading an
 //! entry's parameters; [`StepKind`], [`Step`], the parameter types and [`Region`] here.
 //!
 //! Step kinds and parameters (units: mm, seconds, degrees where the name ends in `_deg`):
@@ -21,7 +21,7 @@
 //! Errors name the entry by its 0-based index in the list, as every list field of a scene file
 //! does (`task[0]` is the first step), and the field.
 
-pub mod entry;
+mod entry;
 mod parse;
 
 use std::fmt;
