@@ -82,6 +82,30 @@ discard_bin:
   pose: { position: [404.3, 0, 868.4] }
   size: [70, 80, 60]
 
+# The mobile platform's adjustments before the procedure starts (`swabplan place` searches
+# them; `run` plans at `applied`, here none: the layout above). Ranges relative to this file's
+# layout: floor x, y (mm, world axes), column height (mm, world z), yaw about the vertical
+# through the base origin, mount tilt about the base's y axis through the base origin:
+#   world_from_base' = T(x, y, height) . Rz_about(base origin, yaw) . world_from_base . Ry(tilt)
+# A solid riding a subset of the adjustments moves by the same formula, the others at zero.
+# What rides: the tray (holder, tube and rack, bin and the table under them) is bolted to the
+# robot's mount and rides all five, so grasp, tube, break and release are the same motions in
+# the base frame whatever the placement (a tube tilted up to 25 deg with 25 mm of medium, as
+# variants/pitch_down_15.yaml already has it). The column stands on the floor: it rides x, y
+# and yaw (its telescoping part and the mount are not modelled, like the stage's carriage).
+platform:
+  x: [-150, 150]
+  y: [-150, 150]
+  height: [-100, 100]
+  yaw_deg: [-35, 35]
+  tilt_deg: [-25, 25]
+  rides:
+    holder: [x, y, height, yaw, tilt]
+    tube: [x, y, height, yaw, tilt]
+    table: [x, y, height, yaw, tilt]
+    discard_bin: [x, y, height, yaw, tilt]
+    platform_column: [x, y, yaw]
+
 obstacles:
   # The platform's column behind and below the base (the carriage that moves with the stage is
   # part of the robot's base and not modelled).

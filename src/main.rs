@@ -24,7 +24,7 @@ struct Cli {
     #[command(subcommand)]
     command: Command,
     /// Overall time limit in seconds (default 600 for run, dry-run, plan, validate, bench, abort,
-    /// sweep, suite, fk and clearance; 60 for the others). Past it the command removes its
+    /// sweep, suite, place, fk and clearance; 60 for the others). Past it the command removes its
     /// temporary files, writes nothing more and exits with status 3.
     #[arg(long, global = true, value_name = "SECONDS", allow_hyphen_values = true, value_parser = deadline::parse_seconds)]
     time_limit: Option<f64>,
@@ -56,6 +56,8 @@ enum Command {
     Run(commands::run::Args),
     /// Plan the scene's whole procedure, write nothing, print the report per step.
     DryRun(commands::dry_run::Args),
+    /// Search the platform's adjustments for a placement with which the whole task plans.
+    Place(commands::place::Args),
     /// Plan a certified retreat to park from a procedure's schedule at a given time.
     Abort(commands::abort::Args),
     /// Run the procedure over sampled patients (anatomy and head pose) for several margins.
@@ -80,6 +82,7 @@ impl Command {
             Command::Workspace(_) => "workspace",
             Command::Run(_) => "run",
             Command::DryRun(_) => "dry-run",
+            Command::Place(_) => "place",
             Command::Abort(_) => "abort",
             Command::Sweep(_) => "sweep",
             Command::Suite(_) => "suite",
@@ -92,6 +95,7 @@ impl Command {
         match self {
             Command::Run(_)
             | Command::DryRun(_)
+            | Command::Place(_)
             | Command::Plan(_)
             | Command::Validate(_)
             | Command::Bench(_)
@@ -129,6 +133,7 @@ fn main() -> ExitCode {
         Command::Clearance(args) => commands::clearance::run(&args),
         Command::Run(args) => commands::run::run(&args),
         Command::DryRun(args) => commands::dry_run::run(&args),
+        Command::Place(args) => commands::place::run(&args),
         Command::Abort(args) => commands::abort::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Suite(args) => commands::suite::run(&args),

@@ -35,60 +35,187 @@ pub enum Shape {
     },
 }
 
+/// One of the platform's five adjustments (scenes/README.md, `platform`): floor `x`, `y`
+/// (world axes), column `height` (world z), `yaw` about the vertical through the base origin,
+/// mount `tilt` about the base's y axis through the base origin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Adjustment {
+    X,
+    Y,
+    Height,
+    Yaw,
+    Tilt,
+}
+
+impl Adjustment {
+    pub const ALL: [Adjustment; 5] =
+        [Adjustment::X, Adjustment::Y, Adjustment::Height, Adjustment::Yaw, Adjustment::Tilt];
+
+    /// The name in scene files (`x`, `y`, `height`, `yaw`, `tilt`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Adjustment::X => "x",
+            Adjustment::Y => "y",
+            Adjustment::Height => "height",
+            Adjustment::Yaw => "yaw",
+            Adjustment::Tilt => "tilt",
+        }
+    }
+
+    fn bit(self) -> u8 {
+        1 << (self as u8)
+    }
+}
+
+/// Which of the platform's adjustments a solid rides with: a set of [`Adjustment`]s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub struct Rides(u8);
+
+impl Rides {
+    /// Rides nothing: fixed in the room.
+    pub const NONE: Rides = Rides(0);
+    /// All five: the robot's base (and, without a `platform` block, everything on the platform).
+    pub const ALL: Rides = Rides(0b1_1111);
+    /// Number of distinct sets (the index range of [`Rides::index`]).
+    pub const COUNT: usize = 32;
+
+    pub fn of(adjustments: &[Adjustment]) -> Self {
+        Rides(adjustments.iter().fold(0, |b, a| b | a.bit()))
+    }
+
+    pub fn contains(self, a: Adjustment) -> bool {
+        self.0 & a.bit() != 0
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// 0..[`Rides::COUNT`].
+    pub fn index(self) -> usize {
+        usize::from(self.0)
+    }
+
+    fn from_index(i: usize) -> Self {
+        Rides((i & 0b1_1111) as u8)
+    }
+
+    /// Every non-empty set, in index order.
+    pub fn sets() -> impl Iterator<Item = Rides> {
+        (1..Self::COUNT).map(Self::from_index)
+    }
+
+    /// The adjustments in the set, in [`Adjustment::ALL`]'s order.
+    pub fn adjustments(self) -> impl Iterator<Item = Adjustment> {
+        Adjustment::ALL.into_iter().filter(move |a| self.contains(*a))
+    }
+}
+
+impl std::fmt::Display for Rides {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let names: Vec<&str> = self.adjustments().map(Adjustment::name).collect();
+        write!(f, "[{}]", names.join(", "))
+    }
+}
+
 /// The movable group a solid belongs to. Each rig has a frame; its solids are fixed in that
 /// frame, and re-posing the rig (`world_from_rig`) moves them all without rebuilding anything.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Rig {
-    /// Fixed in the world (the scene's `obstacles`); its frame is the world frame.
+    /// Fixed in the world (the scene's `obstacles` that ride nothing); its frame is the world
+    /// frame.
     Room,
-    /// The robot's mobile platform and its tray: the robot base, the swab holder, the tube and
-    /// rack, the table and the discard bin. Its frame is the scene file's layout: the identity
-    /// pose puts everything where the file writes it.
-    Platform,
+    /// Riding the robot's mobile platform with the adjustments of the set (never empty): the
+    /// robot base rides all five; the tray (holder, tube and rack, table, discard bin) all five
+    /// unless the scene's `platform.rides` says otherwise; a riding obstacle what it says. Its
+    /// frame is the scene file's layout: the identity pose puts everything where the file
+    /// writes it.
+    Platform(Rides),
     /// The patient's head: its regions or mesh. Its frame is the head frame, its pose the
     /// absolute `world_from_head`.
     Head,
 }
 
 impl Rig {
-    pub const ALL: [Rig; 3] = [Rig::Room, Rig::Platform, Rig::Head];
+    /// The whole platform (the rig of the robot's base).
+    pub const PLATFORM: Rig = Rig::Platform(Rides::ALL);
 
-    /// Index in [`Rig::ALL`].
-    pub fn index(self) -> usize {
-        self as usize
+    /// The rig of a solid riding `rides`: the room when it rides nothing.
+    pub fn riding(rides: Rides) -> Rig {
+        if rides.is_empty() {
+            Rig::Room
+        } else {
+            Rig::Platform(rides)
+        }
     }
 }
 
 impl std::fmt::Display for Rig {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Rig::Room => "room",
-            Rig::Platform => "platform",
-            Rig::Head => "head",
-        })
+        match self {
+            Rig::Room => f.write_str("room"),
+            Rig::Platform(Rides::ALL) => f.write_str("platform"),
+            Rig::Platform(r) => write!(f, "platform {r}"),
+            Rig::Head => f.write_str("head"),
+        }
     }
 }
 
-/// Where the movable rigs are: `world_from_platform` (identity = the scene file's layout) and
-/// the absolute `world_from_head`.
+/// Where the movable rigs are: one `world_from_rig` per platform rig (each set of
+/// adjustments; identity = the scene file's layout) and the absolute `world_from_head`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigPoses {
-    pub world_from_platform: Isometry3<f64>,
+    /// Indexed by [`Rides::index`]; entry 0 (riding nothing) stays the identity.
+    platform: [Isometry3<f64>; Rides::COUNT],
     pub world_from_head: Isometry3<f64>,
 }
 
 impl Default for RigPoses {
     fn default() -> Self {
-        Self { world_from_platform: Isometry3::identity(), world_from_head: Isometry3::identity() }
+        Self { platform: [Isometry3::identity(); Rides::COUNT], world_from_head: Isometry3::identity() }
     }
 }
 
 impl RigPoses {
+    /// The platform in the file's layout and the head at `world_from_head`.
+    pub fn with_head(world_from_head: Isometry3<f64>) -> Self {
+        Self { world_from_head, ..Self::default() }
+    }
+
+    /// `world_from_platform` of the whole platform (the rig the robot's base rides).
+    pub fn world_from_platform(&self) -> &Isometry3<f64> {
+        &self.platform[Rides::ALL.index()]
+    }
+
+    /// `world_from_rig` of the platform rig riding `rides` (the identity for none).
+    pub fn platform(&self, rides: Rides) -> Isometry3<f64> {
+        self.platform[rides.index()]
+    }
+
+    /// Moves the platform rig riding `rides` (not the empty set, which is the room).
+    pub fn set_platform(&mut self, rides: Rides, world_from_rig: Isometry3<f64>) {
+        if !rides.is_empty() {
+            self.platform[rides.index()] = world_from_rig;
+        }
+    }
+
+    /// Every platform rig with its set (the empty set excluded).
+    pub fn platform_rigs(&self) -> impl Iterator<Item = (Rides, &Isometry3<f64>)> {
+        self.platform.iter().enumerate().skip(1).map(|(i, p)| (Rides::from_index(i), p))
+    }
+
+    /// Whether every pose is finite.
+    pub fn is_finite(&self) -> bool {
+        self.platform.iter().chain([&self.world_from_head]).all(|iso| {
+            iso.translation.vector.iter().all(|v| v.is_finite()) && iso.rotation.coords.iter().all(|v| v.is_finite())
+        })
+    }
+
     /// A 64-bit FNV-1a hash of the poses' exact bits (stable across runs and platforms): a key
     /// that tells re-posed worlds apart.
     pub fn fingerprint(&self) -> u64 {
         let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for iso in [&self.world_from_platform, &self.world_from_head] {
+        for iso in self.platform.iter().chain([&self.world_from_head]) {
             for v in iso.translation.vector.iter().chain(iso.rotation.coords.iter()) {
                 for b in v.to_bits().to_le_bytes() {
                     h ^= u64::from(b);
@@ -103,7 +230,7 @@ impl RigPoses {
     pub fn get(&self, rig: Rig) -> Isometry3<f64> {
         match rig {
             Rig::Room => Isometry3::identity(),
-            Rig::Platform => self.world_from_platform,
+            Rig::Platform(r) => self.platform(r),
             Rig::Head => self.world_from_head,
         }
     }

@@ -49,6 +49,21 @@ discard_bin:
   pose: { position: [404.3, 0, 868.4] }
   size: [70, 80, 60]
 
+# The clinic's platform (see ../clinic.yaml): `run` plans this file's layout (no `applied`);
+# `swabplan place` searches these adjustments (pitch_down_15_placed.yaml is its result).
+platform:
+  x: [-150, 150]
+  y: [-150, 150]
+  height: [-100, 100]
+  yaw_deg: [-35, 35]
+  tilt_deg: [-25, 25]
+  rides:
+    holder: [x, y, height, yaw, tilt]
+    tube: [x, y, height, yaw, tilt]
+    table: [x, y, height, yaw, tilt]
+    discard_bin: [x, y, height, yaw, tilt]
+    platform_column: [x, y, yaw]
+
 obstacles:
   - name: platform_column
     pose: { position: [60, 0, 640] }

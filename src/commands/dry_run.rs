@@ -20,6 +20,9 @@ pub struct Args {
     /// Seed of the free-motion planner.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
+    /// Place the platform for the patient first (as `swabplan place`), then plan there.
+    #[arg(long)]
+    place: bool,
 }
 
 #[derive(Serialize)]
@@ -29,12 +32,22 @@ struct DryRun<'a> {
     seed: u64,
     duration_s: f64,
     steps: &'a [StepReport],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<super::place::PlacedJson>,
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let planner = super::scene::load(&args.scene)?;
+    let mut planner = super::scene::load(&args.scene)?;
+    let mut placement = None;
+    let planned = if args.place {
+        let placed = super::place::place(&mut planner, args.seed)?;
+        placement = Some(super::place::placed_json(&placed));
+        Ok(placed.procedure)
+    } else {
+        super::run::plan(&planner, args.seed)
+    };
     let (scene, collision) = (planner.scene(), planner.collision());
-    let (reports, error) = match super::run::plan(&planner, args.seed) {
+    let (reports, error) = match planned {
         Ok(p) => {
             let mut reports = step_reports(scene, collision, &p.steps, &[], None);
             let options = tasks::sequencer::SequenceOptions { seed: args.seed, ..Default::default() };
@@ -52,8 +65,20 @@ pub fn run(args: &Args) -> Result<()> {
             seed: args.seed,
             duration_s: duration,
             steps: &reports,
+            placement,
         })?;
     } else {
+        if let Some(p) = &placement {
+            print_line(&format!(
+                "placement: x {} mm, y {} mm, height {} mm, yaw {} deg, tilt {} deg (weighted travel {:.1} mm)",
+                p.placement.x,
+                p.placement.y,
+                p.placement.height,
+                p.placement.yaw_deg,
+                p.placement.tilt_deg,
+                p.weighted_travel_mm
+            ))?;
+        }
         table(&reports)?;
     }
     error.map_or(Ok(()), Err)

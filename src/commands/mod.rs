@@ -8,6 +8,7 @@ pub mod clearance;
 pub mod dry_run;
 pub mod fk;
 pub mod ik;
+pub mod place;
 pub mod plan;
 pub mod run;
 pub mod scene;

@@ -23,6 +23,9 @@ pub struct Args {
     /// Seed of the free-motion planner.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
+    /// Place the platform for the patient first (as `swabplan place`), then plan there.
+    #[arg(long)]
+    place: bool,
 }
 
 /// The output files, in the order they are written.
@@ -40,6 +43,9 @@ struct Summary<'a> {
     mcap_messages: u64,
     out: String,
     files: Vec<&'static str>,
+    /// With `--place`: the placement found (as `swabplan place --json` prints it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<super::place::PlacedJson>,
 }
 
 #[derive(Serialize)]
@@ -49,6 +55,8 @@ struct ReportFile<'a> {
     seed: u64,
     success: bool,
     steps: &'a [StepReport],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    placement: Option<&'a super::place::PlacedJson>,
 }
 
 /// Progress on stderr: plain lines (no cursor control, so a log or pipe stays readable).
@@ -72,19 +80,25 @@ pub fn plan(
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let planner = super::scene::load(&args.scene)?;
-    let (scene, collision) = (planner.scene(), planner.collision());
-    let procedure = match plan(&planner, args.seed) {
-        Ok(p) => p,
-        Err((e, f)) => {
-            print_json(&serde_json::json!({
-                "success": false,
-                "kind": f.error.failure_kind().name(),
-                "reason": f.error.to_string()
-            }))?;
-            return Err(e);
+    let mut planner = super::scene::load(&args.scene)?;
+    let (procedure, placement) = if args.place {
+        let placed = super::place::place(&mut planner, args.seed)?;
+        let json = super::place::placed_json(&placed);
+        (placed.procedure, Some(json))
+    } else {
+        match plan(&planner, args.seed) {
+            Ok(p) => (p, None),
+            Err((e, f)) => {
+                print_json(&serde_json::json!({
+                    "success": false,
+                    "kind": f.error.failure_kind().name(),
+                    "reason": f.error.to_string()
+                }))?;
+                return Err(e);
+            }
         }
     };
+    let (scene, collision) = (planner.scene(), planner.collision());
     let mut reports = step_reports(scene, collision, &procedure.steps, &[], None);
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     tasks::sequencer::add_retreats(&mut reports, scene, collision, &procedure, &options);
@@ -99,7 +113,7 @@ pub fn run(args: &Args) -> Result<()> {
             TempFile::create(&target).with_context(|| format!("writing {}", target.display()))
         })
         .collect::<Result<Vec<_>>>()?;
-    let mcap_messages = write_all(args, scene, &procedure, &reports, &mut outputs)?;
+    let mcap_messages = write_all(args, scene, &procedure, &reports, placement.as_ref(), &mut outputs)?;
     crate::deadline::test_pause_before_rename();
     // All five renames under one lock of the registry: a stop sees all of them or none.
     files::commit_all(outputs).with_context(|| format!("writing the files of {}", args.out.display()))?;
@@ -114,6 +128,7 @@ pub fn run(args: &Args) -> Result<()> {
         mcap_messages,
         out: args.out.display().to_string(),
         files: FILES.to_vec(),
+        placement,
     })
 }
 
@@ -124,6 +139,7 @@ fn write_all(
     scene: &planner::scene::Scene,
     p: &Procedure,
     reports: &[StepReport],
+    placement: Option<&super::place::PlacedJson>,
     outputs: &mut [TempFile],
 ) -> Result<u64> {
     let [mcap, csv, json, report_file, svg] = outputs else {
@@ -140,6 +156,7 @@ fn write_all(
         seed: args.seed,
         success: true,
         steps: reports,
+        placement,
     };
     report_file.write_all(serde_json::to_string_pretty(&report)?.as_bytes()).with_context(|| context(report_file))?;
     let starts: Vec<(f64, String)> = p

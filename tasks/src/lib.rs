@@ -7,6 +7,7 @@
 //!
 //! Where to look:
 //! - [`planner`]: the [`Planner`] entry point and its rig poses;
+//! - [`placement`]: the search for a placement of the platform for the patient (`place`);
 //! - [`steps`]: **a step of the procedure** (grasp, insert, sample, break...), one file each;
 //! - [`guided`]: guided, certified segments within a step (inverse kinematics along a line);
 //! - [`sequencer`]: the steps joined into one timed [`Procedure`], and the dry-run reports;
@@ -22,6 +23,7 @@
 pub mod abort;
 pub mod guided;
 pub mod mcap_export;
+pub mod placement;
 pub mod planner;
 pub mod plot;
 pub mod regression;

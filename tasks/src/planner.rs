@@ -15,9 +15,9 @@ use nalgebra::Isometry3;
 use thiserror::Error;
 
 use files::FileError;
-use planner::collision::{CollisionError, SceneCollision};
-use planner::geometry::{Rig, RigPoses};
-use planner::scene::{load_scene, Scene};
+use planner::collision::{CollisionError, RidingContact, SceneCollision};
+use planner::geometry::{Adjustment, Rides, Rig, RigPoses};
+use planner::scene::{load_scene, Placement, Scene};
 
 use crate::abort::{plan_abort, AbortError, Retreat};
 use crate::schedule::Schedule;
@@ -32,6 +32,9 @@ pub enum PlannerError {
     /// The scene's solids, robot or swab do not make a collision model.
     #[error("building the collision model: {0}")]
     Collision(#[source] CollisionError),
+    /// A placement outside its range (or not finite).
+    #[error("the platform's {adjustment} adjustment {value} is outside its range [{}, {}] (mm or rad)", range[0], range[1])]
+    OutOfRange { adjustment: &'static str, value: f64, range: [f64; 2] },
     /// A rig pose that cannot be applied (not finite).
     #[error("moving the {rig}: {source}")]
     Pose {
@@ -78,6 +81,8 @@ pub struct Planner {
     /// `layout` at the current rig poses.
     scene: Scene,
     collision: SceneCollision,
+    /// The placement the platform is at (`None` after a rigid [`Planner::set_platform_pose`]).
+    placement: Option<Placement>,
 }
 
 impl Planner {
@@ -89,7 +94,8 @@ impl Planner {
     /// Builds the planner of a loaded scene (as [`load_scene`] returns it).
     pub fn from_scene(scene: Scene) -> Result<Self, PlannerError> {
         let collision = SceneCollision::new(&scene).map_err(PlannerError::Collision)?;
-        Ok(Self { scene: scene.clone(), layout: scene, collision })
+        let placement = Some(scene.platform.applied);
+        Ok(Self { scene: scene.clone(), layout: scene, collision, placement })
     }
 
     /// Plans the scene's whole task (see [`crate::sequencer`]).
@@ -149,20 +155,60 @@ impl Planner {
 
     /// `world_from_platform`: the identity is the scene file's layout.
     pub fn platform_pose(&self) -> &Isometry3<f64> {
-        &self.scene.rigs.world_from_platform
+        self.scene.rigs.world_from_platform()
     }
 
     /// Moves the head to `world_from_head` (absolute).
     pub fn set_head_pose(&mut self, world_from_head: Isometry3<f64>) -> Result<(), PlannerError> {
-        let rigs = RigPoses { world_from_head, ..self.scene.rigs };
+        let mut rigs = self.scene.rigs;
+        rigs.world_from_head = world_from_head;
         self.set_rig_poses(rigs, Rig::Head)
     }
 
-    /// Moves the platform, and with it the robot's base, the holder, the tube and rack, the
-    /// table and the bin, to `world_from_platform` (identity = the scene file's layout).
+    /// Moves the platform's main rig, the robot's base and every solid riding all five
+    /// adjustments (without a `platform` block: the holder, the tube and rack, the table and the
+    /// bin), rigidly to `world_from_platform` (identity = the scene file's layout). Solids riding
+    /// only some adjustments (clinic.yaml's `platform_column`) stay: an arbitrary pose does not
+    /// say where they go; [`Planner::set_placement`] moves every rig consistently.
     pub fn set_platform_pose(&mut self, world_from_platform: Isometry3<f64>) -> Result<(), PlannerError> {
-        let rigs = RigPoses { world_from_platform, ..self.scene.rigs };
-        self.set_rig_poses(rigs, Rig::Platform)
+        let mut rigs = self.scene.rigs;
+        rigs.set_platform(Rides::ALL, world_from_platform);
+        self.set_rig_poses(rigs, Rig::PLATFORM)?;
+        self.placement = None;
+        Ok(())
+    }
+
+    /// Places the platform: each of its rigs at `placement` by the composition of
+    /// [`Placement::world_from_rig`] (scenes/README.md, `platform`), the base with all five
+    /// adjustments. A placement outside the scene's ranges (or not finite) is refused and
+    /// changes nothing. Whether a riding solid then meets the room or the patient is
+    /// [`Planner::placement_contact`]'s question.
+    pub fn set_placement(&mut self, placement: &Placement) -> Result<(), PlannerError> {
+        let ranges = &self.layout.platform;
+        for a in Adjustment::ALL {
+            let (v, [lo, hi]) = (placement.get(a), ranges.range(a));
+            if !(v.is_finite() && lo <= v && v <= hi) {
+                return Err(PlannerError::OutOfRange { adjustment: a.name(), value: v, range: [lo, hi] });
+            }
+        }
+        let mut rigs = self.layout.placement_rigs(placement);
+        rigs.world_from_head = self.scene.rigs.world_from_head;
+        self.set_rig_poses(rigs, Rig::PLATFORM)?;
+        self.placement = Some(*placement);
+        Ok(())
+    }
+
+    /// The current placement: the file's `platform.applied` (nominal without one) until
+    /// [`Planner::set_placement`]; `None` after a [`Planner::set_platform_pose`].
+    pub fn placement(&self) -> Option<&Placement> {
+        self.placement.as_ref()
+    }
+
+    /// Why the current placement is refused: the closest pair of a solid riding the platform
+    /// and a room or patient solid (`patient_torso`, the head's) within the scene's margin, or
+    /// `None` when every such pair is farther apart.
+    pub fn placement_contact(&self) -> Result<Option<RidingContact>, PlannerError> {
+        self.collision.model.world().riding_contact(self.scene.margin).map_err(PlannerError::Collision)
     }
 
     fn set_rig_poses(&mut self, rigs: RigPoses, rig: Rig) -> Result<(), PlannerError> {

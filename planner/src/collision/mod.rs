@@ -34,7 +34,7 @@ pub use motion::{FailureReason, MotionCheck, MotionFailure, MotionOptions};
 pub use parts::PartId;
 pub use scene_model::{pair_names, SceneCollision};
 pub use swab::Swab;
-pub use world::World;
+pub use world::{RidingContact, World};
 
 use kinematics::KinematicsError;
 use thiserror::Error;

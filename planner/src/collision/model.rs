@@ -27,7 +27,7 @@ use super::parts::PartId;
 use super::swab::Swab;
 use super::world::{to_vec, Aabb, World};
 use super::CollisionError;
-use crate::geometry::Rig;
+use crate::geometry::{Rig, RigPoses};
 
 /// The mobile insertion stage: it moves the robot base by `stage` mm along a fixed unit
 /// `direction` of the base frame, within `[min, max]`. The same type as the inverse
@@ -217,7 +217,7 @@ impl CollisionModel {
         for i in 0..world.len() {
             group_solids[world.group_of(i)].push(i);
         }
-        let platform_from_base = world.rig_poses().world_from_platform.inverse() * config.world_from_base;
+        let platform_from_base = world.rig_poses().world_from_platform().inverse() * config.world_from_base;
         Ok(Self { robot, envelope, config, world, platform_from_base, self_links, link_of_row, group_solids })
     }
 
@@ -225,9 +225,17 @@ impl CollisionModel {
     /// robot's base with it.
     pub fn set_rig_pose(&mut self, rig: Rig, world_from_rig: &Isometry3<f64>) -> Result<(), CollisionError> {
         self.world.set_rig_pose(rig, world_from_rig)?;
-        if rig == Rig::Platform {
+        if rig == Rig::PLATFORM {
             self.config.world_from_base = world_from_rig * self.platform_from_base;
         }
+        Ok(())
+    }
+
+    /// Moves every rig of the world at once (see [`World::set_rig_poses`]), the robot's base
+    /// with the whole platform.
+    pub fn set_rig_poses(&mut self, rigs: &RigPoses) -> Result<(), CollisionError> {
+        self.world.set_rig_poses(rigs)?;
+        self.config.world_from_base = rigs.world_from_platform() * self.platform_from_base;
         Ok(())
     }
 

@@ -4,7 +4,7 @@
 use super::{
     AllowedContacts, CollisionError, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State, Swab, World,
 };
-use crate::geometry::{Rig, RigPoses};
+use crate::geometry::RigPoses;
 use crate::scene::Scene;
 
 /// Everything needed to ask collision questions about one scene.
@@ -37,17 +37,10 @@ impl SceneCollision {
         Ok(Self { model, swab, handle_part, touch_nothing })
     }
 
-    /// Moves the platform (with the robot's base) and the head to `rigs`, without rebuilding
-    /// anything: pair it with [`Scene::posed`] of the same poses.
+    /// Moves the platform's rigs (with the robot's base) and the head to `rigs`, without
+    /// rebuilding anything: pair it with [`Scene::posed`] of the same poses. One revision.
     pub fn set_rig_poses(&mut self, rigs: &RigPoses) -> Result<(), CollisionError> {
-        let now = *self.model.world().rig_poses();
-        if now.world_from_platform != rigs.world_from_platform {
-            self.model.set_rig_pose(Rig::Platform, &rigs.world_from_platform)?;
-        }
-        if now.world_from_head != rigs.world_from_head {
-            self.model.set_rig_pose(Rig::Head, &rigs.world_from_head)?;
-        }
-        Ok(())
+        self.model.set_rig_poses(rigs)
     }
 
     /// The scene's start (park) state.

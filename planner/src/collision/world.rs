@@ -23,7 +23,7 @@ use parry3d::query::details::{
 use parry3d::query::PointQuery;
 use parry3d::shape::{ConvexPolyhedron, Cuboid, Cylinder, Segment, Shape as _, TriMesh, TriMeshFlags};
 
-use crate::geometry::{Rig, RigPoses, Shape, Solid};
+use crate::geometry::{Rides, Rig, RigPoses, Shape, Solid};
 
 use super::CollisionError;
 
@@ -170,30 +170,39 @@ impl World {
         }
     }
 
-    /// Moves `rig` (the platform or the head) to `world_from_rig`: recomputes the world-frame
+    /// Moves `rig` (a platform rig or the head) to `world_from_rig`: recomputes the world-frame
     /// core and box of each of its solids from `world_from_rig · rig_from_shape`, the formula
     /// the scene loader places them with, so a re-posed world answers as one built at that
     /// pose. The room cannot move.
     pub fn set_rig_pose(&mut self, rig: Rig, world_from_rig: &Isometry3<f64>) -> Result<(), CollisionError> {
-        let iso = world_from_rig;
-        if !(iso.translation.vector.iter().all(|v| v.is_finite()) && iso.rotation.coords.iter().all(|v| v.is_finite()))
-        {
-            return Err(CollisionError::BadParameter(format!("the {rig}'s pose must be finite")));
-        }
+        let mut rigs = self.rigs;
         match rig {
-            Rig::Room => {
+            Rig::Room | Rig::Platform(Rides::NONE) => {
                 return Err(CollisionError::BadParameter(
                     "the room is fixed; only the platform and the head move".into(),
                 ))
             }
-            Rig::Platform => self.rigs.world_from_platform = *iso,
-            Rig::Head => self.rigs.world_from_head = *iso,
+            Rig::Platform(r) => rigs.set_platform(r, *world_from_rig),
+            Rig::Head => rigs.world_from_head = *world_from_rig,
         }
-        for e in self.solids.iter_mut().filter(|e| e.rig == rig) {
-            place(&mut e.core, &to_pose(&(iso * e.rig_from_shape)));
+        self.set_rig_poses(&rigs)
+    }
+
+    /// Moves every rig to `rigs` at once (one revision, none when nothing moves): the solids of each rig whose pose
+    /// changed are re-placed as in [`World::set_rig_pose`]. A non-finite pose changes nothing.
+    pub fn set_rig_poses(&mut self, rigs: &RigPoses) -> Result<(), CollisionError> {
+        if !rigs.is_finite() {
+            return Err(CollisionError::BadParameter("the rigs' poses must be finite".into()));
+        }
+        let old = self.rigs;
+        for e in self.solids.iter_mut().filter(|e| e.rig != Rig::Room && old.get(e.rig) != rigs.get(e.rig)) {
+            place(&mut e.core, &to_pose(&(rigs.get(e.rig) * e.rig_from_shape)));
             e.aabb = aabb_of(&e.core);
         }
-        self.revision += 1;
+        if old != *rigs {
+            self.rigs = *rigs;
+            self.revision += 1;
+        }
         Ok(())
     }
 
@@ -330,6 +339,94 @@ impl World {
             }
         }
     }
+}
+
+/// A solid riding the platform within the checked gap of a room or head solid: why a
+/// placement is refused ([`World::riding_contact`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RidingContact {
+    /// The riding solid's name and group.
+    pub riding: (String, String),
+    /// The room or head solid's name and group.
+    pub other: (String, String),
+    /// Their distance (mm; 0 when they meet).
+    pub distance: f64,
+}
+
+impl World {
+    /// The closest pair of a platform solid and a room or head solid that comes within `gap`
+    /// mm (or meets), or `None` when every such pair is farther apart; platform solids among
+    /// themselves are not checked. Solid against solid: parry's distance (0 when they
+    /// overlap), and a solid wholly inside a mesh counts as meeting it. A pair parry cannot
+    /// measure is an error, never taken as clear.
+    pub fn riding_contact(&self, gap: f64) -> Result<Option<RidingContact>, CollisionError> {
+        let mut best: Option<(f32, usize, usize)> = None;
+        let g = gap as f32;
+        for (i, a) in self.solids.iter().enumerate().filter(|(_, e)| matches!(e.rig, Rig::Platform(_))) {
+            for (j, b) in self.solids.iter().enumerate().filter(|(_, e)| !matches!(e.rig, Rig::Platform(_))) {
+                if !a.aabb.within(&b.aabb, g) {
+                    continue;
+                }
+                let d = solid_distance(&a.core, &b.core).ok_or_else(|| {
+                    CollisionError::BadParameter(format!(
+                        "cannot measure the distance between `{}` and `{}`",
+                        a.name, b.name
+                    ))
+                })?;
+                if d <= g && best.is_none_or(|(bd, _, _)| d < bd) {
+                    best = Some((d, i, j));
+                }
+            }
+        }
+        Ok(best.map(|(d, i, j)| {
+            let (a, b) = (&self.solids[i], &self.solids[j]);
+            RidingContact {
+                riding: (a.name.to_string(), self.groups[a.group].to_string()),
+                other: (b.name.to_string(), self.groups[b.group].to_string()),
+                distance: f64::from(d.max(0.0)),
+            }
+        }))
+    }
+}
+
+/// A core as a parry shape at its world pose, and a point inside it (for the containment test
+/// against meshes).
+fn as_shape(core: &Core) -> (Pose, Box<dyn parry3d::shape::Shape>, Vector) {
+    use parry3d::shape::{Ball, Capsule};
+    match core {
+        Core::Point { centre, radius } => (Pose::from_translation(*centre), Box::new(Ball::new(*radius)), *centre),
+        Core::Segment { segment, radius, .. } => {
+            (Pose::IDENTITY, Box::new(Capsule::new(segment.a, segment.b, *radius)), segment.a)
+        }
+        Core::Convex { local_from_world, shape } => {
+            let w = local_from_world.inverse();
+            match shape {
+                Convex::Cuboid(c) => (w, Box::new(*c), w.translation),
+                Convex::Cylinder(c) => (w, Box::new(*c), w.translation),
+                Convex::Hull(c) => (w, Box::new((**c).clone()), w.transform_point(c.points()[0])),
+            }
+        }
+        Core::Mesh { local_from_world, mesh } => {
+            let w = local_from_world.inverse();
+            let inside = w.transform_point(mesh.vertices()[0]);
+            (w, Box::new((**mesh).clone()), inside)
+        }
+    }
+}
+
+/// Distance between two solids (0 when they overlap or one lies inside a mesh), `None` when
+/// parry cannot measure the pair.
+fn solid_distance(a: &Core, b: &Core) -> Option<f32> {
+    let (pa, sa, ia) = as_shape(a);
+    let (pb, sb, ib) = as_shape(b);
+    for (mesh, point) in [(a, ib), (b, ia)] {
+        if let Core::Mesh { local_from_world, mesh } = mesh {
+            if mesh.contains_local_point(local_from_world.transform_point(point)) {
+                return Some(0.0);
+            }
+        }
+    }
+    parry3d::query::distance(&pa, &*sa, &pb, &*sb).ok().map(|d| d.distance.max(0.0))
 }
 
 #[inline]

@@ -14,6 +14,7 @@ use super::furniture::{DiscardBinFile, TableFile};
 use super::head::HeadFile;
 use super::holder::HolderFile;
 use super::paths::FilePath;
+use super::platform::PlatformFile;
 use super::shapes::ObstacleFile;
 use super::swab::SwabFile;
 use super::task::TaskStep;
@@ -53,6 +54,10 @@ pub struct SceneFile {
     pub table: Option<TableFile>,
     #[serde(default)]
     pub discard_bin: Option<DiscardBinFile>,
+    /// The mobile platform's adjustments (ranges, what rides, the applied placement); without
+    /// it nothing is adjusted and the tray rides the whole platform.
+    #[serde(default)]
+    pub platform: Option<PlatformFile>,
     /// The task's steps in order, as written (typed and checked by the loader).
     #[serde(default)]
     pub task: Vec<TaskStep>,

@@ -14,10 +14,11 @@ use super::furniture::{DiscardBinGeometry, TableGeometry};
 use super::head::HeadModel;
 use super::holder::HolderGeometry;
 use super::paths::BaseDirGuard;
+use super::platform::{build_platform, Placement, Platform};
 use super::swab::SwabGeometry;
 use super::task::{parse_task, Step};
 use super::tube::TubeGeometry;
-use crate::geometry::{RigPoses, Shape, Solid};
+use crate::geometry::{Rides, Rig, RigPoses, Shape, Solid};
 
 /// The insertion stage.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,11 +39,17 @@ pub struct Scene {
     pub robot: Robot,
     /// The robot file, when the robot is not inline.
     pub robot_source: Option<PathBuf>,
-    /// The base at stage position 0 (`rigs.world_from_platform` · the file's `base`).
+    /// The base at stage position 0 (`rigs.world_from_platform()` · the file's `base`).
     pub world_from_base: Isometry3<f64>,
-    /// Where the platform and the head are. As loaded: the platform at the identity (the file's
-    /// layout) and the head where the file puts it; [`Scene::posed`] moves them.
+    /// Where the platform and the head are. As loaded: the platform at the file's
+    /// `platform.applied` placement (the identity, the file's layout, without one) and the head
+    /// where the file puts it; [`Scene::posed`] moves them.
     pub rigs: RigPoses,
+    /// The platform's adjustments (the `platform` block; nothing adjustable without one).
+    pub platform: Platform,
+    /// The platform's objects in the file's layout (the identity placement): what every
+    /// re-pose starts from.
+    pub layout: PlatformLayout,
     pub stage: Option<Stage>,
     /// Start angle of each section (rad).
     pub start: Vec<f64>,
@@ -64,6 +71,17 @@ pub struct Scene {
     pub expect: Option<serde_yaml::Value>,
 }
 
+/// The objects that ride the platform, as the file writes them (the platform rigs at the
+/// identity).
+#[derive(Debug, Clone)]
+pub struct PlatformLayout {
+    pub world_from_base: Isometry3<f64>,
+    pub holder: HolderGeometry,
+    pub tube: TubeGeometry,
+    pub table: Option<TableGeometry>,
+    pub discard_bin: Option<DiscardBinGeometry>,
+}
+
 impl Scene {
     /// The base frame with the stage at `position` mm (the parked base when there is no stage).
     pub fn world_from_base_at(&self, position: f64) -> Isometry3<f64> {
@@ -76,24 +94,29 @@ impl Scene {
         }
     }
 
-    /// The scene with its platform and head at `rigs`. `self` must be the scene as loaded (the
-    /// platform in the file's layout): every platform pose is applied to the file's layout, and
-    /// every derived point (the swab in its holder, the tube's rim, the head's corridor and
-    /// targets, the base) is recomputed by the loader's formulas from the new poses, so the
-    /// result equals, to rounding, the scene whose file writes the moved poses.
+    /// The scene with its platform and head at `rigs`. Every platform pose is applied to the
+    /// file's layout ([`Scene::layout`], whatever the scene's current poses), each object by the
+    /// rig it rides, and every derived point (the swab in its holder, the tube's rim, the head's
+    /// corridor and targets, the base) is recomputed by the loader's formulas from the new
+    /// poses, so the result equals, to rounding, the scene whose file writes the moved poses.
     pub fn posed(&self, rigs: &RigPoses) -> Scene {
-        let p = &rigs.world_from_platform;
+        let (l, f) = (&self.layout, &self.platform.furniture);
         Scene {
-            world_from_base: p * self.world_from_base,
+            world_from_base: rigs.world_from_platform() * l.world_from_base,
             rigs: *rigs,
             solids: self.solids.iter().map(|s| s.posed(&rigs.get(s.rig))).collect(),
-            holder: self.holder.transformed(p),
-            tube: self.tube.transformed(p),
-            table: self.table.as_ref().map(|t| t.transformed(p)),
-            discard_bin: self.discard_bin.as_ref().map(|b| b.transformed(p)),
+            holder: l.holder.transformed(&rigs.platform(f.holder)),
+            tube: l.tube.transformed(&rigs.platform(f.tube)),
+            table: l.table.as_ref().map(|t| t.transformed(&rigs.platform(f.table))),
+            discard_bin: l.discard_bin.as_ref().map(|b| b.transformed(&rigs.platform(f.discard_bin))),
             head: self.head.with_pose(&rigs.world_from_head),
             ..self.clone()
         }
+    }
+
+    /// The rig poses of `placement` with the head where it is now.
+    pub fn placement_rigs(&self, placement: &Placement) -> RigPoses {
+        placement.rig_poses(&self.layout.world_from_base, self.rigs.world_from_head)
     }
 
     /// The solids of one group (a head region, `holder`, an obstacle's name...).
@@ -208,6 +231,23 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         }
         None => None,
     };
+    let obstacle_names: Vec<&str> = f.obstacles.iter().map(|o| o.name.as_str()).collect();
+    let (platform, riding_obstacles) = match &f.platform {
+        None => (Platform::default(), Default::default()),
+        Some(p) => build_platform(p, &obstacle_names).map_err(pair)?,
+    };
+    let furniture = platform.furniture;
+    for s in &mut solids {
+        let rides = match s.group.as_str() {
+            "holder" => furniture.holder,
+            "tube" | "rack" => furniture.tube,
+            "table" => furniture.table,
+            "discard_bin" => furniture.discard_bin,
+            _ => continue,
+        };
+        // Built on the whole platform at the identity: rig_from_shape is the layout's pose.
+        s.rig = Rig::riding(rides);
+    }
     for (i, o) in f.obstacles.iter().enumerate() {
         if o.name.is_empty() {
             return Err(err(format!("obstacles[{i}].name"), "expected a non-empty name".into()));
@@ -227,7 +267,15 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
             };
             err(at, m)
         })?;
-        solids.push(Solid::fixed(o.name.clone(), o.name.clone(), pose, shape));
+        let rides = riding_obstacles.get(&o.name).copied().unwrap_or(Rides::NONE);
+        solids.push(Solid::on_rig(
+            o.name.clone(),
+            o.name.clone(),
+            Rig::riding(rides),
+            &Isometry3::identity(),
+            pose,
+            shape,
+        ));
     }
     // Absurd sizes (1e300 mm) pass the per-field checks but overflow; refuse them here rather
     // than hand non-finite geometry to the collision model.
@@ -260,12 +308,22 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         }
     })?;
 
-    Ok(Scene {
+    let layout = PlatformLayout {
+        world_from_base,
+        holder: holder.clone(),
+        tube: tube.clone(),
+        table: table.clone(),
+        discard_bin: discard_bin.clone(),
+    };
+    let applied = platform.applied;
+    let scene = Scene {
         source: path.to_path_buf(),
         robot,
         robot_source,
         world_from_base,
-        rigs: RigPoses { world_from_platform: Isometry3::identity(), world_from_head: head.world_from_head },
+        rigs: RigPoses::with_head(head.world_from_head),
+        platform,
+        layout,
         stage,
         start,
         start_stage,
@@ -279,7 +337,15 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         head,
         task,
         expect: f.expect,
-    })
+    };
+    // Only a placement that moves something re-poses (the nominal one keeps the file's values
+    // bit for bit).
+    if applied == Placement::NOMINAL {
+        Ok(scene)
+    } else {
+        let rigs = scene.placement_rigs(&applied);
+        Ok(scene.posed(&rigs))
+    }
 }
 
 fn solid_is_finite(s: &Solid) -> bool {

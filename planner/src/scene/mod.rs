@@ -5,6 +5,8 @@
 //! - [`load`]: [`load_scene`] / [`parse_scene`] and the resulting [`Scene`];
 //! - [`head`]: the parametric head, its named regions and landmarks (corridor, targets);
 //! - [`swab`], [`holder`], [`tube`], [`furniture`]: the procedure's objects;
+//! - [`platform`]: the platform's adjustments (the `platform` block), [`Placement`] and the
+//!   composition that poses the platform's rigs;
 //! - [`shapes`]: obstacle shapes and the convex-piece builders; [`mesh`]: OBJ/STL reading;
 //! - [`task`]: the task model (typed steps, their kinds and parameters), read with the scene;
 //!   [`schema`]: the JSON Schema.
@@ -19,6 +21,7 @@ pub mod holder;
 pub mod load;
 pub mod mesh;
 pub mod paths;
+pub mod platform;
 pub mod schema;
 pub mod shapes;
 pub mod swab;
@@ -29,7 +32,8 @@ pub use file::{SceneFile, DEFAULT_MARGIN};
 pub use furniture::{DiscardBinGeometry, TableGeometry};
 pub use head::{HeadLandmarks, HeadModel, SamplingTarget, HEAD_MESH_GROUP, HEAD_REGIONS};
 pub use holder::HolderGeometry;
-pub use load::{load_scene, parse_scene, Scene, Stage};
+pub use load::{load_scene, parse_scene, PlatformLayout, Scene, Stage};
+pub use platform::{Placement, Platform, MM_PER_DEG};
 pub use schema::scene_json_schema;
 pub use swab::SwabGeometry;
 pub use task::{Region, Step, StepKind, TaskError, TaskStep};

@@ -255,7 +255,7 @@ pub(crate) fn place_on_platform(
     platform_from_frame: &Isometry3<f64>,
     part: Part,
 ) -> Solid {
-    Solid::on_rig(name, group, Rig::Platform, &Isometry3::identity(), platform_from_frame * part.0, part.1)
+    Solid::on_rig(name, group, Rig::PLATFORM, &Isometry3::identity(), platform_from_frame * part.0, part.1)
 }
 
 /// A part of the head, given in the head frame, placed by `world_from_head`.

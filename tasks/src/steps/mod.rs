@@ -169,11 +169,14 @@ pub enum FailureKind {
     TimeLimit,
     Precondition,
     Infeasible,
+    /// `swabplan place` (and `--place`): no candidate placement of the platform plans and
+    /// certifies the task (`tasks::placement`).
+    NoPlacement,
     Internal,
 }
 
 impl FailureKind {
-    pub const ALL: [FailureKind; 11] = [
+    pub const ALL: [FailureKind; 12] = [
         FailureKind::InvalidTask,
         FailureKind::StartInCollision,
         FailureKind::GoalInCollision,
@@ -184,6 +187,7 @@ impl FailureKind {
         FailureKind::TimeLimit,
         FailureKind::Precondition,
         FailureKind::Infeasible,
+        FailureKind::NoPlacement,
         FailureKind::Internal,
     ];
 
@@ -200,6 +204,7 @@ impl FailureKind {
             FailureKind::TimeLimit => "time_limit",
             FailureKind::Precondition => "precondition",
             FailureKind::Infeasible => "infeasible",
+            FailureKind::NoPlacement => "no_placement",
             FailureKind::Internal => "internal",
         }
     }

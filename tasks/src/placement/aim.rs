@@ -1,0 +1,184 @@
+//! The candidates of the placement search, in closed form: the yaw and tilt that point the
+//! placed stage along the head's corridor, the translation that puts the mouth on the stage's
+//! line, fractions of that aim and offsets along the corridor, each clamped to the ranges.
+
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+
+use planner::geometry::Adjustment;
+use planner::scene::{Placement, Platform, Scene};
+
+use super::placed_file::snapped;
+
+/// Fractions of the closed-form (yaw, tilt) tried, nominal orientation first.
+pub const AIM_FRACTIONS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+
+/// Offsets (mm) of the mouth along the stage's line from the layout's depth, tried at every
+/// fraction: 0, nearer, farther.
+pub const CORRIDOR_OFFSETS_MM: [f64; 3] = [0.0, -25.0, 25.0];
+
+/// A range limit that clamped a candidate: the adjustment and which end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limit {
+    pub adjustment: Adjustment,
+    /// `true` at the range's max, `false` at its min.
+    pub at_max: bool,
+    /// The value wanted before clamping (mm or rad).
+    pub wanted: f64,
+}
+
+impl std::fmt::Display for Limit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (unit, wanted) = match self.adjustment {
+            Adjustment::Yaw | Adjustment::Tilt => ("deg", self.wanted.to_degrees()),
+            _ => ("mm", self.wanted),
+        };
+        let end = if self.at_max { "max" } else { "min" };
+        write!(f, "{} at its {end} (wanted {wanted:.1} {unit})", self.adjustment.name())
+    }
+}
+
+/// Where a candidate comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Origin {
+    /// The scene's `platform.applied`.
+    Recorded,
+    /// The file's layout.
+    Nominal,
+    /// `fraction` of the closed-form aim, the mouth `offset_mm` along the stage's line from the
+    /// layout's depth.
+    Aim { fraction: f64, offset_mm: f64 },
+}
+
+impl std::fmt::Display for Origin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Origin::Recorded => f.write_str("recorded"),
+            Origin::Nominal => f.write_str("nominal"),
+            Origin::Aim { fraction, offset_mm } => write!(f, "aim x{fraction} offset {offset_mm} mm"),
+        }
+    }
+}
+
+/// One placement to try.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    pub origin: Origin,
+    pub placement: Placement,
+    /// The range limits that clamped it.
+    pub clamped: Vec<Limit>,
+}
+
+/// The stage's direction in the base frame (base z without a stage).
+fn stage_axis(scene: &Scene) -> Vector3<f64> {
+    scene.stage.as_ref().map_or_else(Vector3::z, |s| s.direction.into_inner())
+}
+
+/// The yaw and tilt (rad, unclamped) that point the placed stage along the corridor
+/// `direction` (world): with `R` the layout's `world_from_base` rotation and `s` the stage in
+/// the base frame, `Rz(yaw) · R · Ry(tilt) · s = direction`. Rz keeps z, so the tilt solves
+/// `(R · Ry(tilt) · s).z = direction.z`, `A cos(tilt − φ) = direction.z − c` (the root
+/// nearest 0; the closest reachable elevation when none), then the yaw turns the horizontal
+/// part onto the corridor's.
+pub fn closed_form_aim(world_from_base: &Isometry3<f64>, stage: &Vector3<f64>, direction: &Vector3<f64>) -> (f64, f64) {
+    let r = world_from_base.rotation;
+    let (ex, ey, ez) = (r * Vector3::x(), r * Vector3::y(), r * Vector3::z());
+    // Ry(t) s = s.y e_y + cos t (s.x e_x + s.z e_z) + sin t (s.z e_x − s.x e_z), in the base.
+    let c = stage.y * ey.z;
+    let b = stage.x * ex.z + stage.z * ez.z; // cos coefficient
+    let a = stage.z * ex.z - stage.x * ez.z; // sin coefficient
+    let amp = a.hypot(b);
+    let phi = a.atan2(b);
+    let tilt = if amp < 1e-12 {
+        0.0
+    } else {
+        let k = ((direction.z - c) / amp).clamp(-1.0, 1.0);
+        let d = k.acos();
+        let wrap = |t: f64| (t + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        let (t1, t2) = (wrap(phi + d), wrap(phi - d));
+        if t1.abs() <= t2.abs() {
+            t1
+        } else {
+            t2
+        }
+    };
+    let u = r * (UnitQuaternion::from_axis_angle(&Vector3::y_axis(), tilt) * stage);
+    let yaw = if u.xy().norm() < 1e-9 || direction.xy().norm() < 1e-9 {
+        0.0
+    } else {
+        let y = direction.y.atan2(direction.x) - u.y.atan2(u.x);
+        (y + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+    };
+    (yaw, tilt)
+}
+
+/// The translation (x, y, height) that, with `yaw` and `tilt`, puts `mouth` on the placed
+/// stage's line `depth` mm from the base origin: the yaw and tilt turn about the base origin
+/// `o`, so the placed origin is `o + t` and `t = mouth − depth · (placed stage axis) − o`.
+pub fn corridor_translation(
+    world_from_base: &Isometry3<f64>,
+    stage: &Vector3<f64>,
+    yaw: f64,
+    tilt: f64,
+    mouth: &Point3<f64>,
+    depth: f64,
+) -> Vector3<f64> {
+    let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+    let ry = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), tilt);
+    let axis = rz * (world_from_base.rotation * (ry * stage));
+    mouth.coords - depth * axis - world_from_base.translation.vector
+}
+
+/// `p` clamped to the platform's ranges, with the limits that clamped it.
+pub fn clamp(platform: &Platform, p: &Placement) -> (Placement, Vec<Limit>) {
+    let mut out = *p;
+    let mut limits = Vec::new();
+    for a in Adjustment::ALL {
+        let [lo, hi] = platform.range(a);
+        let v = p.get(a);
+        if v < lo || v > hi {
+            limits.push(Limit { adjustment: a, at_max: v > hi, wanted: v });
+        }
+        out.set(a, v.clamp(lo, hi));
+    }
+    (out, limits)
+}
+
+/// The candidates for `scene` (as loaded; the head where it is), in the order tried: the
+/// recorded placement (or the nominal one) first, then the aimed ones by weighted travel
+/// (ties in generation order), exact duplicates dropped.
+pub fn candidates(scene: &Scene) -> Vec<Candidate> {
+    let platform = &scene.platform;
+    let first = if scene.platform.applied != Placement::NOMINAL {
+        Candidate { origin: Origin::Recorded, placement: scene.platform.applied, clamped: Vec::new() }
+    } else {
+        Candidate { origin: Origin::Nominal, placement: Placement::NOMINAL, clamped: Vec::new() }
+    };
+    let base = &scene.layout.world_from_base;
+    let stage = stage_axis(scene);
+    let lm = &scene.head.landmarks;
+    let (yaw, tilt) = closed_form_aim(base, &stage, &lm.corridor_direction.into_inner());
+    // The mouth's depth along the stage's line in the layout (516 mm in clinic.yaml).
+    let depth = stage.dot(&(base.inverse() * lm.mouth_centre).coords);
+    let mut rest: Vec<Candidate> = Vec::new();
+    for fraction in AIM_FRACTIONS {
+        for offset_mm in CORRIDOR_OFFSETS_MM {
+            let (yw, tl) = (fraction * yaw, fraction * tilt);
+            // Clamp the orientation first: the translation follows the orientation used.
+            let (oriented, _) = clamp(platform, &Placement { yaw: yw, tilt: tl, ..Placement::NOMINAL });
+            let t =
+                corridor_translation(base, &stage, oriented.yaw, oriented.tilt, &lm.mouth_centre, depth + offset_mm);
+            let wanted = Placement { x: t.x, y: t.y, height: t.z, yaw: yw, tilt: tl };
+            let (placement, clamped) = clamp(platform, &wanted);
+            // On the file's grid, so that a placed file reads back as this very placement.
+            let placement = clamp(platform, &snapped(&placement)).0;
+            let c = Candidate { origin: Origin::Aim { fraction, offset_mm }, placement, clamped };
+            if c.placement != first.placement && !rest.iter().any(|r| r.placement == c.placement) {
+                rest.push(c);
+            }
+        }
+    }
+    rest.sort_by(|a, b| a.placement.weighted_travel().total_cmp(&b.placement.weighted_travel()));
+    let mut all = vec![first];
+    all.extend(rest);
+    all
+}
