@@ -145,7 +145,7 @@ pub fn clamp(platform: &Platform, p: &Placement) -> (Placement, Vec<Limit>) {
 
 /// The candidates for `scene` (as loaded; the head where it is), in the order tried: the
 /// recorded placement (or the nominal one) first, then the aimed ones by weighted travel
-/// (ties in generation order), exact duplicates dropped.
+/// (ties in generation order), near-duplicates (within 0.5 mm and 0.1 deg) dropped.
 pub fn candidates(scene: &Scene) -> Vec<Candidate> {
     let platform = &scene.platform;
     let first = if scene.platform.applied != Placement::NOMINAL {
@@ -172,7 +172,7 @@ pub fn candidates(scene: &Scene) -> Vec<Candidate> {
             // On the file's grid, so that a placed file reads back as this very placement.
             let placement = clamp(platform, &snapped(&placement)).0;
             let c = Candidate { origin: Origin::Aim { fraction, offset_mm }, placement, clamped };
-            if c.placement != first.placement && !rest.iter().any(|r| r.placement == c.placement) {
+            if !near(&c.placement, &first.placement) && !rest.iter().any(|r| near(&r.placement, &c.placement)) {
                 rest.push(c);
             }
         }
@@ -181,4 +181,13 @@ pub fn candidates(scene: &Scene) -> Vec<Candidate> {
     let mut all = vec![first];
     all.extend(rest);
     all
+}
+
+/// Whether two placements are within 0.5 mm and 0.1 deg of each other in every adjustment:
+/// one of them is enough to try.
+fn near(a: &Placement, b: &Placement) -> bool {
+    Adjustment::ALL.iter().all(|&k| {
+        let tol = if matches!(k, Adjustment::Yaw | Adjustment::Tilt) { 0.1 } else { 0.5 };
+        (a.get_in_file_units(k) - b.get_in_file_units(k)).abs() <= tol
+    })
 }

@@ -1,7 +1,8 @@
 //! The placed scene file `swabplan place --out` writes: the source scene's YAML with
 //! `platform.applied` set to the placement and every relative path (the robot file, mesh
 //! files) rewritten relative to the output file's folder, under a header saying where it was
-//! placed from. `run` on it plans what `place` found.
+//! placed from; the source's regression `expect` block is left out (it was about the unplaced
+//! scene). `run` on it plans what `place` found.
 
 use std::path::{Component, Path, PathBuf};
 
@@ -73,6 +74,10 @@ pub fn placed_scene_text(text: &str, source: &Path, out: &Path, p: &Placement) -
 }
 
 fn finish(mut doc: Value, source: &Path, from_dir: &Path, to_dir: &Path) -> Result<String, PlacedFileError> {
+    // A regression expectation was about the unplaced scene, not this one.
+    if let Some(m) = doc.as_mapping_mut() {
+        m.remove("expect");
+    }
     let fix = |v: &mut Value| -> Result<(), PlacedFileError> {
         if let Some(s) = v.as_str() {
             let p = Path::new(s);

@@ -1,0 +1,135 @@
+//! The platform's placement against hand-worked geometry: the composition
+//! `T(x, y, height) · Rz_about(base origin, yaw) · world_from_base · Ry(tilt)` moving points of
+//! riding solids, a solid riding a subset, the refusal of a tray pushed into the torso (the
+//! boxes' gap by hand), and the closed-form aim against variants/pitch_down_15.yaml's layout.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Point3, Vector3};
+use planner::scene::{Placement, Scene};
+use tasks::placement::closed_form_aim;
+use tasks::{Planner, PlannerError};
+
+fn clinic_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/clinic.yaml")
+}
+
+/// The world position of solid `name`'s shape frame.
+fn origin_of(scene: &Scene, name: &str) -> Point3<f64> {
+    let s = scene.solids.iter().find(|s| s.name == name).unwrap_or_else(|| panic!("solid {name}"));
+    Point3::from(s.world_from_shape.translation.vector)
+}
+
+fn assert_near(a: &Point3<f64>, b: &Point3<f64>, what: &str) {
+    assert!((a - b).norm() < 1e-9, "{what}: {a} against {b}");
+}
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+#[test]
+fn the_composition_moves_riding_solids_as_worked_by_hand() {
+    let mut planner = Planner::load(clinic_path()).expect("clinic");
+    // clinic.yaml: the base origin o = (198.2, 0, 1320.2); the table slab's centre is 15 mm
+    // under its top at (430, 0, 868.4): (430, 0, 853.4), i.e. o + (231.8, 0, −466.8).
+    let table = origin_of(planner.scene(), "table");
+    assert_near(&table, &Point3::new(430.0, 0.0, 853.4), "the table as the file writes it");
+    let column = origin_of(planner.scene(), "platform_column");
+
+    // Yaw 35° about the vertical through o: (231.8, 0, −466.8) → (231.8 cos 35°, 231.8 sin 35°, −466.8).
+    planner.set_placement(&Placement { yaw: 35.0 * DEG, ..Placement::NOMINAL }).expect("in range");
+    let (c, s) = ((35.0 * DEG).cos(), (35.0 * DEG).sin());
+    let want = Point3::new(198.2 + 231.8 * c, 231.8 * s, 853.4);
+    assert_near(&origin_of(planner.scene(), "table"), &want, "the table yawed 35°");
+    // The column rides the yaw too, about the same vertical: o + Rz(35°)(60 − 198.2, 0, ·).
+    let want = Point3::new(198.2 + (column.x - 198.2) * c, (column.x - 198.2) * s, column.z);
+    assert_near(&origin_of(planner.scene(), "platform_column"), &want, "the column yawed 35°");
+
+    // Tilt −25° about the base's y axis through o. The file's base is Ry(103.47°), so its y
+    // axis is the world's: the table turns by Ry(−25°) about o:
+    // (x, z) → (x cos t + z sin t, −x sin t + z cos t).
+    let t = -25.0 * DEG;
+    planner.set_placement(&Placement { tilt: t, ..Placement::NOMINAL }).expect("in range");
+    let (dx, dz) = (231.8, -466.8);
+    let want = Point3::new(198.2 + dx * t.cos() + dz * t.sin(), 0.0, 1320.2 - dx * t.sin() + dz * t.cos());
+    assert_near(&origin_of(planner.scene(), "table"), &want, "the table tilted −25°");
+    // The column does not ride the tilt.
+    assert_near(&origin_of(planner.scene(), "platform_column"), &column, "the column stays");
+    // The base's z axis (the stage): Ry(103.47° − 25°) e_z = (sin 78.47°, 0, cos 78.47°),
+    // variants/pitch_down_15.yaml's base (pitch 78.47°).
+    let z = planner.scene().world_from_base.rotation * Vector3::z();
+    let want = Vector3::new((78.47 * DEG).sin(), 0.0, (78.47 * DEG).cos());
+    assert!((z - want).norm() < 1e-9, "{z} against {want}");
+    assert_near(
+        &Point3::from(planner.scene().world_from_base.translation.vector),
+        &Point3::new(198.2, 0.0, 1320.2),
+        "o",
+    );
+
+    // All five: T · Rz_o · (Ry about o): the tilted point, yawed about o, then translated.
+    let p = Placement { x: 10.0, y: -20.0, height: 30.0, yaw: 35.0 * DEG, tilt: t };
+    planner.set_placement(&p).expect("in range");
+    let (tx, tz) = (dx * t.cos() + dz * t.sin(), -dx * t.sin() + dz * t.cos());
+    let want = Point3::new(198.2 + tx * c + 10.0, tx * s - 20.0, 1320.2 + tz + 30.0);
+    assert_near(&origin_of(planner.scene(), "table"), &want, "the table placed");
+    // The column rides x, y and yaw only.
+    let want = Point3::new(198.2 + (column.x - 198.2) * c + 10.0, (column.x - 198.2) * s - 20.0, column.z);
+    assert_near(&origin_of(planner.scene(), "platform_column"), &want, "the column placed");
+    // The derived geometry follows: the swab waiting in its holder rides with the holder.
+    let holder = planner.scene().holder.world_from_holder.translation.vector;
+    let swab = planner.scene().holder.world_from_swab.translation.vector;
+    let layout = planner.layout();
+    let rel = layout.holder.world_from_swab.translation.vector - layout.holder.world_from_holder.translation.vector;
+    assert!(((swab - holder).norm() - rel.norm()).abs() < 1e-9);
+
+    // Back to nominal: the file's layout bit for bit; nothing was rebuilt.
+    planner.set_placement(&Placement::NOMINAL).expect("nominal");
+    assert_eq!(origin_of(planner.scene(), "table"), table);
+    assert_eq!(planner.scene().world_from_base, planner.layout().world_from_base);
+}
+
+#[test]
+fn a_placement_outside_its_range_is_refused_and_changes_nothing() {
+    let mut planner = Planner::load(clinic_path()).expect("clinic");
+    for p in [
+        Placement { x: 150.5, ..Placement::NOMINAL },
+        Placement { tilt: 26.0 * DEG, ..Placement::NOMINAL },
+        Placement { height: f64::NAN, ..Placement::NOMINAL },
+    ] {
+        assert!(matches!(planner.set_placement(&p), Err(PlannerError::OutOfRange { .. })), "{p:?}");
+    }
+    assert_eq!(planner.collision().model.world().revision(), 0);
+    assert_eq!(planner.placement(), Some(&Placement::NOMINAL));
+}
+
+#[test]
+fn a_tray_pushed_into_the_torso_is_refused_with_that_reason() {
+    // The table's far edge is at x = 430 + 210 = 640, the torso's near face at 840 − 120 = 720
+    // (their y and z spans overlap): 80 − x mm apart after moving the platform x mm forward.
+    let mut planner = Planner::load(clinic_path()).expect("clinic");
+    assert_eq!(planner.placement_contact().expect("measured"), None, "the file's layout is clear");
+    planner.set_placement(&Placement { x: 76.0, ..Placement::NOMINAL }).expect("in range");
+    assert_eq!(planner.placement_contact().expect("measured"), None, "4 mm apart, beyond the 2 mm margin");
+    planner.set_placement(&Placement { x: 79.0, ..Placement::NOMINAL }).expect("in range");
+    let c = planner.placement_contact().expect("measured").expect("1 mm apart: within the margin");
+    assert_eq!((c.riding.1.as_str(), c.other.1.as_str()), ("table", "patient_torso"));
+    assert!((c.distance - 1.0).abs() < 1e-3, "{c:?}");
+    planner.set_placement(&Placement { x: 100.0, ..Placement::NOMINAL }).expect("in range");
+    let c = planner.placement_contact().expect("measured").expect("overlapping");
+    assert_eq!((c.riding.1.as_str(), c.other.1.as_str(), c.distance), ("table", "patient_torso", 0.0));
+}
+
+#[test]
+fn the_closed_form_aim_tilts_the_clinic_base_onto_the_pitched_down_corridor() {
+    // variants/pitch_down_15.yaml: with the head pitched −15° the corridor rises 11.53° into
+    // the mouth, direction (0.980, 0, 0.200), and its base is the clinic's turned −25° about y.
+    let planner = Planner::load(clinic_path()).expect("clinic");
+    let base = planner.scene().world_from_base;
+    let d = Vector3::new((11.53 * DEG).cos(), 0.0, (11.53 * DEG).sin());
+    let (yaw, tilt) = closed_form_aim(&base, &Vector3::z(), &d);
+    assert!(yaw.abs() < 1e-9, "{yaw}");
+    assert!((tilt - (-25.0 * DEG)).abs() < 1e-9, "{}", tilt.to_degrees());
+    // Turned 20° to the side as well: the yaw is that turn, the tilt unchanged.
+    let turned = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 20.0 * DEG) * d;
+    let (yaw, tilt) = closed_form_aim(&base, &Vector3::z(), &turned);
+    assert!((yaw - 20.0 * DEG).abs() < 1e-9 && (tilt + 25.0 * DEG).abs() < 1e-9, "{yaw} {tilt}");
+}
