@@ -132,6 +132,12 @@ fn schema_is_a_json_schema_of_the_scene_format() {
     for key in ["robot", "base", "stage", "head", "swab", "holder", "tube", "margin", "task"] {
         assert!(v["properties"].get(key).is_some(), "{key}");
     }
+    // The platform block is in the schema with its adjustment names.
+    assert!(v["properties"].get("platform").is_some());
+    let text = serde_json::to_string(&v).unwrap();
+    for key in ["yaw_deg", "tilt_deg", "rides", "applied", "\"height\""] {
+        assert!(text.contains(key), "{key}");
+    }
 }
 
 /// `check` on the ball scene with `entry` as the third task entry (`task[2]`): exit 2 and the

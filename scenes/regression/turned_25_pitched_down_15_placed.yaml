@@ -174,3 +174,10 @@ task:
   angle_deg: 30
 - kind: release
 - kind: park
+# Added by hand after `place --out` (the placed file carries no expectation of its own): the
+# clinic's bounds (clinic.yaml); the golden file pins the exact values.
+expect:
+  outcome: success
+  duration_s: [10.5, 90]
+  displacement_bound_mm: [385, 12000]
+  min_clearance: [2, 3.01]
