@@ -2,9 +2,12 @@
 //! plans the procedure (and retreats) as often as asked and re-poses the patient's head and the
 //! robot's platform without rebuilding anything.
 //!
-//! The world's solids sit in three rigs ([`Rig`]): the room (fixed), the platform (the robot's
-//! base, the swab holder, the tube and rack, the table and the discard bin) and the head. A
-//! re-pose moves one rig's solids, the base with the platform, and recomputes the scene's
+//! The world's solids sit in rigs ([`Rig`]): the room (fixed), the platform's rigs (one per
+//! set of adjustments ridden: the robot's base and, by default, the swab holder, the tube and
+//! rack, the table and the discard bin ride all five; clinic.yaml's column rides x, y and yaw)
+//! and the head. [`Planner::set_placement`] poses every platform rig from the scene's
+//! `platform` adjustments, [`Planner::placement_contact`] says whether that placement is
+//! refused. A re-pose moves the rigs' solids, the base with the platform, and recomputes the scene's
 //! derived geometry (the head's corridor and targets, the swab in its holder, the tube's rim...)
 //! by the loader's formulas, so the steps plan against the moved head or platform exactly as
 //! they would against a scene file that wrote the new poses.
