@@ -62,7 +62,9 @@ fn placed_plans_as_found(scene: &str, tag: &str) -> serde_json::Value {
     let w = json(&again);
     assert_eq!(w["placement"], v["placement"]);
     assert_eq!(w["candidates"].as_array().map(Vec::len), Some(1));
-    assert_eq!(w["candidates"][0]["origin"], "recorded");
+    // (A nominal placement is recorded as zeros: the candidate is then the nominal one.)
+    let zero = ["x", "y", "height", "yaw_deg", "tilt_deg"].iter().all(|k| v["placement"][k] == 0.0);
+    assert_eq!(w["candidates"][0]["origin"], if zero { "nominal" } else { "recorded" });
     let _ = std::fs::remove_dir_all(&dir);
     v
 }
