@@ -4,7 +4,8 @@
 //!
 //! Where to look (cable lengths and the robot itself are in the `kinematics` crate):
 //! - [`scene`]: scene files, their loader ([`load_scene`] → [`Scene`]) and the head model;
-//! - [`geometry`]: solids in the world frame and the movable [`Rig`]s they belong to;
+//! - [`geometry`]: solids in the world frame, the movable [`Rig`]s they belong to and the
+//!   platform's [`Adjustment`]s a platform rig [`Rides`];
 //! - [`collision`]: **collision checks** — the body envelope, clearance, the certified motion
 //!   check, and [`SceneCollision`], the model of a loaded scene;
 //! - [`space`]: the planning space (angles and stage position, bounds, metric);
@@ -25,7 +26,7 @@ pub mod timing;
 pub mod validity;
 
 pub use collision::{Clearance, CollisionError, CollisionModel, SceneCollision, State, World};
-pub use geometry::{Rig, RigPoses, Shape, Solid};
+pub use geometry::{Adjustment, Rides, Rig, RigPoses, Shape, Solid};
 pub use pipeline::{plan_motion, MotionRequest, PlanFailure};
 pub use scene::{load_scene, parse_scene, Scene};
 pub use space::{Config, PlanningSpace};
