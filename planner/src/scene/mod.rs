@@ -6,6 +6,8 @@
 //! - [`head`]: the parametric head, its named regions and landmarks (corridor, targets);
 //! - `swab`, `holder`, `tube`, `furniture`: the procedure's objects;
 //! - `shapes`: obstacle shapes and the convex-piece builders; `mesh`: OBJ/STL reading;
+//! - `platform`: the platform's adjustments (the `platform` block), [`Placement`] and the
+//!   composition that poses the platform's rigs;
 //! - [`task`]: the task model (typed steps, their kinds and parameters), read with the scene;
 //!   `schema`: the JSON Schema.
 //!
@@ -19,6 +21,7 @@ mod holder;
 mod load;
 mod mesh;
 mod paths;
+mod platform;
 mod schema;
 mod shapes;
 mod swab;
@@ -29,7 +32,8 @@ pub use file::{SceneFile, DEFAULT_MARGIN};
 pub use furniture::{DiscardBinError, DiscardBinGeometry, TableGeometry};
 pub use head::{HeadError, HeadLandmarks, HeadModel, SamplingTarget, HEAD_MESH_GROUP, HEAD_REGIONS};
 pub use holder::{HolderError, HolderGeometry};
-pub use load::{load_scene, parse_scene, Scene, Stage};
+pub use load::{load_scene, parse_scene, PlatformLayout, Scene, Stage};
+pub use platform::{file_key, Placement, Platform, PlatformError, MM_PER_DEG};
 pub use schema::scene_json_schema;
 pub use swab::{SwabError, SwabGeometry};
 pub use task::{Region, Step, StepKind, TaskError, TaskStep};
