@@ -256,7 +256,9 @@ impl PlatformError {
                 format!("platform.{}", file_key(*adjustment))
             }
             PlatformError::UnknownRider { name, .. } => format!("platform.rides.{name}"),
-            PlatformError::AppliedOutOfRange { adjustment, .. } => format!("platform.applied.{}", file_key(*adjustment)),
+            PlatformError::AppliedOutOfRange { adjustment, .. } => {
+                format!("platform.applied.{}", file_key(*adjustment))
+            }
         }
     }
 }
@@ -296,7 +298,11 @@ pub fn build_platform(
             n => {
                 return Err(PlatformError::UnknownRider {
                     name: n.to_string(),
-                    obstacles: if obstacles.is_empty() { "none in this scene".to_string() } else { obstacles.join(", ") },
+                    obstacles: if obstacles.is_empty() {
+                        "none in this scene".to_string()
+                    } else {
+                        obstacles.join(", ")
+                    },
                 })
             }
         }
