@@ -7,7 +7,7 @@
 use std::process::Command;
 
 /// Every command and the test file that checks its JSON objects' `schema_version`.
-const CHECKED: [(&str, &str); 15] = [
+const CHECKED: [(&str, &str); 16] = [
     ("fk", "cli_schema_version"),
     ("cables", "cli_schema_version"),
     ("ik", "cli_schema_version"),
@@ -23,6 +23,7 @@ const CHECKED: [(&str, &str); 15] = [
     ("abort", "cli_abort"),
     ("sweep", "cli_sweep"),
     ("suite", "regression"),
+    ("place", "cli_place"),
 ];
 
 fn swabplan(args: &[&str]) -> std::process::Output {
