@@ -48,7 +48,7 @@ enum Command {
     Validate(commands::validate::Args),
     /// Benchmark the planners on a scene.
     Bench(commands::bench::Args),
-    /// Print the JSON Schema of scene files.
+    /// Print the JSON Schema of scene files (or, `schema head`, of measured head files).
     Schema(commands::schema::Args),
     /// Exact reachable bounds of the tip and cable-length ranges over the angle limits.
     Workspace(commands::workspace::Args),

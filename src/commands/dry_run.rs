@@ -17,6 +17,9 @@ pub struct Args {
     /// One JSON object instead of the table.
     #[arg(long)]
     json: bool,
+    /// A measured head file (YAML or JSON; `swabplan schema head`) replacing the scene's head.
+    #[arg(long, value_name = "FILE")]
+    head: Option<PathBuf>,
     /// Seed of the free-motion planner.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
@@ -27,12 +30,15 @@ struct DryRun<'a> {
     success: bool,
     scene: String,
     seed: u64,
+    /// The measured head, with `--head`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    head: Option<super::scene::HeadJson>,
     duration_s: f64,
     steps: &'a [StepReport],
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let planner = super::scene::load(&args.scene)?;
+    let planner = super::scene::load_with_head(&args.scene, args.head.as_deref())?;
     let (scene, collision) = (planner.scene(), planner.collision());
     let (reports, error) = match super::run::plan(&planner, args.seed) {
         Ok(p) => {
@@ -50,10 +56,15 @@ pub fn run(args: &Args) -> Result<()> {
             success: error.is_none(),
             scene: args.scene.display().to_string(),
             seed: args.seed,
+            head: super::scene::HeadJson::of(scene),
             duration_s: duration,
             steps: &reports,
         })?;
     } else {
+        if let Some(h) = super::scene::HeadJson::of(scene) {
+            let assumed = if h.assumed.is_empty() { "none".to_string() } else { h.assumed.join(", ") };
+            print_line(&format!("head: measured, {}; assumed (defaults): {assumed}", h.file))?;
+        }
         table(&reports)?;
     }
     error.map_or(Ok(()), Err)

@@ -20,6 +20,9 @@ pub struct Args {
     /// Output directory (created when missing).
     #[arg(long)]
     out: PathBuf,
+    /// A measured head file (YAML or JSON; `swabplan schema head`) replacing the scene's head.
+    #[arg(long, value_name = "FILE")]
+    head: Option<PathBuf>,
     /// Seed of the free-motion planner.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
@@ -33,6 +36,9 @@ struct Summary<'a> {
     success: bool,
     scene: String,
     seed: u64,
+    /// The measured head, with `--head`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    head: Option<super::scene::HeadJson>,
     steps: usize,
     duration_s: f64,
     rows: usize,
@@ -47,6 +53,8 @@ struct ReportFile<'a> {
     schema_version: u32,
     scene: String,
     seed: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    head: Option<super::scene::HeadJson>,
     success: bool,
     steps: &'a [StepReport],
 }
@@ -72,16 +80,20 @@ pub fn plan(
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let planner = super::scene::load(&args.scene)?;
+    let planner = super::scene::load_with_head(&args.scene, args.head.as_deref())?;
     let (scene, collision) = (planner.scene(), planner.collision());
     let procedure = match plan(&planner, args.seed) {
         Ok(p) => p,
         Err((e, f)) => {
-            print_json(&serde_json::json!({
+            let mut out = serde_json::json!({
                 "success": false,
                 "kind": f.error.failure_kind().name(),
                 "reason": f.error.to_string()
-            }))?;
+            });
+            if let (Some(h), Some(o)) = (super::scene::HeadJson::of(scene), out.as_object_mut()) {
+                o.insert("head".into(), serde_json::to_value(h)?);
+            }
+            print_json(&out)?;
             return Err(e);
         }
     };
@@ -107,6 +119,7 @@ pub fn run(args: &Args) -> Result<()> {
         success: true,
         scene: args.scene.display().to_string(),
         seed: args.seed,
+        head: super::scene::HeadJson::of(scene),
         steps: procedure.steps.len(),
         duration_s: procedure.schedule.duration(),
         rows: procedure.schedule.rows.len(),
@@ -138,6 +151,7 @@ fn write_all(
         schema_version: crate::output::SCHEMA_VERSION,
         scene: args.scene.display().to_string(),
         seed: args.seed,
+        head: super::scene::HeadJson::of(scene),
         success: true,
         steps: reports,
     };

@@ -1,14 +1,31 @@
-//! `swabplan schema`: the JSON Schema of scene files, for YAML editors to validate and complete.
+//! `swabplan schema [scene|head]`: the JSON Schema of scene files or of measured head files
+//! (`--head FILE`), for YAML editors to validate and complete.
 
 use anyhow::Result;
 
-#[derive(clap::Args)]
-pub struct Args {}
+/// Which file format.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Format {
+    /// Scene files.
+    Scene,
+    /// Measured head files (`run`/`dry-run --head FILE`).
+    Head,
+}
 
-pub fn run(_args: &Args) -> Result<()> {
+#[derive(clap::Args)]
+pub struct Args {
+    /// The file format whose schema to print.
+    #[arg(value_enum, default_value = "scene")]
+    format: Format,
+}
+
+pub fn run(args: &Args) -> Result<()> {
     // A JSON Schema document, not a tool report: it keeps the schema's own `$schema` key and
     // carries the project's `schema_version` as an extra top-level key that validators ignore.
-    let mut schema = planner::scene::scene_json_schema();
+    let mut schema = match args.format {
+        Format::Scene => planner::scene::scene_json_schema(),
+        Format::Head => planner::scene::head_json_schema(),
+    };
     if let Some(object) = schema.as_object_mut() {
         object.insert("schema_version".into(), crate::output::SCHEMA_VERSION.into());
     }

@@ -17,7 +17,7 @@ use thiserror::Error;
 use files::FileError;
 use planner::collision::{CollisionError, SceneCollision};
 use planner::geometry::{Rig, RigPoses};
-use planner::scene::{load_scene, Scene};
+use planner::scene::{load_scene, load_scene_with_head, Scene};
 
 use crate::abort::{plan_abort, AbortError, Retreat};
 use crate::schedule::Schedule;
@@ -84,6 +84,13 @@ impl Planner {
     /// Reads a scene file and builds its planner.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, PlannerError> {
         Self::from_scene(load_scene(path)?)
+    }
+
+    /// Reads a scene file with its head replaced by a measured head file
+    /// ([`planner::scene::measured`]) and builds its planner; the scene's
+    /// [`head_source`](Scene::head_source) lists the anatomy the head file left at the defaults.
+    pub fn load_with_head(scene: impl AsRef<Path>, head: impl AsRef<Path>) -> Result<Self, PlannerError> {
+        Self::from_scene(load_scene_with_head(scene, head)?)
     }
 
     /// Builds the planner of a loaded scene (as [`load_scene`] returns it).

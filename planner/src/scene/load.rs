@@ -13,6 +13,7 @@ use super::file::{RobotRef, SceneFile};
 use super::furniture::{DiscardBinGeometry, TableGeometry};
 use super::head::HeadModel;
 use super::holder::HolderGeometry;
+use super::measured::{load_head_file, HeadSource, MeasuredHead};
 use super::paths::BaseDirGuard;
 use super::swab::SwabGeometry;
 use super::task::{parse_task, Step};
@@ -57,6 +58,9 @@ pub struct Scene {
     pub table: Option<TableGeometry>,
     pub discard_bin: Option<DiscardBinGeometry>,
     pub head: HeadModel,
+    /// Where the head came from: the scene file's `head`, or a measured head file that replaced
+    /// it (with the anatomy it left at the defaults).
+    pub head_source: HeadSource,
     /// The task's steps, typed, with their defaults.
     pub task: Vec<Step>,
     /// The file's `expect` block (a regression expectation, read by `tasks::regression`), as
@@ -109,18 +113,34 @@ pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, FileError> {
     parse_scene(&text, path)
 }
 
+/// Reads a scene file with its head replaced by a measured head file (see
+/// [`super::measured`]): the scene's `head` block is not used at all; head errors are located
+/// in the head file.
+pub fn load_scene_with_head(scene_path: impl AsRef<Path>, head_path: impl AsRef<Path>) -> Result<Scene, FileError> {
+    let head = load_head_file(head_path)?;
+    let path = scene_path.as_ref();
+    let text = read_text(path)?;
+    parse_scene_with_head(&text, path, &head)
+}
+
+/// As [`parse_scene`], the head replaced by `head`.
+pub fn parse_scene_with_head(text: &str, path: &Path, head: &MeasuredHead) -> Result<Scene, FileError> {
+    build(parse_file(text, path)?, text, path, Some(head))
+}
+
 /// Parses scene text; `path` names the file in errors and relative paths resolve against its
 /// folder.
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, FileError> {
-    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let file: SceneFile = {
-        let _guard = BaseDirGuard::set(&dir);
-        parse_yaml(text, path)?
-    };
-    build(file, text, path)
+    build(parse_file(text, path)?, text, path, None)
 }
 
-fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
+fn parse_file(text: &str, path: &Path) -> Result<SceneFile, FileError> {
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let _guard = BaseDirGuard::set(&dir);
+    parse_yaml(text, path)
+}
+
+fn build(f: SceneFile, text: &str, path: &Path, measured: Option<&MeasuredHead>) -> Result<Scene, FileError> {
     // Post-parse checks know their field; `located_in` finds its line and column in the text.
     let err = |field: String, message: String| FileError::new(path, field, message).located_in(text);
     let pair = |(field, message): (String, String)| err(field, message);
@@ -187,7 +207,13 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
 
     let margin = f.margin.0;
     let swab = SwabGeometry::from_file(&f.swab).map_err(|e| pair((e.field(), e.to_string())))?;
-    let (head, mut solids) = HeadModel::build(&f.head, swab.tip_radius + margin).map_err(pair)?;
+    // A measured head's errors are about its own file.
+    let head_err = |(field, message): (String, String)| match measured {
+        Some(m) => m.error(&field, message),
+        None => err(field, message),
+    };
+    let head_file = measured.map_or(&f.head, |m| &m.head);
+    let (head, mut solids) = HeadModel::build(head_file, swab.tip_radius + margin).map_err(head_err)?;
     let (holder, s) = HolderGeometry::build(&f.holder, &swab, margin).map_err(pair)?;
     solids.extend(s);
     let (tube, s) = TubeGeometry::build(&f.tube, &swab, margin).map_err(pair)?;
@@ -240,16 +266,21 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
             }
             None => s.group.clone(),
         };
-        return Err(err(
-            field,
-            format!("solid `{}` has non-finite geometry: a size or position is far too large", s.name),
-        ));
+        let message = format!("solid `{}` has non-finite geometry: a size or position is far too large", s.name);
+        return Err(if field == "head" { head_err((field, message)) } else { err(field, message) });
     }
     for t in head.landmarks.targets() {
         if !t.point.iter().all(|c| c.is_finite()) {
-            return Err(err("head".into(), "the head's landmarks are not finite: a size is far too large".into()));
+            return Err(head_err((
+                "head".into(),
+                "the head's landmarks are not finite: a size is far too large".into(),
+            )));
         }
     }
+    let head_source = match measured {
+        Some(m) => HeadSource::Measured { file: m.source.clone(), assumed: m.assumed.clone() },
+        None => HeadSource::Scene,
+    };
 
     let task = parse_task(&f.task).map_err(|e| {
         let located = FileError::new(path, e.path(), e.message());
@@ -277,6 +308,7 @@ fn build(f: SceneFile, text: &str, path: &Path) -> Result<Scene, FileError> {
         table,
         discard_bin,
         head,
+        head_source,
         task,
         expect: f.expect,
     })
