@@ -27,7 +27,8 @@ fn clinic_task_parses_with_defaults() {
             regions: vec![Region::PosteriorWall, Region::TonsilLeft, Region::TonsilRight],
             strokes: 3,
             stroke_length: 10.0,
-            press_depth: 1.0
+            press_depth: 1.0,
+            min_stroke_length: 6.0
         })
     );
     match &task[5] {
@@ -71,7 +72,8 @@ fn every_kind_and_its_defaults() {
             regions: vec![Region::TonsilRight],
             strokes: 5,
             stroke_length: 8.0,
-            press_depth: 0.5
+            press_depth: 0.5,
+            min_stroke_length: 6.0
         })
     );
     match &task[6] {
@@ -79,6 +81,22 @@ fn every_kind_and_its_defaults() {
         other => panic!("{other:?}"),
     }
     assert_eq!(task[7], Step::Insert(InsertParams { standoff: 40.0 }));
+}
+
+#[test]
+fn min_stroke_length_defaults_to_6_mm_or_the_stroke_when_shorter() {
+    let task = parse_task(&steps(
+        "- { kind: sample, stroke_length: 5 }\n- { kind: sample, min_stroke_length: 8.5 }\n\
+         - { kind: sample, stroke_length: 12 }",
+    ))
+    .expect("parses");
+    let min = |s: &Step| match s {
+        Step::Sample(p) => (p.stroke_length, p.min_stroke_length),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(min(&task[0]), (5.0, 5.0));
+    assert_eq!(min(&task[1]), (10.0, 8.5));
+    assert_eq!(min(&task[2]), (12.0, 6.0));
 }
 
 #[test]
@@ -94,6 +112,16 @@ fn bad_entries_name_the_step_and_the_field() {
         ("- { kind: sample, regions: [] }", &["task[0].regions: ", "at least one"]),
         ("- { kind: sample, press_depth: -1 }", &["task[0].press_depth: ", "≥ 0"]),
         ("- { kind: sample, stroke_length: abc }", &["task[0].stroke_length: ", "finite number"]),
+        ("- { kind: sample, min_stroke_length: 0 }", &["task[0].min_stroke_length: ", "> 0"]),
+        ("- { kind: sample, min_stroke_length: .nan }", &["task[0].min_stroke_length: ", "finite number"]),
+        (
+            "- { kind: sample, min_stroke_length: 12 }",
+            &["task[0].min_stroke_length: ", "at most the stroke_length (10 mm), got 12"],
+        ),
+        (
+            "- { kind: sample, stroke_length: 7, min_stroke_length: 7.5 }",
+            &["task[0].min_stroke_length: ", "at most the stroke_length (7 mm)"],
+        ),
         ("- { kind: break, angle_deg: 120 }", &["task[0].angle_deg: ", "(0, 90)"]),
         ("- { kind: break, direction: [0, 0, 0] }", &["task[0].direction: ", "non-zero"]),
         ("- { kind: break, direction: [1, 0] }", &["task[0].direction: ", "3 numbers"]),
@@ -121,4 +149,18 @@ fn errors_carry_the_index() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn a_bad_min_stroke_length_is_located_in_the_scene_file() {
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml"));
+    let text = std::fs::read_to_string(path).expect("clinic");
+    let from = "strokes: 3 }";
+    let at = text.find(from).expect("the clinic's sample entry");
+    let edited = text.replacen(from, "strokes: 3, min_stroke_length: 11 }", 1);
+    let line = text[..at].lines().count();
+    let column = edited.lines().nth(line - 1).and_then(|l| l.find("11 }")).expect("the value") + 1;
+    let e = planner::scene::parse_scene(&edited, path).map(|_| ()).expect_err("longer than the stroke").to_string();
+    let want = format!("clinic.yaml:{line}:{column}: task[2].min_stroke_length: expected at most the stroke_length");
+    assert!(e.contains(&want), "{e}\nwanted {want}");
 }

@@ -111,6 +111,21 @@ fn table(reports: &[StepReport]) -> Result<()> {
             cable,
             contacts
         ))?;
+        // The stroke achieved at each sampled region, under its step.
+        for k in &r.strokes {
+            let mut notes = Vec::new();
+            if k.stroke_reduced {
+                notes.push("stroke reduced: may collect less");
+            }
+            if k.press_reduced {
+                notes.push("press reduced");
+            }
+            let notes = if notes.is_empty() { String::new() } else { format!("  ({})", notes.join(", ")) };
+            print_line(&format!(
+                "      {:<16} stroke {} mm, turned {:+}°, press {} mm, window {:+} mm{notes}",
+                k.region, k.length_mm, k.direction_deg, k.press_depth_mm, k.window_mm
+            ))?;
+        }
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! The dry-run report, one entry per step: duration, path length, smallest clearance with its
 //! closest pair (the pairs the step may touch left out), peak cable speed against its drive's
-//! limit, the contacts made (part, region, deepest penetration) and the result.
+//! limit, the contacts made (part, region, deepest penetration), for `sample` the stroke achieved
+//! at each region, and the result.
 //!
 //! Measured on the timed samples themselves, not taken from the planner's own reports, so that
 //! a guided segment and a free motion are measured alike.
@@ -16,6 +17,7 @@ use planner::scene::Scene;
 
 use super::sequence::{SequenceError, StepMotion};
 use crate::guided::GuideOptions;
+use crate::steps::stroke::StrokeRecord;
 use crate::steps::Context;
 
 /// A contact made during a step (penetration > 0 with the margin disregarded).
@@ -54,6 +56,10 @@ pub struct StepReport {
     pub peak_cable: Option<String>,
     pub cable_speed_limit: Option<f64>,
     pub contacts: Vec<Contact>,
+    /// For `sample`: the stroke achieved at each region (length, direction, press, window,
+    /// `stroke_reduced` where shorter than the task's); absent for the other steps.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub strokes: Vec<StrokeRecord>,
     /// For a step inside the mouth: how long an abort's retreat to park takes (see
     /// [`add_retreats`]); absent for the other steps and until filled in.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -144,6 +150,7 @@ pub fn step_reports(
         peak_cable: None,
         cable_speed_limit: None,
         contacts: Vec::new(),
+        strokes: Vec::new(),
         retreat: None,
     };
     if let Some(f) = failure {
@@ -226,6 +233,7 @@ fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: 
         cable_speed_limit: peak.as_ref().and_then(|(_, _, n)| limit_of(n)),
         peak_cable: peak.map(|(_, _, n)| n),
         contacts: contacts.into_iter().map(|((part, region), depth)| Contact { part, region, depth }).collect(),
+        strokes: m.plan.strokes.clone(),
         retreat: None,
     }
 }

@@ -111,6 +111,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &BreakParams)
                     holding_after: Holding::Handle,
                     left_in_tube: Some((b1, e1)),
                     event_at_end: None,
+                    strokes: Vec::new(),
                 };
                 p.state = end;
                 p.holding = Holding::Handle;

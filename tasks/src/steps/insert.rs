@@ -89,6 +89,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &InsertParams
         holding_after: Holding::Swab,
         left_in_tube: None,
         event_at_end: None,
+        strokes: Vec::new(),
     };
     p.state = end;
     Ok(plan)

@@ -24,6 +24,7 @@ pub mod park;
 pub mod release;
 pub mod retract;
 pub mod sample;
+pub mod stroke;
 pub mod tube;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
@@ -91,6 +92,8 @@ pub struct StepPlan {
     pub left_in_tube: Option<(Point3<f64>, Point3<f64>)>,
     /// The event the step causes once its motions are done (the release's `suction_off`).
     pub event_at_end: Option<EventKind>,
+    /// For `sample`: the stroke achieved at each region, in the order wiped.
+    pub strokes: Vec<stroke::StrokeRecord>,
 }
 
 /// Why a step has no plan.
@@ -379,6 +382,7 @@ pub(crate) fn simple(
         holding_after: after,
         left_in_tube: None,
         event_at_end: None,
+        strokes: Vec::new(),
     };
     progress.state = end;
     progress.holding = after;

@@ -35,6 +35,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize) -> Result<StepPlan, S
         holding_after: Holding::Swab,
         left_in_tube: None,
         event_at_end: None,
+        strokes: Vec::new(),
     };
     p.state = end;
     p.insertion = None;

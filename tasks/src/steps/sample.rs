@@ -19,8 +19,10 @@ use nalgebra::{Point3, Vector3};
 use planner::collision::{AllowedContact, PartId, State};
 use planner::scene::SamplingTarget;
 
+use super::stroke::{self, Stroke, StrokeRecord};
 use super::{Context, Holding, Progress, Segment, StepFailure, StepPlan, PRESS_TOLERANCE};
-use crate::guided::pivot_line;
+use crate::guided::{pivot_line, Handle, Waypoint};
+use planner::collision::AllowedContacts;
 use planner::scene::task::{Region, SampleParams, Step};
 
 /// Distance beyond the margin of the tip from the surface before pressing and after (mm).
@@ -51,6 +53,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
         }
         segments.push(seg);
     };
+    let mut strokes = Vec::with_capacity(params.regions.len());
     for &region in &params.regions {
         let t: &SamplingTarget = match region {
             Region::PosteriorWall => &lm.posterior_wall,
@@ -63,20 +66,34 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
             Region::PosteriorWall => head * Vector3::y(),
             _ => head * Vector3::z(),
         };
-        let u = (along - n * along.dot(&n)).normalize();
-        let half = 0.5 * params.stroke_length;
+        let u0 = (along - n * along.dot(&n)).normalize();
+        // The tangent direction a quarter turn from u0 (n ⟂ u0, both unit).
+        let w0 = n.cross(&u0);
         let off = r + scene.margin + LIFT_GAP;
-        let press = r - params.press_depth;
-        let touch =
-            ctx.allowed(vec![AllowedContact::new(PartId::SwabTip, name, params.press_depth + PRESS_TOLERANCE)])?;
         let none = ctx.allowed(Vec::new())?;
-        // The legs with the stroke's middle `o` mm along u from the target point. Approach,
-        // press and lift at the middle: the stroke's ends may lie nearer other parts of the
-        // region (the palatopharyngeal folds beside the posterior wall) than the margin.
-        let legs = |o: f64| {
+        // The legs of stroke `k`. Approach, press and lift at the window's middle: the stroke's
+        // ends may lie nearer other parts of the region (the palatopharyngeal folds beside the
+        // posterior wall) than the margin.
+        let legs = |k: &Stroke| {
+            let u = if k.direction_deg == 0.0 {
+                u0
+            } else {
+                let a = k.direction_deg.to_radians();
+                u0 * a.cos() + w0 * a.sin()
+            };
+            let (half, press, o) = (0.5 * k.length, r - k.press_depth, k.window);
             let at = |depth: f64, s: f64| t.point + n * depth + u * (o + s);
-            // A slid window says so in every label.
-            let name = if o == 0.0 { name.to_string() } else { format!("{name} [window {o:+} mm]") };
+            // A slid window or an adapted stroke says so in every label.
+            let full =
+                k.length == params.stroke_length && k.press_depth == params.press_depth && k.direction_deg == 0.0;
+            let name = match (full, o == 0.0) {
+                (true, true) => name.to_string(),
+                (true, false) => format!("{name} [window {o:+} mm]"),
+                (false, _) => format!(
+                    "{name} [stroke {} mm turned {:+}°, press {} mm, window {o:+} mm]",
+                    k.length, k.direction_deg, k.press_depth
+                ),
+            };
             let mut legs: Vec<(String, Point3<f64>, Point3<f64>, bool)> = vec![
                 (format!("approach {name}"), home_centre, at(off, 0.0), false),
                 (format!("press {name}"), at(off, 0.0), at(press, 0.0), true),
@@ -97,10 +114,13 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
             legs.push((format!("return from {name}"), at(off, 0.0), home_centre, false));
             legs
         };
-        let run = |o: f64| -> Result<Vec<Segment>, StepFailure> {
+        let touch =
+            |k: &Stroke| ctx.allowed(vec![AllowedContact::new(PartId::SwabTip, name, k.press_depth + PRESS_TOLERANCE)]);
+        let run = |k: &Stroke| -> Result<Vec<Segment>, StepFailure> {
+            let touch = touch(k)?;
             let mut out: Vec<Segment> = Vec::new();
             let mut st = state.clone();
-            for (label, from, to, contact) in legs(o) {
+            for (label, from, to, contact) in legs(k) {
                 let allowed = if contact { touch.clone() } else { none.clone() };
                 let seg = ctx.segment(label, &tip, &st, &centres(from, to), Holding::Swab, allowed)?;
                 st = super::last_state(std::slice::from_ref(&seg), &st);
@@ -108,14 +128,16 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
             }
             Ok(out)
         };
-        // Centred on the target first; where a stroke's end comes too near a neighbour (the
-        // tongue under a tonsil in a small mouth), the window slides along the surface.
+        // The full stroke centred on the target first; where it comes too near a neighbour (the
+        // tongue under a tonsil in a small mouth), the window slides along the surface, then the
+        // stroke adapts (shorter, less press, turned; see `stroke`).
+        let ladder = stroke::ladder(params);
         let mut first_failure = None;
         let mut done = None;
-        for o in WINDOW_SHIFTS {
-            match run(o) {
+        for k in &ladder {
+            match run(k) {
                 Ok(segs) => {
-                    done = Some(segs);
+                    done = Some((segs, *k));
                     break;
                 }
                 Err(e) => {
@@ -124,18 +146,46 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
             }
         }
         match (done, first_failure) {
-            (Some(segs), _) => {
+            (Some((segs, k)), _) => {
                 for seg in segs {
                     push(seg, &mut state);
                 }
+                strokes.push(StrokeRecord::new(name, &k, params));
             }
-            (None, Some(e)) => {
+            (None, first) => {
+                // The limiting gap: why the shortest stroke, in the region's own direction,
+                // centred and at the full press, does not fit.
+                let shortest = Stroke {
+                    length: params.min_stroke_length.min(params.stroke_length),
+                    direction_deg: 0.0,
+                    press_depth: params.press_depth,
+                    window: 0.0,
+                };
+                let gap = touch(&shortest)
+                    .ok()
+                    .and_then(|touch| limiting_gap(ctx, &tip, &state, &legs(&shortest), &touch, &none, &centres));
+                let gap = gap.map_or_else(
+                    || match run(&shortest) {
+                        Err(e) => format!("the {} mm stroke: {e}", shortest.length),
+                        Ok(_) => "none found".into(),
+                    },
+                    |g| format!("the {} mm stroke centred: {g}", shortest.length),
+                );
+                let centred = first.map_or_else(|| "nothing tried".into(), |e| e.to_string());
                 return Err(StepFailure::Geometry(format!(
-                    "{name}: no stroke window within {} mm of the target works; centred: {e}",
+                    "{name}: no stroke window fits down to the minimum stroke of {} mm ({} strokes tried: \
+                     lengths {}..{} mm, directions turned up to 90° in {}° steps, press {}..{} mm, windows \
+                     slid up to {} mm); limiting gap, {gap}; the full stroke centred: {centred}",
+                    shortest.length,
+                    ladder.len(),
+                    params.stroke_length,
+                    shortest.length,
+                    stroke::DIRECTION_STEP_DEG,
+                    params.press_depth,
+                    stroke::presses(params).last().copied().unwrap_or(params.press_depth),
                     WINDOW_SHIFTS.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-                )))
+                )));
             }
-            (None, None) => return Err(StepFailure::Geometry(format!("{name}: no stroke window to try"))),
         }
     }
     let end = super::last_state(&segments, &p.state);
@@ -149,7 +199,58 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
         holding_after: Holding::Swab,
         left_in_tube: None,
         event_at_end: None,
+        strokes,
     };
     p.state = end;
     Ok(plan)
+}
+
+/// Where the legs of a stroke come closest to something they must keep the margin from, as
+/// "leg: `a` vs `b` d mm apart, s mm short of the m mm margin" (or an allowed contact pressed
+/// beyond its allowance): the legs followed in turn from `start`, the clearance measured at
+/// every state (the stroke's ends are states). `None` when the legs cannot be followed (then
+/// the failure itself says why) or every state keeps the margin.
+fn limiting_gap(
+    ctx: &Context,
+    tip: &Handle,
+    start: &State,
+    legs: &[(String, Point3<f64>, Point3<f64>, bool)],
+    touch: &AllowedContacts,
+    none: &AllowedContacts,
+    centres: &dyn Fn(Point3<f64>, Point3<f64>) -> Vec<Waypoint>,
+) -> Option<String> {
+    let held = ctx.attached(Holding::Swab);
+    let pair = |p: Option<&planner::collision::Pair>| {
+        p.map(|p| planner::collision::pair_names(p).join(" vs ")).unwrap_or_else(|| "?".into())
+    };
+    let mut st = start.clone();
+    // (how far below the margin or the allowance, what)
+    let mut worst: Option<(f64, String)> = None;
+    for (label, from, to, contact) in legs {
+        let allowed = if *contact { touch } else { none };
+        let states = ctx.guide.follow(tip, &st, &centres(*from, *to)).ok()?;
+        for s in &states {
+            let c = ctx.collision.model.clearance(s, held, allowed);
+            let margin = allowed.margin();
+            let short = margin - c.distance;
+            if short > 0.0 && worst.as_ref().is_none_or(|(w, _)| short > *w) {
+                let what = format!(
+                    "{label}: {} {:.2} mm apart, {short:.2} mm short of the {margin} mm margin",
+                    pair(c.closest.as_ref()),
+                    c.distance
+                );
+                worst = Some((short, what));
+            }
+            if c.allowed_slack < 0.0 && worst.as_ref().is_none_or(|(w, _)| -c.allowed_slack > *w) {
+                let what = format!(
+                    "{label}: {} pressed {:.2} mm beyond the allowance",
+                    pair(c.allowed_closest.as_ref()),
+                    -c.allowed_slack
+                );
+                worst = Some((-c.allowed_slack, what));
+            }
+        }
+        st = states.last()?.clone();
+    }
+    worst.map(|(_, what)| what)
 }

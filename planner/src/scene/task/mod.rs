@@ -10,7 +10,8 @@
 //! - `insert { standoff: 30 }`: how far before the mouth centre the swab tip waits on the
 //!   corridor's axis before the guided insertion;
 //! - `sample { regions: [posterior_wall, tonsil_left, tonsil_right], strokes: 3,
-//!   stroke_length: 10, press_depth: 1 }`;
+//!   stroke_length: 10, press_depth: 1, min_stroke_length: 6 }` (where a full stroke does not
+//!   fit, it shortens down to `min_stroke_length`; `tasks::steps::stroke`);
 //! - `break { angle_deg: 30, direction: [x, y, z] }`: the direction (world frame) the handle is
 //!   levered toward; by default the first that works of away from the robot's base, toward
 //!   it, and either side, perpendicular to the tube's axis;
@@ -155,11 +156,23 @@ pub struct SampleParams {
     pub stroke_length: f64,
     /// How deep the tip presses into the region's surface (mm).
     pub press_depth: f64,
+    /// The shortest pass a region may be wiped with where a full one does not fit (mm), at most
+    /// `stroke_length`.
+    pub min_stroke_length: f64,
 }
+
+/// The default `min_stroke_length` (mm), or `stroke_length` when that is shorter.
+pub const DEFAULT_MIN_STROKE_LENGTH: f64 = 6.0;
 
 impl Default for SampleParams {
     fn default() -> Self {
-        Self { regions: Region::ALL.to_vec(), strokes: 3, stroke_length: 10.0, press_depth: 1.0 }
+        Self {
+            regions: Region::ALL.to_vec(),
+            strokes: 3,
+            stroke_length: 10.0,
+            press_depth: 1.0,
+            min_stroke_length: DEFAULT_MIN_STROKE_LENGTH,
+        }
     }
 }
 

@@ -130,7 +130,7 @@ pub(super) fn step(index: usize, s: &TaskStep) -> Result<Step, TaskError> {
 }
 
 fn sample(r: &Reader) -> Result<Step, TaskError> {
-    r.only(&["regions", "strokes", "stroke_length", "press_depth"])?;
+    r.only(&["regions", "strokes", "stroke_length", "press_depth", "min_stroke_length"])?;
     let d = SampleParams::default();
     let regions = match r.params.get("regions") {
         None => d.regions,
@@ -166,7 +166,15 @@ fn sample(r: &Reader) -> Result<Step, TaskError> {
     };
     let stroke_length = r.num_or("stroke_length", d.stroke_length, POSITIVE)?;
     let press_depth = r.num_or("press_depth", d.press_depth, NON_NEGATIVE)?;
-    Ok(Step::Sample(SampleParams { regions, strokes, stroke_length, press_depth }))
+    // Unless given, the default minimum, or the stroke itself when that is shorter.
+    let min_stroke_length = r.num_or("min_stroke_length", d.min_stroke_length.min(stroke_length), POSITIVE)?;
+    if min_stroke_length > stroke_length {
+        return Err(r.bad(
+            "min_stroke_length",
+            format!("expected at most the stroke_length ({stroke_length} mm), got {min_stroke_length}"),
+        ));
+    }
+    Ok(Step::Sample(SampleParams { regions, strokes, stroke_length, press_depth, min_stroke_length }))
 }
 
 fn move_target(r: &Reader, to: &Value) -> Result<MoveTarget, TaskError> {
