@@ -1,8 +1,11 @@
 # Regression: tonsils 11.2 mm apart (domain.md's 22.4 - 2 x 5.6 mm), everything else the
-# clinic's. The posterior wall is wiped between them with 10 mm strokes; a stroke keeping the
-# 1.5 mm tip 2 mm (the margin) from both tonsils needs 10 + 2 x 3.5 = 17 mm between them, and no
-# stroke window shifted by up to 4 mm finds the room. Expected: `sample` fails, infeasible (no
-# stroke window works), with its reason.
+# clinic's. Across the posterior wall (the wall's own stroke direction, between the tonsils) no
+# 10 mm stroke keeps the tip's capsule 2 mm (the margin) from the tonsils, whatever the window
+# (the centred one comes to 1.48 mm of tonsil_left). Until issue 11 that was the end: `sample`
+# failed, infeasible. Now the stroke adapts (tasks::steps::stroke): at full length it is turned
+# in the wall's plane first, and turned 75 deg (nearly up and down the wall, between the
+# tonsils) the full 10 mm stroke at the full press fits; the tonsils are wiped as in the
+# clinic. Expected: success; bounds as mouth_36's (the clinic's procedure with other strokes).
 robot: ../robots/cruciform.yaml
 
 base:
@@ -68,5 +71,7 @@ task:
   - { kind: park }
 
 expect:
-  outcome: { failure: infeasible, step: sample }
-  reason_contains: "no stroke window"
+  outcome: success
+  duration_s: [10.5, 90]
+  displacement_bound_mm: [385, 12000]
+  min_clearance: [2, 3.01]
