@@ -5,7 +5,8 @@
 //! middle of the mouth opening), its tip capsule's end sphere (radius r) centred at
 //! `T + n (r − press_depth) + s u`, `u` the stroke direction in the surface and `s` in
 //! [−L/2, L/2] (the window slides by up to 4 mm where a centred one comes too near a
-//! neighbour): so the tip presses exactly `press_depth` into a flat surface (less into a
+//! neighbour; where no full stroke fits, the stroke adapts, shorter, at less press, turned in
+//! the surface: [`super::stroke`]): so the tip presses exactly `press_depth` into a flat surface (less into a
 //! convex one). Strokes run across the posterior wall (the head's y axis: under the uvula the
 //! corridor has little height) and up and down the tonsils (their height; across them their
 //! curvature would lift the tip off). Segments: approach to [`LIFT_GAP`] + the margin off the
