@@ -111,8 +111,10 @@ fn table(reports: &[StepReport]) -> Result<()> {
             cable,
             contacts
         ))?;
-        // The stroke achieved at each sampled region, under its step.
-        for k in &r.strokes {
+        // The stroke achieved at each sampled region, under its step, when one was adapted
+        // (the JSON always has them; a table of full strokes stays one line per step).
+        let adapted = r.strokes.iter().any(|k| k.stroke_reduced || k.press_reduced || k.direction_deg != 0.0);
+        for k in r.strokes.iter().filter(|_| adapted) {
             let mut notes = Vec::new();
             if k.stroke_reduced {
                 notes.push("stroke reduced: may collect less");
