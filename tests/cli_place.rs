@@ -172,3 +172,37 @@ fn a_head_nobody_can_reach_is_no_placement_and_writes_nothing() {
     assert_eq!(std::fs::read_dir(&dir).expect("dir").count(), 0);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_measured_head_is_placed_and_the_placed_file_carries_it() {
+    // The head of variants/turned_25_pitched_down_15.yaml, as a perception pipeline would write
+    // it: the clinic cannot serve it unplaced (that scene's test above), the placed file must
+    // plan it with `run` alone.
+    let dir = temp_dir("measured");
+    let head = dir.join("patient.yaml");
+    std::fs::write(
+        &head,
+        "pose: { position: [700, 0, 1200], rpy_deg: [0, 0, 180] }\npitch_deg: -5\nyaw_deg: 25\nmouth: { height: 45 }\n",
+    )
+    .expect("head file");
+    let placed = dir.join("placed.yaml");
+    let out = swabplan(&["place", "scenes/clinic.yaml", "--head", s(&head), "--json", "--out", s(&placed)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    assert_eq!(v["head"]["file"], s(&head), "{v}");
+    assert!(v["head"]["assumed"].as_array().is_some_and(|a| !a.is_empty()), "{v}");
+    assert_ne!(v["candidates"][0]["result"], "planned", "the nominal layout does not serve this head: {v}");
+    let text = std::fs::read_to_string(&placed).expect("placed scene written");
+    assert!(text.contains("yaw_deg: 25"), "the measured head is the placed scene's head block: {text}");
+
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    let run = swabplan(&["run", s(&placed), "--out", s(&a)]);
+    assert!(run.status.success(), "run on the placed scene: {}", String::from_utf8_lossy(&run.stderr));
+    let run_place = swabplan(&["run", "scenes/clinic.yaml", "--head", s(&head), "--place", "--out", s(&b)]);
+    assert!(run_place.status.success(), "run --head --place: {}", String::from_utf8_lossy(&run_place.stderr));
+    assert!(
+        std::fs::read(a.join("schedule.csv")).expect("a") == std::fs::read(b.join("schedule.csv")).expect("b"),
+        "the placed file plans as place found for the measured head"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

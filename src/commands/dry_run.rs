@@ -17,6 +17,9 @@ pub struct Args {
     /// One JSON object instead of the table.
     #[arg(long)]
     json: bool,
+    /// A measured head file (YAML or JSON; `swabplan schema head`) replacing the scene's head.
+    #[arg(long, value_name = "FILE")]
+    head: Option<PathBuf>,
     /// Seed of the free-motion planner.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
@@ -30,6 +33,9 @@ struct DryRun<'a> {
     success: bool,
     scene: String,
     seed: u64,
+    /// The measured head, with `--head`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    head: Option<super::scene::HeadJson>,
     duration_s: f64,
     steps: &'a [StepReport],
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -37,7 +43,7 @@ struct DryRun<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let mut planner = super::scene::load(&args.scene)?;
+    let mut planner = super::scene::load_with_head(&args.scene, args.head.as_deref())?;
     let mut placement = None;
     let planned = if args.place {
         let placed = super::place::place(&mut planner, args.seed)?;
@@ -63,11 +69,16 @@ pub fn run(args: &Args) -> Result<()> {
             success: error.is_none(),
             scene: args.scene.display().to_string(),
             seed: args.seed,
+            head: super::scene::HeadJson::of(scene),
             duration_s: duration,
             steps: &reports,
             placement,
         })?;
     } else {
+        if let Some(h) = super::scene::HeadJson::of(scene) {
+            let assumed = if h.assumed.is_empty() { "none".to_string() } else { h.assumed.join(", ") };
+            print_line(&format!("head: measured, {}; assumed (defaults): {assumed}", h.file))?;
+        }
         if let Some(p) = &placement {
             print_line(&format!(
                 "placement: x {} mm, y {} mm, height {} mm, yaw {} deg, tilt {} deg (weighted travel {:.1} mm)",
@@ -125,6 +136,23 @@ fn table(reports: &[StepReport]) -> Result<()> {
             cable,
             contacts
         ))?;
+        // The stroke achieved at each sampled region, under its step, when one was adapted
+        // (the JSON always has them; a table of full strokes stays one line per step).
+        let adapted = r.strokes.iter().any(|k| k.stroke_reduced || k.press_reduced || k.direction_deg != 0.0);
+        for k in r.strokes.iter().filter(|_| adapted) {
+            let mut notes = Vec::new();
+            if k.stroke_reduced {
+                notes.push("stroke reduced: may collect less");
+            }
+            if k.press_reduced {
+                notes.push("press reduced");
+            }
+            let notes = if notes.is_empty() { String::new() } else { format!("  ({})", notes.join(", ")) };
+            print_line(&format!(
+                "      {:<16} stroke {} mm, turned {:+}°, press {} mm, window {:+} mm{notes}",
+                k.region, k.length_mm, k.direction_deg, k.press_depth_mm, k.window_mm
+            ))?;
+        }
     }
     Ok(())
 }

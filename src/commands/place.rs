@@ -25,9 +25,13 @@ pub struct Args {
     /// One JSON object instead of the summary.
     #[arg(long)]
     json: bool,
-    /// Write the placed scene here (`platform.applied` set, relative paths rewritten).
+    /// Write the placed scene here (`platform.applied` set, relative paths rewritten; with
+    /// `--head`, the measured head as its `head` block).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// A measured head file (YAML or JSON; `swabplan schema head`) replacing the scene's head.
+    #[arg(long, value_name = "FILE")]
+    head: Option<PathBuf>,
     /// Seed of the free-motion planner.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
@@ -140,10 +144,10 @@ pub fn place(planner: &mut Planner, seed: u64) -> Result<Placed> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let mut planner = super::scene::load(&args.scene)?;
+    let mut planner = super::scene::load_with_head(&args.scene, args.head.as_deref())?;
     let placed = place(&mut planner, args.seed)?;
     if let Some(out) = &args.out {
-        write_placed(&args.scene, out, &placed.placement)?;
+        write_placed(&args.scene, args.head.as_deref(), out, &placed.placement)?;
     }
     if args.json {
         #[derive(Serialize)]
@@ -151,6 +155,8 @@ pub fn run(args: &Args) -> Result<()> {
             success: bool,
             scene: String,
             seed: u64,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            head: Option<super::scene::HeadJson>,
             #[serde(flatten)]
             placed: PlacedJson,
             out: Option<&'a Path>,
@@ -159,6 +165,7 @@ pub fn run(args: &Args) -> Result<()> {
             success: true,
             scene: args.scene.display().to_string(),
             seed: args.seed,
+            head: super::scene::HeadJson::of(planner.scene()),
             placed: placed_json(&placed),
             out: args.out.as_deref(),
         })
@@ -168,10 +175,15 @@ pub fn run(args: &Args) -> Result<()> {
 }
 
 /// Writes the placed scene file, whole or not at all.
-fn write_placed(scene: &Path, out: &Path, p: &Placement) -> Result<()> {
+fn write_placed(scene: &Path, head: Option<&Path>, out: &Path, p: &Placement) -> Result<()> {
     let text = std::fs::read_to_string(scene).with_context(|| format!("reading {}", scene.display()))?;
+    let head_text = match head {
+        Some(h) => Some((std::fs::read_to_string(h).with_context(|| format!("reading {}", h.display()))?, h)),
+        None => None,
+    };
+    let head = head_text.as_ref().map(|(text, path)| placement::HeadText { text, path });
     let mut file = TempFile::create(out).with_context(|| format!("writing {}", out.display()))?;
-    let placed = placement::placed_scene_text(&text, scene, out, p)?;
+    let placed = placement::placed_scene_text(&text, scene, out, p, head)?;
     file.write_all(placed.as_bytes()).with_context(|| format!("writing {}", out.display()))?;
     file.commit().with_context(|| format!("writing {}", out.display()))
 }

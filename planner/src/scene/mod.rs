@@ -4,6 +4,7 @@
 //! - `file`: the file's top level (robot, base, stage, start, margin, sections);
 //! - `load`: [`load_scene`] / [`parse_scene`] and the resulting [`Scene`];
 //! - [`head`]: the parametric head, its named regions and landmarks (corridor, targets);
+//!   `measured`: a measured head file (`--head FILE`) that replaces the scene's head;
 //! - `swab`, `holder`, `tube`, `furniture`: the procedure's objects;
 //! - `shapes`: obstacle shapes and the convex-piece builders; `mesh`: OBJ/STL reading;
 //! - `platform`: the platform's adjustments (the `platform` block), [`Placement`] and the
@@ -19,6 +20,7 @@ mod furniture;
 pub mod head;
 mod holder;
 mod load;
+mod measured;
 mod mesh;
 mod paths;
 mod platform;
@@ -32,7 +34,8 @@ pub use file::{SceneFile, DEFAULT_MARGIN};
 pub use furniture::{DiscardBinError, DiscardBinGeometry, TableGeometry};
 pub use head::{HeadError, HeadLandmarks, HeadModel, SamplingTarget, HEAD_MESH_GROUP, HEAD_REGIONS};
 pub use holder::{HolderError, HolderGeometry};
-pub use load::{load_scene, parse_scene, PlatformLayout, Scene, Stage};
+pub use load::{load_scene, load_scene_with_head, parse_scene, parse_scene_with_head, PlatformLayout, Scene, Stage};
+pub use measured::{anatomy_fields, head_json_schema, load_head_file, parse_head_file, HeadSource, MeasuredHead};
 pub use platform::{file_key, Placement, Platform, PlatformError, MM_PER_DEG};
 pub use schema::scene_json_schema;
 pub use swab::{SwabError, SwabGeometry};

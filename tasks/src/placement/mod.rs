@@ -20,5 +20,5 @@ pub mod placed_file;
 pub mod search;
 
 pub use aim::{candidates, closed_form_aim, corridor_translation, Candidate, Limit, Origin};
-pub use placed_file::{placed_scene_text, PlacedFileError};
+pub use placed_file::{placed_scene_text, HeadText, PlacedFileError};
 pub use search::{place, Outcome, Placed, PlacementError, Tried};

@@ -52,13 +52,41 @@ pub fn snapped(p: &Placement) -> Placement {
     out
 }
 
+/// A measured head file (`--head FILE`): its text and path.
+#[derive(Debug, Clone, Copy)]
+pub struct HeadText<'a> {
+    pub text: &'a str,
+    pub path: &'a Path,
+}
+
 /// The placed scene's text: `text` is the scene file at `source`, the result is to be written
-/// at `out`.
-pub fn placed_scene_text(text: &str, source: &Path, out: &Path, p: &Placement) -> Result<String, PlacedFileError> {
+/// at `out`. With a measured `head`, its file's content becomes the placed scene's `head` block
+/// (it replaced the scene's head when the placement was searched, so `run` on the placed file
+/// plans the same head).
+pub fn placed_scene_text(
+    text: &str,
+    source: &Path,
+    out: &Path,
+    p: &Placement,
+    head: Option<HeadText<'_>>,
+) -> Result<String, PlacedFileError> {
     let mut doc: Value =
         serde_yaml::from_str(text).map_err(|e| PlacedFileError::Yaml { path: source.to_path_buf(), source: e })?;
     let from_dir = folder(source)?;
     let to_dir = folder(out)?;
+    if let Some(h) = head {
+        let mut block: Value = serde_yaml::from_str(h.text)
+            .map_err(|e| PlacedFileError::Yaml { path: h.path.to_path_buf(), source: e })?;
+        // The head file's mesh is relative to the head file; `finish` rewrites the scene's
+        // relative paths from the scene's folder, so make this one relative to that folder.
+        let head_dir = folder(h.path)?;
+        if let Some(m) = block.get_mut("mesh") {
+            rebase(m, &head_dir, &from_dir)?;
+        }
+        if let Some(map) = doc.as_mapping_mut() {
+            map.insert(Value::from("head"), block);
+        }
+    }
     let Some(platform) = doc.get_mut("platform").and_then(Value::as_mapping_mut) else {
         if *p == Placement::NOMINAL {
             return finish(doc, source, &from_dir, &to_dir);
@@ -78,18 +106,7 @@ fn finish(mut doc: Value, source: &Path, from_dir: &Path, to_dir: &Path) -> Resu
     if let Some(m) = doc.as_mapping_mut() {
         m.remove("expect");
     }
-    let fix = |v: &mut Value| -> Result<(), PlacedFileError> {
-        if let Some(s) = v.as_str() {
-            let p = Path::new(s);
-            if p.is_relative() {
-                let target = from_dir.join(p);
-                let target =
-                    target.canonicalize().map_err(|e| PlacedFileError::Path { path: target.clone(), source: e })?;
-                *v = Value::from(relative(to_dir, &target).to_string_lossy().into_owned());
-            }
-        }
-        Ok(())
-    };
+    let fix = |v: &mut Value| rebase(v, from_dir, to_dir);
     if let Some(r) = doc.get_mut("robot") {
         fix(r)?;
     }
@@ -113,6 +130,20 @@ fn finish(mut doc: Value, source: &Path, from_dir: &Path, to_dir: &Path) -> Resu
          # (mm, deg), applied when the scene is loaded; relative paths are relative to this file.\n{body}",
         source.display()
     ))
+}
+
+/// A relative path `v` (relative to `from_dir`) made relative to `to_dir`.
+fn rebase(v: &mut Value, from_dir: &Path, to_dir: &Path) -> Result<(), PlacedFileError> {
+    if let Some(s) = v.as_str() {
+        let p = Path::new(s);
+        if p.is_relative() {
+            let target = from_dir.join(p);
+            let target =
+                target.canonicalize().map_err(|e| PlacedFileError::Path { path: target.clone(), source: e })?;
+            *v = Value::from(relative(to_dir, &target).to_string_lossy().into_owned());
+        }
+    }
+    Ok(())
 }
 
 /// The canonical folder of a file (the current folder for a bare name).
