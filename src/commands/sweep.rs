@@ -16,7 +16,7 @@ use std::time::Instant;
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
-use tasks::sweep::{run_sweep, summarise, Outcome, Summary, SweepError, SweepSettings};
+use tasks::sweep::{run_sweep, summarise, Outcome, Spread, Summary, SweepError, SweepSettings};
 
 use crate::exit::InvalidInput;
 use crate::output::{print_json, print_line};
@@ -38,6 +38,30 @@ pub struct Args {
     /// One JSON object instead of the table.
     #[arg(long)]
     json: bool,
+    /// Place the platform for each patient (`swabplan place`'s search) instead of planning the
+    /// file's layout.
+    #[arg(long)]
+    place: bool,
+    /// The head-pose population: `clinic` (pitch ±15°, yaw ±20°, position ±10 mm) or `wide`
+    /// (pitch ±20°, yaw ±30°, position ±50 mm), changes from the scene's head pose.
+    #[arg(long, value_enum, default_value_t = SpreadArg::Clinic)]
+    spread: SpreadArg,
+}
+
+/// `--spread`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SpreadArg {
+    Clinic,
+    Wide,
+}
+
+impl From<SpreadArg> for Spread {
+    fn from(s: SpreadArg) -> Self {
+        match s {
+            SpreadArg::Clinic => Spread::Clinic,
+            SpreadArg::Wide => Spread::Wide,
+        }
+    }
 }
 
 /// A `--margins` value that is not a margin (clap prints it after the argument's name).
@@ -65,6 +89,8 @@ fn parse_margin(text: &str) -> Result<f64, MarginError> {
 #[derive(Serialize)]
 struct SweepJson<'a> {
     scene: String,
+    spread: Spread,
+    place: bool,
     #[serde(flatten)]
     summary: &'a Summary,
 }
@@ -122,6 +148,8 @@ pub fn run(args: &Args) -> Result<()> {
         seed: args.seed,
         variants: usize::try_from(args.variants).map_err(|_| InvalidInput("--variants is too large".into()))?,
         margins: args.margins.clone(),
+        spread: args.spread.into(),
+        place: args.place,
     };
     let margins = tasks::sweep::margins(scene.margin, &settings.margins).map_err(invalid)?;
     let runs = settings.variants.saturating_mul(margins.len());
@@ -138,10 +166,25 @@ pub fn run(args: &Args) -> Result<()> {
     progress.finish();
     let outcomes = outcomes.map_err(invalid)?;
     eprintln!("swabplan: sweep: {runs} runs in {:.1} s", began.elapsed().as_secs_f64());
+    let mut times: Vec<f64> = outcomes.iter().map(|o| o.elapsed_s * 1e3).collect();
+    times.sort_by(f64::total_cmp);
+    let q = |p| tasks::sweep::summary::quantile(&times, p).unwrap_or(f64::NAN);
+    eprintln!(
+        "swabplan: sweep: per run (wall, ms, {} threads): median {:.0}, p95 {:.0}, max {:.0}",
+        tasks::sweep::run::threads(),
+        q(0.5),
+        q(0.95),
+        q(1.0)
+    );
     let refusals = tasks::sweep::run::loader_refusals(scene, &margins);
     let summary = summarise(&outcomes, settings.variants, settings.seed, scene.margin, &refusals);
     if args.json {
-        return print_json(&SweepJson { scene: args.scene.display().to_string(), summary: &summary });
+        return print_json(&SweepJson {
+            scene: args.scene.display().to_string(),
+            spread: settings.spread,
+            place: settings.place,
+            summary: &summary,
+        });
     }
     table(&args.scene.display().to_string(), &summary)
 }
@@ -204,6 +247,31 @@ fn table(scene: &str, s: &Summary) -> Result<()> {
         let pairs: Vec<String> =
             s.clearance.closest.iter().map(|p| format!("{}/{} {}", p.pair[0], p.pair[1], p.count)).collect();
         print_line(&format!("closest pairs at {} mm: {}", s.margin, pairs.join(", ")))?;
+    }
+    if let Some(p) = &s.placement {
+        print_line(&format!(
+            "placement at {} mm: {}/{} placed ({} at the layout), candidates tried median {} max {}",
+            s.margin,
+            p.placed,
+            p.runs,
+            p.nominal,
+            opt(p.candidates_tried.median, 0),
+            opt(p.candidates_tried.max, 0)
+        ))?;
+        for a in &p.adjustments {
+            print_line(&format!(
+                "  {:<6} |travel| median {} p95 {} max {} {}; at min {} max {} (of all runs: {} / {})",
+                a.adjustment,
+                opt(a.travel.median, 1),
+                opt(a.travel.p95, 1),
+                opt(a.travel.max, 1),
+                a.unit,
+                a.at_min,
+                a.at_max,
+                a.at_min_all,
+                a.at_max_all
+            ))?;
+        }
     }
     if s.failures.is_empty() {
         return print_line("failures: none");

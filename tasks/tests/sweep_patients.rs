@@ -208,7 +208,7 @@ fn another_margin_is_the_collision_margin_and_the_loader_says_whether_the_file_w
 }
 
 fn outcome(variant: usize, margin: f64, result: Result<Success, Failure>) -> Outcome {
-    Outcome { variant, sex: Sex::of_variant(variant), margin, result }
+    Outcome { variant, sex: Sex::of_variant(variant), margin, result, placement: None, elapsed_s: 0.0 }
 }
 
 fn ok(c: f64) -> Result<Success, Failure> {

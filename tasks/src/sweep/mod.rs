@@ -6,15 +6,15 @@
 //!   reproducible draw of each variant's patient;
 //! - [`variant`]: a patient applied to a loaded scene's head, and the scene at another margin;
 //! - [`run`]: every (variant, margin) run in parallel, its success, failing step and reason, or
-//!   smallest clearance;
-//! - `summary`: success rates, failures grouped by step and normalised reason, clearance
+//!   smallest clearance; with `place`, the placement search per patient instead;
+//! - [`summary`]: success rates, failures grouped by step and normalised reason, clearance
 //!   distribution.
 
 pub mod patient;
 pub mod run;
-mod summary;
+pub mod summary;
 pub mod variant;
 
-pub use patient::{patients, Patient, Sex};
-pub use run::{margins, run_sweep, Failure, Outcome, Success, SweepError, SweepSettings};
-pub use summary::{normalise_reason, summarise, Summary};
+pub use patient::{patients, patients_in, Patient, Sex, Spread};
+pub use run::{margins, run_sweep, Failure, Outcome, PlacementRun, Success, SweepError, SweepSettings};
+pub use summary::{normalise_reason, summarise, AdjustmentUse, KindCount, PlacementSummary, Summary};

@@ -32,6 +32,13 @@
 //! as the procedure asks, and `pitch_down_15` re-aims the base for its head), so the patients
 //! scatter around it: on the clinic, pitch from −5° to 25°.
 //!
+//! The [`Spread`] sets those three half-ranges: [`Spread::Clinic`] (the default: ±15°, ±20°,
+//! ±10 mm, the patients of every earlier sweep, bit for bit) or [`Spread::Wide`] (±20° of
+//! pitch, ±30° of yaw, ±50 mm per axis: on the clinic's 10° head, `pitch_deg` from −10° to
+//! 30°; on a scene whose head has another `pitch_deg` p, from p − 20° to p + 20°). The draws
+//! are the same words scaled by the half-range, so patient `i` of a wide sweep has patient
+//! `i`'s anatomy and its pose changes scaled up.
+//!
 //! Randomness: one ChaCha8 stream per variant, seeded from the sweep's seed with the variant's
 //! index as the stream number, floats built from the raw 64-bit words (as
 //! `planner::sampling::rng` does), so a patient depends on (seed, index) only: not on the
@@ -50,6 +57,42 @@ pub const PITCH_RANGE_DEG: f64 = 15.0;
 pub const YAW_RANGE_DEG: f64 = 20.0;
 /// The head's position moves by up to ± this along each world axis (mm).
 pub const POSITION_RANGE: f64 = 10.0;
+
+/// The head-pose population: how far the patients' heads scatter around the scene's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Spread {
+    /// ±[`PITCH_RANGE_DEG`], ±[`YAW_RANGE_DEG`], ±[`POSITION_RANGE`] mm.
+    #[default]
+    Clinic,
+    /// ±[`WIDE_PITCH_RANGE_DEG`], ±[`WIDE_YAW_RANGE_DEG`], ±[`WIDE_POSITION_RANGE`] mm.
+    Wide,
+}
+
+/// The wide spread's pitch change (degrees): the clinic's 10° head from −10° to 30°.
+pub const WIDE_PITCH_RANGE_DEG: f64 = 20.0;
+/// The wide spread's yaw change (degrees).
+pub const WIDE_YAW_RANGE_DEG: f64 = 30.0;
+/// The wide spread's position change per world axis (mm).
+pub const WIDE_POSITION_RANGE: f64 = 50.0;
+
+impl Spread {
+    /// (pitch ± deg, yaw ± deg, position ± mm per axis).
+    pub fn half_ranges(self) -> (f64, f64, f64) {
+        match self {
+            Spread::Clinic => (PITCH_RANGE_DEG, YAW_RANGE_DEG, POSITION_RANGE),
+            Spread::Wide => (WIDE_PITCH_RANGE_DEG, WIDE_YAW_RANGE_DEG, WIDE_POSITION_RANGE),
+        }
+    }
+
+    /// `clinic` or `wide`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Spread::Clinic => "clinic",
+            Spread::Wide => "wide",
+        }
+    }
+}
 
 /// The standard normal's 95th percentile.
 const Z95: f64 = 1.644_853_626_951_472_2;
@@ -174,8 +217,14 @@ fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 impl Patient {
-    /// Patient `index` of the sweep seeded with `seed`.
+    /// Patient `index` of the sweep seeded with `seed`, the clinic's spread.
     pub fn sample(seed: u64, index: usize) -> Self {
+        Self::sample_in(seed, index, Spread::Clinic)
+    }
+
+    /// Patient `index` of the sweep seeded with `seed` at `spread`.
+    pub fn sample_in(seed: u64, index: usize, spread: Spread) -> Self {
+        let (pitch, yaw, position) = spread.half_ranges();
         let sex = Sex::of_variant(index);
         let a = sex.anatomy();
         let mut rng = variant_rng(seed, index);
@@ -184,13 +233,9 @@ impl Patient {
         let head_breadth = a.head_breadth.clipped(standard_normal(&mut rng));
         let mouth_opening = a.mouth_opening.clipped(standard_normal(&mut rng));
         let oral_depth = a.oral_depth.clipped(standard_normal(&mut rng));
-        let delta_pitch_deg = symmetric(&mut rng, PITCH_RANGE_DEG);
-        let delta_yaw_deg = symmetric(&mut rng, YAW_RANGE_DEG);
-        let offset = [
-            symmetric(&mut rng, POSITION_RANGE),
-            symmetric(&mut rng, POSITION_RANGE),
-            symmetric(&mut rng, POSITION_RANGE),
-        ];
+        let delta_pitch_deg = symmetric(&mut rng, pitch);
+        let delta_yaw_deg = symmetric(&mut rng, yaw);
+        let offset = [symmetric(&mut rng, position), symmetric(&mut rng, position), symmetric(&mut rng, position)];
         Self {
             index,
             sex,
@@ -205,7 +250,12 @@ impl Patient {
     }
 }
 
-/// The first `n` patients of the sweep seeded with `seed`.
+/// The first `n` patients of the sweep seeded with `seed`, the clinic's spread.
 pub fn patients(seed: u64, n: usize) -> Vec<Patient> {
-    (0..n).map(|i| Patient::sample(seed, i)).collect()
+    patients_in(seed, n, Spread::Clinic)
+}
+
+/// The first `n` patients of the sweep seeded with `seed` at `spread`.
+pub fn patients_in(seed: u64, n: usize, spread: Spread) -> Vec<Patient> {
+    (0..n).map(|i| Patient::sample_in(seed, i, spread)).collect()
 }

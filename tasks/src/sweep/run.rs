@@ -1,6 +1,11 @@
 //! Running a sweep: every (variant, margin) pair on all cores (rayon), each the whole procedure
 //! of [`Planner::plan`] on the scene with that patient's head at that margin.
 //!
+//! With [`SweepSettings::place`] each run is instead the placement search
+//! ([`crate::placement::place`]) on that patient's one `Planner`, re-posed between candidates:
+//! success is a placement whose whole task plans and certifies, failure `no_placement` with the
+//! best candidate's step and reason.
+//!
 //! A run's outcome depends on (scene, seed, variant, margin) only: the patients come from their
 //! own streams ([`super::patient`]), every run plans with the same `SequenceOptions::seed`, and
 //! the results are collected in (variant, margin) order whatever thread ran them.
@@ -13,9 +18,13 @@ use thiserror::Error;
 use planner::collision::{pair_names, SceneCollision};
 use planner::scene::Scene;
 
-use super::patient::{patients, Patient, Sex};
+use planner::geometry::Adjustment;
+use planner::scene::Placement;
+
+use super::patient::{patients_in, Patient, Sex, Spread};
 use super::variant;
 use crate::guided::GuideOptions;
+use crate::placement::{self, PlacementError};
 use crate::planner::{Planner, PlannerError};
 use crate::sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};
 use crate::steps::{Context, FailureKind};
@@ -37,6 +46,10 @@ pub struct SweepSettings {
     pub variants: usize,
     /// Margins to run at (mm), as asked; see [`margins`].
     pub margins: Vec<f64>,
+    /// How far the heads scatter ([`Spread::Clinic`]: the population of every earlier sweep).
+    pub spread: Spread,
+    /// Each run searches a placement of the platform instead of planning the file's layout.
+    pub place: bool,
 }
 
 /// Why a sweep cannot run at all (invalid input, or the scene file unreadable).
@@ -79,6 +92,21 @@ pub struct Failure {
     pub reason: String,
 }
 
+/// What the placement search of one run did (runs with [`SweepSettings::place`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacementRun {
+    /// The placement found (`None`: none planned).
+    pub placement: Option<Placement>,
+    /// The range limits that clamped the chosen candidate: (adjustment, at its max).
+    pub limits: Vec<(Adjustment, bool)>,
+    /// Candidates tried (refused ones included).
+    pub tried: usize,
+    /// Of those, refused by the riding-solid check (not planned).
+    pub refused: usize,
+    /// Without a placement: the best candidate's failure kind (`unreachable`...), or `refused`.
+    pub best_kind: Option<&'static str>,
+}
+
 /// One run of the sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
@@ -86,6 +114,12 @@ pub struct Outcome {
     pub sex: Sex,
     pub margin: f64,
     pub result: Result<Success, Failure>,
+    /// The placement search's record (`None` without [`SweepSettings::place`], or when the run
+    /// failed before the search).
+    pub placement: Option<PlacementRun>,
+    /// The run's wall time (s): building the patient's planner, planning (or the placement
+    /// search) and measuring the clearance. Not part of any summary (it depends on the load).
+    pub elapsed_s: f64,
 }
 
 /// The number of threads a sweep runs on (rayon's global pool: `RAYON_NUM_THREADS`, else one
@@ -120,27 +154,42 @@ pub fn run_sweep(
     }
     let margins = margins(scene.margin, &settings.margins)?;
     let scenes: Vec<Scene> = margins.iter().map(|&m| variant::at_margin(scene, m)).collect();
-    let people = patients(settings.seed, settings.variants);
+    let people = patients_in(settings.seed, settings.variants, settings.spread);
     let options = SequenceOptions { seed: settings.seed, ..SequenceOptions::default() };
     let jobs: Vec<(&Patient, usize)> = people.iter().flat_map(|p| (0..margins.len()).map(move |k| (p, k))).collect();
     let outcomes = jobs
         .par_iter()
         .map(|&(patient, k)| {
-            let result =
-                catch_unwind(AssertUnwindSafe(|| run_one(&scenes[k], patient, &options))).unwrap_or_else(|panic| {
-                    let what = panic
-                        .downcast_ref::<&str>()
-                        .map(|s| s.to_string())
-                        .or_else(|| panic.downcast_ref::<String>().cloned())
-                        .unwrap_or_else(|| "unknown".into());
-                    Err(Failure {
-                        index: 0,
-                        step: PROCEDURE_STEP.into(),
-                        kind: FailureKind::Internal.name(),
-                        reason: format!("panicked: {what}"),
-                    })
-                });
-            let outcome = Outcome { variant: patient.index, sex: patient.sex, margin: margins[k], result };
+            let began = std::time::Instant::now();
+            let (result, placement) = catch_unwind(AssertUnwindSafe(|| {
+                if settings.place {
+                    place_one(&scenes[k], patient, &options)
+                } else {
+                    (run_one(&scenes[k], patient, &options), None)
+                }
+            }))
+            .unwrap_or_else(|panic| {
+                let what = panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown".into());
+                let failure = Failure {
+                    index: 0,
+                    step: PROCEDURE_STEP.into(),
+                    kind: FailureKind::Internal.name(),
+                    reason: format!("panicked: {what}"),
+                };
+                (Err(failure), None)
+            });
+            let outcome = Outcome {
+                variant: patient.index,
+                sex: patient.sex,
+                margin: margins[k],
+                result,
+                placement,
+                elapsed_s: began.elapsed().as_secs_f64(),
+            };
             on_done(&outcome);
             outcome
         })
@@ -159,20 +208,86 @@ fn scene_failure(kind: FailureKind) -> impl FnOnce(String) -> Failure {
     move |reason| Failure { index: 0, step: SCENE_STEP.into(), kind: kind.name(), reason }
 }
 
-/// One patient at one margin.
-fn run_one(at_margin: &Scene, patient: &Patient, options: &SequenceOptions) -> Result<Success, Failure> {
+/// The patient's planner: its head in the scene, the collision model built.
+fn patient_planner(at_margin: &Scene, patient: &Patient) -> Result<Planner, Failure> {
     let scene =
         variant::apply(at_margin, patient).map_err(|e| scene_failure(FailureKind::Infeasible)(e.to_string()))?;
-    let planner = Planner::from_scene(scene).map_err(|e| {
+    Planner::from_scene(scene).map_err(|e| {
         let e = match e {
             PlannerError::Collision(c) => c.to_string(),
             other => other.to_string(),
         };
         scene_failure(FailureKind::Internal)(format!("building the collision model: {e}"))
-    })?;
+    })
+}
+
+/// One patient at one margin, the file's layout.
+fn run_one(at_margin: &Scene, patient: &Patient, options: &SequenceOptions) -> Result<Success, Failure> {
+    let planner = patient_planner(at_margin, patient)?;
     let procedure = planner.plan(options).map_err(|f| failure_of(&f))?;
     let (min_clearance, closest) = min_clearance(planner.scene(), planner.collision(), &procedure);
     Ok(Success { min_clearance, closest, duration_s: procedure.schedule.duration() })
+}
+
+/// One patient at one margin, the platform placed for it: the placement search on the
+/// patient's one planner. Without a placement the failure is `no_placement` at the best
+/// candidate's step, with its reason.
+fn place_one(
+    at_margin: &Scene,
+    patient: &Patient,
+    options: &SequenceOptions,
+) -> (Result<Success, Failure>, Option<PlacementRun>) {
+    let mut planner = match patient_planner(at_margin, patient) {
+        Ok(p) => p,
+        Err(f) => return (Err(f), None),
+    };
+    let refused = |tried: &[placement::Tried]| {
+        tried.iter().filter(|t| matches!(t.outcome, placement::Outcome::Refused(_))).count()
+    };
+    match placement::place(&mut planner, options) {
+        Ok(placed) => {
+            let (min_clearance, closest) = min_clearance(planner.scene(), planner.collision(), &placed.procedure);
+            let run = PlacementRun {
+                placement: Some(placed.placement),
+                limits: placed.chosen.clamped.iter().map(|l| (l.adjustment, l.at_max)).collect(),
+                tried: placed.tried.len(),
+                refused: refused(&placed.tried),
+                best_kind: None,
+            };
+            (Ok(Success { min_clearance, closest, duration_s: placed.procedure.schedule.duration() }), Some(run))
+        }
+        Err(PlacementError::NoPlacement { tried, best }) => {
+            let b = &tried[best];
+            let (index, step, best_kind, reason) = match &b.outcome {
+                placement::Outcome::Failed { index, step, kind, reason } => {
+                    (*index, step.clone(), kind.name(), format!("best candidate ({}): {reason}", b.candidate.origin))
+                }
+                other => (
+                    0,
+                    SCENE_STEP.to_string(),
+                    "refused",
+                    format!("best candidate ({}): {}", b.candidate.origin, other.describe()),
+                ),
+            };
+            let run = PlacementRun {
+                placement: None,
+                limits: b.candidate.clamped.iter().map(|l| (l.adjustment, l.at_max)).collect(),
+                tried: tried.len(),
+                refused: refused(&tried),
+                best_kind: Some(best_kind),
+            };
+            (Err(Failure { index, step, kind: FailureKind::NoPlacement.name(), reason }), Some(run))
+        }
+        Err(e @ PlacementError::Planner(_)) => (
+            Err(Failure {
+                index: 0,
+                step: PROCEDURE_STEP.into(),
+                kind: e.failure_kind().name(),
+                reason: e.to_string(),
+            }),
+            None,
+        ),
+    }
 }
 
 fn failure_of(f: &ProcedureFailure) -> Failure {

@@ -15,10 +15,17 @@
 //! [`super::run::Success::min_clearance`]); the distribution over the successful runs at a
 //! margin: min, 5th percentile, median, 95th percentile, max (nearest rank) and mean, with how
 //! often each pair was the closest. The top-level one is at the scene's margin.
+//!
+//! **Placement** (sweeps with `--place`, at the scene's margin): per adjustment the travel used
+//! by the placements found (|value| in mm or degrees: its [`Stats`]), how often each range
+//! limit clamped the chosen candidate (over the placements found, and over every run: a failed
+//! run counts its best candidate's), and the number of candidates tried.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
+
+use planner::geometry::Adjustment;
 
 use super::patient::Sex;
 use super::run::Outcome;
@@ -118,6 +125,103 @@ pub struct FailureGroup {
     pub example: String,
 }
 
+/// One adjustment's use over a placement sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AdjustmentUse {
+    /// `x`, `y`, `height` (mm), `yaw`, `tilt` (degrees).
+    pub adjustment: &'static str,
+    pub unit: &'static str,
+    /// |value| over the placements found.
+    pub travel: Stats,
+    /// How many placements found moved it at all (|value| > 1e-9).
+    pub moved: usize,
+    /// Chosen candidates clamped at the range's min / max, over the placements found.
+    pub at_min: usize,
+    pub at_max: usize,
+    /// The same over every run (a run without a placement counts its best candidate).
+    pub at_min_all: usize,
+    pub at_max_all: usize,
+}
+
+/// The placement search over a sweep (see the module's documentation), at the scene's margin.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlacementSummary {
+    /// Runs that searched (those whose head could be built).
+    pub runs: usize,
+    /// Of those, with a placement found.
+    pub placed: usize,
+    /// Placements found at the file's layout (no travel at all).
+    pub nominal: usize,
+    /// Weighted travel (mm, 1° = 5 mm) of the placements found.
+    pub weighted_travel_mm: Stats,
+    pub adjustments: Vec<AdjustmentUse>,
+    /// Candidates tried per run: over every run that searched, and over the placed ones.
+    pub candidates_tried: Stats,
+    pub candidates_tried_placed: Stats,
+    /// Candidates refused by the riding-solid check, summed over every run.
+    pub candidates_refused: usize,
+    /// Runs without a placement by their best candidate's failure kind (`refused`: every
+    /// candidate refused), most frequent first.
+    pub unplaced_by_kind: Vec<KindCount>,
+}
+
+/// A failure kind and its count.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KindCount {
+    pub kind: &'static str,
+    pub count: usize,
+}
+
+/// The placement summary of `outcomes` at `margin` (`None` when no run searched).
+pub fn placement_summary(outcomes: &[&Outcome], margin: f64) -> Option<PlacementSummary> {
+    let runs: Vec<&super::run::PlacementRun> =
+        outcomes.iter().filter(|o| o.margin == margin).filter_map(|o| o.placement.as_ref()).collect();
+    if runs.is_empty() {
+        return None;
+    }
+    let placed: Vec<&&super::run::PlacementRun> = runs.iter().filter(|r| r.placement.is_some()).collect();
+    let found: Vec<planner::scene::Placement> = placed.iter().filter_map(|r| r.placement).collect();
+    let count = |rs: &mut dyn Iterator<Item = &&super::run::PlacementRun>, a: Adjustment, max: bool| {
+        rs.filter(|r| r.limits.contains(&(a, max))).count()
+    };
+    let adjustments = Adjustment::ALL
+        .into_iter()
+        .map(|a| {
+            let values: Vec<f64> = found.iter().map(|p| p.get_in_file_units(a).abs()).collect();
+            AdjustmentUse {
+                adjustment: a.name(),
+                unit: if matches!(a, Adjustment::Yaw | Adjustment::Tilt) { "deg" } else { "mm" },
+                moved: values.iter().filter(|v| **v > 1e-9).count(),
+                travel: Stats::of(&values),
+                at_min: count(&mut placed.iter().copied(), a, false),
+                at_max: count(&mut placed.iter().copied(), a, true),
+                at_min_all: count(&mut runs.iter(), a, false),
+                at_max_all: count(&mut runs.iter(), a, true),
+            }
+        })
+        .collect();
+    let mut kinds: BTreeMap<&'static str, usize> = BTreeMap::new();
+    for k in runs.iter().filter_map(|r| r.best_kind) {
+        *kinds.entry(k).or_insert(0) += 1;
+    }
+    let mut unplaced_by_kind: Vec<KindCount> =
+        kinds.into_iter().map(|(kind, count)| KindCount { kind, count }).collect();
+    unplaced_by_kind.sort_by(|a, b| b.count.cmp(&a.count).then(a.kind.cmp(b.kind)));
+    let tried = |rs: &[&super::run::PlacementRun]| Stats::of(&rs.iter().map(|r| r.tried as f64).collect::<Vec<_>>());
+    let placed_runs: Vec<&super::run::PlacementRun> = placed.iter().map(|r| **r).collect();
+    Some(PlacementSummary {
+        runs: runs.len(),
+        placed: found.len(),
+        nominal: found.iter().filter(|p| p.weighted_travel() == 0.0).count(),
+        weighted_travel_mm: Stats::of(&found.iter().map(|p| p.weighted_travel()).collect::<Vec<_>>()),
+        adjustments,
+        candidates_tried: tried(&runs),
+        candidates_tried_placed: tried(&placed_runs),
+        candidates_refused: runs.iter().map(|r| r.refused).sum(),
+        unplaced_by_kind,
+    })
+}
+
 /// The whole sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
@@ -135,6 +239,9 @@ pub struct Summary {
     pub clearance: Clearance,
     /// The procedure's duration (s) over the successful runs.
     pub duration_s: Stats,
+    /// The placement search's statistics (sweeps with `--place` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub placement: Option<PlacementSummary>,
 }
 
 fn rate(successes: usize, runs: usize) -> f64 {
@@ -242,6 +349,7 @@ pub fn summarise(
         failures,
         clearance: clearance(scene_margin),
         duration_s: Stats::of(&durations),
+        placement: placement_summary(&sorted, scene_margin),
     }
 }
 

@@ -80,6 +80,9 @@ pub fn with_head(scene: &Scene, params: &HeadFile) -> Result<Scene, VariantError
     let mut out = scene.clone();
     out.solids = head_solids;
     out.solids.extend(scene.solids.iter().filter(|s| !is_head_solid(s)).cloned());
+    // The head rig's pose is the new head's: re-posing the platform (a placement) keeps the
+    // head where its rig says, so a stale pose would move the patient's head back.
+    out.rigs.world_from_head = head.world_from_head;
     out.head = head;
     Ok(out)
 }
