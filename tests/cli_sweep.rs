@@ -116,3 +116,58 @@ fn bad_margins_and_no_variants_are_invalid_input() {
     let out = sweep(&["scenes/missing.yaml", "--variants", "1"], None);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
+
+#[test]
+fn place_finds_placements_where_the_fixed_layout_fails_and_reports_their_statistics() {
+    // Seed 0's first 8 patients, found by running them: with the file's layout 6 of 8 plan;
+    // patient 6 fails at insert (the corridor not followable), a placement plans it; patient
+    // 0's left tonsil has no stroke window wherever the platform stands (a sample failure).
+    let args = ["scenes/clinic.yaml", "--variants", "8", "--json"];
+    let fixed = json(&sweep(&args, None));
+    let out = sweep(&[&args[..], &["--place"]].concat(), None);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let placed = json(&out);
+    assert_eq!(placed["place"], true);
+    assert_eq!(placed["spread"], "clinic");
+    assert!(fixed.get("placement").is_none(), "no placement key without --place");
+    let p = &placed["placement"];
+    let n = |v: &serde_json::Value| v.as_u64().expect("a count");
+    let ok = |v: &serde_json::Value| n(&v["by_margin"][0]["successes"]);
+    assert!(ok(&placed) > ok(&fixed), "placement plans more: {} vs {}", ok(&placed), ok(&fixed));
+    assert_eq!(n(&p["placed"]), ok(&placed));
+    assert_eq!(n(&p["runs"]), 8);
+    // The nominal candidate is tried first and wins whenever it plans: a placement away from
+    // the layout is a patient the layout failed.
+    assert!(n(&p["nominal"]) < n(&p["placed"]));
+    assert_eq!(n(&p["nominal"]), ok(&fixed), "the fixed layout's successes are the nominal placements");
+    let names: Vec<&str> = p["adjustments"]
+        .as_array()
+        .expect("adjustments")
+        .iter()
+        .map(|a| a["adjustment"].as_str().unwrap_or(""))
+        .collect();
+    assert_eq!(names, ["x", "y", "height", "yaw", "tilt"]);
+    for a in p["adjustments"].as_array().into_iter().flatten() {
+        for key in ["unit", "travel", "moved", "at_min", "at_max", "at_min_all", "at_max_all"] {
+            assert!(a.get(key).is_some(), "{key} in {a}");
+        }
+        assert_eq!(n(&a["travel"]["count"]), n(&p["placed"]));
+        assert!(n(&a["at_min"]) <= n(&a["at_min_all"]) && n(&a["at_max"]) <= n(&a["at_max_all"]));
+    }
+    assert!(p["adjustments"].as_array().into_iter().flatten().any(|a| n(&a["moved"]) > 0));
+    assert_eq!(n(&p["candidates_tried"]["count"]), 8);
+    assert!(p["candidates_tried"]["max"].as_f64().unwrap_or(0.0) > 1.0);
+    for f in placed["failures"].as_array().into_iter().flatten() {
+        assert_eq!(f["kind"], "no_placement");
+        assert!(f["example"].as_str().is_some_and(|e| e.starts_with("best candidate (")), "{f}");
+    }
+    let unplaced: u64 = p["unplaced_by_kind"].as_array().into_iter().flatten().map(|k| n(&k["count"])).sum();
+    assert_eq!(unplaced, 8 - n(&p["placed"]));
+}
+
+#[test]
+fn spread_is_a_value_enum() {
+    let out = sweep(&["scenes/clinic.yaml", "--variants", "1", "--spread", "huge"], None);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("clinic") && stderr(&out).contains("wide"), "{}", stderr(&out));
+}

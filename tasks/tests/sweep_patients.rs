@@ -4,9 +4,9 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use planner::scene::{load_scene, Scene};
-use tasks::sweep::patient::{Patient, Sex};
+use tasks::sweep::patient::{Patient, Sex, Spread};
 use tasks::sweep::run::{Failure, Outcome, Success};
-use tasks::sweep::{patients, summarise, variant};
+use tasks::sweep::{patients, patients_in, summarise, variant};
 
 const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
 
@@ -117,6 +117,57 @@ fn a_patient_depends_on_seed_and_index_only() {
     assert_eq!(long[37], Patient::sample(9, 37));
     assert_ne!(Patient::sample(9, 37).oral_depth, Patient::sample(10, 37).oral_depth);
     assert_ne!(long[2].oral_depth, long[4].oral_depth, "variants draw from different streams");
+}
+
+#[test]
+fn the_clinic_spread_is_the_default_population_and_the_wide_one_scales_only_the_pose() {
+    let clinic = patients(4, 2000);
+    assert_eq!(clinic, patients_in(4, 2000, Spread::Clinic));
+    let wide = patients_in(4, 2000, Spread::Wide);
+    for (c, w) in clinic.iter().zip(&wide) {
+        // Same anatomy; the pose's uniform words scaled by the half-ranges over the
+        // clinic's (±20° / ±15°, ±30° / ±20°, ±50 mm / ±10 mm).
+        assert_eq!(
+            (c.head_length, c.head_breadth, c.mouth_opening, c.oral_depth),
+            (w.head_length, w.head_breadth, w.mouth_opening, w.oral_depth)
+        );
+        assert!((w.delta_pitch_deg - c.delta_pitch_deg * 20.0 / 15.0).abs() < 1e-9);
+        assert!((w.delta_yaw_deg - c.delta_yaw_deg * 30.0 / 20.0).abs() < 1e-9);
+        for k in 0..3 {
+            assert!((w.offset[k] - c.offset[k] * 5.0).abs() < 1e-9);
+        }
+    }
+    let span = |v: Vec<f64>, half: f64| {
+        assert!(v.iter().all(|x| x.abs() <= half));
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+        assert!(lo < -0.97 * half && hi > 0.97 * half, "[{lo}, {hi}] does not span ±{half}");
+    };
+    span(wide.iter().map(|p| p.delta_pitch_deg).collect(), 20.0);
+    span(wide.iter().map(|p| p.delta_yaw_deg).collect(), 30.0);
+    span(wide.iter().map(|p| p.offset[1]).collect(), 50.0);
+}
+
+#[test]
+fn a_placement_keeps_the_patients_head_where_the_patient_put_it() {
+    // A patient's scene re-posed at the nominal placement is the same scene: the head rig's
+    // pose is the patient's head pose, not the file's.
+    let scene = clinic();
+    let mut p = Patient::sample(0, 2);
+    p.delta_yaw_deg = 15.0;
+    p.offset = [0.0, 30.0, -20.0];
+    let v = variant::apply(&scene, &p).expect("a valid head");
+    assert_eq!(v.rigs.world_from_head, v.head.world_from_head);
+    let mut planner = tasks::Planner::from_scene(v.clone()).expect("planner");
+    planner.set_placement(&planner::scene::Placement::NOMINAL).expect("nominal");
+    let after = planner.scene();
+    assert!((after.head.landmarks.mouth_centre - v.head.landmarks.mouth_centre).norm() < 1e-9);
+    for (a, b) in after.solids.iter().zip(&v.solids) {
+        assert!(
+            (a.world_from_shape.translation.vector - b.world_from_shape.translation.vector).norm() < 1e-9,
+            "{}",
+            a.name
+        );
+    }
 }
 
 fn clinic() -> Scene {
