@@ -305,6 +305,8 @@ fn the_summary_groups_failures_by_normalised_reason() {
         ]
     );
     assert_eq!(s.failures[0].example, "motion 7 of 41: clearance 1.90 mm");
+    let members: Vec<&[usize]> = s.failures.iter().map(|f| f.variants.as_slice()).collect();
+    assert_eq!(members, vec![&[1, 3][..], &[0, 1][..], &[2][..]]);
     assert_eq!((s.clearance.stats.count, s.clearance.stats.min, s.clearance.stats.max), (2, Some(2.5), Some(3.5)));
     assert_eq!(s.clearance.stats.mean, Some(3.0));
     assert_eq!(s.clearance.closest[0].count, 2);

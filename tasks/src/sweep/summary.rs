@@ -123,6 +123,8 @@ pub struct FailureGroup {
     /// The first variant of the group and its reason as given.
     pub example_variant: usize,
     pub example: String,
+    /// Every variant of the group, ascending.
+    pub variants: Vec<usize>,
 }
 
 /// One adjustment's use over a placement sweep.
@@ -309,19 +311,19 @@ pub fn summarise(
         let reason = normalise_reason(&f.reason);
         // Margins are ≥ 0, so their bits order as the numbers do.
         let key = (o.margin.to_bits(), f.index, f.step.clone(), f.kind, reason.clone());
-        groups
-            .entry(key)
-            .or_insert_with(|| FailureGroup {
-                margin: o.margin,
-                index: f.index,
-                step: f.step.clone(),
-                kind: f.kind,
-                reason,
-                count: 0,
-                example_variant: o.variant,
-                example: f.reason.clone(),
-            })
-            .count += 1;
+        let group = groups.entry(key).or_insert_with(|| FailureGroup {
+            margin: o.margin,
+            index: f.index,
+            step: f.step.clone(),
+            kind: f.kind,
+            reason,
+            count: 0,
+            example_variant: o.variant,
+            example: f.reason.clone(),
+            variants: Vec::new(),
+        });
+        group.count += 1;
+        group.variants.push(o.variant);
     }
     let mut failures: Vec<FailureGroup> = groups.into_values().collect();
     failures.sort_by(|a, b| {
