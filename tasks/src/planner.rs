@@ -95,7 +95,7 @@ impl Planner {
     }
 
     /// Reads a scene file with its head replaced by a measured head file
-    /// ([`planner::scene::measured`]) and builds its planner; the scene's
+    /// ([`planner::scene::load_head_file`]) and builds its planner; the scene's
     /// [`head_source`](Scene::head_source) lists the anatomy the head file left at the defaults.
     pub fn load_with_head(scene: impl AsRef<Path>, head: impl AsRef<Path>) -> Result<Self, PlannerError> {
         Self::from_scene(load_scene_with_head(scene, head)?)

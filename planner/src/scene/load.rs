@@ -137,7 +137,7 @@ pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, FileError> {
 }
 
 /// Reads a scene file with its head replaced by a measured head file (see
-/// [`super::measured`]): the scene's `head` block is not used at all; head errors are located
+/// [`super::load_head_file`]): the scene's `head` block is not used at all; head errors are located
 /// in the head file.
 pub fn load_scene_with_head(scene_path: impl AsRef<Path>, head_path: impl AsRef<Path>) -> Result<Scene, FileError> {
     let head = load_head_file(head_path)?;
