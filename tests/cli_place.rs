@@ -82,10 +82,13 @@ fn the_fixed_layouts_unreachable_pitch_down_is_placed() {
 #[test]
 fn a_head_turned_25_and_pitched_down_15_is_placed() {
     let v = placed_plans_as_found("scenes/variants/turned_25_pitched_down_15.yaml", "turned");
-    assert!(v["placement"]["yaw_deg"].as_f64().expect("yaw") > 0.0, "{v}");
-    // Some candidate on the way put the tray into the torso and was refused for it.
-    let refused = v["candidates"].as_array().expect("candidates").iter().any(|c| c["result"] == "refused");
-    assert!(refused, "{v}");
+    // The layout cannot reach the turned corridor; the winner turns the platform and bends
+    // the robot (the straight aims within the ranges leave the pre-insertion pose out of
+    // reach: the closest found 0.6 mm away).
+    let first = &v["candidates"][0];
+    assert_eq!((first["origin"].as_str(), first["step"].as_str()), (Some("nominal"), Some("insert")));
+    let last = v["candidates"].as_array().and_then(|c| c.last()).expect("candidates");
+    assert!(last["origin"].as_str().is_some_and(|o| o.starts_with("aim bent")), "{v}");
 }
 
 #[test]

@@ -62,6 +62,38 @@ impl Adjustment {
         }
     }
 
+    /// Whether the adjustment is a rotation: degrees in files, radians inside.
+    pub fn is_angle(self) -> bool {
+        matches!(self, Adjustment::Yaw | Adjustment::Tilt)
+    }
+
+    /// The unit of its values in files and outputs: `deg` or `mm`.
+    pub fn file_unit(self) -> &'static str {
+        if self.is_angle() {
+            "deg"
+        } else {
+            "mm"
+        }
+    }
+
+    /// A value in the file's unit (mm or degrees) as used inside (mm or radians).
+    pub fn from_file_units(self, v: f64) -> f64 {
+        if self.is_angle() {
+            v.to_radians()
+        } else {
+            v
+        }
+    }
+
+    /// A value used inside (mm or radians) in the file's unit (mm or degrees).
+    pub fn to_file_units(self, v: f64) -> f64 {
+        if self.is_angle() {
+            v.to_degrees()
+        } else {
+            v
+        }
+    }
+
     fn bit(self) -> u8 {
         1 << (self as u8)
     }

@@ -129,11 +129,11 @@ platform:
     - y
     - yaw
   applied:
-    x: -23.5094
-    y: -116.4583
-    height: -63.9543
-    yaw_deg: 12.5
-    tilt_deg: -7.5023
+    x: 13.211
+    y: -109.4622
+    height: -74.862
+    yaw_deg: -4.7608
+    tilt_deg: 5.9015
 obstacles:
 - name: platform_column
   pose:
@@ -174,6 +174,7 @@ task:
   angle_deg: 30
 - kind: release
 - kind: park
+
 # Added by hand after `place --out` (the placed file carries no expectation of its own): the
 # clinic's bounds (clinic.yaml); the golden file pins the exact values.
 expect:

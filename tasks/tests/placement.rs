@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Point3, Vector3};
 use planner::scene::{Placement, Scene};
-use tasks::placement::closed_form_aim;
+use tasks::guided::{Guide, GuideOptions, Handle};
+use tasks::placement::{closed_form_aim, Origin, Outcome};
 use tasks::{Planner, PlannerError};
 
 fn clinic_path() -> PathBuf {
@@ -132,4 +133,79 @@ fn the_closed_form_aim_tilts_the_clinic_base_onto_the_pitched_down_corridor() {
     let turned = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 20.0 * DEG) * d;
     let (yaw, tilt) = closed_form_aim(&base, &Vector3::z(), &turned);
     assert!((yaw - 20.0 * DEG).abs() < 1e-9 && (tilt + 25.0 * DEG).abs() < 1e-9, "{yaw} {tilt}");
+}
+
+fn patient_63() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/heads/wide_patient_63.yaml")
+}
+
+#[test]
+fn a_bent_candidate_puts_the_bent_swab_tip_on_the_pre_insertion_pose() {
+    // The wide sweep's patient 63 (face turned 28°, chin 16° further down). For every bent
+    // candidate no range clamped, the planner placed there (its own composition,
+    // `world_from_rig`, and its collision model's base at the stage) must carry the swab tip,
+    // bent as the candidate says, onto the pre-insertion pose with the swab along the corridor.
+    // The clinic's own head too: there far more candidates stay within the ranges.
+    let planners = [
+        Planner::load(clinic_path()).expect("clinic"),
+        Planner::load_with_head(clinic_path(), patient_63()).expect("clinic with patient 63"),
+    ];
+    let mut checked = [0; 2];
+    for (mut planner, checked) in planners.into_iter().zip(checked.iter_mut()) {
+        let scene = planner.scene().clone();
+        let lm = &scene.head.landmarks;
+        // clinic.yaml's insert keeps the default standoff, 30 mm before the mouth centre.
+        let pre = lm.corridor_point(-30.0);
+        // The straight robot (248 mm) + tool (15) + swab (153) = 416 mm along the stage (base z):
+        // the stage at which the straight swab's tip is at the pre-insertion depth in the layout.
+        let s0 = (scene.world_from_base.inverse() * pre).z - 416.0;
+        let tip = Handle {
+            tool_from_point: scene.swab.tool_from_swab * nalgebra::Translation3::new(0.0, 0.0, scene.swab.length),
+            name: "swab tip",
+        };
+        let candidates = tasks::placement::bent_candidates(&scene);
+        assert!(candidates.len() >= 40, "{} bent candidates", candidates.len());
+        for c in candidates.iter().filter(|c| c.clamped.is_empty()) {
+            let Origin::Bent { angles_deg } = c.origin else { panic!("{:?}", c.origin) };
+            planner.set_placement(&c.placement).expect("within the ranges");
+            let guide = Guide::new(&planner.collision().model, GuideOptions::default()).expect("guide");
+            let angles: Vec<f64> = angles_deg.iter().map(|a| a * DEG).collect();
+            let (point, axis) = guide.pose_of(&tip, &angles, s0);
+            // The placement is snapped to the file's 4 decimals: well under 0.01 mm here.
+            assert!((point - pre).norm() < 0.01, "{}: tip {point} against {pre}", c.origin);
+            assert!(axis.angle(&lm.corridor_direction) < 1e-4, "{}: axis {axis:?}", c.origin);
+            *checked += 1;
+        }
+    }
+    assert!(checked[0] >= 10 && checked[1] >= 2, "bent candidates within the ranges: {checked:?}");
+}
+
+#[test]
+fn a_head_no_straight_aim_reaches_is_placed_with_the_robot_bent() {
+    // Patient 63 failed in the wide sweep before the bent candidates: every straight aim of
+    // the stage left the pre-insertion pose out of reach or swung the tray into the chest.
+    let mut planner = Planner::load_with_head(clinic_path(), patient_63()).expect("clinic with patient 63");
+    let placed = tasks::placement::place(&mut planner, &tasks::SequenceOptions::default()).expect("placed");
+    assert!(matches!(placed.chosen.origin, Origin::Bent { .. }), "{}", placed.chosen.origin);
+    let straight: Vec<_> = placed.tried.iter().filter(|t| !matches!(t.candidate.origin, Origin::Bent { .. })).collect();
+    assert!(!straight.is_empty());
+    for t in &straight {
+        assert!(
+            matches!(t.outcome, Outcome::Refused(_) | Outcome::Failed { index: 2, .. }),
+            "{}: {}",
+            t.candidate.origin,
+            t.outcome.describe()
+        );
+    }
+    // The straight candidates after the winner (more travel, not tried by the search): each
+    // refused, or planned here and failing.
+    for c in tasks::placement::candidates(planner.layout()) {
+        if matches!(c.origin, Origin::Bent { .. }) || straight.iter().any(|t| t.candidate == c) {
+            continue;
+        }
+        planner.set_placement(&c.placement).expect("within the ranges");
+        if planner.placement_contact().expect("measured").is_none() {
+            assert!(planner.plan(&tasks::SequenceOptions::default()).is_err(), "{} plans", c.origin);
+        }
+    }
 }

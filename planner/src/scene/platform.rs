@@ -127,10 +127,7 @@ impl Placement {
 
     /// The value as written in files and outputs: mm, or degrees for yaw and tilt.
     pub fn get_in_file_units(&self, a: Adjustment) -> f64 {
-        match a {
-            Adjustment::Yaw | Adjustment::Tilt => self.get(a).to_degrees(),
-            _ => self.get(a),
-        }
+        a.to_file_units(self.get(a))
     }
 
     /// The travel from the file's layout, an L1 sum: |x| + |y| + |height| + 5 mm/deg ·
@@ -279,8 +276,7 @@ pub fn build_platform(
         if !(lo.0 <= 0.0 && 0.0 <= hi.0) {
             return Err(PlatformError::RangeWithoutZero { adjustment: *a });
         }
-        let unit = |v: f64| if matches!(a, Adjustment::Yaw | Adjustment::Tilt) { v.to_radians() } else { v };
-        ranges[*a as usize] = [unit(lo.0), unit(hi.0)];
+        ranges[*a as usize] = [a.from_file_units(lo.0), a.from_file_units(hi.0)];
     }
     let mut furniture =
         FurnitureRides { holder: Rides::NONE, tube: Rides::NONE, table: Rides::NONE, discard_bin: Rides::NONE };
@@ -313,15 +309,12 @@ pub fn build_platform(
         for (adj, v) in Adjustment::ALL.iter().zip(values) {
             let Some(v) = v else { continue };
             let [lo, hi] = ranges[*adj as usize];
-            let value = if matches!(adj, Adjustment::Yaw | Adjustment::Tilt) { v.0.to_radians() } else { v.0 };
+            let value = adj.from_file_units(v.0);
             // A recorded value may sit on its limit up to the printing's rounding.
             let slack = 1e-9 * (1.0 + lo.abs().max(hi.abs()));
             if value < lo - slack || value > hi + slack {
-                let (lo, hi) = match adj {
-                    Adjustment::Yaw | Adjustment::Tilt => (lo.to_degrees(), hi.to_degrees()),
-                    _ => (lo, hi),
-                };
-                return Err(PlatformError::AppliedOutOfRange { adjustment: *adj, min: lo, max: hi });
+                let (min, max) = (adj.to_file_units(lo), adj.to_file_units(hi));
+                return Err(PlatformError::AppliedOutOfRange { adjustment: *adj, min, max });
             }
             applied.set(*adj, value.clamp(lo, hi));
         }

@@ -1,8 +1,16 @@
 //! The candidates of the placement search, in closed form: the yaw and tilt that point the
 //! placed stage along the head's corridor, the translation that puts the mouth on the stage's
-//! line, fractions of that aim and offsets along the corridor, each clamped to the ranges.
+//! line, fractions of that aim and offsets along the corridor, each clamped to the ranges; and
+//! the same aim with the robot bent ([`BENDS_DEG`]): the platform turns only what the bend
+//! does not, the translation puts the bent robot's swab tip exactly on the pre-insertion pose.
+//!
+//! Why bent: the aimed stage line must pass through the mouth, so a face turned by 28° wants
+//! the platform 240 mm to the side and yawed 28°, and a chin-down head a mount tilt that swings
+//! the tray forward into the patient's chest: the platform cannot, the robot can take part of
+//! the turn. The closed form with the stage replaced by the bent swab's axis (a rigid change)
+//! makes the pre-insertion pose reachable by construction at that bend, unless a range clamps.
 
-use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 use planner::geometry::Adjustment;
 use planner::scene::{Placement, Platform, Scene};
@@ -16,6 +24,28 @@ pub const AIM_FRACTIONS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
 /// fraction: 0, nearer, farther.
 pub const CORRIDOR_OFFSETS_MM: [f64; 3] = [0.0, -25.0, 25.0];
 
+/// The robot bends tried with the aim (degrees): each pair `[pitch, yaw]` is the swab axis's
+/// turn, spread evenly over the two sections of a bending plane (sections 1 and 3 for the
+/// first, 2 and 4 for the second, `scenes/robots/cruciform.yaml`'s planes 0° and 90°), so no
+/// section bends more than half of it. Both signs of each; the closed form then says how much
+/// the platform still turns.
+pub const BENDS_DEG: [[f64; 2]; 14] = [
+    [0.0, 10.0],
+    [0.0, 20.0],
+    [0.0, 30.0],
+    [0.0, 40.0],
+    [10.0, 0.0],
+    [20.0, 0.0],
+    [10.0, 10.0],
+    [10.0, 20.0],
+    [10.0, 30.0],
+    [10.0, 40.0],
+    [20.0, 10.0],
+    [20.0, 20.0],
+    [20.0, 30.0],
+    [20.0, 40.0],
+];
+
 /// A range limit that clamped a candidate: the adjustment and which end.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limit {
@@ -28,10 +58,7 @@ pub struct Limit {
 
 impl std::fmt::Display for Limit {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let (unit, wanted) = match self.adjustment {
-            Adjustment::Yaw | Adjustment::Tilt => ("deg", self.wanted.to_degrees()),
-            _ => ("mm", self.wanted),
-        };
+        let (unit, wanted) = (self.adjustment.file_unit(), self.adjustment.to_file_units(self.wanted));
         let end = if self.at_max { "max" } else { "min" };
         write!(f, "{} at its {end} (wanted {wanted:.1} {unit})", self.adjustment.name())
     }
@@ -47,6 +74,9 @@ pub enum Origin {
     /// `fraction` of the closed-form aim, the mouth `offset_mm` along the stage's line from the
     /// layout's depth.
     Aim { fraction: f64, offset_mm: f64 },
+    /// The aim with the robot bent by `angles_deg` (one per section) at the stage where the
+    /// straight robot would be at the pre-insertion pose: the platform turns what is left.
+    Bent { angles_deg: [f64; 4] },
 }
 
 impl std::fmt::Display for Origin {
@@ -55,6 +85,7 @@ impl std::fmt::Display for Origin {
             Origin::Recorded => f.write_str("recorded"),
             Origin::Nominal => f.write_str("nominal"),
             Origin::Aim { fraction, offset_mm } => write!(f, "aim x{fraction} offset {offset_mm} mm"),
+            Origin::Bent { angles_deg: a } => write!(f, "aim bent [{}, {}, {}, {}] deg", a[0], a[1], a[2], a[3]),
         }
     }
 }
@@ -177,6 +208,11 @@ pub fn candidates(scene: &Scene) -> Vec<Candidate> {
             }
         }
     }
+    for c in bent_candidates(scene) {
+        if !near(&c.placement, &first.placement) && !rest.iter().any(|r| near(&r.placement, &c.placement)) {
+            rest.push(c);
+        }
+    }
     rest.sort_by(|a, b| a.placement.weighted_travel().total_cmp(&b.placement.weighted_travel()));
     let mut all = vec![first];
     all.extend(rest);
@@ -187,7 +223,92 @@ pub fn candidates(scene: &Scene) -> Vec<Candidate> {
 /// one of them is enough to try.
 fn near(a: &Placement, b: &Placement) -> bool {
     Adjustment::ALL.iter().all(|&k| {
-        let tol = if matches!(k, Adjustment::Yaw | Adjustment::Tilt) { 0.1 } else { 0.5 };
+        let tol = if k.is_angle() { 0.1 } else { 0.5 };
         (a.get_in_file_units(k) - b.get_in_file_units(k)).abs() <= tol
     })
+}
+
+/// The held swab's tip end and axis in the base frame at stage 0 with the robot at `angles`
+/// (rad): the robot's tip, its tool, the swab in the tool, its full length along it (as the
+/// steps' swab-tip handle). `None` when the robot has no tool or the angle count is wrong.
+fn base_from_swab_tip(scene: &Scene, angles: &[f64]) -> Option<(Point3<f64>, Vector3<f64>)> {
+    let tip_from_tool = scene.robot.tip_from_tool()?;
+    let along = Isometry3::from_parts(Translation3::new(0.0, 0.0, scene.swab.length), UnitQuaternion::identity());
+    let f = kinematics::forward::base_from_tip(&scene.robot, angles).ok()?
+        * tip_from_tool
+        * scene.swab.tool_from_swab
+        * along;
+    Some((Point3::from(f.translation.vector), f.rotation * Vector3::z()))
+}
+
+/// The insert step's standoff (mm before the mouth centre), the first insert's; `None`
+/// without an insert step (nothing to aim for).
+fn standoff(scene: &Scene) -> Option<f64> {
+    scene.task.iter().find_map(|s| match s {
+        planner::scene::task::Step::Insert(p) => Some(p.standoff),
+        _ => None,
+    })
+}
+
+/// The translation that puts base point `q` (stage 0) at world point `p` with `yaw` and `tilt`:
+/// the placed base maps `q` to `o + t + Rz(yaw) · R · Ry(tilt) · q`.
+fn translation_onto(
+    world_from_base: &Isometry3<f64>,
+    yaw: f64,
+    tilt: f64,
+    q: &Vector3<f64>,
+    p: &Point3<f64>,
+) -> Vector3<f64> {
+    let rz = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+    let ry = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), tilt);
+    p.coords - world_from_base.translation.vector - rz * (world_from_base.rotation * (ry * q))
+}
+
+/// The bent candidates (see [`BENDS_DEG`]): for each bend and sign, the yaw and tilt that
+/// point the bent swab along the corridor, the translation that puts its tip on the
+/// pre-insertion pose at the stage where the straight robot's tip is there in the layout,
+/// clamped to the ranges. A robot of another section count, without a tool or a stage, or a
+/// task without an insert gets none.
+pub fn bent_candidates(scene: &Scene) -> Vec<Candidate> {
+    let (Some(standoff), Some(stage)) = (standoff(scene), scene.stage.as_ref()) else {
+        return Vec::new();
+    };
+    if scene.robot.sections().len() != 4 {
+        return Vec::new();
+    }
+    let Some((straight_tip, _)) = base_from_swab_tip(scene, &[0.0; 4]) else {
+        return Vec::new();
+    };
+    let base = &scene.layout.world_from_base;
+    let dir = stage.direction.into_inner();
+    let lm = &scene.head.landmarks;
+    let pre = lm.corridor_point(-standoff);
+    // The stage at which the straight robot's swab tip is at the pre-insertion depth in the
+    // layout (70 mm in clinic.yaml), clamped into its travel.
+    let s0 = (dir.dot(&(base.inverse() * pre).coords) - dir.dot(&straight_tip.coords))
+        .clamp(stage.travel[0], stage.travel[1]);
+    let corridor = lm.corridor_direction.into_inner();
+    let mut out = Vec::new();
+    for [pitch, yaw] in BENDS_DEG {
+        for (sp, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+            if (pitch == 0.0 && sp < 0.0) || (yaw == 0.0 && sy < 0.0) {
+                continue; // the same bend twice
+            }
+            let (p, y) = (sp * pitch / 2.0, sy * yaw / 2.0);
+            let angles_deg = [p, y, p, y];
+            let angles: Vec<f64> = angles_deg.iter().map(|a: &f64| a.to_radians()).collect();
+            let Some((tip, axis)) = base_from_swab_tip(scene, &angles) else {
+                continue;
+            };
+            let (yw, tl) = closed_form_aim(base, &axis, &corridor);
+            let (oriented, _) = clamp(&scene.platform, &Placement { yaw: yw, tilt: tl, ..Placement::NOMINAL });
+            let q = tip.coords + s0 * dir;
+            let t = translation_onto(base, oriented.yaw, oriented.tilt, &q, &pre);
+            let wanted = Placement { x: t.x, y: t.y, height: t.z, yaw: yw, tilt: tl };
+            let (placement, clamped) = clamp(&scene.platform, &wanted);
+            let placement = clamp(&scene.platform, &snapped(&placement)).0;
+            out.push(Candidate { origin: Origin::Bent { angles_deg }, placement, clamped });
+        }
+    }
+    out
 }

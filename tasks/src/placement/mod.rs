@@ -3,8 +3,10 @@
 //! - [`aim`]: the candidates, in closed form: the yaw and tilt that point the placed stage
 //!   along the head's corridor (mouth centre and corridor direction), the translation that puts
 //!   the mouth on the stage's line at the layout's depth, fractions 0, 1/4, 1/2, 3/4, 1 of that
-//!   aim, each with offsets of 0, −25 and +25 mm along the line, each clamped to the scene's
-//!   ranges (the clamps recorded: what limited the search);
+//!   aim, each with offsets of 0, −25 and +25 mm along the line; and the aim with the robot
+//!   bent ([`aim::BENDS_DEG`]: the swab's axis turned by the bend, the platform turning the
+//!   rest, the translation putting the bent swab's tip on the pre-insertion pose); each clamped
+//!   to the scene's ranges (the clamps recorded: what limited the search);
 //! - [`search`]: [`place`]: the recorded placement (`platform.applied`) or else the nominal one
 //!   first, then the others by weighted travel (L1: |x| + |y| + |height| + 5 mm/deg ·
 //!   (|yaw| + |tilt|)); each is refused when a riding solid comes within the scene's margin of
@@ -19,6 +21,6 @@ pub mod aim;
 pub mod placed_file;
 pub mod search;
 
-pub use aim::{candidates, closed_form_aim, corridor_translation, Candidate, Limit, Origin};
+pub use aim::{bent_candidates, candidates, closed_form_aim, corridor_translation, Candidate, Limit, Origin};
 pub use placed_file::{placed_scene_text, HeadText, PlacedFileError};
 pub use search::{place, Outcome, Placed, PlacementError, Tried};

@@ -47,7 +47,7 @@ pub fn snapped(p: &Placement) -> Placement {
     let mut out = *p;
     for a in Adjustment::ALL {
         let v = file_value(p, a);
-        out.set(a, if matches!(a, Adjustment::Yaw | Adjustment::Tilt) { v.to_radians() } else { v });
+        out.set(a, a.from_file_units(v));
     }
     out
 }
@@ -186,7 +186,7 @@ mod tests {
         let s = snapped(&p);
         for a in Adjustment::ALL {
             let written = file_value(&s, a);
-            let read = if matches!(a, Adjustment::Yaw | Adjustment::Tilt) { written.to_radians() } else { written };
+            let read = a.from_file_units(written);
             assert_eq!(read, s.get(a), "{a:?}");
         }
         assert_eq!(s.tilt, -25f64.to_radians());

@@ -192,7 +192,7 @@ pub fn placement_summary(outcomes: &[&Outcome], margin: f64) -> Option<Placement
             let values: Vec<f64> = found.iter().map(|p| p.get_in_file_units(a).abs()).collect();
             AdjustmentUse {
                 adjustment: a.name(),
-                unit: if matches!(a, Adjustment::Yaw | Adjustment::Tilt) { "deg" } else { "mm" },
+                unit: a.file_unit(),
                 moved: values.iter().filter(|v| **v > 1e-9).count(),
                 travel: Stats::of(&values),
                 at_min: count(&mut placed.iter().copied(), a, false),
