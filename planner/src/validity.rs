@@ -10,7 +10,9 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::collision::{AllowedContacts, Clearance, CollisionModel, DisplacementBound, MotionOptions, State, Swab};
+use crate::collision::{
+    AllowedContacts, Clearance, CollisionModel, DisplacementBound, MotionChain, MotionOptions, State, Swab,
+};
 use crate::space::{Config, PlanningSpace, Validity};
 
 /// How many checks a [`CollisionValidity`] has answered.
@@ -142,6 +144,26 @@ impl<'a> CollisionValidity<'a> {
     pub fn check_motion(&self, a: &[f64], b: &[f64]) -> Option<crate::collision::MotionCheck> {
         let (from, to) = (self.state(a)?, self.state(b)?);
         let check = self.model.check_motion(&from, &to, self.swab, self.allowed, &self.motion);
+        self.motion_states.fetch_add(check.checks, Ordering::Relaxed);
+        Some(check)
+    }
+
+    /// A chain of motion checks in this world, for consecutive segments sharing their ends
+    /// (see [`MotionChain`]); check with [`CollisionValidity::check_motion_in`].
+    pub fn motion_chain(&self) -> MotionChain<'a> {
+        MotionChain::new(self.model, self.swab, self.allowed, self.motion)
+    }
+
+    /// As [`CollisionValidity::check_motion`], the segment checked in `chain` (the clearance of
+    /// a start that is the previous segment's end is not computed again).
+    pub fn check_motion_in(
+        &self,
+        chain: &mut MotionChain<'_>,
+        a: &[f64],
+        b: &[f64],
+    ) -> Option<crate::collision::MotionCheck> {
+        let (from, to) = (self.state(a)?, self.state(b)?);
+        let check = chain.check(&from, &to);
         self.motion_states.fetch_add(check.checks, Ordering::Relaxed);
         Some(check)
     }

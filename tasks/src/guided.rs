@@ -24,7 +24,7 @@ use kinematics::inverse::{
     refine, solve_from, IkFrame, IkOptions, IkTarget, PointTarget, PrismaticBase, RefineOptions,
 };
 use planner::collision::{
-    pair_names, AllowedContacts, CollisionError, CollisionModel, FailureReason, MotionOptions, State, Swab,
+    pair_names, AllowedContacts, CollisionError, CollisionModel, FailureReason, MotionChain, MotionOptions, State, Swab,
 };
 
 /// The controlled point: a frame fixed to the tool whose z axis is the controlled axis.
@@ -541,8 +541,10 @@ impl<'a> Guide<'a> {
     ) -> Result<Certificate, GuidedError> {
         let count = states.len().saturating_sub(1);
         let mut cert = Certificate { motions: count, checks: 0, min_clearance: f64::INFINITY };
+        // Consecutive motions share their states: each state's clearance is computed once.
+        let mut chain = MotionChain::new(self.model, attached, allowed, self.options.motion);
         for (i, w) in states.windows(2).enumerate() {
-            let m = self.model.check_motion(&w[0], &w[1], attached, allowed, &self.options.motion);
+            let m = chain.check(&w[0], &w[1]);
             cert.checks += m.checks;
             cert.min_clearance = cert.min_clearance.min(m.min_clearance);
             if !m.free {

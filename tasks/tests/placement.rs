@@ -133,3 +133,49 @@ fn the_closed_form_aim_tilts_the_clinic_base_onto_the_pitched_down_corridor() {
     let (yaw, tilt) = closed_form_aim(&base, &Vector3::z(), &turned);
     assert!((yaw - 20.0 * DEG).abs() < 1e-9 && (tilt + 25.0 * DEG).abs() < 1e-9, "{yaw} {tilt}");
 }
+
+#[test]
+fn a_broken_sequencer_invariant_ends_the_search_with_that_error() {
+    // A control period that is not a number: the sequencer's `Internal` (no step planned), the
+    // same for every candidate. It is not a property of a placement, so the first candidate
+    // that is not refused ends the search with it, instead of a `no_placement` after them all.
+    let mut planner = Planner::load(clinic_path()).expect("clinic");
+    let start = *planner.placement().expect("the file's placement");
+    let options = tasks::SequenceOptions { period: f64::NAN, ..tasks::SequenceOptions::default() };
+    let first = tasks::placement::candidates(planner.layout()).remove(0);
+    match tasks::placement::place(&mut planner, &options) {
+        Err(e @ tasks::placement::PlacementError::Internal { .. }) => {
+            assert_eq!(e.failure_kind(), tasks::steps::FailureKind::Internal);
+            let tasks::placement::PlacementError::Internal { candidate, source } = e else { unreachable!() };
+            assert_eq!(candidate.placement, first.placement, "the first candidate (the file's layout) ends it");
+            assert!(
+                matches!(source, tasks::SequenceError::Internal(tasks::sequencer::SequenceInternal::ControlPeriod(_))),
+                "{source}"
+            );
+        }
+        other => panic!("expected the sequencer's internal error, got {other:?}"),
+    }
+    assert_eq!(planner.placement(), Some(&start), "the planner is put back where it was");
+}
+
+#[test]
+fn the_searchs_clearances_are_the_dry_run_reports_per_step() {
+    // The search measures each step's smallest clearance once (for `in_mouth_clearance` and
+    // the sweep); the dry run's report measures it with the contacts alongside: they agree.
+    let mut planner = Planner::load(clinic_path()).expect("clinic");
+    let placed = tasks::placement::place(&mut planner, &tasks::SequenceOptions::default()).expect("clinic places");
+    let reports =
+        tasks::sequencer::step_reports(planner.scene(), planner.collision(), &placed.procedure.steps, &[], None);
+    assert_eq!(placed.clearances.len(), reports.len());
+    for (c, r) in placed.clearances.iter().zip(&reports) {
+        assert_eq!(c.min, r.min_clearance, "step {}", r.step);
+        assert_eq!(c.closest, r.closest, "step {}", r.step);
+    }
+    let in_mouth = reports
+        .iter()
+        .filter(|r| ["insert", "sample", "retract"].contains(&r.step.as_str()))
+        .filter_map(|r| r.min_clearance)
+        .reduce(f64::min);
+    assert!(in_mouth.is_some());
+    assert_eq!(placed.in_mouth_clearance, in_mouth);
+}

@@ -30,7 +30,7 @@ pub use allowed::{AllowedContact, AllowedContacts};
 pub use displacement::DisplacementBound;
 pub use envelope::{BodyCapsule, Envelope};
 pub use model::{Clearance, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State};
-pub use motion::{FailureReason, MotionCheck, MotionFailure, MotionOptions};
+pub use motion::{FailureReason, MotionChain, MotionCheck, MotionFailure, MotionOptions};
 pub use parts::PartId;
 pub use scene_model::{pair_names, SceneCollision};
 pub use swab::Swab;

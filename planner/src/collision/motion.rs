@@ -19,6 +19,9 @@
 //! margin, so every state of a free motion keeps the margin for the real body (the envelope's
 //! excess and f32 rounding are inside the margin, see [`super`]). A motion that grazes the
 //! margin needs ever more checks; past `max_checks` it is reported as not proven free.
+//!
+//! [`MotionChain`] checks consecutive motions sharing their ends, each state's clearance
+//! computed once.
 
 use super::allowed::AllowedContacts;
 use super::displacement::DisplacementBound;
@@ -88,15 +91,55 @@ impl CollisionModel {
         allowed: &AllowedContacts,
         options: &MotionOptions,
     ) -> MotionCheck {
-        let bound = DisplacementBound::new(self, attached);
-        let (d1, r1) = (bound.between(from, to), bound.relative(from, to));
+        MotionChain::new(self, attached, allowed, *options).check(from, to)
+    }
+}
+
+/// Consecutive motions that share their ends (a guided segment's states, a trajectory's
+/// samples), checked in order with one held part and one table of allowed contacts: a motion
+/// that starts at the very state the previous one ended at (bit for bit) takes that state's
+/// clearance from the previous check instead of computing it again. Every motion is proven
+/// exactly as [`CollisionModel::check_motion`] proves it alone: the same states checked with
+/// the same clearances, the same cover radii, the same `checks` and failure; only the second
+/// computation of the shared state's clearance (a pure function of the state, the held part and
+/// the table) is saved.
+#[derive(Debug)]
+pub struct MotionChain<'a> {
+    model: &'a CollisionModel,
+    attached: Option<&'a Swab>,
+    allowed: &'a AllowedContacts,
+    options: MotionOptions,
+    bound: DisplacementBound,
+    /// The last motion's end and its clearance.
+    end: Option<(State, Clearance)>,
+}
+
+/// Bit-for-bit equality (`==` would take −0 for +0).
+fn same_state(a: &State, b: &State) -> bool {
+    a.stage().to_bits() == b.stage().to_bits()
+        && a.angles().len() == b.angles().len()
+        && a.angles().iter().zip(b.angles()).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+impl<'a> MotionChain<'a> {
+    pub fn new(
+        model: &'a CollisionModel,
+        attached: Option<&'a Swab>,
+        allowed: &'a AllowedContacts,
+        options: MotionOptions,
+    ) -> Self {
+        Self { model, attached, allowed, options, bound: DisplacementBound::new(model, attached), end: None }
+    }
+
+    /// Checks the straight-line motion from `from` to `to` (see [`CollisionModel::check_motion`]).
+    pub fn check(&mut self, from: &State, to: &State) -> MotionCheck {
+        let (model, attached, allowed) = (self.model, self.attached, self.allowed);
+        let (d1, r1) = (self.bound.between(from, to), self.bound.relative(from, to));
         let m = allowed.margin();
         let per = |slack: f64, over: f64| if over > 0.0 { slack / over } else { f64::INFINITY };
         let mut out = MotionCheck { free: false, min_clearance: f64::INFINITY, checks: 0, failure: None };
-        // Checks the state at t: its cover radius in t, or the failure.
-        let check = |t: f64, out: &mut MotionCheck| -> Result<f64, Box<MotionFailure>> {
-            let state = State::lerp(from, to, t);
-            let c = self.clearance(&state, attached, allowed);
+        // Judges the state at t with its clearance: its cover radius in t, or the failure.
+        let judge = |t: f64, state: &State, c: &Clearance, out: &mut MotionCheck| -> Result<f64, Box<MotionFailure>> {
             out.checks += 1;
             out.min_clearance = out.min_clearance.min(c.distance);
             if !c.margin_ok {
@@ -107,20 +150,33 @@ impl CollisionModel {
                 } else {
                     (FailureReason::Margin, c.closest.clone())
                 };
-                return Err(Box::new(MotionFailure { t, state, reason, pair, clearance: Some(c) }));
+                return Err(Box::new(MotionFailure {
+                    t,
+                    state: state.clone(),
+                    reason,
+                    pair,
+                    clearance: Some(c.clone()),
+                }));
             }
             Ok(per(c.obstacle_distance - m, d1).min(per(c.self_distance - m, r1)).min(per(c.allowed_slack, d1)))
         };
-        let run = |out: &mut MotionCheck| -> Result<(), Box<MotionFailure>> {
-            let r0 = check(0.0, out)?;
-            let r1 = check(1.0, out)?;
+        let start = match self.end.take() {
+            Some((s, c)) if same_state(&s, from) => c,
+            _ => model.clearance(from, attached, allowed),
+        };
+        let mut run = |out: &mut MotionCheck| -> Result<(), Box<MotionFailure>> {
+            // The ends are the states themselves.
+            let r0 = judge(0.0, from, &start, out)?;
+            let end = model.clearance(to, attached, allowed);
+            let r1 = judge(1.0, to, &end, out)?;
+            self.end = Some((to.clone(), end));
             let mut gaps = vec![(r0, 1.0 - r1)];
             while let Some((lo, hi)) = gaps.pop() {
                 if lo >= hi {
                     continue;
                 }
                 let mid = 0.5 * (lo + hi);
-                if out.checks >= options.max_checks {
+                if out.checks >= self.options.max_checks {
                     return Err(Box::new(MotionFailure {
                         t: mid,
                         state: State::lerp(from, to, mid),
@@ -129,7 +185,9 @@ impl CollisionModel {
                         clearance: None,
                     }));
                 }
-                let r = check(mid, out)?;
+                let state = State::lerp(from, to, mid);
+                let c = model.clearance(&state, attached, allowed);
+                let r = judge(mid, &state, &c, out)?;
                 // Right first onto the stack, so the leftmost gap is taken next.
                 gaps.push((mid + r, hi));
                 gaps.push((lo, mid - r));

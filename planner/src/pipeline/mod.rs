@@ -428,8 +428,11 @@ fn verify_trajectory(world: &CollisionValidity<'_>, trajectory: &Trajectory) -> 
         let c = world.clearance(&configs[0]).ok_or(PipelineError::SampleOutOfLimits)?;
         return Ok((c.distance, 0));
     }
+    // Consecutive segments share their samples: each sample's clearance is computed once.
+    let mut chain = world.motion_chain();
     for (k, w) in configs.windows(2).enumerate() {
-        let check = world.check_motion(&w[0], &w[1]).ok_or(PipelineError::SegmentOutOfLimits { segment: k })?;
+        let check =
+            world.check_motion_in(&mut chain, &w[0], &w[1]).ok_or(PipelineError::SegmentOutOfLimits { segment: k })?;
         if !check.free {
             return Err(PipelineError::NotCertified { segment: k, t: trajectory.times[k] }.into());
         }

@@ -1,6 +1,8 @@
 //! The search: each candidate in turn on the one [`Planner`] (re-posed, never rebuilt): the
 //! refusal check (a riding solid within the margin of the room or the patient), then the full
-//! plan; the first that plans and certifies wins.
+//! plan; the first that plans and certifies wins. A broken invariant of the sequencer
+//! ([`SequenceError::Internal`]) during a candidate's plan is not a property of that candidate:
+//! the search ends with it ([`PlacementError::Internal`]).
 
 use planner::collision::RidingContact;
 use planner::scene::Placement;
@@ -8,7 +10,7 @@ use thiserror::Error;
 
 use super::aim::{candidates, Candidate};
 use crate::planner::{Planner, PlannerError};
-use crate::sequencer::{step_reports, Procedure, SequenceError, SequenceOptions};
+use crate::sequencer::{step_clearances, Procedure, SequenceError, SequenceOptions, StepClearance};
 use crate::steps::FailureKind;
 
 /// What became of one candidate.
@@ -65,6 +67,9 @@ pub struct Placed {
     pub procedure: Procedure,
     /// The smallest clearance over the steps inside the mouth (insert, sample, retract; mm).
     pub in_mouth_clearance: Option<f64>,
+    /// Per step of the plan, its smallest clearance over the timed samples (the dry run's
+    /// `min_clearance` and `closest`), measured once here for whoever needs it.
+    pub clearances: Vec<StepClearance>,
     /// Every candidate tried, in order, the winner last.
     pub tried: Vec<Tried>,
 }
@@ -79,13 +84,21 @@ pub enum PlacementError {
     /// A candidate could not be applied (outside its ranges, not finite).
     #[error("placing the platform: {0}")]
     Planner(#[from] PlannerError),
+    /// Planning a candidate broke an invariant of the sequencer (the failure kind `internal`):
+    /// not a property of that placement, so no other candidate is tried.
+    #[error("placing the platform: planning at {}: {source}", candidate.origin)]
+    Internal {
+        candidate: Box<Candidate>,
+        #[source]
+        source: SequenceError,
+    },
 }
 
 impl PlacementError {
     pub fn failure_kind(&self) -> FailureKind {
         match self {
             PlacementError::NoPlacement { .. } => FailureKind::NoPlacement,
-            PlacementError::Planner(_) => FailureKind::Internal,
+            PlacementError::Planner(_) | PlacementError::Internal { .. } => FailureKind::Internal,
         }
     }
 }
@@ -110,11 +123,13 @@ pub fn place(planner: &mut Planner, options: &SequenceOptions) -> Result<Placed,
         }
         match planner.plan(options) {
             Ok(procedure) => {
-                let reports = step_reports(planner.scene(), planner.collision(), &procedure.steps, &[], None);
-                let in_mouth_clearance = reports
+                let clearances = step_clearances(planner.scene(), planner.collision(), &procedure.steps);
+                let in_mouth_clearance = procedure
+                    .steps
                     .iter()
-                    .filter(|r| IN_MOUTH.contains(&r.step.as_str()))
-                    .filter_map(|r| r.min_clearance)
+                    .zip(&clearances)
+                    .filter(|(m, _)| IN_MOUTH.contains(&m.plan.step.kind().name()))
+                    .filter_map(|(_, c)| c.min)
                     .reduce(f64::min);
                 let placement = candidate.placement;
                 tried.push(Tried { candidate: candidate.clone(), outcome: Outcome::Planned });
@@ -124,26 +139,22 @@ pub fn place(planner: &mut Planner, options: &SequenceOptions) -> Result<Placed,
                     chosen: candidate,
                     procedure,
                     in_mouth_clearance,
+                    clearances,
                     tried,
                 });
             }
-            Err(f) => {
-                let outcome = match &f.error {
-                    SequenceError::Step { index, kind, failure, reason } => Outcome::Failed {
-                        index: *index,
-                        step: (*kind).to_string(),
-                        kind: *failure,
-                        reason: reason.clone(),
-                    },
-                    SequenceError::Internal(m) => Outcome::Failed {
-                        index: 0,
-                        step: "start".into(),
-                        kind: FailureKind::Internal,
-                        reason: m.to_string(),
-                    },
-                };
-                tried.push(Tried { candidate, outcome });
-            }
+            Err(f) => match f.error {
+                SequenceError::Step { index, kind, failure, reason } => {
+                    let outcome = Outcome::Failed { index, step: kind.to_string(), kind: failure, reason };
+                    tried.push(Tried { candidate, outcome });
+                }
+                internal @ SequenceError::Internal(_) => {
+                    if let Some(p) = start {
+                        planner.set_placement(&p)?;
+                    }
+                    return Err(PlacementError::Internal { candidate: Box::new(candidate), source: internal });
+                }
+            },
         }
     }
     if let Some(p) = start {

@@ -8,7 +8,7 @@
 //! - `assembly`: [`assemble`], timed motions joined into one trajectory and schedule (used by
 //!   the procedure and the abort planner);
 //! - `procedure`: the whole procedure as one trajectory and schedule, with its events;
-//! - `report`: the dry-run report per step.
+//! - `report`: the dry-run report per step, and its clearance part alone ([`step_clearances`]).
 
 mod assembly;
 mod event;
@@ -22,7 +22,9 @@ pub use event::{Event, EventKind};
 pub use phase::{Phase, UnknownPhase};
 pub(crate) use procedure::plan_procedure;
 pub use procedure::{Procedure, ProcedureFailure, Span};
-pub use report::{add_retreats, step_reports, RetreatReport, StepReport, RETREAT_SAMPLES};
+pub use report::{
+    add_retreats, step_clearances, step_reports, RetreatReport, StepClearance, StepReport, RETREAT_SAMPLES,
+};
 pub use sequence::{
     Piece, SegmentTimingError, SequenceError, SequenceInternal, SequenceOptions, Sequenced, StepMotion,
 };

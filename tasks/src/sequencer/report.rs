@@ -4,14 +4,15 @@
 //! at each region, and the result.
 //!
 //! Measured on the timed samples themselves, not taken from the planner's own reports, so that
-//! a guided segment and a free motion are measured alike.
+//! a guided segment and a free motion are measured alike. [`step_clearances`] is the clearance
+//! part alone (what the placement search and the sweep need), one clearance per sample.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
 use kinematics::cable_map;
-use planner::collision::{pair_names, SceneCollision};
+use planner::collision::{pair_names, Clearance, SceneCollision};
 use planner::scene::task::StepKind;
 use planner::scene::Scene;
 
@@ -170,6 +171,58 @@ pub fn step_reports(
         }
     }
     out
+}
+
+/// The smallest clearance over a step's timed samples (mm), the step's allowed pairs left out,
+/// and its closest pair: the [`StepReport`]'s `min_clearance` and `closest`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StepClearance {
+    pub min: Option<f64>,
+    pub closest: Option<[String; 2]>,
+}
+
+impl StepClearance {
+    /// The smallest over `steps` in order (the first on a tie).
+    pub fn least(steps: &[StepClearance]) -> StepClearance {
+        let mut out = StepClearance::default();
+        for s in steps {
+            if let Some(d) = s.min.filter(|d| out.min.is_none_or(|m| *d < m)) {
+                out = StepClearance { min: Some(d), closest: s.closest.clone() };
+            }
+        }
+        out
+    }
+}
+
+/// Per step of `steps`, the smallest clearance over its timed samples as [`step_reports`]
+/// measures it (each sample's clearance with its motion's held part and allowed contacts; a
+/// sample whose clearance is not finite is skipped), without the rest of the report.
+pub fn step_clearances(scene: &Scene, collision: &SceneCollision, steps: &[StepMotion]) -> Vec<StepClearance> {
+    let ctx = Context::new(scene, collision, GuideOptions::default()).ok();
+    let model = &collision.model;
+    let dof = scene.robot.dof();
+    steps
+        .iter()
+        .map(|m| {
+            let mut best: Option<Clearance> = None;
+            for p in &m.pieces {
+                let held = ctx.as_ref().and_then(|c| c.attached(p.holding));
+                for q in &p.trajectory.configs {
+                    let stage = if scene.stage.is_some() { q.get(dof).copied().unwrap_or(0.0) } else { 0.0 };
+                    let Some(angles) = q.get(..dof) else { continue };
+                    let Ok(s) = model.state(angles, stage) else { continue };
+                    let c = model.clearance(&s, held, &p.allowed);
+                    if c.distance.is_finite() && best.as_ref().is_none_or(|b| c.distance < b.distance) {
+                        best = Some(c);
+                    }
+                }
+            }
+            match best {
+                Some(c) => StepClearance { min: Some(c.distance), closest: c.closest.as_ref().map(pair_names) },
+                None => StepClearance::default(),
+            }
+        })
+        .collect()
 }
 
 fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: &StepMotion) -> StepReport {

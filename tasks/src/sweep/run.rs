@@ -15,7 +15,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use rayon::prelude::*;
 use thiserror::Error;
 
-use planner::collision::{pair_names, SceneCollision};
+use planner::collision::SceneCollision;
 use planner::scene::Scene;
 
 use planner::geometry::Adjustment;
@@ -23,11 +23,10 @@ use planner::scene::Placement;
 
 use super::patient::{patients_in, Patient, Sex, Spread};
 use super::variant;
-use crate::guided::GuideOptions;
 use crate::placement::{self, PlacementError};
 use crate::planner::{Planner, PlannerError};
-use crate::sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};
-use crate::steps::{Context, FailureKind};
+use crate::sequencer::{step_clearances, Procedure, ProcedureFailure, SequenceError, SequenceOptions, StepClearance};
+use crate::steps::FailureKind;
 
 /// The step name of a failure before any step could be planned: the head model refused the
 /// patient's head (a corridor gap too narrow for the swab tip and the margin, say), or the
@@ -246,7 +245,8 @@ fn place_one(
     };
     match placement::place(&mut planner, options) {
         Ok(placed) => {
-            let (min_clearance, closest) = min_clearance(planner.scene(), planner.collision(), &placed.procedure);
+            // The search measured every step's clearance at the placement: not measured again.
+            let (min_clearance, closest) = least(&placed.clearances);
             let run = PlacementRun {
                 placement: Some(placed.placement),
                 limits: placed.chosen.clamped.iter().map(|l| (l.adjustment, l.at_max)).collect(),
@@ -278,7 +278,7 @@ fn place_one(
             };
             (Err(Failure { index, step, kind: FailureKind::NoPlacement.name(), reason }), Some(run))
         }
-        Err(e @ PlacementError::Planner(_)) => (
+        Err(e @ (PlacementError::Planner(_) | PlacementError::Internal { .. })) => (
             Err(Failure {
                 index: 0,
                 step: PROCEDURE_STEP.into(),
@@ -307,24 +307,11 @@ fn min_clearance(
     collision: &SceneCollision,
     procedure: &Procedure,
 ) -> (Option<f64>, Option<[String; 2]>) {
-    let Ok(ctx) = Context::new(scene, collision, GuideOptions::default()) else { return (None, None) };
-    let model = &collision.model;
-    let dof = scene.robot.dof();
-    let mut min: Option<(f64, Option<[String; 2]>)> = None;
-    for p in procedure.steps.iter().flat_map(|m| &m.pieces) {
-        let held = ctx.attached(p.holding);
-        for q in &p.trajectory.configs {
-            let stage = if scene.stage.is_some() { q.get(dof).copied().unwrap_or(0.0) } else { 0.0 };
-            let Some(angles) = q.get(..dof) else { continue };
-            let Ok(s) = model.state(angles, stage) else { continue };
-            let c = model.clearance(&s, held, &p.allowed);
-            if c.distance.is_finite() && min.as_ref().is_none_or(|(d, _)| c.distance < *d) {
-                min = Some((c.distance, c.closest.as_ref().map(pair_names)));
-            }
-        }
-    }
-    match min {
-        Some((d, pair)) => (Some(d), pair),
-        None => (None, None),
-    }
+    least(&step_clearances(scene, collision, &procedure.steps))
+}
+
+/// The smallest of the steps' clearances (the first on a tie) and its pair.
+fn least(steps: &[StepClearance]) -> (Option<f64>, Option<[String; 2]>) {
+    let l = StepClearance::least(steps);
+    (l.min, l.closest)
 }
