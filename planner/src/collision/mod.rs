@@ -8,7 +8,7 @@
 //! - `allowed`: per-step allowed contacts and the margin;
 //! - `model`: the collision model ([`CollisionModel`]), its states, `in_collision`, `keeps_margin` and `clearance`;
 //! - `displacement`: how far any robot or swab point can move between two states;
-//! - `motion`: the certified (clearance-stepped) motion check;
+//! - `motion`: the certified (clearance-stepped) motion check, and chains of motions sharing their ends (`MotionChain`);
 //! - `scene_model`: the model of a loaded scene.
 //!
 //! Units: millimetres and radians. Public types use nalgebra `f64`; parry3d (glam `f32`) is
