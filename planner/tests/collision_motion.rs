@@ -6,8 +6,8 @@ use std::path::Path;
 use kinematics::Robot;
 use nalgebra::{Isometry3, Vector3};
 use planner::collision::{
-    AllowedContact, CollisionModel, DisplacementBound, FailureReason, InsertionStage, ModelConfig, MotionOptions,
-    Other, PartId, State, Swab, World,
+    AllowedContact, CollisionModel, DisplacementBound, FailureReason, InsertionStage, ModelConfig, MotionChain,
+    MotionOptions, Other, PartId, State, Swab, World,
 };
 use planner::geometry::{Shape, Solid};
 
@@ -166,4 +166,36 @@ fn allowed_contact_motion_fails_only_beyond_the_allowance() {
     let r = m.check_motion(&a, &m.state(&[0.0; 4], 3.5).unwrap(), Some(&s), &rules, &MotionOptions::default());
     assert!(!r.free);
     assert_eq!(r.failure.unwrap().reason, FailureReason::Allowance);
+}
+
+#[test]
+fn a_chain_of_motions_proves_each_exactly_as_the_check_of_that_motion_alone() {
+    // A path on the stage toward the plate (x 54.75; the swab reaches it at stage 53.25), with
+    // bending on the way: far (one check covers it), near (midpoints), then into the margin.
+    let m = stage_model(vec![plate(Vector3::new(55.0, 0.0, 360.0), 20.0, 60.0)]);
+    let s = swab();
+    let rules = m.allowed_contacts(2.0, vec![]).unwrap();
+    let path: Vec<State> = [
+        ([0.0, 0.0, 0.0, 0.0], 0.0),
+        ([0.05, -0.02, 0.0, 0.01], 20.0),
+        ([0.0, 0.0, 0.01, 0.0], 40.0),
+        ([0.0, 0.0, 0.0, 0.0], 48.0),
+        ([0.0, 0.0, 0.0, 0.0], 50.5),
+        ([0.0, 0.0, 0.0, 0.0], 52.5),
+    ]
+    .iter()
+    .map(|(a, st)| m.state(a, *st).unwrap())
+    .collect();
+    let mut chain = MotionChain::new(&m, Some(&s), &rules, MotionOptions::default());
+    let mut failed = false;
+    for w in path.windows(2) {
+        let alone = m.check_motion(&w[0], &w[1], Some(&s), &rules, &MotionOptions::default());
+        let chained = chain.check(&w[0], &w[1]);
+        assert_eq!(chained, alone, "{:?} → {:?}", w[0], w[1]);
+        failed |= !alone.free;
+    }
+    assert!(failed, "the last motion ends within the margin");
+    // A motion that does not start where the last one ended is checked from scratch.
+    let (a, b) = (m.state(&[0.0; 4], 10.0).unwrap(), m.state(&[0.0; 4], 30.0).unwrap());
+    assert_eq!(chain.check(&a, &b), m.check_motion(&a, &b, Some(&s), &rules, &MotionOptions::default()));
 }
