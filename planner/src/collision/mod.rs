@@ -8,7 +8,7 @@
 //! - `allowed`: per-step allowed contacts and the margin;
 //! - `model`: the collision model ([`CollisionModel`]), its states, `in_collision`, `keeps_margin` and `clearance`;
 //! - `displacement`: how far any robot or swab point can move between two states;
-//! - `motion`: the certified (clearance-stepped) motion check;
+//! - `motion`: the certified (clearance-stepped) motion check, and chains of motions sharing their ends (`MotionChain`);
 //! - `scene_model`: the model of a loaded scene.
 //!
 //! Units: millimetres and radians. Public types use nalgebra `f64`; parry3d (glam `f32`) is
@@ -30,7 +30,7 @@ pub use allowed::{AllowedContact, AllowedContacts};
 pub use displacement::DisplacementBound;
 pub use envelope::{BodyCapsule, Envelope};
 pub use model::{Clearance, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State};
-pub use motion::{FailureReason, MotionCheck, MotionFailure, MotionOptions};
+pub use motion::{FailureReason, MotionChain, MotionCheck, MotionFailure, MotionOptions};
 pub use parts::PartId;
 pub use scene_model::{pair_names, SceneCollision};
 pub use swab::Swab;
