@@ -272,3 +272,85 @@ fn a_path_shorter_than_one_grid_step_is_timed_not_stalled() {
     assert_eq!(out.trajectory.configs.last(), path.last());
     check_cables(&robot, &out.trajectory, 0.01, |q| q.to_vec());
 }
+
+/// The shortest stop from a motion (`stop_along`): a stage-only straight line (the cables do
+/// not move), entered at 30 mm/s. Hand-worked: braking at the planned fraction `safety` of the
+/// stage's 200 mm/s² takes v0/(0.95·200) = 0.158 s over v0²/(2·0.95·200) = 2.368 mm; the samples
+/// keep the start speed (first interval within a·h of it) and end at rest.
+#[test]
+fn a_stop_from_motion_brakes_to_rest_as_the_closed_form_says() {
+    use planner::timing::stop_along;
+    let robot = robot();
+    let space = space(&robot, true);
+    let stage = StageLimits { index: 4, limit: DriveLimit { max_speed: 40.0, max_accel: 200.0 }, axis: Vector3::z() };
+    let limits = TimingLimits::from_robot(&robot).expect("limits").with_stage(stage);
+    let settings = TimingSettings::default();
+    let (v0, h, a) = (30.0, settings.period, 200.0 * settings.safety);
+    let at = |x: f64| vec![0.0, 0.0, 0.0, 0.0, x];
+    let before = at(10.0 - v0 * h);
+    let path = vec![at(10.0), at(60.0)];
+    let out = stop_along(&space, &path, &limits, &settings, &before).expect("a stop");
+    let x: Vec<f64> = out.trajectory.configs.iter().map(|q| q[4]).collect();
+    let travelled = x.last().expect("samples") - 10.0;
+    let distance = v0 * v0 / (2.0 * a);
+    assert!((travelled - distance).abs() < 1e-6 * distance, "stopped after {travelled} mm, closed form {distance}");
+    let duration = out.trajectory.duration();
+    assert!(duration >= v0 / a - 1e-12 && duration <= v0 / a + h, "{duration} s against {}", v0 / a);
+    // Independently: the stage's differences with the incoming interval before the first sample.
+    let mut series = vec![before[4]];
+    series.extend(&x);
+    let v: Vec<f64> = series.windows(2).map(|w| (w[1] - w[0]) / h).collect();
+    assert!((v[0] - v0).abs() < 1e-9 && (v[1] - v0).abs() <= 200.0 * h * (1.0 + TOL), "{v:?}");
+    let mut padded = v.clone();
+    padded.push(0.0);
+    for w in padded.windows(2) {
+        assert!(((w[1] - w[0]) / h).abs() <= 200.0 * (1.0 + TOL), "{padded:?}");
+        assert!(w[0] <= v0 + 1e-9 && w[0] >= -1e-12);
+    }
+    // A path shorter than the braking distance cannot stop: an error, not a violation.
+    let short = vec![at(10.0), at(11.0)];
+    let err = stop_along(&space, &short, &limits, &settings, &before).expect_err("too short");
+    assert!(matches!(err, TimingError::CannotStop { .. }), "{err}");
+    // From rest: nothing to stop, one sample.
+    let still = stop_along(&space, &path, &limits, &settings, &at(10.0)).expect("at rest");
+    assert_eq!(still.trajectory.configs, vec![at(10.0)]);
+}
+
+/// A trajectory cut while moving on the corner path, continued from its motion along the rest
+/// of its own samples, both ways: traversing the rest (`time_scale_from`) and stopping as soon
+/// as possible (`stop_along`). Every cable's speed and acceleration of the joined samples (the
+/// original up to the cut, then the continuation), by the cable map, within the limits; the
+/// stop ends at rest sooner than the original would.
+#[test]
+fn a_cut_trajectory_continued_from_its_motion_keeps_every_cable_limit_across_the_join() {
+    use planner::timing::{stop_along, time_scale_from, Start};
+    let robot = robot();
+    let space = space(&robot, false);
+    let limits = TimingLimits::from_robot(&robot).expect("limits");
+    let settings = TimingSettings::default();
+    // The original keeps 10 % of every limit spare; the continuation may use all of it (its grid
+    // is the original's samples, which estimate the cable map's derivatives differently).
+    let planned = TimingSettings { safety: 0.9, ..settings.clone() };
+    let full = TimingSettings { safety: 1.0, ..settings.clone() };
+    for (path, cut) in [(corner_path(), 0.2), (curve_path(), 0.2), (curve_path(), 0.5), (curve_path(), 0.8)] {
+        let original = time_scale(&space, &path, &limits, &planned).expect("timing").trajectory;
+        let n = original.configs.len();
+        let cut = (cut * n as f64) as usize;
+        let rest: Vec<Config> = original.configs[cut..].to_vec();
+        let before = original.configs[cut - 1].clone();
+        let moving = Start::Moving { before: before.clone() };
+        let go_on = time_scale_from(&space, &rest, &limits, &full, &moving).expect("continued");
+        let stop = stop_along(&space, &rest, &limits, &full, &before).expect("stopped");
+        let remaining = original.duration() - original.times[cut];
+        assert!(stop.trajectory.duration() <= remaining + 1e-9, "cut {cut}");
+        assert!(stop.trajectory.duration() < go_on.trajectory.duration(), "cut {cut}");
+        for continued in [go_on, stop] {
+            assert_eq!(continued.trajectory.configs[0], original.configs[cut]);
+            let mut joined: Vec<Config> = original.configs[..=cut].to_vec();
+            joined.extend(continued.trajectory.configs[1..].iter().cloned());
+            let times = (0..joined.len()).map(|k| k as f64 * settings.period).collect();
+            let traj = Trajectory::new(times, joined).expect("trajectory");
+            check_cables(&robot, &traj, settings.period, |q| q.to_vec());
+        }
+    }
+}

@@ -21,6 +21,9 @@ pub enum TimingError {
     BadTrajectory(String),
     #[error("the path speed is zero at grid node {node} and the next one: the limits allow no motion there")]
     Stalled { node: usize },
+    /// A moving start (metric mm/s along the path) faster than the path lets come to rest.
+    #[error("the path is too short to come to rest from {speed:.3} mm/s within the limits (at most {max:.3} mm/s)")]
+    CannotStop { speed: f64, max: f64 },
     #[error("the sampled trajectory still exceeds a limit by a factor {ratio:.4} after every repair")]
     LimitsNotMet { ratio: f64 },
     /// The robot model refused a configuration (after [`TimingError::Dimension`] was checked, a

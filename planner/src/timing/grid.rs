@@ -90,12 +90,14 @@ fn piece_offsets(len: f64, h0: f64, h1: f64, max_step: f64) -> Vec<f64> {
 }
 
 /// Builds the grid over `path` (zero-length pieces dropped). A path of one point (or of zero
-/// length) gives a one-node grid.
+/// length) gives a one-node grid. `before`: the configuration the motion comes from when it
+/// starts moving (see [`super::Start`]); the corner there then gets its spacing too.
 pub(crate) fn build_grid(
     space: &PlanningSpace,
     path: &[Config],
     limits: &TimingLimits,
     settings: &TimingSettings,
+    before: Option<&Config>,
 ) -> Result<Grid, TimingError> {
     // Vertices with positive-length pieces between them.
     let mut vertices: Vec<&Config> = Vec::with_capacity(path.len());
@@ -115,6 +117,13 @@ pub(crate) fn build_grid(
     let mut spacing = vec![settings.max_step; vertices.len()];
     for k in 1..vertices.len() - 1 {
         spacing[k] = corner_spacing(limits, settings, vertices[k], &dirs[k - 1], &dirs[k])?;
+    }
+    // Moving at the start: the turn from the incoming motion is a corner like any other.
+    if let Some(b) = before {
+        let len = space.distance(b, vertices[0]);
+        if len > 0.0 {
+            spacing[0] = corner_spacing(limits, settings, vertices[0], &direction(b, vertices[0], len), &dirs[0])?;
+        }
     }
     let mut s0 = 0.0;
     for (k, len) in lengths.iter().enumerate() {

@@ -2,8 +2,9 @@
 //!
 //! Where to look:
 //! - `limits`: the cable drives (from the robot), the stage, the tip speed cap in zones;
-//! - `scaling`: the grid pass (TOPP-RA style) along the piecewise-linear path, sampling at the
-//!   control period, repair of what the samples still exceed;
+//! - `scaling`: the grid pass (TOPP-RA style) along the piecewise-linear path, from rest or from
+//!   a given motion ([`Start`]), sampling at the control period, repair of what the samples still
+//!   exceed;
 //! - `trajectory`: the sampled trajectory and resampling at another period;
 //! - `report`: peaks of every limit measured on the samples;
 //! - `ticks`: the time base, whole ticks of the control period ([`ControlPeriod`], [`Tick`]).
@@ -20,7 +21,7 @@ mod trajectory;
 
 pub use error::TimingError;
 pub use limits::{DriveLimit, StageLimits, TimingLimits, TipSpeedLimit, ZoneCap, DEFAULT_MOUTH_TIP_SPEED};
-pub use report::{evaluate, Peak, TrajectoryReport};
-pub use scaling::{time_scale, TimedTrajectory, TimingSettings};
+pub use report::{evaluate, evaluate_continuing, Peak, TrajectoryReport};
+pub use scaling::{stop_along, time_scale, time_scale_from, Start, TimedTrajectory, TimingSettings};
 pub use ticks::{ControlPeriod, Tick};
 pub use trajectory::Trajectory;

@@ -2,7 +2,8 @@
 //! (what a controller stepping through the samples commands): per interval, each drive's rate
 //! `(f_{k+1} − f_k)/h_k` and the capped point's chord speed; per sample, each drive's
 //! acceleration `(v_k − v_{k−1}) / ((h_{k−1} + h_k)/2)` with the robot at rest before the first
-//! and after the last sample (so starting and stopping count too).
+//! and after the last sample (so starting and stopping count too), or, for a trajectory that
+//! continues a motion, with that motion's last interval before the first sample.
 
 use nalgebra::Point3;
 
@@ -81,14 +82,28 @@ fn keep_peak(slot: &mut Option<Peak>, value: f64, limit: f64, name: &str, time: 
 
 /// Evaluates `trajectory` against `limits` (see the module documentation for the differences).
 pub fn evaluate(trajectory: &Trajectory, limits: &TimingLimits) -> Result<TrajectoryReport, TimingError> {
-    Ok(analyse(trajectory, limits, 1.0)?.0)
+    Ok(analyse(trajectory, limits, 1.0, None)?.0)
 }
 
-/// The report and every violation above `tolerance` (ratio).
+/// Evaluates `trajectory` as the continuation of a motion that was at `before` one control
+/// period (`period` s) before its first sample: the first sample's acceleration is measured
+/// against that interval instead of rest.
+pub fn evaluate_continuing(
+    trajectory: &Trajectory,
+    limits: &TimingLimits,
+    before: &[f64],
+    period: f64,
+) -> Result<TrajectoryReport, TimingError> {
+    Ok(analyse(trajectory, limits, 1.0, Some((before, period)))?.0)
+}
+
+/// The report and every violation above `tolerance` (ratio); `before`: the configuration one
+/// interval (its length, s) before the first sample when the trajectory continues a motion.
 pub(crate) fn analyse(
     trajectory: &Trajectory,
     limits: &TimingLimits,
     tolerance: f64,
+    before: Option<(&[f64], f64)>,
 ) -> Result<(TrajectoryReport, Vec<Violation>), TimingError> {
     limits.validate()?;
     let n = trajectory.configs.len();
@@ -105,6 +120,14 @@ pub(crate) fn analyse(
         values.push(row.clone());
         tips.push(limits.tip_point(q, &mut angles)?);
     }
+    let incoming = match before {
+        Some((q, h)) if q.len() == expected && h.is_finite() && h > 0.0 => {
+            limits.channel_values(q, &mut angles, &mut row)?;
+            Some((row.clone(), h))
+        }
+        Some(_) => return Err(TimingError::Dimension { index: 0, expected, got: before.map_or(0, |b| b.0.len()) }),
+        None => None,
+    };
     let t = &trajectory.times;
     let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     let mut report = TrajectoryReport {
@@ -134,9 +157,14 @@ pub(crate) fn analyse(
         }
         // Accelerations at every sample, at rest outside the trajectory.
         for k in 0..n {
-            let before = if k == 0 { 0.0 } else { v[k - 1] };
+            // Before the first sample: rest, or the motion it continues.
+            let (v_in, h_in) = match &incoming {
+                Some((f, h_in)) => ((values[0][c] - f[c]) / h_in, *h_in),
+                None => (0.0, h[0]),
+            };
+            let before = if k == 0 { v_in } else { v[k - 1] };
             let after = v.get(k).copied().unwrap_or(0.0);
-            let h_before = if k == 0 { h[0] } else { h[k - 1] };
+            let h_before = if k == 0 { h_in } else { h[k - 1] };
             let h_after = h.get(k).copied().unwrap_or(h[n - 2]);
             let accel = (after - before) / (0.5 * (h_before + h_after));
             let slot = if is_stage { &mut report.peak_stage_accel } else { &mut report.peak_cable_accel };

@@ -10,6 +10,18 @@
 //! rest), a forward pass from rest takes the largest feasible `u`. Both solve their 1-D problems
 //! by bisection on an interval known to contain 0, so they never step outside the constraints.
 //!
+//! Starting in motion ([`Start::Moving`], [`time_scale_from`]): the configuration one control
+//! period before the path's start is given (the previous row of the schedule being continued),
+//! so the start speed is `ṡ₀ = |before → path[0]| / period` (the metric), fixed as `x₀ = ṡ₀²`;
+//! the node at the start gets its corner spacing and its f'' from that incoming interval, the
+//! backward pass must reach `x₀` at the start (else the path is too short to come to rest:
+//! [`TimingError::CannotStop`]), and the forward pass starts from it. The duration is not
+//! rounded by a uniform slow-down (that would change the start speed): the path ends at rest
+//! between two ticks and is held there until the next one. There is no uniform stretch either:
+//! when the repairs do not meet every limit it is an error. [`stop_along`] is the shortest stop
+//! from such a start: the same backward pass, then a forward pass that brakes as hard as the
+//! limits allow and ends the path where the speed reaches zero.
+//!
 //! The result is sampled exactly (s(t) quadratic on each interval) at every tick of the control
 //! period, its duration rounded up to whole ticks (`super::ticks`), and the samples are checked
 //! by [`super::report`]. Where
@@ -60,10 +72,22 @@ impl TimingSettings {
     }
 }
 
+/// How a time scaling starts.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Start {
+    /// At rest (every time scaling of a planned motion).
+    #[default]
+    Rest,
+    /// Continuing a motion: `before` is the configuration one control period before the path's
+    /// first one, so the trajectory's first interval follows the interval `before → path[0]`
+    /// (same speed along the path, the turn between them within the acceleration limits).
+    Moving { before: Config },
+}
+
 /// The time-scaled trajectory and how it was obtained.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedTrajectory {
-    /// Samples every `period`, from rest to rest; on the geometric path.
+    /// Samples every `period`, from rest (or the start's motion) to rest; on the geometric path.
     pub trajectory: Trajectory,
     pub report: TrajectoryReport,
     /// Local repair rounds used.
@@ -94,7 +118,9 @@ struct Profile {
     accel: Vec<f64>,
 }
 
-fn profile(grid: &Grid, limits: &TimingLimits) -> Result<Profile, TimingError> {
+/// `before`: the incoming configuration of a moving start and its metric distance to the path's
+/// first node.
+fn profile(grid: &Grid, limits: &TimingLimits, before: Option<(&Config, f64)>) -> Result<Profile, TimingError> {
     let n = grid.s.len();
     let channels = limits.channel_count();
     let ds: Vec<f64> = grid.s.windows(2).map(|w| w[1] - w[0]).collect();
@@ -126,6 +152,19 @@ fn profile(grid: &Grid, limits: &TimingLimits) -> Result<Profile, TimingError> {
                 let span = ds[i - 1] + ds[i];
                 first[c][i] = (values[c][i + 1] - values[c][i - 1]) / span;
                 second[c][i] = 2.0 * (chord[c][i] - chord[c][i - 1]) / span;
+            }
+        }
+    }
+    // Moving at the start: f' and f'' at the first node from the incoming interval too (as an
+    // interior node), since x₀ > 0 there.
+    if let (Some((b, span0)), true) = (before, n >= 2) {
+        if span0 > 0.0 {
+            limits.channel_values(b, &mut angles, &mut row)?;
+            for c in 0..channels {
+                let incoming = (values[c][0] - row[c]) / span0;
+                let span = span0 + ds[0];
+                first[c][0] = (values[c][1] - row[c]) / span;
+                second[c][0] = 2.0 * (chord[c][0] - incoming) / span;
             }
         }
     }
@@ -204,23 +243,43 @@ fn step_range(p: &Profile, i: usize, x: f64, next_max: f64, safety: f64, scales:
     (lo.max(-x / two_ds), hi.min((next_max - x) / two_ds))
 }
 
-/// ṡ² at every node: backward (controllable sets) then forward (greedy) pass.
-fn topp(p: &Profile, safety: f64, scales: &Scales) -> Vec<f64> {
+/// ṡ² at every node: backward (controllable sets) then forward (greedy) pass from `x_start`
+/// (0: at rest); `Err(β₀)` when `x_start` is above the largest x₀ = β₀ from which the backward
+/// pass can bring the path to rest.
+fn topp(p: &Profile, safety: f64, scales: &Scales, x_start: f64) -> Result<Vec<f64>, f64> {
     let n = p.tip_cap.len();
     let mut x = vec![0.0; n];
     if n < 2 {
-        return x;
+        return if x_start == 0.0 { Ok(x) } else { Err(0.0) };
     }
-    // Backward: beta[i] = largest x at node i from which rest at the end stays reachable. The
-    // feasible x form an interval containing 0 (x = 0, u = 0 is always feasible; the
-    // constraints are linear in (x, u)), so bisection finds its upper end.
+    let beta = controllable(p, safety, scales, x_start)?;
+    x[0] = x_start;
+    // Forward: from the start, the largest u that keeps the next node controllable.
+    for i in 0..n - 1 {
+        let (lo, hi) = step_range(p, i, x[i], beta[i + 1], safety, scales);
+        let u = if hi >= lo { hi } else { lo.min(hi.max(-x[i] / (2.0 * p.ds[i]))) };
+        x[i + 1] = (x[i] + 2.0 * p.ds[i] * u).clamp(0.0, beta[i + 1]);
+    }
+    x[n - 1] = 0.0;
+    Ok(x)
+}
+
+/// Backward pass: beta[i] = largest x at node i from which rest at the end stays reachable;
+/// `Err(β₀)` when `x_start` is above β₀. The feasible x form an interval containing 0 (x = 0,
+/// u = 0 is always feasible; the constraints are linear in (x, u)), so bisection finds its upper
+/// end.
+fn controllable(p: &Profile, safety: f64, scales: &Scales, x_start: f64) -> Result<Vec<f64>, f64> {
+    let n = p.tip_cap.len();
     let mut beta = vec![0.0; n];
     for i in (0..n - 1).rev() {
         let feasible = |x: f64| {
             let (lo, hi) = step_range(p, i, x, beta[i + 1], safety, scales);
             lo <= hi
         };
+        // At a moving start the speed there is given: only whether rest stays reachable from it
+        // is asked, so its speed bound is not imposed (the motion it continues set that speed).
         let top = max_x(p, i, safety, scales);
+        let top = if i == 0 && x_start > 0.0 { top.max(x_start) } else { top };
         beta[i] = if top.is_finite() && feasible(top) {
             top
         } else {
@@ -238,14 +297,37 @@ fn topp(p: &Profile, safety: f64, scales: &Scales) -> Vec<f64> {
             lo
         };
     }
-    // Forward: from rest, the largest u that keeps the next node controllable.
-    for i in 0..n - 1 {
-        let (lo, hi) = step_range(p, i, x[i], beta[i + 1], safety, scales);
-        let u = if hi >= lo { hi } else { lo.min(hi.max(-x[i] / (2.0 * p.ds[i]))) };
-        x[i + 1] = (x[i] + 2.0 * p.ds[i] * u).clamp(0.0, beta[i + 1]);
+    if x_start > beta[0] * (1.0 + 1e-9) {
+        return Err(beta[0]);
     }
-    x[n - 1] = 0.0;
-    x
+    Ok(beta)
+}
+
+/// Braking as hard as the limits allow from `x_start` > 0, every node kept controllable: ṡ² at
+/// the nodes up to the stop, and where the stop is: `(i, d)`, inside interval i at `d` ≤ Δs_i
+/// from node i.
+fn brake(p: &Profile, safety: f64, scales: &Scales, x_start: f64) -> Result<(Vec<f64>, usize, f64), f64> {
+    let n = p.tip_cap.len();
+    if n < 2 {
+        return Err(0.0);
+    }
+    let beta = controllable(p, safety, scales, x_start)?;
+    let mut x = vec![x_start];
+    for i in 0..n - 1 {
+        let (lo, hi) = u_range(p, i, x[i], safety, scales);
+        // The strongest braking allowed; where the range is empty (a corner the grid could not
+        // resolve) the harder of its bounds, left to the repairs.
+        let mut u = lo.min(hi);
+        let two_ds = 2.0 * p.ds[i];
+        u = u.min((beta[i + 1] - x[i]) / two_ds);
+        let next = x[i] + two_ds * u;
+        if next <= 0.0 || i + 2 == n {
+            let d = if u < 0.0 { (x[i] / (-2.0 * u)).min(p.ds[i]) } else { p.ds[i] };
+            return Ok((x, i, d));
+        }
+        x.push(next);
+    }
+    Err(beta[0])
 }
 
 /// Node times and path speeds of a profile x = ṡ².
@@ -256,7 +338,7 @@ struct Timed {
     u: Vec<f64>,
 }
 
-fn timed(p: &Profile, x: &[f64]) -> Result<Timed, TimingError> {
+fn timed(ds: &[f64], x: &[f64]) -> Result<Timed, TimingError> {
     let n = x.len();
     let sdot: Vec<f64> = x.iter().map(|v| v.max(0.0).sqrt()).collect();
     let mut t = vec![0.0; n];
@@ -266,15 +348,23 @@ fn timed(p: &Profile, x: &[f64]) -> Result<Timed, TimingError> {
         if speed.is_nan() || speed <= 0.0 {
             return Err(TimingError::Stalled { node: i });
         }
-        t[i + 1] = t[i] + 2.0 * p.ds[i] / speed;
-        u[i] = (x[i + 1] - x[i]) / (2.0 * p.ds[i]);
+        t[i + 1] = t[i] + 2.0 * ds[i] / speed;
+        u[i] = (x[i + 1] - x[i]) / (2.0 * ds[i]);
     }
     Ok(Timed { t, sdot, u })
 }
 
 /// Samples the timed grid at every tick of `period` with time scaled by `stretch` (≥ 1), the
-/// duration rounded up to whole ticks.
-fn sample(space: &PlanningSpace, grid: &Grid, timed: &Timed, period: ControlPeriod, stretch: f64) -> Trajectory {
+/// duration rounded up to whole ticks: by a uniform slow-down when `uniform`, else by holding the
+/// end until the next tick.
+fn sample(
+    space: &PlanningSpace,
+    grid: &Grid,
+    timed: &Timed,
+    period: ControlPeriod,
+    stretch: f64,
+    uniform: bool,
+) -> Trajectory {
     let n = grid.s.len();
     let duration = timed.t[n - 1] * stretch;
     if n < 2 || duration <= 0.0 {
@@ -284,16 +374,19 @@ fn sample(space: &PlanningSpace, grid: &Grid, timed: &Timed, period: ControlPeri
     // by 1/k ≤ 1 and accelerations by 1/k², so every limit met before is met after. A duration
     // that already is a whole number of ticks up to rounding noise keeps it (no extra tick).
     let ticks: Tick = period.ceil(duration).unwrap_or(1).max(1);
-    let k = period.seconds(ticks) / timed.t[n - 1];
+    let k = if uniform { period.seconds(ticks) / timed.t[n - 1] } else { stretch };
     let mut times = Vec::with_capacity(ticks as usize + 1);
     let mut configs: Vec<Config> = Vec::with_capacity(ticks as usize + 1);
     let mut i = 0;
     for m in 0..=ticks {
         let time = period.seconds(m);
-        if m == ticks {
+        if m == ticks || (!uniform && time / k >= timed.t[n - 1]) {
             times.push(time);
             configs.push(grid.q[n - 1].clone());
-            break;
+            if m == ticks {
+                break;
+            }
+            continue;
         }
         // Unscaled time: t = time / k.
         let tu = time / k;
@@ -318,27 +411,106 @@ pub fn time_scale(
     limits: &TimingLimits,
     settings: &TimingSettings,
 ) -> Result<TimedTrajectory, TimingError> {
+    time_scale_from(space, path, limits, settings, &Start::Rest)
+}
+
+/// Times `path` from `start` (at rest, or continuing a motion) to rest at its end so that every
+/// limit holds, the first sample's acceleration measured against the incoming interval; see the
+/// module documentation.
+pub fn time_scale_from(
+    space: &PlanningSpace,
+    path: &[Config],
+    limits: &TimingLimits,
+    settings: &TimingSettings,
+    start: &Start,
+) -> Result<TimedTrajectory, TimingError> {
+    scale(space, path, limits, settings, start, false)
+}
+
+/// The shortest stop along `path` continuing the motion `before → path[0]` (one control period):
+/// braking as hard as every limit allows, every node kept controllable, to rest where the
+/// braking ends, on the path (a prefix of it; the rest is not travelled). A start at rest is a
+/// trajectory of one sample. [`TimingError::CannotStop`] when the whole path is too short.
+pub fn stop_along(
+    space: &PlanningSpace,
+    path: &[Config],
+    limits: &TimingLimits,
+    settings: &TimingSettings,
+    before: &Config,
+) -> Result<TimedTrajectory, TimingError> {
+    let moving = path.first().is_some_and(|q| space.distance(before, q) > 0.0);
+    if !moving {
+        settings.validate()?;
+        check_path(space, path, limits)?;
+        let trajectory = Trajectory::new(vec![0.0], vec![path[0].clone()])?;
+        let report = super::report::evaluate(&trajectory, limits)?;
+        return Ok(TimedTrajectory { trajectory, report, repairs: 0, stretch: 1.0, tick_rounding: 1.0, grid_nodes: 1 });
+    }
+    scale(space, path, limits, settings, &Start::Moving { before: before.clone() }, true)
+}
+
+fn scale(
+    space: &PlanningSpace,
+    path: &[Config],
+    limits: &TimingLimits,
+    settings: &TimingSettings,
+    start: &Start,
+    stop: bool,
+) -> Result<TimedTrajectory, TimingError> {
     let period = settings.validate()?;
     limits.validate()?;
     check_path(space, path, limits)?;
-    let grid = build_grid(space, path, limits, settings)?;
-    let nodes = grid.s.len();
-    let prof = profile(&grid, limits)?;
-    let mut scales = Scales { speed: vec![1.0; nodes], accel: vec![1.0; nodes] };
+    let before = match start {
+        Start::Rest => None,
+        Start::Moving { before } => {
+            check_path(space, std::slice::from_ref(before), limits)?;
+            Some(before)
+        }
+    };
+    // The start speed along the path (metric mm/s); a start that does not move is a rest.
+    let start_speed = before.map_or(0.0, |b| space.distance(b, &path[0]) / period.as_seconds());
+    let before = before.filter(|_| start_speed > 0.0);
+    let full = build_grid(space, path, limits, settings, before)?;
+    if before.is_some() && full.s.len() < 2 {
+        return Err(TimingError::CannotStop { speed: start_speed, max: 0.0 });
+    }
+    let stop = stop && before.is_some();
+    let prof = profile(&full, limits, before.map(|b| (b, space.distance(b, &path[0]))))?;
+    let incoming = before.map(|b| (b.as_slice(), period.as_seconds()));
+    let x_start = start_speed * start_speed;
+    let mut scales = Scales { speed: vec![1.0; full.s.len()], accel: vec![1.0; full.s.len()] };
     // Ratios within this of 1 count as met: the samples' differences are exact to rounding.
     const TOLERANCE: f64 = 1.0 + 1e-9;
     let mut repairs = 0;
     loop {
-        let x = topp(&prof, settings.safety, &scales);
-        let timing = timed(&prof, &x)?;
-        let trajectory = sample(space, &grid, &timing, period, 1.0);
-        let (report, violations) = analyse(&trajectory, limits, TOLERANCE)?;
+        let cannot = |beta: f64| TimingError::CannotStop { speed: start_speed, max: beta.max(0.0).sqrt() };
+        let (grid, x) = if stop {
+            let (mut x, i, d) = brake(&prof, settings.safety, &scales, x_start).map_err(cannot)?;
+            // The path up to the stop: nodes 0..=i, then the stop inside interval i.
+            let mut cut = Grid { s: full.s[..=i].to_vec(), q: full.q[..=i].to_vec() };
+            cut.s.push(full.s[i] + d);
+            cut.q.push(space.interpolate(&full.q[i], &full.q[i + 1], (d / prof.ds[i]).min(1.0)));
+            x.push(0.0);
+            (std::borrow::Cow::Owned(cut), x)
+        } else {
+            (std::borrow::Cow::Borrowed(&full), topp(&prof, settings.safety, &scales, x_start).map_err(cannot)?)
+        };
+        let nodes = grid.s.len();
+        let ds: Vec<f64> = grid.s.windows(2).map(|w| w[1] - w[0]).collect();
+        let timing = timed(&ds, &x)?;
+        let trajectory = sample(space, &grid, &timing, period, 1.0, before.is_none());
+        let (report, violations) = analyse(&trajectory, limits, TOLERANCE, incoming)?;
         if violations.is_empty() {
             let tick_rounding = trajectory.duration() / timing.t[nodes - 1];
             return Ok(TimedTrajectory { trajectory, report, repairs, stretch: 1.0, tick_rounding, grid_nodes: nodes });
         }
         if repairs >= settings.max_repairs {
-            return stretch_until_met(space, &grid, &timing, limits, period, repairs, nodes);
+            if before.is_some() {
+                // A uniform stretch would change the start speed.
+                let ratio = violations.iter().map(|v| v.ratio).fold(1.0, f64::max);
+                return Err(TimingError::LimitsNotMet { ratio });
+            }
+            return stretch_until_met(space, &full, &timing, limits, period, repairs, nodes);
         }
         repairs += 1;
         let k = trajectory.duration() / timing.t[nodes - 1].max(f64::MIN_POSITIVE);
@@ -381,8 +553,8 @@ fn stretch_until_met(
     let mut stretch = 1.0;
     let mut worst = f64::INFINITY;
     for _ in 0..30 {
-        let trajectory = sample(space, grid, timing, period, stretch);
-        let (report, violations) = analyse(&trajectory, limits, 1.0 + 1e-9)?;
+        let trajectory = sample(space, grid, timing, period, stretch, true);
+        let (report, violations) = analyse(&trajectory, limits, 1.0 + 1e-9, None)?;
         worst = violations.iter().map(|v| v.ratio).fold(1.0, f64::max);
         if violations.is_empty() {
             let tick_rounding = trajectory.duration() / (timing.t[nodes - 1] * stretch);
