@@ -1,6 +1,8 @@
 //! `swabplan abort`: the retreat from inside `sample` (back to the corridor, out along it, to
 //! park, every motion certified), from inside `tube` (up the tube's axis), and a time outside
-//! the schedule (exit 2). The clinic procedure is planned once through the sequencer.
+//! the schedule (exit 2); from motion: the stop along the schedule's path first, the retreat's
+//! schedule continuing the procedure's (checked by the validator's `--continues`, which refuses a
+//! velocity jump). The clinic procedure is planned once through the sequencer.
 
 mod support;
 
@@ -12,10 +14,11 @@ use std::sync::OnceLock;
 
 use planner::collision::{MotionOptions, SceneCollision};
 use planner::scene::Scene;
-use tasks::abort::{Retreat, RETREAT_PARK};
+use tasks::abort::{Retreat, StopBy, RETREAT_PARK};
 use tasks::schedule::{ReadOptions, Schedule};
-use tasks::sequencer::{Procedure, SequenceOptions};
+use tasks::sequencer::{Phase, Procedure, SequenceOptions};
 use tasks::steps::{Context, Holding};
+use tasks::validate::{validate_with, Continues, ValidateOptions, ValidationReport};
 use tasks::Planner;
 
 struct Planned {
@@ -290,4 +293,207 @@ fn a_schedule_with_crlf_line_ends_aborts_as_the_original() {
     let (a, b) = (abort_file(&crlf, at), abort_file(&p.schedule, at));
     assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
     assert_eq!(a.stdout, b.stdout);
+}
+
+/// The validator's verdict on a retreat's schedule as the continuation of the clinic schedule at
+/// its time (the rules of `validate --continues`).
+fn as_continuation(r: &Retreat) -> ValidationReport {
+    let p = planned();
+    let join = Continues::from_schedule(&p.procedure.schedule, r.at, p.procedure.period).expect("the join");
+    let rules = p.procedure.continuation_rules(r.at, &p.collision().touch_nothing).expect("rules");
+    let holding = |ph: Phase| rules.get(&ph).map_or(Holding::Nothing, |(h, _)| *h);
+    let allowed = |ph: Phase| rules.get(&ph).map_or_else(|| p.collision().touch_nothing.clone(), |(_, a)| a.clone());
+    let options = ValidateOptions {
+        attached_by_step: Some(&holding),
+        allowed_by_step: Some(&allowed),
+        continues: Some(&join),
+        ..ValidateOptions::default()
+    };
+    validate_with(p.scene(), p.collision(), &r.schedule, &options).expect("validated")
+}
+
+/// One abort from `at`: certified to park, and continuous with the schedule by the validator.
+fn continues_the_schedule(at: f64) -> Retreat {
+    let p = planned();
+    let r = retreat(at);
+    certified(&r);
+    let report = as_continuation(&r);
+    assert!(report.valid, "abort at {at} s: {:?}", report.violations);
+    // Its first row is the schedule's row at `at`, exactly.
+    let k = p.procedure.period.nearest(at).expect("tick") as usize;
+    let (first, row) = (&r.schedule.rows[0], &p.procedure.schedule.rows[k]);
+    assert_eq!((&first.angles, first.stage), (&row.angles, row.stage), "abort at {at} s");
+    r
+}
+
+#[test]
+fn aborts_from_every_2_5_s_stop_along_the_path_and_continue_the_schedule() {
+    let p = planned();
+    let (mut moving, mut braked) = (0, 0);
+    let mut at = 1.25;
+    while at < p.duration {
+        let r = continues_the_schedule(at);
+        if r.stop.speed_mm_s > 0.0 {
+            moving += 1;
+            assert_ne!(r.stop.by, StopBy::AtRest, "at {at} s");
+            assert!(r.stop.time_s > 0.0 && r.pieces[0].label == "stop along the path", "at {at} s");
+            // The stop rows are named by the phase they stop in.
+            assert_eq!(r.schedule.rows[1].step, Some(r.from_step), "at {at} s");
+        }
+        braked += usize::from(r.stop.by == StopBy::Braking);
+        at += 2.5;
+    }
+    // The sample exercises motion: most of the schedule is moving, most stops brake.
+    assert!(moving >= 12 && braked >= 10, "{moving} moving, {braked} braked");
+}
+
+/// The full sweep of the issue: an abort from every 0.1 s of the clinic schedule, each certified
+/// to park and continuous with the schedule. About 510 aborts: run by hand
+/// (`cargo test --test cli_abort -- --ignored --nocapture`), the result is in BENCHMARKS.md.
+#[test]
+#[ignore]
+fn aborts_from_every_tenth_of_a_second_all_succeed_and_continue_the_schedule() {
+    let p = planned();
+    let (mut n, mut by) = (0, std::collections::BTreeMap::new());
+    let (mut worst_time, mut worst_mm) = ((0.0, 0.0), (0.0, 0.0));
+    let mut ms = Vec::new();
+    let end = p.procedure.period.nearest(p.duration).expect("tick");
+    for k in (0..=end).step_by(10) {
+        let at = p.procedure.period.seconds(k);
+        let t0 = std::time::Instant::now();
+        let r = continues_the_schedule(at);
+        ms.push(t0.elapsed().as_secs_f64() * 1e3);
+        n += 1;
+        *by.entry(format!("{:?}", r.stop.by)).or_insert(0) += 1;
+        if r.stop.time_s > worst_time.0 {
+            worst_time = (r.stop.time_s, at);
+        }
+        if r.stop.distance_mm > worst_mm.0 {
+            worst_mm = (r.stop.distance_mm, at);
+        }
+    }
+    ms.sort_by(f64::total_cmp);
+    println!(
+        "{n} aborts, all certified and continuous; stops by {by:?}; longest stop {} s from {} s; farthest {} mm \
+         from {} s; abort + validation ms: median {:.0}, max {:.0}",
+        worst_time.0,
+        worst_time.1,
+        worst_mm.0,
+        worst_mm.1,
+        ms[ms.len() / 2],
+        ms[ms.len() - 1]
+    );
+}
+
+#[test]
+fn at_rest_the_abort_starts_from_rest_as_before() {
+    let p = planned();
+    // The procedure's end and the end of the grasp's descent are at rest.
+    let (_, grasp_end) = rows_named("grasp");
+    for at in [p.duration, grasp_end] {
+        let r = continues_the_schedule(at);
+        assert_eq!(r.stop.by, StopBy::AtRest, "at {at} s");
+        assert_eq!(r.stop.time_s, 0.0);
+    }
+}
+
+/// The CSV text with the cell of column `name` on row `row` (0-based, line row + 2) changed by `f`.
+fn edit_cell(text: &str, row: usize, name: &str, f: impl Fn(f64) -> f64) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let column = lines[0].split(',').position(|c| c == name).expect("column");
+    let mut cells: Vec<String> = lines[row + 1].split(',').map(str::to_string).collect();
+    let v: f64 = cells[column].parse().expect("number");
+    cells[column] = f(v).to_string();
+    lines[row + 1] = cells.join(",");
+    lines.join("\n") + "\n"
+}
+
+#[test]
+fn validate_continues_passes_the_abort_and_refuses_it_edited_to_jump() {
+    let p = planned();
+    let dir = p.schedule.parent().expect("dir");
+    let sched = p.schedule.to_str().expect("utf-8");
+    // Inside `insert`, the stage moving at 19 mm/s.
+    let at = "12.5";
+    let csv = dir.join("abort-continues.csv");
+    let out = csv.to_str().expect("utf-8");
+    let o = swabplan(&["abort", "scenes/clinic.yaml", sched, "--at", at, "--out", out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["stop"]["by"], "braking", "{v}");
+    assert!(v["stop"]["speed_mm_s"].as_f64().is_some_and(|s| s > 10.0), "{v}");
+    assert!(v["stop"]["time_s"].as_f64().is_some_and(|s| s > 0.0) && v["stop"]["distance_mm"].is_f64(), "{v}");
+    let validate =
+        |file: &str| swabplan(&["validate", "scenes/clinic.yaml", file, "--continues", sched, "--at", at, "--json"]);
+    let o = validate(out);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert!(o.status.success(), "{v}");
+    assert_eq!(v["summary"]["continues_at"], 12.5);
+    assert!(v["summary"]["velocity_jump"]["ratio"].as_f64().is_some_and(|r| r <= 1.0), "{v}");
+    let kinds = |o: &std::process::Output| -> Vec<String> {
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+        v["violations"]
+            .as_array()
+            .expect("violations")
+            .iter()
+            .map(|x| x["kind"].as_str().unwrap_or("").to_string())
+            .collect()
+    };
+    let text = std::fs::read_to_string(&csv).expect("abort CSV");
+    // Velocity: the stage of the second row 0.5 mm further, a jump of 50 mm/s in one tick.
+    let jumped = dir.join("abort-velocity-jump.csv");
+    std::fs::write(&jumped, edit_cell(&text, 1, "stage", |x| x + 0.5)).expect("write");
+    let o = validate(jumped.to_str().expect("utf-8"));
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(kinds(&o).iter().any(|k| k == "not_continuous"), "{:?}", kinds(&o));
+    // Position: the first row's stage 0.1 mm off the schedule's at T.
+    let moved = dir.join("abort-position-jump.csv");
+    std::fs::write(&moved, edit_cell(&text, 0, "stage", |x| x + 0.1)).expect("write");
+    let o = validate(moved.to_str().expect("utf-8"));
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(kinds(&o).iter().any(|k| k == "jump"), "{:?}", kinds(&o));
+    // Without `--continues` the same abort does not start at rest.
+    let o = swabplan(&["validate", "scenes/clinic.yaml", out, "--json"]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(kinds(&o).iter().any(|k| k == "not_at_rest"), "{:?}", kinds(&o));
+}
+
+#[test]
+fn bad_abort_input_is_exit_2_and_writes_nothing() {
+    let p = planned();
+    let dir = p.schedule.parent().expect("dir");
+    let sched = p.schedule.to_str().expect("utf-8");
+    let out = dir.join("abort-never-written.csv");
+    let o_str = out.to_str().expect("utf-8");
+    let end = (p.duration + 1.0).to_string();
+    let missing = dir.join("no-such-schedule.csv");
+    // Another scene's procedure: the clinic schedule given with a turned head.
+    let cases: [(&[&str], &str); 3] = [
+        (&["abort", "scenes/clinic.yaml", sched, "--at", &end, "--out", o_str], "outside the schedule"),
+        (
+            &["abort", "scenes/clinic.yaml", missing.to_str().expect("utf-8"), "--at", "1", "--out", o_str],
+            "no-such-schedule.csv",
+        ),
+        (&["abort", "scenes/variants/yaw_left_20.yaml", sched, "--at", "20", "--out", o_str], "with this seed"),
+    ];
+    for (args, needle) in cases {
+        let o = swabplan(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+    // `validate --continues` alike: a time outside, a missing continued schedule.
+    let abort = dir.join("abort-for-bad-continues.csv");
+    let o = swabplan(&["abort", "scenes/clinic.yaml", sched, "--at", "5", "--out", abort.to_str().expect("utf-8")]);
+    assert!(o.status.success());
+    let a = abort.to_str().expect("utf-8");
+    for (cont, at, needle) in
+        [(sched, end.as_str(), "outside"), (missing.to_str().expect("utf-8"), "5", "no-such-schedule.csv")]
+    {
+        let o = swabplan(&["validate", "scenes/clinic.yaml", a, "--continues", cont, "--at", at]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(needle), "{err}");
+    }
 }

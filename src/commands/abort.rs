@@ -1,10 +1,12 @@
-//! `swabplan abort SCENE SCHEDULE.csv --at T [--seed N] [--out FILE.csv]`: a certified retreat
-//! from the schedule's state at time T out of the mouth (or the tube) to park (see
-//! `tasks::abort`). What the tool holds at T comes from planning the scene's task with `--seed`;
-//! the schedule must be that procedure's (every row's phase the planned one; else exit 2 at the
-//! first row that is not). Prints `{"success", "from_step", "at", "holding", "duration_s",
-//! "min_clearance", "legs", "rows"}`; exit 2 for a time outside the schedule or a bad file,
-//! 3 when no retreat is found (naming why) or the task cannot be planned.
+//! `swabplan abort SCENE SCHEDULE.csv --at T [--seed N] [--out FILE.csv]`: from the schedule's
+//! state and velocity at time T, a stop along the schedule's path, then a certified retreat out
+//! of the mouth (or the tube) to park (see `tasks::abort`); the retreat's CSV continues the
+//! schedule at T. What the tool holds at T comes from planning the scene's task with `--seed`;
+//! the schedule must be that procedure's (every row's phase the planned one, every row its
+//! configuration; else exit 2 at the first row that is not). Prints `{"success", "from_step",
+//! "at", "holding", "duration_s", "min_clearance", "stop": {"by", "time_s", "distance_mm",
+//! "displacement_bound_mm", "speed_mm_s"}, "legs", "rows"}`; exit 2 for a time outside the
+//! schedule or a bad file, 3 when no retreat is found (naming why) or the task cannot be planned.
 
 use std::path::PathBuf;
 
@@ -52,6 +54,7 @@ struct Summary {
     holding: String,
     duration_s: f64,
     min_clearance: f64,
+    stop: tasks::abort::StopSummary,
     legs: Vec<Leg>,
     rows: usize,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -76,6 +79,7 @@ pub fn run(args: &Args) -> Result<()> {
         .map_err(|f| NoSolution(format!("planning the scene's task to know what is held: {}", f.error)))?;
     procedure
         .check_phases(&file, &args.schedule)
+        .and_then(|()| procedure.check_rows(&file, &args.schedule))
         .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
         .context("reading the schedule")?;
     let retreat = match planner.abort(&procedure, &file.schedule, args.at, &options) {
@@ -97,6 +101,7 @@ pub fn run(args: &Args) -> Result<()> {
         holding: format!("{:?}", retreat.holding).to_lowercase(),
         duration_s: retreat.duration(),
         min_clearance: retreat.min_clearance,
+        stop: retreat.stop.clone(),
         legs: retreat
             .pieces
             .iter()

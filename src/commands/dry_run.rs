@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use serde::Serialize;
 use tasks::schedule::DEFAULT_CONTROL_PERIOD;
 use tasks::sequencer::{step_reports, StepReport};
@@ -38,6 +38,9 @@ struct DryRun<'a> {
     head: Option<super::scene::HeadJson>,
     duration_s: f64,
     steps: &'a [StepReport],
+    /// The worst stop of an abort over the schedule (every 0.1 s), when it planned.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stop: Option<tasks::abort::StopSweep>,
     #[serde(skip_serializing_if = "Option::is_none")]
     placement: Option<super::place::PlacedJson>,
 }
@@ -53,11 +56,17 @@ pub fn run(args: &Args) -> Result<()> {
         super::run::plan(&planner, args.seed)
     };
     let (scene, collision) = (planner.scene(), planner.collision());
+    let mut stop = None;
     let (reports, error) = match planned {
         Ok(p) => {
             let mut reports = step_reports(scene, collision, &p.steps, &[], None);
             let options = tasks::sequencer::SequenceOptions { seed: args.seed, ..Default::default() };
             tasks::sequencer::add_retreats(&mut reports, scene, collision, &p, &options);
+            stop = Some(
+                tasks::abort::stop_sweep(scene, collision, &p, &options, STOP_EVERY)
+                    .map_err(|e| anyhow::anyhow!("{e}"))
+                    .context("the stops over the schedule")?,
+            );
             (reports, None)
         }
         Err((e, f)) => (step_reports(scene, collision, &f.steps, &f.kinds, Some(&f.error)), Some(e)),
@@ -72,6 +81,7 @@ pub fn run(args: &Args) -> Result<()> {
             head: super::scene::HeadJson::of(scene),
             duration_s: duration,
             steps: &reports,
+            stop,
             placement,
         })?;
     } else {
@@ -91,9 +101,26 @@ pub fn run(args: &Args) -> Result<()> {
             ))?;
         }
         table(&reports)?;
+        if let Some(s) = &stop {
+            print_line(&format!(
+                "stop (abort from motion, every {} s, {} times): longest {} s from t = {} s, farthest {:.2} mm of \
+                 swab tip from t = {} s; {} by the schedule's own motion, {} failed",
+                s.every_s,
+                s.samples,
+                time(s.worst_time_s),
+                time(s.worst_time_at),
+                s.worst_distance_mm,
+                time(s.worst_distance_at),
+                s.by_schedule,
+                s.failures
+            ))?;
+        }
     }
     error.map_or(Ok(()), Err)
 }
+
+/// Ticks between the times the dry run plans an abort's stop from (0.1 s).
+const STOP_EVERY: u64 = 10;
 
 /// A time as the exact decimal of its tick, with the control period's decimals.
 fn time(t: f64) -> String {

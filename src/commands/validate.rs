@@ -1,4 +1,5 @@
-//! `swabplan validate SCENE SCHEDULE.csv [--attached | --procedure [--seed N]] [--json]`: checks
+//! `swabplan validate SCENE SCHEDULE.csv [--attached | --procedure | --continues PROCEDURE.csv
+//! --at T] [--seed N] [--json]`: checks
 //! a cable-length schedule (written by `swabplan plan`, `run` or by hand) against the scene and
 //! the robot's limits, with the validator of `tasks::validate`, which shares no code with the
 //! planner's time scaling. With `--procedure` the rules of each phase (what is held, which
@@ -6,6 +7,15 @@
 //! must be the one planned at its time (else exit 2 at the first such row's `step` cell); the
 //! checks stay the validator's. Without it a `step` column is read (an unknown phase is exit 2)
 //! but not used: a warning on stderr says so.
+//!
+//! With `--continues PROCEDURE.csv --at T` the schedule is an abort's (`swabplan abort`) from
+//! the procedure's schedule at T: instead of starting at rest it must continue that schedule at
+//! T (its first row the procedure's row at T, `jump`; the acceleration across T, the procedure's
+//! interval before T then the abort's first, within every drive's limit, `not_continuous`).
+//! PROCEDURE.csv must be the scene's procedure planned with `--seed` (phases and rows, else exit
+//! 2); the rules of each row's phase come from that plan, the abort's own phases (`retreat`,
+//! `retreat_park`) holding what was held at T, `retreat` with the contacts of T's phase,
+//! `retreat_park` touching nothing.
 //!
 //! The schedule is read strictly (see `tasks::schedule::read`): its header must be this robot's
 //! (`t`, optional `step`, `alpha1..alphaN`, the cable names in order, `stage` exactly when the
@@ -24,6 +34,7 @@
 //! ```
 //!
 //! `kind` is one of `angle_limit`, `stage_travel`, `cable_speed`, `cable_accel`, `not_at_rest`,
+//! `not_continuous`, `jump`,
 //! `stage_speed`, `stage_accel`, `cable_length`, `motor_steps`, `collision`, `margin`,
 //! `allowance`, `unproven_clearance`, `clearance_unchecked` (units and meaning of `value` and
 //! `limit` per kind in `tasks::validate::report::ViolationKind`). `t_end` is there for interval
@@ -39,27 +50,36 @@ use anyhow::Result;
 use serde::Serialize;
 use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
 use tasks::sequencer::{Phase, SequenceOptions};
-use tasks::validate::{validate_with, ValidateError, ValidateOptions, ValidationReport, Violation};
+use tasks::validate::{validate_with, Continues, ValidateError, ValidateOptions, ValidationReport, Violation};
 
 use crate::exit::{InvalidInput, NoSolution};
 use crate::output::{print_json, print_line};
 
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("rules").args(["procedure", "continues"]).multiple(false)))]
 pub struct Args {
     /// Scene file (YAML).
     scene: PathBuf,
     /// Schedule (CSV).
     schedule: PathBuf,
     /// The swab hangs from the tool for the whole schedule.
-    #[arg(long, conflicts_with = "procedure")]
+    #[arg(long, conflicts_with_all = ["procedure", "continues"])]
     attached: bool,
+    /// The schedule is an abort's that continues this procedure schedule (`swabplan run`'s
+    /// schedule.csv) at `--at`: checked for continuity there instead of a start at rest, each
+    /// row with its phase's rules from planning the scene's task with `--seed`.
+    #[arg(long, conflicts_with = "procedure", requires = "at")]
+    continues: Option<PathBuf>,
+    /// Time (s) in the continued schedule at which the schedule starts (with `--continues`).
+    #[arg(long, allow_negative_numbers = true, requires = "continues")]
+    at: Option<f64>,
     /// The schedule is the scene's procedure (`swabplan run`'s schedule.csv): check each row
     /// with its step's rules — what the tool holds (nothing, the swab, the handle part) and the
     /// contacts allowed — taken from planning the scene's task with `--seed`.
     #[arg(long)]
     procedure: bool,
     /// Seed of the planning that gives `--procedure` its rules (as given to `swabplan run`).
-    #[arg(long, default_value_t = 0, requires = "procedure", allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
+    #[arg(long, default_value_t = 0, requires = "rules", allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
     /// Print the report as one JSON object instead of text.
     #[arg(long)]
@@ -72,6 +92,8 @@ struct ReportJson<'a> {
     schedule: String,
     attached: bool,
     procedure: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    continues: Option<String>,
     #[serde(flatten)]
     report: &'a ValidationReport,
 }
@@ -82,7 +104,26 @@ pub fn run(args: &Args) -> Result<()> {
     let options = ReadOptions { stage: Some(scene.stage.is_some()), period: None };
     let file = Schedule::read_csv(&args.schedule, &scene.robot, options).map_err(invalid_schedule)?;
     // The per-step rules of the scene's procedure: what each step name holds and may touch.
-    let phases = if args.procedure {
+    let mut join = None;
+    let phases = if let Some(continued) = &args.continues {
+        let cont = Schedule::read_csv(continued, &scene.robot, options).map_err(invalid_schedule)?;
+        let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
+        let planned = planner
+            .plan(&options)
+            .map_err(|f| NoSolution(format!("planning the procedure for its rules: {}", f.error)))?;
+        planned
+            .check_phases(&cont, continued)
+            .and_then(|()| planned.check_rows(&cont, continued))
+            .map_err(invalid_schedule)?;
+        let at = args.at.unwrap_or(0.0);
+        let c = Continues::from_schedule(&cont.schedule, at, planned.period)
+            .map_err(|e| InvalidInput(format!("{}: --at: {e}", continued.display())))?;
+        let rules = planned
+            .continuation_rules(c.at, &collision.touch_nothing)
+            .ok_or_else(|| InvalidInput(format!("{}: --at: past the procedure's end", continued.display())))?;
+        join = Some(c);
+        Some(rules)
+    } else if args.procedure {
         if !file.schedule.has_step {
             return Err(InvalidInput(format!(
                 "{}: --procedure needs the schedule's `step` column",
@@ -118,6 +159,7 @@ pub fn run(args: &Args) -> Result<()> {
         attached_by_step: phases.is_some().then_some(&holding as &dyn Fn(Phase) -> tasks::steps::Holding),
         allowed_by_step: phases.is_some().then_some(&allowed as &dyn Fn(Phase) -> planner::collision::AllowedContacts),
         motor_steps: file.motor_steps.as_deref(),
+        continues: join.as_ref(),
         ..ValidateOptions::default()
     };
     let report = validate_with(scene, collision, &file.schedule, &validate).map_err(|e| match e {
@@ -133,6 +175,7 @@ pub fn run(args: &Args) -> Result<()> {
             schedule: args.schedule.display().to_string(),
             attached: args.attached,
             procedure: args.procedure,
+            continues: args.continues.as_ref().map(|p| p.display().to_string()),
             report: &report,
         })?;
     } else {

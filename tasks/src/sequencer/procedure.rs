@@ -121,6 +121,66 @@ impl Procedure {
     }
 }
 
+impl Procedure {
+    /// The rules (what is held, the contacts allowed) per phase of an abort's schedule that
+    /// continues this procedure's at `at`: the procedure's phases (the stop is named by the
+    /// phase it stops in), `retreat` holding what is held at `at` with the contacts of the phase
+    /// at `at` (its guided legs lift off the sampled tissue, leave the tube past its rim, the
+    /// holder's hole), `retreat_park` holding the same and touching nothing (`touch_nothing`);
+    /// `None` past the end.
+    pub fn continuation_rules(
+        &self,
+        at: f64,
+        touch_nothing: &AllowedContacts,
+    ) -> Option<BTreeMap<Phase, (Holding, AllowedContacts)>> {
+        let span = self.span_at(at)?;
+        let mut rules = self.phases.clone();
+        let contacts = rules.get(&span.phase).map_or_else(|| touch_nothing.clone(), |(_, a)| a.clone());
+        rules.insert(Phase::Retreat, (span.holding, contacts));
+        rules.insert(Phase::RetreatPark, (span.holding, touch_nothing.clone()));
+        Some(rules)
+    }
+
+    /// Checks that a schedule file's rows are this procedure's (same times, angles and stage to
+    /// 1e-9): a schedule of another scene, seed or robot fails at its first row that differs
+    /// (`FILE:LINE:1`), as does one with more or fewer rows.
+    pub fn check_rows(&self, file: &ScheduleFile, path: &Path) -> Result<(), ScheduleError> {
+        let at = |line: usize, what: String| ScheduleError::Parse { path: path.to_path_buf(), line, column: 1, what };
+        let planned = &self.schedule.rows;
+        let rows = &file.schedule.rows;
+        let same = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9);
+        for (i, (r, p)) in rows.iter().zip(planned).enumerate() {
+            let stage_same = match (r.stage, p.stage) {
+                (Some(a), Some(b)) => (a - b).abs() <= 1e-9,
+                (a, b) => a.is_none() && b.is_none(),
+            };
+            if (r.t - p.t).abs() > 1e-9 || !same(&r.angles, &p.angles) || !stage_same {
+                return Err(at(
+                    file.lines.get(i).copied().unwrap_or(1),
+                    format!(
+                        "the row at t = {} s is not the scene's procedure as planned with this seed (its configuration \
+                         differs): the schedule is of another scene, seed or plan",
+                        r.t
+                    ),
+                ));
+            }
+        }
+        if rows.len() != planned.len() {
+            let line = file.lines.last().copied().unwrap_or(1);
+            return Err(at(
+                line,
+                format!(
+                    "the schedule has {} rows, the scene's procedure as planned with this seed {}: the schedule is of \
+                     another scene, seed or plan",
+                    rows.len(),
+                    planned.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// A failed procedure: the error, and the steps planned before it.
 #[derive(Debug)]
 pub struct ProcedureFailure {

@@ -24,8 +24,8 @@ use planner::pipeline::{
 use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
-    time_scale, ControlPeriod, DriveLimit, StageLimits, TimingError, TimingLimits, TimingSettings, TipSpeedLimit,
-    Trajectory, DEFAULT_MOUTH_TIP_SPEED,
+    stop_along, time_scale, ControlPeriod, DriveLimit, StageLimits, TimingError, TimingLimits, TimingSettings,
+    TipSpeedLimit, Trajectory, DEFAULT_MOUTH_TIP_SPEED,
 };
 use planner::validity::CollisionValidity;
 
@@ -606,5 +606,68 @@ impl<'a> SegmentTiming<'a> {
             tip_travel_mm,
             peak_cable_speed: peak,
         }))
+    }
+
+    /// The shortest stop along `path` (the schedule's own rows from the state to stop from)
+    /// continuing the motion `before → path[0]`, with the limits of [`Self::timed`] at their
+    /// full value (the schedule being stopped already keeps its planning fraction of them): the
+    /// piece (labelled `label`, its rows named `phase`, with `allowed`), or `None` at rest.
+    pub(crate) fn stop(
+        &self,
+        path: &[Config],
+        before: &Config,
+        holding: Holding,
+        (label, phase, allowed): (&str, Phase, &AllowedContacts),
+    ) -> Result<Option<Piece>, SegmentTimingError> {
+        let world = self.world(holding);
+        let space: &PlanningSpace = world.space();
+        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
+        let cap = self.options.tip_speed_cap;
+        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+        let limits = self.limits(holding, &zone_cap)?;
+        let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+        let defaults = PipelineSettings::default();
+        let settings = TimingSettings {
+            period: self.options.period,
+            max_step: (length / defaults.grid_steps).clamp(defaults.min_grid_step, defaults.max_grid_step),
+            safety: 1.0,
+            ..TimingSettings::default()
+        };
+        let timed = stop_along(space, path, &limits, &settings, before).map_err(SegmentTimingError::TimeScaling)?;
+        if timed.trajectory.configs.len() < 2 {
+            return Ok(None);
+        }
+        Ok(Some(self.piece_of(timed.trajectory, holding, (label, phase, allowed))?))
+    }
+
+    /// A timed trajectory as a piece, measured (metric length, tip travel, peak cable speed).
+    pub(crate) fn piece_of(
+        &self,
+        trajectory: Trajectory,
+        holding: Holding,
+        (label, phase, allowed): (&str, Phase, &AllowedContacts),
+    ) -> Result<Piece, SegmentTimingError> {
+        let world = self.world(holding);
+        let space: &PlanningSpace = world.space();
+        let length: f64 = trajectory.configs.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
+        let tip_travel_mm =
+            planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &trajectory.configs)
+                .map_err(SegmentTimingError::TipTravel)?;
+        let no_cap = |_: &Point3<f64>, _: &[f64]| None;
+        let limits = self.limits(holding, &no_cap)?;
+        let peak = planner::timing::evaluate(&trajectory, &limits)
+            .ok()
+            .and_then(|r| r.peak_cable_speed.map(|p| (p.value, p.limit)));
+        Ok(Piece {
+            label: label.into(),
+            phase,
+            holding,
+            event_at_end: None,
+            allowed: allowed.clone(),
+            trajectory,
+            displacement_bound_mm: length,
+            tip_travel_mm,
+            peak_cable_speed: peak,
+        })
     }
 }

@@ -9,15 +9,21 @@
 //! - cable lengths against the cable map at the row's angles, within
 //!   [`Tolerances::cable_length`] (default 1e-6 mm); listed motor steps against the lengths;
 //! - speed and acceleration of every cable with drive limits, and of the stage, by finite
-//!   differences, at rest before the start and after the end (`rates`);
+//!   differences, at rest before the start and after the end (`rates`); or, for a schedule that
+//!   continues another ([`Continues`], an abort from motion), continuous with it at the start:
+//!   the first row equal to the continued schedule's row at the join (angles, cables, stage,
+//!   [`ViolationKind::Jump`]), the acceleration across the join within the limits
+//!   ([`ViolationKind::NotContinuous`]);
 //! - certified clearance of the motion between consecutive rows (`clearance`), with the
 //!   scene's margin and no contact allowed, or the step's table from a hook; what the tool
 //!   holds (the whole swab, the handle part after the break, nothing) by a flag or a per-step
 //!   hook.
 //!
-//! Where to look: [`report`] for the output, `rows`, `rates`, `clearance` for the checks.
+//! Where to look: [`report`] for the output, `rows`, `rates`, `clearance`, `continues` for the
+//! checks.
 
 mod clearance;
+mod continues;
 mod rates;
 pub mod report;
 mod rows;
@@ -26,6 +32,7 @@ use planner::collision::{AllowedContacts, CollisionError, MotionOptions, SceneCo
 use planner::scene::Scene;
 use thiserror::Error;
 
+pub use continues::{Continues, ContinuesError};
 pub use report::{MinClearance, Peak, Summary, ValidationReport, Violation, ViolationKind};
 
 use crate::schedule::{MotorSteps, Schedule, ScheduleError};
@@ -65,7 +72,12 @@ pub struct ValidateOptions<'a> {
     pub tolerances: Tolerances,
     /// Budget of the certified check, per motion.
     pub motion: MotionOptions,
+    /// The schedule continues another at its start (instead of starting at rest).
+    pub continues: Option<&'a Continues>,
 }
+
+/// Largest difference of a position at the join (rad, mm) that counts as the same.
+pub const JOIN_TOLERANCE: f64 = 1e-9;
 
 /// Why a schedule could not be validated at all (as opposed to violating something).
 #[derive(Debug, Error)]
@@ -118,6 +130,10 @@ pub fn validate_with(
     }
 
     let times: Vec<f64> = schedule.rows.iter().map(|r| r.t).collect();
+    let incoming = |i: usize| options.continues.and_then(|c| c.incoming.get(i).copied());
+    if let Some(c) = options.continues {
+        check_join(scene, schedule, c, options.tolerances.cable_length, &mut violations);
+    }
     let (mut cable_speed, mut cable_accel, mut stage_speed, mut stage_accel) = (None, None, None, None);
     for (c, cable) in robot.cables().iter().enumerate() {
         let Some(d) = &cable.drive else {
@@ -132,6 +148,7 @@ pub fn validate_with(
             max_accel: d.max_accel,
             speed_kind: ViolationKind::CableSpeed,
             accel_kind: ViolationKind::CableAccel,
+            incoming: incoming(c),
         };
         rates::check_rates(&times, &values, &drive, &mut cable_speed, &mut cable_accel, &mut violations);
     }
@@ -143,6 +160,7 @@ pub fn validate_with(
             max_accel: stage.max_accel,
             speed_kind: ViolationKind::StageSpeed,
             accel_kind: ViolationKind::StageAccel,
+            incoming: incoming(robot.cables().len()),
         };
         rates::check_rates(&times, &values, &drive, &mut stage_speed, &mut stage_accel, &mut violations);
     }
@@ -162,8 +180,67 @@ pub fn validate_with(
         peak_stage_accel: stage_accel,
         max_cable_length_error,
         unchecked,
+        continues_at: options.continues.map(|c| c.at),
+        velocity_jump: options.continues.and_then(|c| velocity_jump(scene, schedule, c)),
     };
     Ok(ValidationReport { valid: violations.is_empty(), violations, summary })
+}
+
+/// The first row against the continued schedule's row at the join.
+fn check_join(scene: &Scene, schedule: &Schedule, c: &Continues, cable_tolerance: f64, out: &mut Vec<Violation>) {
+    let Some(first) = schedule.rows.first() else { return };
+    let mut pairs: Vec<(String, f64, f64, f64)> = Vec::new();
+    for (i, (a, b)) in first.angles.iter().zip(&c.row.angles).enumerate() {
+        pairs.push((format!("alpha{}", i + 1), *a, *b, JOIN_TOLERANCE));
+    }
+    for ((name, a), b) in scene.robot.cables().iter().map(|k| k.name.clone()).zip(&first.cables).zip(&c.row.cables) {
+        pairs.push((name, *a, *b, cable_tolerance));
+    }
+    if let (Some(a), Some(b)) = (first.stage, c.row.stage) {
+        pairs.push(("stage".into(), a, b, JOIN_TOLERANCE));
+    }
+    if first.angles.len() != c.row.angles.len() || first.stage.is_some() != c.row.stage.is_some() {
+        pairs.push(("columns".into(), 1.0, 0.0, 0.0));
+    }
+    for (what, a, b, tolerance) in pairs {
+        let d = (a - b).abs();
+        if d.is_nan() || d > tolerance {
+            out.push(Violation {
+                t: first.t,
+                t_end: None,
+                kind: ViolationKind::Jump,
+                what,
+                value: Some(d),
+                limit: Some(tolerance),
+                pair: None,
+            });
+        }
+    }
+}
+
+/// The largest change of a drive's speed across the join, relative to what its acceleration
+/// limit allows over one interval.
+fn velocity_jump(scene: &Scene, schedule: &Schedule, c: &Continues) -> Option<Peak> {
+    let rows = &schedule.rows;
+    let (a, b) = (rows.first()?, rows.get(1)?);
+    let h = b.t - a.t;
+    // (index in `incoming`, name, speed over the first interval, max_accel)
+    let mut drives: Vec<(usize, String, f64, f64)> = Vec::new();
+    for (i, cable) in scene.robot.cables().iter().enumerate() {
+        if let Some(d) = cable.drive {
+            drives.push((i, cable.name.clone(), (b.cables[i] - a.cables[i]) / h, d.max_accel));
+        }
+    }
+    if let (Some(stage), Some(x0), Some(x1)) = (&scene.stage, a.stage, b.stage) {
+        drives.push((scene.robot.cables().len(), "stage".into(), (x1 - x0) / h, stage.max_accel));
+    }
+    let mut peak = None;
+    for (i, name, v, accel) in &drives {
+        let i = *i;
+        let jump = (v - c.incoming.get(i).copied().unwrap_or(0.0)).abs();
+        report::keep_peak(&mut peak, name, jump, accel * h, 0.0);
+    }
+    peak
 }
 
 /// What every check relies on: the schedule's columns are this robot's and this scene's, rows

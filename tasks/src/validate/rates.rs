@@ -4,7 +4,10 @@
 //! - acceleration at each row: `a_k = (v_k − v_{k−1}) / ((h_{k−1} + h_k) / 2)`, with the robot
 //!   held at rest before the first row and after the last one (`v_{−1} = v_{n−1} = 0`, the
 //!   missing interval as long as its neighbour). So "starting and stopping at rest" is the end
-//!   rows' acceleration being within the limit, reported as [`ViolationKind::NotAtRest`].
+//!   rows' acceleration being within the limit, reported as [`ViolationKind::NotAtRest`];
+//!   for a schedule that continues another, the speed before the first row is the continued
+//!   schedule's over its interval ending at the join (`incoming`), and the first row's
+//!   acceleration is reported as [`ViolationKind::NotContinuous`].
 //!
 //! A value exceeds its limit when `value > limit · (1 + RELATIVE_TOLERANCE)`.
 
@@ -20,6 +23,8 @@ pub(crate) struct Drive<'a> {
     pub max_accel: f64,
     pub speed_kind: ViolationKind,
     pub accel_kind: ViolationKind,
+    /// The speed before the first row when the schedule continues another (mm/s).
+    pub incoming: Option<f64>,
 }
 
 /// Appends the drive's violations and updates its peaks.
@@ -55,18 +60,24 @@ pub(crate) fn check_rates(
         }
     }
     for k in 0..n {
-        let before = if k == 0 { 0.0 } else { v[k - 1] };
+        let before = if k == 0 { drive.incoming.unwrap_or(0.0) } else { v[k - 1] };
         let after = if k + 1 < n { v[k] } else { 0.0 };
         let h_before = if k == 0 { h[0] } else { h[k - 1] };
         let h_after = if k + 1 < n { h[k] } else { h[n - 2] };
         let accel = ((after - before) / (0.5 * (h_before + h_after))).abs();
         keep_peak(accel_peak, drive.name, accel, drive.max_accel, times[k]);
         if over(accel, drive.max_accel) {
-            let at_end = k == 0 || k + 1 == n;
+            let kind = if k == 0 && drive.incoming.is_some() {
+                ViolationKind::NotContinuous
+            } else if k == 0 || k + 1 == n {
+                ViolationKind::NotAtRest
+            } else {
+                drive.accel_kind
+            };
             out.push(Violation {
                 t: times[k],
                 t_end: None,
-                kind: if at_end { ViolationKind::NotAtRest } else { drive.accel_kind },
+                kind,
                 what: drive.name.to_string(),
                 value: Some(accel),
                 limit: Some(drive.max_accel),

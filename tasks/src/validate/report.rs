@@ -24,6 +24,14 @@ pub enum ViolationKind {
     /// acceleration with the robot held still before the start / after the end exceeds the
     /// limit; value and limit as for the acceleration kinds.
     NotAtRest,
+    /// `what` = a cable or `stage`: the first row of a schedule that continues another does not
+    /// continue it: the acceleration across the join (the continued schedule's interval before
+    /// it, then this one's first) exceeds the limit; value and limit as for the acceleration
+    /// kinds.
+    NotContinuous,
+    /// `what` = an angle column, a cable or `stage`: the first row is not the continued
+    /// schedule's row at the join; value = |difference| (rad or mm), limit = the tolerance.
+    Jump,
     /// `what` = `stage`; value = |speed| over `[t, t_end]` (mm/s), limit = the stage max_speed.
     StageSpeed,
     /// `what` = `stage`; value = |acceleration| at `t` (mm/s²), limit = the stage max_accel.
@@ -57,6 +65,8 @@ impl ViolationKind {
             Self::CableSpeed => "cable_speed",
             Self::CableAccel => "cable_accel",
             Self::NotAtRest => "not_at_rest",
+            Self::NotContinuous => "not_continuous",
+            Self::Jump => "jump",
             Self::StageSpeed => "stage_speed",
             Self::StageAccel => "stage_accel",
             Self::CableLength => "cable_length",
@@ -136,6 +146,13 @@ pub struct Summary {
     pub max_cable_length_error: f64,
     /// Checks that could not be made (a cable without drive limits, say).
     pub unchecked: Vec<String>,
+    /// For a schedule that continues another: the join's time in it and the largest change of
+    /// speed across the join (`value` mm/s on `what`, `limit` = its max_accel × the interval,
+    /// `t` = 0); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub continues_at: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_jump: Option<Peak>,
 }
 
 /// The validator's verdict.

@@ -19,8 +19,20 @@
 //!
 //! Every guided leg is certified pair by pair ([`Context::segment`]); the free motion by the
 //! pipeline's final check. Each leg is time-scaled from rest to rest with the sequencer's limits
-//! (cables, stage, the swab-tip cap in the mouth zone). The retreat starts at rest: the robot is
-//! assumed to have stopped at `t`.
+//! (cables, stage, the swab-tip cap in the mouth zone).
+//!
+//! Before the legs, the abort stops (`stop`): from the schedule's state and velocity at `t`,
+//! braking along the schedule's own path within the same limits, so that the retreat's schedule
+//! continues the procedure's at `t` (its first row is the procedure's row at `t`, its first
+//! interval continues the procedure's interval before `t`); the legs start where it comes to
+//! rest, on the path of the motion that contains `t`. A schedule at rest at `t` (a dwell, the
+//! end of a motion) needs no stop.
+//!
+//! Modules: `stop` (the stop from motion, [`StopBy`], [`StopSummary`]).
+
+mod stop;
+
+pub use stop::{stop_sweep, StopBy, StopSummary, StopSweep, WINDOW};
 
 use nalgebra::{Point3, Unit};
 use thiserror::Error;
@@ -125,6 +137,14 @@ pub enum RetreatError {
     /// The free motion to park.
     #[error("free motion to park: {0}")]
     FreeMotion(#[source] PlanFailure),
+    /// The stop's path leaves the schedule (its rows end before the motion does).
+    #[error("stop: the schedule ends before the motion that contains the abort's time")]
+    StopOutsideSchedule,
+    #[error("stop: {0}")]
+    StopTrajectory(#[source] TimingError),
+    /// Where the stop ends is not a state of the collision model.
+    #[error("stop: {0}")]
+    StopState(#[source] CollisionError),
 }
 
 /// What failed in the abort planner where nothing should (the failure kind `internal`).
@@ -155,7 +175,10 @@ pub struct Retreat {
     pub holding: Holding,
     /// Where it starts (the schedule at `at`).
     pub start: State,
-    /// The timed legs in order: guided legs named [`RETREAT`], the free motion [`RETREAT_PARK`].
+    /// How it came to rest before the retreat's legs (the first piece when it moved).
+    pub stop: StopSummary,
+    /// The timed legs in order: the stop (named by the phase it stops in), the guided legs named
+    /// [`RETREAT`], the free motion [`RETREAT_PARK`].
     pub pieces: Vec<Piece>,
     pub trajectory: Trajectory,
     /// Resampled at the control period, rows named by their leg's step name.
@@ -226,6 +249,7 @@ pub(crate) fn plan_abort(
         .map_err(|e| AbortError::Internal(AbortInternal::ControlPeriod(e)))?;
     let (q, step, row_t, at) = state_at(schedule, at, period)?;
     // What is held comes from the planned motion of that row.
+    let span_index = period.nearest(row_t).and_then(|k| procedure.spans.iter().position(|s| k <= s.ticks.1));
     let holding = match procedure.span_at(row_t) {
         Some(span) if span.phase == step => span.holding,
         Some(span) => {
@@ -238,11 +262,23 @@ pub(crate) fn plan_abort(
         return Err(AbortRequestError::Dimension.into());
     }
     let stage = if scene.stage.is_some() { q[dof] } else { scene.start_stage };
-    let start = collision.model.state(&q[..dof], stage).map_err(AbortRequestError::State)?;
+    let origin = collision.model.state(&q[..dof], stage).map_err(AbortRequestError::State)?;
     let ctx =
         Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
     let no = |reason: RetreatError| AbortError::NoRetreat { step, at, reason };
     let planner = Planner { ctx: &ctx, scene, collision, options };
+    // First the stop from the schedule's motion at `at`; the legs start where it rests.
+    let tick = period.nearest(at).unwrap_or(0);
+    let stopped = stop::plan_stop(
+        &planner.timing(),
+        (scene, collision),
+        (procedure, schedule),
+        (tick, period),
+        span_index.unwrap_or(usize::MAX),
+        &origin,
+    )
+    .map_err(no)?;
+    let start = stopped.end.clone();
     use StepKind as K;
     let segments = match step {
         Phase::Step(K::Insert | K::Sample | K::Retract) => {
@@ -254,7 +290,7 @@ pub(crate) fn plan_abort(
         Phase::Step(K::Grasp) | Phase::GraspLift => planner.off_the_holder(&start, holding).map_err(no)?,
         _ => Vec::new(),
     };
-    let mut pieces = Vec::new();
+    let mut pieces: Vec<Piece> = stopped.piece.into_iter().collect();
     let mut min_clearance = f64::INFINITY;
     let mut here = start.clone();
     for seg in &segments {
@@ -276,9 +312,9 @@ pub(crate) fn plan_abort(
         min_clearance = min_clearance.min(clearance);
         pieces.push(p);
     }
-    let mut first = start.angles().to_vec();
+    let mut first = origin.angles().to_vec();
     if scene.stage.is_some() {
-        first.push(start.stage());
+        first.push(origin.stage());
     }
     if pieces.is_empty() {
         // Already parked: hold still for one control period.
@@ -303,7 +339,8 @@ pub(crate) fn plan_abort(
         from_step: step,
         at,
         holding,
-        start,
+        start: origin,
+        stop: stopped.summary,
         pieces,
         trajectory: assembly.trajectory,
         schedule: assembly.schedule,
