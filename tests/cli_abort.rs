@@ -198,6 +198,11 @@ fn the_dry_run_reports_the_retreat_of_every_step_inside_the_mouth() {
     let o = swabplan(&["dry-run", "scenes/clinic.yaml", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    // The worst stop from motion over the schedule: every 0.1 s of the 50.94 s, none failing.
+    let stop = &v["stop"];
+    assert_eq!(stop["samples"], 510, "{stop}");
+    assert_eq!(stop["failures"], 0, "{stop}");
+    assert!(stop["worst_time_s"].as_f64().is_some_and(|t| t > 0.0) && stop["worst_distance_mm"].is_f64(), "{stop}");
     for s in v["steps"].as_array().expect("steps") {
         let retreat = &s["retreat"];
         if ["insert", "sample", "retract"].contains(&s["step"].as_str().expect("step")) {

@@ -229,8 +229,15 @@ fn summary_text(r: &ValidationReport) -> String {
         || "-".to_string(),
         |p| format!("{} mm/s of {} mm/s on {} at t = {} s", p.value, p.limit, p.what, p.t),
     );
+    let join = match (s.continues_at, &s.velocity_jump) {
+        (Some(at), Some(p)) => {
+            format!("; continues at {at} s, velocity jump {} mm/s of {} mm/s on {}", p.value, p.limit, p.what)
+        }
+        (Some(at), None) => format!("; continues at {at} s"),
+        _ => String::new(),
+    };
     format!(
-        "{}: {} violations; duration {} s, {} rows; min clearance {clearance}; peak cable speed {speed}",
+        "{}: {} violations; duration {} s, {} rows; min clearance {clearance}; peak cable speed {speed}{join}",
         if r.valid { "valid" } else { "invalid" },
         r.violations.len(),
         s.duration,

@@ -316,9 +316,14 @@ pub(crate) fn plan_abort(
     if scene.stage.is_some() {
         first.push(origin.stage());
     }
-    if pieces.is_empty() {
-        // Already parked: hold still for one control period.
-        let trajectory = Trajectory::new(vec![0.0, period.seconds(1)], vec![first.clone(), first.clone()])
+    if pieces.iter().all(|p| p.phase != RETREAT && p.phase != RETREAT_PARK) {
+        // Already parked (from the start, or where the stop came to rest): hold still for one
+        // control period.
+        let mut parked = here.angles().to_vec();
+        if scene.stage.is_some() {
+            parked.push(here.stage());
+        }
+        let trajectory = Trajectory::new(vec![0.0, period.seconds(1)], vec![parked.clone(), parked])
             .map_err(|e| AbortError::Internal(AbortInternal::Hold(e)))?;
         pieces.push(Piece {
             label: "hold at park".into(),
