@@ -124,8 +124,13 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
     let out = swabplan(&["dry-run", "scenes/clinic.yaml"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(text.lines().count(), 9, "{text}");
-    assert!(text.lines().skip(1).all(|l| l.trim_end().ends_with("ok")), "{text}");
+    // The header, one line per step, then the worst stop of an abort from motion.
+    assert_eq!(text.lines().count(), 10, "{text}");
+    assert!(text.lines().skip(1).take(8).all(|l| l.trim_end().ends_with("ok")), "{text}");
+    assert!(
+        text.lines().last().is_some_and(|l| l.starts_with("stop (abort from motion, every 0.1 s, 510 times)")),
+        "{text}"
+    );
 }
 
 #[test]
