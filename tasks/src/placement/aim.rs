@@ -193,30 +193,43 @@ pub fn candidates(scene: &Scene) -> Vec<Candidate> {
     let mut rest: Vec<Candidate> = Vec::new();
     for fraction in AIM_FRACTIONS {
         for offset_mm in CORRIDOR_OFFSETS_MM {
-            let (yw, tl) = (fraction * yaw, fraction * tilt);
-            // Clamp the orientation first: the translation follows the orientation used.
-            let (oriented, _) = clamp(platform, &Placement { yaw: yw, tilt: tl, ..Placement::NOMINAL });
-            let t =
-                corridor_translation(base, &stage, oriented.yaw, oriented.tilt, &lm.mouth_centre, depth + offset_mm);
-            let wanted = Placement { x: t.x, y: t.y, height: t.z, yaw: yw, tilt: tl };
-            let (placement, clamped) = clamp(platform, &wanted);
-            // On the file's grid, so that a placed file reads back as this very placement.
-            let placement = clamp(platform, &snapped(&placement)).0;
-            let c = Candidate { origin: Origin::Aim { fraction, offset_mm }, placement, clamped };
-            if !near(&c.placement, &first.placement) && !rest.iter().any(|r| near(&r.placement, &c.placement)) {
-                rest.push(c);
-            }
+            let origin = Origin::Aim { fraction, offset_mm };
+            let c = aimed(platform, origin, fraction * yaw, fraction * tilt, |yw, tl| {
+                corridor_translation(base, &stage, yw, tl, &lm.mouth_centre, depth + offset_mm)
+            });
+            push_new(&mut rest, &first, c);
         }
     }
     for c in bent_candidates(scene) {
-        if !near(&c.placement, &first.placement) && !rest.iter().any(|r| near(&r.placement, &c.placement)) {
-            rest.push(c);
-        }
+        push_new(&mut rest, &first, c);
     }
     rest.sort_by(|a, b| a.placement.weighted_travel().total_cmp(&b.placement.weighted_travel()));
     let mut all = vec![first];
     all.extend(rest);
     all
+}
+
+/// The candidate aimed at `yaw`, `tilt`: the orientation clamped first (the translation
+/// follows the orientation used), `translation(yaw, tilt)` for it, the whole clamped and put on
+/// the file's grid (so that a placed file reads back as this very placement).
+fn aimed(
+    platform: &Platform,
+    origin: Origin,
+    yaw: f64,
+    tilt: f64,
+    translation: impl Fn(f64, f64) -> Vector3<f64>,
+) -> Candidate {
+    let (oriented, _) = clamp(platform, &Placement { yaw, tilt, ..Placement::NOMINAL });
+    let t = translation(oriented.yaw, oriented.tilt);
+    let (placement, clamped) = clamp(platform, &Placement { x: t.x, y: t.y, height: t.z, yaw, tilt });
+    Candidate { origin, placement: clamp(platform, &snapped(&placement)).0, clamped }
+}
+
+/// Appends `c` unless it is near the first candidate or one already in `rest`.
+fn push_new(rest: &mut Vec<Candidate>, first: &Candidate, c: Candidate) {
+    if !near(&c.placement, &first.placement) && !rest.iter().any(|r| near(&r.placement, &c.placement)) {
+        rest.push(c);
+    }
 }
 
 /// Whether two placements are within 0.5 mm and 0.1 deg of each other in every adjustment:
@@ -301,13 +314,10 @@ pub fn bent_candidates(scene: &Scene) -> Vec<Candidate> {
                 continue;
             };
             let (yw, tl) = closed_form_aim(base, &axis, &corridor);
-            let (oriented, _) = clamp(&scene.platform, &Placement { yaw: yw, tilt: tl, ..Placement::NOMINAL });
             let q = tip.coords + s0 * dir;
-            let t = translation_onto(base, oriented.yaw, oriented.tilt, &q, &pre);
-            let wanted = Placement { x: t.x, y: t.y, height: t.z, yaw: yw, tilt: tl };
-            let (placement, clamped) = clamp(&scene.platform, &wanted);
-            let placement = clamp(&scene.platform, &snapped(&placement)).0;
-            out.push(Candidate { origin: Origin::Bent { angles_deg }, placement, clamped });
+            out.push(aimed(&scene.platform, Origin::Bent { angles_deg }, yw, tl, |yw, tl| {
+                translation_onto(base, yw, tl, &q, &pre)
+            }));
         }
     }
     out
