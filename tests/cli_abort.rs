@@ -198,9 +198,11 @@ fn the_dry_run_reports_the_retreat_of_every_step_inside_the_mouth() {
     let o = swabplan(&["dry-run", "scenes/clinic.yaml", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
-    // The worst stop from motion over the schedule: every 0.1 s of the 50.94 s, none failing.
+    // The worst stop from motion over the schedule: every 0.1 s of it (0, 0.1, ... up to the
+    // duration), none failing.
     let stop = &v["stop"];
-    assert_eq!(stop["samples"], 510, "{stop}");
+    let duration = v["duration_s"].as_f64().expect("duration");
+    assert_eq!(stop["samples"], (duration * 10.0 + 1e-9).floor() as u64 + 1, "{stop}");
     assert_eq!(stop["failures"], 0, "{stop}");
     assert!(stop["worst_time_s"].as_f64().is_some_and(|t| t > 0.0) && stop["worst_distance_mm"].is_f64(), "{stop}");
     for s in v["steps"].as_array().expect("steps") {
@@ -353,7 +355,7 @@ fn aborts_from_every_2_5_s_stop_along_the_path_and_continue_the_schedule() {
 }
 
 /// The full sweep of the issue: an abort from every 0.1 s of the clinic schedule, each certified
-/// to park and continuous with the schedule. About 510 aborts: run by hand
+/// to park and continuous with the schedule. About 530 aborts: run by hand
 /// (`cargo test --test cli_abort -- --ignored --nocapture`), the result is in BENCHMARKS.md.
 #[test]
 #[ignore]

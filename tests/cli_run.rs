@@ -120,15 +120,20 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
             }
         }
     }
-    // The table form, once.
+    // The table form, once; its stop line counts one stop per 0.1 s of the schedule.
     let out = swabplan(&["dry-run", "scenes/clinic.yaml"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
+    let duration: f64 =
+        text.lines().skip(1).take(8).filter_map(|l| l.split_whitespace().nth(2)?.parse::<f64>().ok()).sum();
+    let samples = (duration * 10.0 + 1e-6).floor() as u64 + 1;
     // The header, one line per step, then the worst stop of an abort from motion.
     assert_eq!(text.lines().count(), 10, "{text}");
     assert!(text.lines().skip(1).take(8).all(|l| l.trim_end().ends_with("ok")), "{text}");
     assert!(
-        text.lines().last().is_some_and(|l| l.starts_with("stop (abort from motion, every 0.1 s, 510 times)")),
+        text.lines()
+            .last()
+            .is_some_and(|l| l.starts_with(&format!("stop (abort from motion, every 0.1 s, {samples} times)"))),
         "{text}"
     );
 }

@@ -13,7 +13,8 @@ use kinematics::{load_robot, Robot};
 use nalgebra::{Isometry3, Point3, Vector3};
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
-    evaluate, time_scale, DriveLimit, StageLimits, TimingError, TimingLimits, TimingSettings, TipSpeedLimit, Trajectory,
+    evaluate, time_scale, BodySpeedLimit, DriveLimit, StageLimits, TimingError, TimingLimits, TimingSettings,
+    TipSpeedLimit, Trajectory,
 };
 
 const TOL: f64 = 1e-6;
@@ -212,6 +213,68 @@ fn tip_speed_cap_holds_inside_the_zone() {
     // The report of the free trajectory, evaluated against the capped limits, shows the excess.
     let excess = evaluate(&fast.trajectory, &capped).expect("evaluate");
     assert!(excess.peak_tip_speed_in_zones.expect("in zone").ratio() > 1.0);
+}
+
+/// The body cap (the speed of every point of a capsule fixed to the tip, as near the face),
+/// checked on points sampled over the capsule's surface, not with the bound the time scaling
+/// uses.
+#[test]
+fn body_speed_cap_holds_for_every_point_of_the_body() {
+    let robot = robot();
+    let space = space(&robot, false);
+    let tool = *robot.tip_from_tool().expect("tool");
+    let (a, b, r) = (tool * Point3::origin(), tool * Point3::new(0.0, 0.0, 150.0), 2.0);
+    let far = |q: &[f64]| base_from_tip(&robot, q).unwrap() * b;
+    let path = curve_path();
+    let xs: Vec<f64> = path.iter().map(|q| far(q).x).collect();
+    let x_mid =
+        0.5 * (xs.iter().cloned().fold(f64::INFINITY, f64::min) + xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
+    let cap = 6.0;
+    let body_cap = move |q: &[f64]| (far(q).x > x_mid).then_some(cap);
+    let free = TimingLimits::from_robot(&robot).expect("limits");
+    let capped = free.clone().with_body(BodySpeedLimit {
+        capsules: vec![(a, b, r)],
+        world_from_base: Isometry3::identity(),
+        cap: &body_cap,
+    });
+    let settings = TimingSettings::default();
+    let fast = time_scale(&space, &path, &free, &settings).expect("free");
+    let slow = time_scale(&space, &path, &capped, &settings).expect("capped");
+    assert!(slow.report.duration > fast.report.duration);
+    // Surface points: rings along the axis and the two end caps' poles.
+    let mut points = Vec::new();
+    for i in 0..=30 {
+        let z = f64::from(i) / 30.0;
+        for j in 0..24 {
+            let phi = f64::from(j) * std::f64::consts::TAU / 24.0;
+            let axis = a + (b - a) * z;
+            points.push(axis + tool.rotation * Vector3::new(r * phi.cos(), r * phi.sin(), 0.0));
+        }
+    }
+    points.push(a - (b - a).normalize() * r);
+    points.push(b + (b - a).normalize() * r);
+    let traj = &slow.trajectory;
+    let mut capped_intervals = 0;
+    let mut fastest: f64 = 0.0;
+    for (k, w) in traj.configs.windows(2).enumerate() {
+        if !(far(&w[0]).x > x_mid || far(&w[1]).x > x_mid) {
+            continue;
+        }
+        capped_intervals += 1;
+        let (t0, t1) = (base_from_tip(&robot, &w[0]).unwrap(), base_from_tip(&robot, &w[1]).unwrap());
+        let h = traj.times[k + 1] - traj.times[k];
+        for p in &points {
+            let speed = ((t1 * p) - (t0 * p)).norm() / h;
+            fastest = fastest.max(speed);
+            assert!(speed <= cap * (1.0 + TOL), "a body point at {speed} mm/s in interval {k}");
+        }
+    }
+    assert!(capped_intervals > 10, "the path should spend time capped");
+    assert!(fastest > 0.8 * cap, "the cap should bind: fastest point {fastest}");
+    let peak = slow.report.peak_body_speed.as_ref().expect("body peak");
+    assert!(peak.value <= cap * (1.0 + TOL), "body peak {}", peak.value);
+    let excess = evaluate(&fast.trajectory, &capped).expect("evaluate");
+    assert!(excess.peak_body_speed.expect("capped").ratio() > 1.0);
 }
 
 #[test]

@@ -30,13 +30,14 @@
 //!             "min_clearance":{"mm":x,"t":s,"t_end":s,"pair":[a,b]|null}|null,
 //!             "peak_cable_speed":{"what":cable,"value":x,"limit":x,"ratio":x,"t":s}|null,
 //!             "peak_cable_accel":..,"peak_stage_speed":..,"peak_stage_accel":..,
+//!             "peak_mouth_speed":..,"peak_face_speed":..,
 //!             "max_cable_length_error":mm,"unchecked":[text]}}
 //! ```
 //!
 //! `kind` is one of `angle_limit`, `stage_travel`, `cable_speed`, `cable_accel`, `not_at_rest`,
 //! `not_continuous`, `jump`,
 //! `stage_speed`, `stage_accel`, `cable_length`, `motor_steps`, `collision`, `margin`,
-//! `allowance`, `unproven_clearance`, `clearance_unchecked` (units and meaning of `value` and
+//! `allowance`, `unproven_clearance`, `clearance_unchecked`, `mouth_speed`, `face_speed` (units and meaning of `value` and
 //! `limit` per kind in `tasks::validate::report::ViolationKind`). `t_end` is there for interval
 //! checks (speeds: the interval; clearance: the end of the last failing motion of a merged run).
 //! Without `--json`, the same as text: one line per violation, then a summary line.

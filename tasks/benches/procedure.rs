@@ -1,5 +1,6 @@
 //! The whole clinic procedure planned, smoothed and time scaled (`Planner::plan`), as `run`
-//! does it, without writing files; and what moving the head costs against building a planner.
+//! does it, without writing files, with and without the speed rule near the face; and what
+//! moving the head costs against building a planner.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -17,6 +18,10 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("clinic");
     group.sample_size(10);
     group.bench_function("whole_procedure", |b| b.iter(|| black_box(&planner).plan(&options).is_ok()));
+    // What the speed rule near the face costs in planning time (its cost in the procedure's
+    // duration: `examples/near_face_cost.rs`).
+    let off = SequenceOptions { near_face: None, ..SequenceOptions::default() };
+    group.bench_function("whole_procedure_without_near_face", |b| b.iter(|| black_box(&planner).plan(&off).is_ok()));
     group.finish();
 
     let mut group = c.benchmark_group("rigs");

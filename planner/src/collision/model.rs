@@ -424,6 +424,29 @@ impl CollisionModel {
         self.clearance_of(&posed, allowed)
     }
 
+    /// The smallest signed distance (mm, negative = penetration) from the tool and the held
+    /// swab (the last link's capsules) to the solids riding `rig` (e.g. [`Rig::Head`]); `beyond`
+    /// when every such solid is at least `beyond` away (boxes prune those, so a far tool costs
+    /// no exact query), and when the rig has no solid.
+    pub fn tool_distance_to(&self, state: &State, attached: Option<&Swab>, rig: Rig, beyond: f64) -> f64 {
+        let posed = self.pose(state, attached);
+        let Some(&(tool_box, start, end)) = posed.links.last() else { return beyond };
+        let world = &self.world;
+        let mut best = beyond as f32;
+        for o in (0..world.len()).filter(|&o| world.solid_rig(o) == Some(rig)) {
+            let ob = world.aabb(o);
+            if tool_box.signed_lower_bound(ob) >= best {
+                continue;
+            }
+            for cap in &posed.caps[start..end] {
+                if cap.aabb.signed_lower_bound(ob) < best {
+                    best = best.min(world.signed_distance(o, &cap.segment, cap.radius));
+                }
+            }
+        }
+        f64::from(best).min(beyond)
+    }
+
     pub(crate) fn clearance_of(&self, posed: &Posed, allowed: &AllowedContacts) -> Clearance {
         let world = &self.world;
         let caps = &posed.caps;

@@ -6,6 +6,7 @@
 //! - `endpoints`: start (configuration, scene start, cable lengths) and goal (configuration
 //!   or tool region through the inverse kinematics at a few stage positions);
 //! - `zone`: the mouth zone where the swab tip is slowed;
+//! - `near_face`: the speed rule for the tool and swab near the face, outside the mouth zone;
 //! - `failure`: the failure kinds;
 //! - `travel`: the swab tip's travel along an executed motion (mm);
 //! - `bench_support`: the fixed queries of the `bench` command, the criterion benches and
@@ -18,6 +19,7 @@
 mod bench_support;
 mod endpoints;
 mod failure;
+mod near_face;
 mod travel;
 mod zone;
 
@@ -36,6 +38,7 @@ pub use bench_support::{bench_queries, NamedQuery};
 pub use bench_support::{mouth_approach, APPROACH_STANDOFF};
 pub use endpoints::{resolve_goal, resolve_start, GoalSettings, GoalSpec, StartSpec, ToolRegion};
 pub use failure::{PipelineError, PlanFailure, RequestError};
+pub use near_face::{capped_body, NearFace, NearFaceLimit, DEFAULT_REACH, DEFAULT_TIME_TO_CONTACT};
 pub use travel::tip_travel_mm;
 pub use zone::MouthZone;
 
@@ -86,6 +89,9 @@ pub struct PipelineSettings {
     pub period: f64,
     /// Swab-tip (or, without the swab, tool) speed cap inside the mouth zone (mm/s).
     pub tip_speed_cap: f64,
+    /// The speed rule for the tool and swab near the face ([`NearFace`]); `None` only to
+    /// measure what it costs.
+    pub near_face: Option<NearFace>,
     /// The time-scaling grid: the path is cut into about this many steps, the step kept
     /// within `[min_grid_step, max_grid_step]` mm (metric).
     pub grid_steps: f64,
@@ -110,6 +116,7 @@ impl Default for PipelineSettings {
             smoothing,
             period: 0.01,
             tip_speed_cap: DEFAULT_MOUTH_TIP_SPEED,
+            near_face: Some(NearFace::default()),
             grid_steps: 120.0,
             min_grid_step: 0.5,
             max_grid_step: 4.0,
@@ -409,8 +416,12 @@ fn time_scale_path(
     let zone = MouthZone::from_landmarks(&scene.head.landmarks);
     let cap = request.settings.tip_speed_cap;
     let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-    let limits =
+    let mut limits =
         limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: scene.world_from_base, zone_cap: &zone_cap });
+    let near_face = request.settings.near_face.map(|rule| NearFaceLimit::new(rule, world, scene.world_from_base));
+    if let Some(n) = &near_face {
+        limits = limits.with_body(n.limit());
+    }
     let s = &request.settings;
     // A short path needs no fine grid: its cost grows with the node count, and the corner
     // refinement keeps the corners exact whatever the base step.

@@ -1,10 +1,12 @@
 //! What the time scaling must respect: each cable drive's speed and acceleration, the insertion
-//! stage's, and a speed cap for a point fixed to the tip inside named zones.
+//! stage's, a speed cap for a point fixed to the tip inside named zones, and a speed cap on a
+//! body fixed to the tip (`super::body`).
 
 use kinematics::forward::base_from_tip;
 use kinematics::Robot;
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use super::body::BodySpeedLimit;
 use super::TimingError;
 
 /// Default speed cap of the swab tip inside the mouth (mm/s).
@@ -70,6 +72,7 @@ pub struct TimingLimits<'a> {
     pub cables: Vec<DriveLimit>,
     pub stage: Option<StageLimits>,
     pub tip: Option<TipSpeedLimit<'a>>,
+    pub body: Option<BodySpeedLimit<'a>>,
 }
 
 impl<'a> TimingLimits<'a> {
@@ -86,7 +89,7 @@ impl<'a> TimingLimits<'a> {
                 Ok(limit)
             })
             .collect::<Result<Vec<_>, TimingError>>()?;
-        Ok(Self { robot, cables, stage: None, tip: None })
+        Ok(Self { robot, cables, stage: None, tip: None, body: None })
     }
 
     /// With an insertion stage.
@@ -98,6 +101,12 @@ impl<'a> TimingLimits<'a> {
     /// With a tip speed cap in zones.
     pub fn with_tip(mut self, tip: TipSpeedLimit<'a>) -> Self {
         self.tip = Some(tip);
+        self
+    }
+
+    /// With a speed cap on a body fixed to the tip.
+    pub fn with_body(mut self, body: BodySpeedLimit<'a>) -> Self {
+        self.body = Some(body);
         self
     }
 
@@ -179,6 +188,28 @@ impl<'a> TimingLimits<'a> {
         Ok(Some((p, cap)))
     }
 }
+
+impl TimingLimits<'_> {
+    /// The world pose of the tip frame and the body's cap at `q` (None when there is no body
+    /// limit).
+    pub(crate) fn body_pose(&self, q: &[f64], angles: &mut Vec<f64>) -> Result<Option<BodyPose>, TimingError> {
+        let Some(body) = self.body.as_ref() else { return Ok(None) };
+        self.angles(q, angles);
+        let stage = self.stage.map_or(Vector3::zeros(), |s| s.axis * q[s.index]);
+        let world_from_tip =
+            nalgebra::Translation3::from(stage) * body.world_from_base * base_from_tip(self.robot, angles)?;
+        let cap = (body.cap)(q);
+        if let Some(c) = cap {
+            if !(c.is_finite() && c > 0.0) {
+                return Err(TimingError::BadLimit(format!("body speed cap {c} is not positive and finite")));
+            }
+        }
+        Ok(Some((world_from_tip, cap)))
+    }
+}
+
+/// The tip frame's world pose and the body's speed cap there (None where it is not capped).
+pub(crate) type BodyPose = (Isometry3<f64>, Option<f64>);
 
 /// The capped point's world position and its speed cap there (None outside every zone).
 pub(crate) type TipPoint = (Point3<f64>, Option<f64>);

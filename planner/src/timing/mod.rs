@@ -2,6 +2,8 @@
 //!
 //! Where to look:
 //! - `limits`: the cable drives (from the robot), the stage, the tip speed cap in zones;
+//! - `body`: the speed cap on every point of a body fixed to the tip (the tool and the swab near
+//!   the face), and the displacement bound it is measured with;
 //! - `scaling`: the grid pass (TOPP-RA style) along the piecewise-linear path, from rest or from
 //!   a given motion ([`Start`]), sampling at the control period, repair of what the samples still
 //!   exceed;
@@ -11,6 +13,7 @@
 //!
 //! Units: mm, rad, s. The geometric path is never changed: samples lie on its straight pieces.
 
+mod body;
 mod error;
 mod grid;
 mod limits;
@@ -19,6 +22,7 @@ mod scaling;
 mod ticks;
 mod trajectory;
 
+pub use body::{capsule_displacement, BodyCap, BodySpeedLimit, TipCapsule};
 pub use error::TimingError;
 pub use limits::{DriveLimit, StageLimits, TimingLimits, TipSpeedLimit, ZoneCap, DEFAULT_MOUTH_TIP_SPEED};
 pub use report::{evaluate, evaluate_continuing, Peak, TrajectoryReport};

@@ -1,12 +1,14 @@
 //! Evaluation of a sampled trajectory against the limits, by finite differences of the samples
 //! (what a controller stepping through the samples commands): per interval, each drive's rate
-//! `(f_{k+1} − f_k)/h_k` and the capped point's chord speed; per sample, each drive's
+//! `(f_{k+1} − f_k)/h_k`, the capped point's chord speed and the capped body's displacement
+//! bound over `h_k`; per sample, each drive's
 //! acceleration `(v_k − v_{k−1}) / ((h_{k−1} + h_k)/2)` with the robot at rest before the first
 //! and after the last sample (so starting and stopping count too), or, for a trajectory that
 //! continues a motion, with that motion's last interval before the first sample.
 
 use nalgebra::Point3;
 
+use super::body::capsule_displacement;
 use super::limits::TimingLimits;
 use super::trajectory::Trajectory;
 use super::TimingError;
@@ -45,6 +47,9 @@ pub struct TrajectoryReport {
     pub peak_stage_accel: Option<Peak>,
     /// Largest tip speed relative to the zone cap over intervals touching a capped zone.
     pub peak_tip_speed_in_zones: Option<Peak>,
+    /// Largest speed bound of the capped body (every point of it) relative to its cap, over
+    /// intervals where either end is capped (the smaller cap counts).
+    pub peak_body_speed: Option<Peak>,
 }
 
 impl TrajectoryReport {
@@ -56,6 +61,7 @@ impl TrajectoryReport {
             &self.peak_stage_speed,
             &self.peak_stage_accel,
             &self.peak_tip_speed_in_zones,
+            &self.peak_body_speed,
         ]
         .into_iter()
         .flatten()
@@ -115,7 +121,9 @@ pub(crate) fn analyse(
     let (mut angles, mut row) = (Vec::new(), Vec::new());
     let mut values: Vec<Vec<f64>> = Vec::with_capacity(n);
     let mut tips: Vec<Option<(Point3<f64>, Option<f64>)>> = Vec::with_capacity(n);
+    let mut bodies = Vec::with_capacity(n);
     for q in &trajectory.configs {
+        bodies.push(limits.body_pose(q, &mut angles)?);
         limits.channel_values(q, &mut angles, &mut row)?;
         values.push(row.clone());
         tips.push(limits.tip_point(q, &mut angles)?);
@@ -138,6 +146,7 @@ pub(crate) fn analyse(
         peak_stage_speed: None,
         peak_stage_accel: None,
         peak_tip_speed_in_zones: None,
+        peak_body_speed: None,
     };
     let mut violations = Vec::new();
     for c in 0..channels {
@@ -191,6 +200,17 @@ pub(crate) fn analyse(
         keep_peak(&mut report.peak_tip_speed_in_zones, speed, cap, "tip", t[k]);
         if speed / cap > tolerance {
             violations.push(Violation { start: t[k], end: t[k + 1], ratio: speed / cap, accel: false });
+        }
+    }
+    if let Some(body) = &limits.body {
+        for k in 0..n.saturating_sub(1) {
+            let (Some((a, ca)), Some((b, cb))) = (&bodies[k], &bodies[k + 1]) else { continue };
+            let Some(cap) = [*ca, *cb].into_iter().flatten().reduce(f64::min) else { continue };
+            let speed = capsule_displacement(&body.capsules, a, b) / h[k];
+            keep_peak(&mut report.peak_body_speed, speed, cap, "body", t[k]);
+            if speed / cap > tolerance {
+                violations.push(Violation { start: t[k], end: t[k + 1], ratio: speed / cap, accel: false });
+            }
         }
     }
     Ok((report, violations))

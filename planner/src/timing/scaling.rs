@@ -6,7 +6,8 @@
 //! constant `u = s̈` on each interval (`x_{i+1} = x_i + 2 Δs_i u_i`), every drive f gives
 //! `|f'·ṡ| ≤ v` and `|f''·x + f'·u| ≤ a`, where f' and f'' are finite differences of f along
 //! the grid (they include the corners and the curvature of the cable map); the capped point gives
-//! `|p'|·ṡ ≤ cap`. A backward pass computes the largest controllable `x` at each node (ending at
+//! `|p'|·ṡ ≤ cap`, the capped body `|b'|·ṡ ≤ cap` with `|b'|` its displacement bound per unit of
+//! path (`super::body`). A backward pass computes the largest controllable `x` at each node (ending at
 //! rest), a forward pass from rest takes the largest feasible `u`. Both solve their 1-D problems
 //! by bisection on an interval known to contain 0, so they never step outside the constraints.
 //!
@@ -30,6 +31,7 @@
 //! trajectory satisfies every limit as its samples' finite differences measure it, or it is an
 //! error.
 
+use super::body::capsule_displacement;
 use super::grid::{build_grid, Grid};
 use super::limits::TimingLimits;
 use super::report::{analyse, TrajectoryReport, Violation};
@@ -113,6 +115,10 @@ struct Profile {
     tip_chord: Vec<f64>,
     /// [node]: cap at the node, tightened to its neighbours' (a zone edge between two nodes).
     tip_cap: Vec<Option<f64>>,
+    /// [interval]: the capped body's displacement bound / Δs (`super::body`).
+    body_chord: Vec<f64>,
+    /// [node]: the body's cap at the node, tightened to its neighbours'.
+    body_cap: Vec<Option<f64>>,
     /// Limits of each channel.
     speed: Vec<f64>,
     accel: Vec<f64>,
@@ -127,7 +133,9 @@ fn profile(grid: &Grid, limits: &TimingLimits, before: Option<(&Config, f64)>) -
     let (mut angles, mut row) = (Vec::new(), Vec::new());
     let mut values = vec![Vec::with_capacity(n); channels];
     let mut tips = Vec::with_capacity(n);
+    let mut bodies = Vec::with_capacity(n);
     for q in &grid.q {
+        bodies.push(limits.body_pose(q, &mut angles)?);
         limits.channel_values(q, &mut angles, &mut row)?;
         for (c, v) in row.iter().enumerate() {
             values[c].push(*v);
@@ -183,10 +191,22 @@ fn profile(grid: &Grid, limits: &TimingLimits, before: Option<(&Config, f64)>) -
             }
         }
     }
-    let tip_cap =
-        (0..n).map(|i| caps[i.saturating_sub(1)..(i + 2).min(n)].iter().flatten().copied().reduce(f64::min)).collect();
+    let tightened = |caps: &[Option<f64>]| -> Vec<Option<f64>> {
+        (0..n).map(|i| caps[i.saturating_sub(1)..(i + 2).min(n)].iter().flatten().copied().reduce(f64::min)).collect()
+    };
+    let tip_cap = tightened(&caps);
+    let mut body_chord = vec![0.0; n.saturating_sub(1)];
+    if let Some(body) = &limits.body {
+        for i in 0..n.saturating_sub(1) {
+            if let (Some((a, _)), Some((b, _))) = (&bodies[i], &bodies[i + 1]) {
+                body_chord[i] = capsule_displacement(&body.capsules, a, b) / ds[i];
+            }
+        }
+    }
+    let body_caps: Vec<Option<f64>> = bodies.iter().map(|b| b.and_then(|(_, cap)| cap)).collect();
+    let body_cap = tightened(&body_caps);
     let (speed, accel) = (0..channels).map(|c| limits.channel(c).0).map(|l| (l.max_speed, l.max_accel)).unzip();
-    Ok(Profile { ds, chord, first, second, tip_chord, tip_cap, speed, accel })
+    Ok(Profile { ds, chord, first, second, tip_chord, tip_cap, body_chord, body_cap, speed, accel })
 }
 
 /// Per-node multipliers of the limits (tightened by the repairs).
@@ -210,8 +230,9 @@ fn max_x(p: &Profile, i: usize, safety: f64, scales: &Scales) -> f64 {
             bound = bound.min((scales.speed[i] * safety * p.speed[c] / slope).powi(2));
         }
     }
-    if let Some(cap) = p.tip_cap[i] {
-        let slope = adjacent(&p.tip_chord);
+    for (cap, chord) in [(p.tip_cap[i], &p.tip_chord), (p.body_cap[i], &p.body_chord)] {
+        let Some(cap) = cap else { continue };
+        let slope = adjacent(chord);
         if slope > 0.0 {
             bound = bound.min((scales.speed[i] * safety * cap / slope).powi(2));
         }

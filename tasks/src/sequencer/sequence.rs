@@ -18,8 +18,8 @@ use thiserror::Error;
 use kinematics::KinematicsError;
 use planner::collision::{AllowedContact, AllowedContacts, CollisionError, SceneCollision, State};
 use planner::pipeline::{
-    plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, PipelineError, PipelineSettings, PlanFailure,
-    StartSpec,
+    plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, NearFace, NearFaceLimit, PipelineError,
+    PipelineSettings, PlanFailure, StartSpec,
 };
 use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
@@ -51,6 +51,8 @@ pub struct SequenceOptions {
     pub period: f64,
     /// Swab-tip speed cap inside the mouth zone (mm/s).
     pub tip_speed_cap: f64,
+    /// The speed rule for the tool and swab near the face; `None` only to measure its cost.
+    pub near_face: Option<NearFace>,
 }
 
 impl Default for SequenceOptions {
@@ -61,6 +63,7 @@ impl Default for SequenceOptions {
             guide: GuideOptions::default(),
             period: 0.01,
             tip_speed_cap: DEFAULT_MOUTH_TIP_SPEED,
+            near_face: Some(NearFace::default()),
         }
     }
 }
@@ -490,12 +493,18 @@ impl<'a> SegmentTiming<'a> {
         q
     }
 
+    /// The speed rule near the face in `world`, when the options have one.
+    fn near_face<'w>(&self, world: &'w CollisionValidity<'w>) -> Option<NearFaceLimit<'w>> {
+        self.options.near_face.map(|rule| NearFaceLimit::new(rule, world, self.scene.world_from_base))
+    }
+
     /// The time scaling's limits for `holding` (the capped point: the held part's far end, or
-    /// the tool's origin).
+    /// the tool's origin; the capped body near the face: the tool and the held part).
     fn limits<'z>(
         &'z self,
         holding: Holding,
         zone_cap: planner::timing::ZoneCap<'z>,
+        near_face: Option<&'z NearFaceLimit<'z>>,
     ) -> Result<TimingLimits<'z>, SegmentTimingError> {
         let robot = &self.scene.robot;
         let mut limits = TimingLimits::from_robot(robot).map_err(SegmentTimingError::Limits)?;
@@ -511,7 +520,12 @@ impl<'a> SegmentTiming<'a> {
             Some(s) => tip_from_tool * s.tool_from_swab() * Isometry3::translation(0.0, 0.0, s.length()),
             None => tip_from_tool,
         };
-        Ok(limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: self.scene.world_from_base, zone_cap }))
+        let limits =
+            limits.with_tip(TipSpeedLimit { tip_from_point, world_from_base: self.scene.world_from_base, zone_cap });
+        Ok(match near_face {
+            Some(n) => limits.with_body(n.limit()),
+            None => limits,
+        })
     }
 
     /// A free motion from `from` to one of `goals` through the planning pipeline (sampling,
@@ -542,6 +556,7 @@ impl<'a> SegmentTiming<'a> {
         request.settings = PipelineSettings {
             period: self.options.period,
             tip_speed_cap: self.options.tip_speed_cap,
+            near_face: self.options.near_face,
             ..PipelineSettings::default()
         };
         let key = format!("{}#holding={holding:?}", self.scene.source.display());
@@ -582,7 +597,8 @@ impl<'a> SegmentTiming<'a> {
         let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
         let cap = self.options.tip_speed_cap;
         let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let limits = self.limits(holding, &zone_cap)?;
+        let near_face = self.near_face(&world);
+        let limits = self.limits(holding, &zone_cap, near_face.as_ref())?;
         let defaults = PipelineSettings::default();
         let settings = TimingSettings {
             period: self.options.period,
@@ -624,7 +640,8 @@ impl<'a> SegmentTiming<'a> {
         let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
         let cap = self.options.tip_speed_cap;
         let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let limits = self.limits(holding, &zone_cap)?;
+        let near_face = self.near_face(&world);
+        let limits = self.limits(holding, &zone_cap, near_face.as_ref())?;
         let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
         let defaults = PipelineSettings::default();
         let settings = TimingSettings {
@@ -654,7 +671,7 @@ impl<'a> SegmentTiming<'a> {
             planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &trajectory.configs)
                 .map_err(SegmentTimingError::TipTravel)?;
         let no_cap = |_: &Point3<f64>, _: &[f64]| None;
-        let limits = self.limits(holding, &no_cap)?;
+        let limits = self.limits(holding, &no_cap, None)?;
         let peak = planner::timing::evaluate(&trajectory, &limits)
             .ok()
             .and_then(|r| r.peak_cable_speed.map(|p| (p.value, p.limit)));

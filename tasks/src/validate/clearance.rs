@@ -29,7 +29,7 @@ struct StepRules {
 }
 
 /// The body the collision model attaches to the tool for `holding`.
-fn held(collision: &SceneCollision, holding: Holding) -> Option<&Swab> {
+pub(crate) fn held(collision: &SceneCollision, holding: Holding) -> Option<&Swab> {
     match holding {
         Holding::Nothing => None,
         Holding::Swab => Some(&collision.swab),
@@ -37,17 +37,16 @@ fn held(collision: &SceneCollision, holding: Holding) -> Option<&Swab> {
     }
 }
 
-pub(crate) fn check_clearance(
+/// The model state of every row; `None` (and an unchecked violation) for rows outside the
+/// limits, which were reported already, or that the model refuses.
+pub(crate) fn row_states(
     collision: &SceneCollision,
     schedule: &Schedule,
     row_ok: &[bool],
-    options: &ValidateOptions,
     out: &mut Vec<Violation>,
-) -> Result<ClearanceStats, ValidateError> {
+) -> Vec<Option<State>> {
     let model = &collision.model;
-    let mut stats = ClearanceStats { motions: 0, checks: 0, min: None };
-    // Rows outside the limits were reported already; they cannot become states.
-    let states: Vec<Option<State>> = schedule
+    schedule
         .rows
         .iter()
         .zip(row_ok)
@@ -65,7 +64,18 @@ pub(crate) fn check_clearance(
                 }
             }
         })
-        .collect();
+        .collect()
+}
+
+pub(crate) fn check_clearance(
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    states: &[Option<State>],
+    options: &ValidateOptions,
+    out: &mut Vec<Violation>,
+) -> Result<ClearanceStats, ValidateError> {
+    let model = &collision.model;
+    let mut stats = ClearanceStats { motions: 0, checks: 0, min: None };
     let mut rules: Option<StepRules> = None;
     let mut open: Option<Violation> = None;
     for k in 0..schedule.rows.len().saturating_sub(1) {
@@ -152,12 +162,16 @@ fn step_rules(
         }
         _ => collision.touch_nothing.clone(),
     };
-    let holding = match (step, options.attached_by_step) {
+    Ok(StepRules { step, allowed, holding: holding_of(step, options) })
+}
+
+/// What the tool holds during `step` (rows without one: the `attached` flag).
+pub(crate) fn holding_of(step: Option<Phase>, options: &ValidateOptions) -> Holding {
+    match (step, options.attached_by_step) {
         (Some(s), Some(hook)) => hook(s),
         _ if options.attached => Holding::Swab,
         _ => Holding::Nothing,
-    };
-    Ok(StepRules { step, allowed, holding })
+    }
 }
 
 /// The violation of a failed motion between rows at `t0` and `t1`, timed at the failing state.

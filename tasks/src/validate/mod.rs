@@ -14,21 +14,26 @@
 //!   the first row equal to the continued schedule's row at the join (angles, cables, stage,
 //!   [`ViolationKind::Jump`]), the acceleration across the join within the limits
 //!   ([`ViolationKind::NotContinuous`]);
+//! - the speed rules near the patient (`speeds`): the swab's end in the mouth zone
+//!   ([`ViolationKind::MouthSpeed`]), the tool and swab near the face
+//!   ([`ViolationKind::FaceSpeed`], [`planner::pipeline::NearFace`]);
 //! - certified clearance of the motion between consecutive rows (`clearance`), with the
 //!   scene's margin and no contact allowed, or the step's table from a hook; what the tool
 //!   holds (the whole swab, the handle part after the break, nothing) by a flag or a per-step
 //!   hook.
 //!
-//! Where to look: [`report`] for the output, `rows`, `rates`, `clearance`, `continues` for the
-//! checks.
+//! Where to look: [`report`] for the output, `rows`, `rates`, `speeds`, `clearance`,
+//! `continues` for the checks.
 
 mod clearance;
 mod continues;
 mod rates;
 pub mod report;
 mod rows;
+mod speeds;
 
 use planner::collision::{AllowedContacts, CollisionError, MotionOptions, SceneCollision};
+use planner::pipeline::NearFace;
 use planner::scene::Scene;
 use thiserror::Error;
 
@@ -56,7 +61,7 @@ impl Default for Tolerances {
 }
 
 /// How to validate.
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 pub struct ValidateOptions<'a> {
     /// Whether the whole swab hangs from the tool (for rows without a step name, or without
     /// the hook).
@@ -74,6 +79,28 @@ pub struct ValidateOptions<'a> {
     pub motion: MotionOptions,
     /// The schedule continues another at its start (instead of starting at rest).
     pub continues: Option<&'a Continues>,
+    /// The swab end's speed cap in the mouth zone (mm/s); default the planner's 20 mm/s.
+    pub mouth_tip_speed: f64,
+    /// The speed rule near the face; default [`NearFace::default`], the planner's. `None`
+    /// leaves it unchecked (and says so in `unchecked`).
+    pub near_face: Option<NearFace>,
+}
+
+impl Default for ValidateOptions<'_> {
+    fn default() -> Self {
+        let (mouth_tip_speed, near_face) = speeds::default_rules();
+        Self {
+            attached: false,
+            attached_by_step: None,
+            allowed_by_step: None,
+            motor_steps: None,
+            tolerances: Tolerances::default(),
+            motion: MotionOptions::default(),
+            continues: None,
+            mouth_tip_speed,
+            near_face,
+        }
+    }
 }
 
 /// Largest difference of a position at the join (rad, mm) that counts as the same.
@@ -165,7 +192,12 @@ pub fn validate_with(
         rates::check_rates(&times, &values, &drive, &mut stage_speed, &mut stage_accel, &mut violations);
     }
 
-    let stats = clearance::check_clearance(collision, schedule, &row_ok, options, &mut violations)?;
+    let states = clearance::row_states(collision, schedule, &row_ok, &mut violations);
+    let speed = speeds::check_speeds(scene, collision, schedule, &states, options, &mut violations)?;
+    if options.near_face.is_none() {
+        unchecked.push("the speed rule near the face was not checked (no rule given)".into());
+    }
+    let stats = clearance::check_clearance(collision, schedule, &states, options, &mut violations)?;
 
     let summary = Summary {
         duration: schedule.duration(),
@@ -178,6 +210,8 @@ pub fn validate_with(
         peak_cable_accel: cable_accel,
         peak_stage_speed: stage_speed,
         peak_stage_accel: stage_accel,
+        peak_mouth_speed: speed.mouth,
+        peak_face_speed: speed.face,
         max_cable_length_error,
         unchecked,
         continues_at: options.continues.map(|c| c.at),

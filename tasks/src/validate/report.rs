@@ -54,6 +54,14 @@ pub enum ViolationKind {
     /// A row's state could not be checked for clearance (outside the angle or stage limits, or
     /// the model refused it); `what` says why.
     ClearanceUnchecked,
+    /// The swab's end (the tool's origin when nothing is held) moves faster than the mouth
+    /// zone's cap over `[t, t_end]` with either row in the zone; value = its speed (mm/s),
+    /// limit = the cap.
+    MouthSpeed,
+    /// Some point of the tool or the held swab moves faster than the cap near the face over
+    /// `[t, t_end]`; `what` gives the distance from the head; value = the speed bound (mm/s),
+    /// limit = the cap at that distance.
+    FaceSpeed,
 }
 
 impl ViolationKind {
@@ -76,6 +84,8 @@ impl ViolationKind {
             Self::Allowance => "allowance",
             Self::UnprovenClearance => "unproven_clearance",
             Self::ClearanceUnchecked => "clearance_unchecked",
+            Self::MouthSpeed => "mouth_speed",
+            Self::FaceSpeed => "face_speed",
         }
     }
 }
@@ -142,6 +152,11 @@ pub struct Summary {
     pub peak_cable_accel: Option<Peak>,
     pub peak_stage_speed: Option<Peak>,
     pub peak_stage_accel: Option<Peak>,
+    /// The swab end's speed in the mouth zone against its cap (absent when it never enters).
+    pub peak_mouth_speed: Option<Peak>,
+    /// The tool and swab's speed bound near the face against the cap there (absent when they
+    /// never come within the rule's reach, or the rule is not checked).
+    pub peak_face_speed: Option<Peak>,
     /// Largest |listed − recomputed| cable length (mm).
     pub max_cable_length_error: f64,
     /// Checks that could not be made (a cable without drive limits, say).

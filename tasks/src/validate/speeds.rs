@@ -1,0 +1,118 @@
+//! The speed rules near the patient, measured on the rows (what a controller commands), from the
+//! robot model and the scene alone:
+//! - in the mouth zone: the held part's far end (the tool's origin when nothing is held) moves at
+//!   most the zone's cap over every interval with either row inside the zone
+//!   ([`ViolationKind::MouthSpeed`]);
+//! - near the face ([`NearFace`]): over every interval, no point of the tool and of the held part
+//!   moves faster than the cap at the smaller of the two rows' distances from the head
+//!   ([`ViolationKind::FaceSpeed`]). A capsule `(a, b, r)` moves at most
+//!   `max(|Δa|, |Δb|) + r·θ` (θ the tip frame's rotation over the interval): the same bound the
+//!   time scaling plans with, computed here from the collision model's posed capsules and the
+//!   forward kinematics, not from the time scaling's code.
+//!
+//! The holding and the step of an interval are its second row's, as for clearance.
+
+use nalgebra::{Isometry3, Point3};
+use planner::collision::{PartId, SceneCollision, State};
+use planner::pipeline::{MouthZone, NearFace};
+use planner::scene::Scene;
+
+use super::clearance::held;
+use super::rates::RELATIVE_TOLERANCE;
+use super::report::{keep_peak, Peak, Violation, ViolationKind};
+use super::{ValidateError, ValidateOptions};
+use crate::schedule::Schedule;
+use crate::steps::Holding;
+
+/// The peaks of the two rules.
+pub(crate) struct SpeedPeaks {
+    pub mouth: Option<Peak>,
+    pub face: Option<Peak>,
+}
+
+/// One row as the rules see it.
+struct Posed {
+    world_from_tip: Isometry3<f64>,
+    /// Tool and held-part capsules in the world: (a, b, radius).
+    capsules: Vec<(Point3<f64>, Point3<f64>, f64)>,
+    /// The held part's far end, or the tool's origin.
+    point: Point3<f64>,
+    /// Distance of the tool and held part from the head (mm), up to the rule's reach.
+    distance: f64,
+}
+
+pub(crate) fn check_speeds(
+    scene: &Scene,
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    states: &[Option<State>],
+    options: &ValidateOptions,
+    out: &mut Vec<Violation>,
+) -> Result<SpeedPeaks, ValidateError> {
+    let model = &collision.model;
+    let zone = MouthZone::from_landmarks(&scene.head.landmarks);
+    let rule = options.near_face;
+    let tip_from_tool = *model.envelope().tip_from_tool();
+    let mut peaks = SpeedPeaks { mouth: None, face: None };
+    let pose = |state: &State, holding: Holding| -> Result<Posed, ValidateError> {
+        let swab = held(collision, holding);
+        let base_from_tip = kinematics::forward::base_from_tip(model.robot(), state.angles())?;
+        let world_from_tip = model.world_from_base_at(state.stage()) * base_from_tip;
+        let capsules = model
+            .capsules(state, swab)
+            .into_iter()
+            .filter(|c| matches!(c.part, PartId::Tool | PartId::SwabShaft | PartId::SwabTip))
+            .map(|c| (c.a, c.b, c.radius))
+            .collect();
+        let world_from_tool = world_from_tip * tip_from_tool;
+        let point = match swab {
+            Some(s) => world_from_tool * s.tool_from_swab() * Point3::new(0.0, 0.0, s.length()),
+            None => world_from_tool * Point3::origin(),
+        };
+        let distance = rule.map_or(f64::INFINITY, |r| r.distance(model, state, swab));
+        Ok(Posed { world_from_tip, capsules, point, distance })
+    };
+    let over = |v: f64, limit: f64| v > limit * (1.0 + RELATIVE_TOLERANCE);
+    for k in 0..schedule.rows.len().saturating_sub(1) {
+        let (Some(from), Some(to)) = (&states[k], &states[k + 1]) else { continue };
+        let step = schedule.rows[k + 1].step.filter(|_| schedule.has_step);
+        let holding = super::clearance::holding_of(step, options);
+        let (a, b) = (pose(from, holding)?, pose(to, holding)?);
+        let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
+        let h = t1 - t0;
+        if zone.contains(&a.point) || zone.contains(&b.point) {
+            let speed = (b.point - a.point).norm() / h;
+            let cap = options.mouth_tip_speed;
+            keep_peak(&mut peaks.mouth, "swab end", speed, cap, t0);
+            if over(speed, cap) {
+                out.push(violation(t0, t1, ViolationKind::MouthSpeed, "swab end in the mouth zone".into(), speed, cap));
+            }
+        }
+        let Some(rule) = rule else { continue };
+        let d = a.distance.min(b.distance);
+        let Some(cap) = rule.cap(d) else { continue };
+        let theta = a.world_from_tip.rotation.angle_to(&b.world_from_tip.rotation);
+        let moved = a
+            .capsules
+            .iter()
+            .zip(&b.capsules)
+            .map(|((a0, a1, r), (b0, b1, _))| (b0 - a0).norm().max((b1 - a1).norm()) + r * theta)
+            .fold(0.0, f64::max);
+        let speed = moved / h;
+        keep_peak(&mut peaks.face, "tool and swab", speed, cap, t0);
+        if over(speed, cap) {
+            let what = format!("tool and swab {d:.1} mm from the head");
+            out.push(violation(t0, t1, ViolationKind::FaceSpeed, what, speed, cap));
+        }
+    }
+    Ok(peaks)
+}
+
+fn violation(t: f64, t_end: f64, kind: ViolationKind, what: String, value: f64, limit: f64) -> Violation {
+    Violation { t, t_end: Some(t_end), kind, what, value: Some(value), limit: Some(limit), pair: None }
+}
+
+/// The default rules: the mouth zone's 20 mm/s and [`NearFace::default`].
+pub(crate) fn default_rules() -> (f64, Option<NearFace>) {
+    (planner::timing::DEFAULT_MOUTH_TIP_SPEED, Some(NearFace::default()))
+}
