@@ -307,3 +307,26 @@ fn a_state_needs_one_angle_per_section() {
     }
     assert!(m.state(&[0.0; 4], 0.0).is_ok());
 }
+
+/// The tool-and-swab distance to the head's solids, worked by hand on the straight robot with
+/// the swab: a head ball of radius 20 at (0, 100, 330) is 100 − 20 − 1 = 79 mm from the shaft
+/// (axis x = y = 0, radius 1) and √(100² + 67²) − 30 ≈ 90.4 mm from the tool capsule; a room
+/// ball nearer the swab does not count; `beyond` and `enough` clamp.
+#[test]
+fn tool_distance_to_the_head_only() {
+    let mut head = ball("head_ball", "face", [0.0, 100.0, 330.0], 20.0);
+    head.rig = planner::geometry::Rig::Head;
+    let room = ball("room_ball", "wall", [0.0, 40.0, 330.0], 5.0);
+    let m = model(vec![room, head]);
+    let s = m.state(&[0.0; 4], 0.0).unwrap();
+    let swab = swab();
+    let d = m.tool_distance_to(&s, Some(&swab), planner::geometry::Rig::Head, f64::NEG_INFINITY, f64::INFINITY);
+    assert!((d - 79.0).abs() < 1e-3, "{d}");
+    // Without the swab only the tool capsule counts.
+    let d = m.tool_distance_to(&s, None, planner::geometry::Rig::Head, f64::NEG_INFINITY, f64::INFINITY);
+    assert!((d - ((100.0f64.powi(2) + 67.0f64.powi(2)).sqrt() - 30.0)).abs() < 1e-3, "{d}");
+    assert_eq!(m.tool_distance_to(&s, Some(&swab), planner::geometry::Rig::Head, f64::NEG_INFINITY, 50.0), 50.0);
+    assert!(m.tool_distance_to(&s, Some(&swab), planner::geometry::Rig::Head, 100.0, f64::INFINITY) <= 100.0);
+    let room = m.tool_distance_to(&s, Some(&swab), planner::geometry::Rig::Room, f64::NEG_INFINITY, f64::INFINITY);
+    assert!((room - 34.0).abs() < 1e-3, "{room}");
+}

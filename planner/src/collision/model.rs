@@ -425,22 +425,48 @@ impl CollisionModel {
     }
 
     /// The smallest signed distance (mm, negative = penetration) from the tool and the held
-    /// swab (the last link's capsules) to the solids riding `rig` (e.g. [`Rig::Head`]); `beyond`
-    /// when every such solid is at least `beyond` away (boxes prune those, so a far tool costs
-    /// no exact query), and when the rig has no solid.
-    pub fn tool_distance_to(&self, state: &State, attached: Option<&Swab>, rig: Rig, beyond: f64) -> f64 {
-        let posed = self.pose(state, attached);
-        let Some(&(tool_box, start, end)) = posed.links.last() else { return beyond };
+    /// swab (the last link's capsules) to the solids riding `rig` (e.g. [`Rig::Head`]), exact
+    /// within `(enough, beyond)`: `beyond` when every such solid is at least that far (and when
+    /// the rig has none), and some distance ≤ `enough` as soon as one is found (a caller to whom
+    /// every distance up to `enough` means the same stops there). Solids are searched nearest
+    /// box first, so a far tool costs no exact query.
+    pub fn tool_distance_to(&self, state: &State, attached: Option<&Swab>, rig: Rig, enough: f64, beyond: f64) -> f64 {
+        // Only the tool's and the swab's capsules: posing the whole body would cost more than
+        // the search when the tool is far.
+        let w = self.world_from_base_at(state.stage);
+        let tip = w * self.tip_frame_from_base(&state.angles);
+        let tool = tip * self.envelope.tip_from_tool();
+        let mut caps: Vec<(Segment, f32, Aabb)> = Vec::with_capacity(3);
+        let mut push = |a: Vector3<f64>, b: Vector3<f64>, r: f64| {
+            let (a, b, r) = (to_vec(&a), to_vec(&b), r as f32);
+            caps.push((Segment::new(a, b), r, Aabb::of_capsule(a, b, r)));
+        };
+        if self.envelope.tool_reach() > 0.0 {
+            push(tip.translation.vector, tool.translation.vector, self.envelope.tool_radius());
+        }
+        if let Some(swab) = attached {
+            for (a, b, r) in swab.capsules_in_tool() {
+                push((tool * a).coords, (tool * b).coords, r);
+            }
+        }
+        let Some(tool_box) = caps.iter().map(|c| c.2).reduce(|a, b| a.union(&b)) else { return beyond };
         let world = &self.world;
         let mut best = beyond as f32;
-        for o in (0..world.len()).filter(|&o| world.solid_rig(o) == Some(rig)) {
-            let ob = world.aabb(o);
-            if tool_box.signed_lower_bound(ob) >= best {
-                continue;
+        let mut near: Vec<(f32, usize)> = (0..world.len())
+            .filter(|&o| world.solid_rig(o) == Some(rig))
+            .map(|o| (tool_box.signed_lower_bound(world.aabb(o)), o))
+            .filter(|(bound, _)| *bound < best)
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let enough = enough as f32;
+        for (bound, o) in near {
+            if bound >= best || best <= enough {
+                break;
             }
-            for cap in &posed.caps[start..end] {
-                if cap.aabb.signed_lower_bound(ob) < best {
-                    best = best.min(world.signed_distance(o, &cap.segment, cap.radius));
+            let ob = world.aabb(o);
+            for (segment, radius, aabb) in &caps {
+                if aabb.signed_lower_bound(ob) < best {
+                    best = best.min(world.signed_distance(o, segment, *radius));
                 }
             }
         }

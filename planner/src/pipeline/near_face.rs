@@ -56,10 +56,16 @@ impl NearFace {
         Some((d / self.time_to_contact).max(self.floor))
     }
 
-    /// Distance (mm) from the tool and the held swab to the head's solids at `state`, `reach`
-    /// when at least that far.
+    /// The distance below which the cap is the floor (mm).
+    pub fn floor_distance(&self) -> f64 {
+        self.floor * self.time_to_contact
+    }
+
+    /// Distance (mm) from the tool and the held swab to the head's solids at `state`: exact
+    /// between [`Self::floor_distance`] and `reach`, `reach` when at least that far, some value
+    /// at most the floor distance when nearer (all of which give the floor).
     pub fn distance(&self, model: &CollisionModel, state: &State, swab: Option<&Swab>) -> f64 {
-        model.tool_distance_to(state, swab, Rig::Head, self.reach)
+        model.tool_distance_to(state, swab, Rig::Head, self.floor_distance(), self.reach)
     }
 
     /// The cap at `state` (a NaN distance, which no geometry gives, caps at the floor).
@@ -101,6 +107,7 @@ type CapFn<'w> = Box<dyn Fn(&[f64]) -> Option<f64> + Sync + 'w>;
 /// [`BodySpeedLimit`] for the tool and what it holds.
 pub struct NearFaceLimit<'w> {
     capsules: Vec<TipCapsule>,
+    floor: f64,
     world_from_base: Isometry3<f64>,
     cap: CapFn<'w>,
 }
@@ -115,12 +122,17 @@ impl<'w> NearFaceLimit<'w> {
             Some(state) => rule.cap_at(world.model(), &state, world.swab()),
             None => Some(rule.floor),
         });
-        Self { capsules, world_from_base, cap }
+        Self { capsules, floor: rule.floor, world_from_base, cap }
     }
 
     /// The time scaling's limit.
     pub fn limit(&self) -> BodySpeedLimit<'_> {
-        BodySpeedLimit { capsules: self.capsules.clone(), world_from_base: self.world_from_base, cap: &*self.cap }
+        BodySpeedLimit {
+            capsules: self.capsules.clone(),
+            world_from_base: self.world_from_base,
+            cap: &*self.cap,
+            floor: self.floor,
+        }
     }
 }
 

@@ -24,6 +24,9 @@ pub struct BodySpeedLimit<'a> {
     /// The robot's base frame in the world at stage position 0.
     pub world_from_base: Isometry3<f64>,
     pub cap: BodyCap<'a>,
+    /// No cap is below this (mm/s; a cap below it is an error): an interval no faster needs no
+    /// cap, which spares most of `cap`'s calls where the motion is slow anyway.
+    pub floor: f64,
 }
 
 impl std::fmt::Debug for BodySpeedLimit<'_> {
@@ -31,6 +34,7 @@ impl std::fmt::Debug for BodySpeedLimit<'_> {
         f.debug_struct("BodySpeedLimit")
             .field("capsules", &self.capsules)
             .field("world_from_base", &self.world_from_base)
+            .field("floor", &self.floor)
             .finish_non_exhaustive()
     }
 }

@@ -190,26 +190,30 @@ impl<'a> TimingLimits<'a> {
 }
 
 impl TimingLimits<'_> {
-    /// The world pose of the tip frame and the body's cap at `q` (None when there is no body
-    /// limit).
-    pub(crate) fn body_pose(&self, q: &[f64], angles: &mut Vec<f64>) -> Result<Option<BodyPose>, TimingError> {
+    /// The world pose of the tip frame at `q` (None when there is no body limit).
+    pub(crate) fn body_pose(&self, q: &[f64], angles: &mut Vec<f64>) -> Result<Option<Isometry3<f64>>, TimingError> {
         let Some(body) = self.body.as_ref() else { return Ok(None) };
         self.angles(q, angles);
         let stage = self.stage.map_or(Vector3::zeros(), |s| s.axis * q[s.index]);
-        let world_from_tip =
-            nalgebra::Translation3::from(stage) * body.world_from_base * base_from_tip(self.robot, angles)?;
+        Ok(Some(nalgebra::Translation3::from(stage) * body.world_from_base * base_from_tip(self.robot, angles)?))
+    }
+
+    /// The body's cap at `q` (None where it is not capped, or without a body limit); a cap that
+    /// is not finite or below the limit's floor is an error.
+    pub(crate) fn body_cap(&self, q: &[f64]) -> Result<Option<f64>, TimingError> {
+        let Some(body) = self.body.as_ref() else { return Ok(None) };
         let cap = (body.cap)(q);
         if let Some(c) = cap {
-            if !(c.is_finite() && c > 0.0) {
-                return Err(TimingError::BadLimit(format!("body speed cap {c} is not positive and finite")));
+            if !(c.is_finite() && c > 0.0 && c >= body.floor) {
+                return Err(TimingError::BadLimit(format!(
+                    "body speed cap {c} is not finite, positive and at least the floor {}",
+                    body.floor
+                )));
             }
         }
-        Ok(Some((world_from_tip, cap)))
+        Ok(cap)
     }
 }
-
-/// The tip frame's world pose and the body's speed cap there (None where it is not capped).
-pub(crate) type BodyPose = (Isometry3<f64>, Option<f64>);
 
 /// The capped point's world position and its speed cap there (None outside every zone).
 pub(crate) type TipPoint = (Point3<f64>, Option<f64>);

@@ -48,7 +48,8 @@ pub struct TrajectoryReport {
     /// Largest tip speed relative to the zone cap over intervals touching a capped zone.
     pub peak_tip_speed_in_zones: Option<Peak>,
     /// Largest speed bound of the capped body (every point of it) relative to its cap, over
-    /// intervals where either end is capped (the smaller cap counts).
+    /// the intervals faster than the limit's floor where either end is capped (the smaller cap
+    /// counts; slower ones cannot exceed any cap).
     pub peak_body_speed: Option<Peak>,
 }
 
@@ -203,13 +204,27 @@ pub(crate) fn analyse(
         }
     }
     if let Some(body) = &limits.body {
+        let speed: Vec<f64> = (0..n.saturating_sub(1))
+            .map(|k| match (&bodies[k], &bodies[k + 1]) {
+                (Some(a), Some(b)) => capsule_displacement(&body.capsules, a, b) / h[k],
+                _ => 0.0,
+            })
+            .collect();
+        // A sample's cap only matters next to an interval faster than the floor.
+        let mut caps: Vec<Option<f64>> = vec![None; n];
+        for k in 0..n {
+            let fast = (k > 0 && speed[k - 1] > body.floor) || (k + 1 < n && speed[k] > body.floor);
+            if fast {
+                caps[k] = limits.body_cap(&trajectory.configs[k])?;
+            }
+        }
         for k in 0..n.saturating_sub(1) {
-            let (Some((a, ca)), Some((b, cb))) = (&bodies[k], &bodies[k + 1]) else { continue };
-            let Some(cap) = [*ca, *cb].into_iter().flatten().reduce(f64::min) else { continue };
-            let speed = capsule_displacement(&body.capsules, a, b) / h[k];
-            keep_peak(&mut report.peak_body_speed, speed, cap, "body", t[k]);
-            if speed / cap > tolerance {
-                violations.push(Violation { start: t[k], end: t[k + 1], ratio: speed / cap, accel: false });
+            // None: not capped, or not computed (no faster than the floor, which every cap is at
+            // least: nothing to exceed).
+            let Some(cap) = [caps[k], caps[k + 1]].into_iter().flatten().reduce(f64::min) else { continue };
+            keep_peak(&mut report.peak_body_speed, speed[k], cap, "body", t[k]);
+            if speed[k] / cap > tolerance {
+                violations.push(Violation { start: t[k], end: t[k + 1], ratio: speed[k] / cap, accel: false });
             }
         }
     }

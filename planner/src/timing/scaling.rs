@@ -198,12 +198,12 @@ fn profile(grid: &Grid, limits: &TimingLimits, before: Option<(&Config, f64)>) -
     let mut body_chord = vec![0.0; n.saturating_sub(1)];
     if let Some(body) = &limits.body {
         for i in 0..n.saturating_sub(1) {
-            if let (Some((a, _)), Some((b, _))) = (&bodies[i], &bodies[i + 1]) {
+            if let (Some(a), Some(b)) = (&bodies[i], &bodies[i + 1]) {
                 body_chord[i] = capsule_displacement(&body.capsules, a, b) / ds[i];
             }
         }
     }
-    let body_caps: Vec<Option<f64>> = bodies.iter().map(|b| b.and_then(|(_, cap)| cap)).collect();
+    let body_caps = grid.q.iter().map(|q| limits.body_cap(q)).collect::<Result<Vec<_>, _>>()?;
     let body_cap = tightened(&body_caps);
     let (speed, accel) = (0..channels).map(|c| limits.channel(c).0).map(|l| (l.max_speed, l.max_accel)).unzip();
     Ok(Profile { ds, chord, first, second, tip_chord, tip_cap, body_chord, body_cap, speed, accel })

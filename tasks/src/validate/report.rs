@@ -154,8 +154,9 @@ pub struct Summary {
     pub peak_stage_accel: Option<Peak>,
     /// The swab end's speed in the mouth zone against its cap (absent when it never enters).
     pub peak_mouth_speed: Option<Peak>,
-    /// The tool and swab's speed bound near the face against the cap there (absent when they
-    /// never come within the rule's reach, or the rule is not checked).
+    /// The tool and swab's speed bound near the face against the cap there, over the intervals
+    /// faster than the rule's floor (absent when none comes within the rule's reach, or the
+    /// rule is not checked).
     pub peak_face_speed: Option<Peak>,
     /// Largest |listed − recomputed| cable length (mm).
     pub max_cable_length_error: f64,

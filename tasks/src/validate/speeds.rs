@@ -8,7 +8,9 @@
 //!   ([`ViolationKind::FaceSpeed`]). A capsule `(a, b, r)` moves at most
 //!   `max(|Δa|, |Δb|) + r·θ` (θ the tip frame's rotation over the interval): the same bound the
 //!   time scaling plans with, computed here from the collision model's posed capsules and the
-//!   forward kinematics, not from the time scaling's code.
+//!   forward kinematics, not from the time scaling's code. An interval no faster than the
+//!   rule's floor cannot exceed any cap and is not measured against one (the peak is over the
+//!   faster intervals).
 //!
 //! The holding and the step of an interval are its second row's, as for clearance.
 
@@ -37,8 +39,6 @@ struct Posed {
     capsules: Vec<(Point3<f64>, Point3<f64>, f64)>,
     /// The held part's far end, or the tool's origin.
     point: Point3<f64>,
-    /// Distance of the tool and held part from the head (mm), up to the rule's reach.
-    distance: f64,
 }
 
 pub(crate) fn check_speeds(
@@ -69,8 +69,7 @@ pub(crate) fn check_speeds(
             Some(s) => world_from_tool * s.tool_from_swab() * Point3::new(0.0, 0.0, s.length()),
             None => world_from_tool * Point3::origin(),
         };
-        let distance = rule.map_or(f64::INFINITY, |r| r.distance(model, state, swab));
-        Ok(Posed { world_from_tip, capsules, point, distance })
+        Ok(Posed { world_from_tip, capsules, point })
     };
     let over = |v: f64, limit: f64| v > limit * (1.0 + RELATIVE_TOLERANCE);
     for k in 0..schedule.rows.len().saturating_sub(1) {
@@ -89,8 +88,6 @@ pub(crate) fn check_speeds(
             }
         }
         let Some(rule) = rule else { continue };
-        let d = a.distance.min(b.distance);
-        let Some(cap) = rule.cap(d) else { continue };
         let theta = a.world_from_tip.rotation.angle_to(&b.world_from_tip.rotation);
         let moved = a
             .capsules
@@ -99,9 +96,20 @@ pub(crate) fn check_speeds(
             .map(|((a0, a1, r), (b0, b1, _))| (b0 - a0).norm().max((b1 - a1).norm()) + r * theta)
             .fold(0.0, f64::max);
         let speed = moved / h;
+        // No cap is below the floor: a slower interval needs no distance.
+        if speed <= rule.floor {
+            continue;
+        }
+        let swab = held(collision, holding);
+        let d = rule.distance(model, from, swab).min(rule.distance(model, to, swab));
+        let Some(cap) = rule.cap(d) else { continue };
         keep_peak(&mut peaks.face, "tool and swab", speed, cap, t0);
         if over(speed, cap) {
-            let what = format!("tool and swab {d:.1} mm from the head");
+            let what = if d <= rule.floor_distance() {
+                format!("tool and swab within {:.1} mm of the head", rule.floor_distance())
+            } else {
+                format!("tool and swab {d:.1} mm from the head")
+            };
             out.push(violation(t0, t1, ViolationKind::FaceSpeed, what, speed, cap));
         }
     }
