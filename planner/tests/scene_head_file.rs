@@ -5,7 +5,7 @@ mod support;
 
 use std::path::{Path, PathBuf};
 
-use planner::scene::{anatomy_fields, parse_head_file};
+use planner::scene::{anatomy_fields, parse_head_file, Region};
 use planner::scene::{load_scene, parse_scene_with_head, HeadSource};
 use support::scenes_dir;
 
@@ -21,11 +21,15 @@ fn head(text: &str) -> Result<planner::scene::MeasuredHead, files::FileError> {
 }
 
 #[test]
-fn the_anatomy_fields_are_the_44_parameters_of_the_head_block() {
+fn the_anatomy_fields_are_the_47_parameters_of_the_head_block() {
     // Counted by hand in head.rs: size 4, mouth 2, oral_depth 1, lips 2, teeth 6, tongue 5, hard
-    // palate 3, soft palate 3, uvula 2, cheeks 1, arches 4, tonsils 4, posterior wall 4, nose 3.
+    // palate 3, soft palate 3, uvula 2, cheeks 1, arches 4, tonsils 4, posterior wall 4, nose 3,
+    // and the tissue's stiffness of the 3 sampled regions (tissue.rs).
     let f = anatomy_fields();
-    assert_eq!(f.len(), 44, "{f:?}");
+    assert_eq!(f.len(), 47, "{f:?}");
+    for name in ["tissue.posterior_wall", "tissue.tonsil_left", "tissue.tonsil_right"] {
+        assert!(f.iter().any(|x| x == name), "{name} in {f:?}");
+    }
     for name in ["oral_depth", "mouth.height", "tonsils.gap", "posterior_wall.palatopharyngeal_gap", "nose.length"] {
         assert!(f.iter().any(|x| x == name), "{name} in {f:?}");
     }
@@ -38,7 +42,7 @@ fn the_anatomy_fields_are_the_44_parameters_of_the_head_block() {
 fn omitted_anatomy_is_listed_as_assumed_and_given_fields_are_not() {
     let h = head(&format!("{POSE}mouth: {{ height: 40 }}\ntonsils: {{ gap: 20, radius: 6 }}\noral_depth: 90\n"))
         .expect("a valid head file");
-    assert_eq!(h.assumed.len(), 44 - 4, "{:?}", h.assumed);
+    assert_eq!(h.assumed.len(), 47 - 4, "{:?}", h.assumed);
     for given in ["mouth.height", "tonsils.gap", "tonsils.radius", "oral_depth"] {
         assert!(!h.assumed.iter().any(|x| x == given), "{given} was measured");
     }
@@ -46,6 +50,35 @@ fn omitted_anatomy_is_listed_as_assumed_and_given_fields_are_not() {
         assert!(h.assumed.iter().any(|x| x == defaulted), "{defaulted} assumed");
     }
     assert_eq!((h.head.mouth.height.0, h.head.tonsils.gap.0, h.head.oral_depth.0), (40.0, 20.0, 90.0));
+}
+
+#[test]
+fn tissue_stiffness_is_per_region_with_the_default_assumed() {
+    let h =
+        head(&format!("{POSE}mouth: {{ height: 40 }}\ntissue: {{ posterior_wall: {{ stiffness_n_per_mm: 0.5 }} }}\n"))
+            .expect("a valid head file");
+    let t = &h.head.tissue;
+    assert_eq!(t.stiffness(Region::PosteriorWall), 0.5);
+    // The documented default (scenes/README.md, `head.tissue`).
+    assert_eq!((t.stiffness(Region::TonsilLeft), t.stiffness(Region::TonsilRight)), (0.68, 0.68));
+    assert_eq!(t.assumed(), [Region::TonsilLeft, Region::TonsilRight]);
+    assert!(!h.assumed.iter().any(|x| x == "tissue.posterior_wall"), "{:?}", h.assumed);
+    assert!(h.assumed.iter().any(|x| x == "tissue.tonsil_left"), "{:?}", h.assumed);
+    let bad = [
+        (
+            "tissue: { posterior_wall: { stiffness_n_per_mm: 0 } }",
+            "patient.yaml:6:49: tissue.posterior_wall.stiffness_n_per_mm",
+        ),
+        (
+            "tissue: { posterior_wall: {} }",
+            "patient.yaml:6:27: tissue.posterior_wall: missing field `stiffness_n_per_mm`",
+        ),
+        ("tissue: { uvula: { stiffness_n_per_mm: 1 } }", "patient.yaml:6:11: tissue.uvula: unknown field `uvula`"),
+    ];
+    for (line, expected) in bad {
+        let e = head(&format!("{POSE}mouth: {{ height: 40 }}\n{line}\n")).map(|_| ()).expect_err(line).to_string();
+        assert!(e.starts_with(expected), "{line}: {e}");
+    }
 }
 
 #[test]

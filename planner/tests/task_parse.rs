@@ -28,6 +28,8 @@ fn clinic_task_parses_with_defaults() {
             strokes: 3,
             stroke_length: 10.0,
             press_depth: 1.0,
+            press_force_n: None,
+            abort_force_n: 1.4,
             min_stroke_length: 6.0
         })
     );
@@ -73,6 +75,8 @@ fn every_kind_and_its_defaults() {
             strokes: 5,
             stroke_length: 8.0,
             press_depth: 0.5,
+            press_force_n: None,
+            abort_force_n: 1.4,
             min_stroke_length: 6.0
         })
     );
@@ -81,6 +85,17 @@ fn every_kind_and_its_defaults() {
         other => panic!("{other:?}"),
     }
     assert_eq!(task[7], Step::Insert(InsertParams { standoff: 40.0 }));
+}
+
+#[test]
+fn a_press_may_be_a_target_force_and_the_abort_force_is_a_parameter() {
+    let task = parse_task(&steps("- { kind: sample, press_force_n: 0.5, abort_force_n: 1.2 }")).expect("parses");
+    let Step::Sample(p) = &task[0] else { panic!("{:?}", task[0]) };
+    assert_eq!((p.press_force_n, p.abort_force_n), (Some(0.5), 1.2));
+    // The depth at a region is the force over its stiffness: 0.5 N / 0.25 N/mm = 2 mm.
+    assert_eq!(p.press_depth_in(0.25), 2.0);
+    // Without a force, the depth whatever the stiffness.
+    assert_eq!(SampleParams::default().press_depth_in(0.25), 1.0);
 }
 
 #[test]
@@ -111,6 +126,18 @@ fn bad_entries_name_the_step_and_the_field() {
         ("- { kind: sample, regions: [tonsil_left, tonsil_left] }", &["task[0].regions[1]: ", "twice"]),
         ("- { kind: sample, regions: [] }", &["task[0].regions: ", "at least one"]),
         ("- { kind: sample, press_depth: -1 }", &["task[0].press_depth: ", "≥ 0"]),
+        ("- { kind: sample, abort_force_n: 0 }", &["task[0].abort_force_n: ", "> 0 and at most 1.4 N", "got 0"]),
+        ("- { kind: sample, abort_force_n: 1.5 }", &["task[0].abort_force_n: ", "at most 1.4 N", "got 1.5"]),
+        ("- { kind: sample, abort_force_n: -0.2 }", &["task[0].abort_force_n: ", "got -0.2"]),
+        (
+            "- { kind: sample, press_depth: 1, press_force_n: 0.5 }",
+            &["task[0].press_force_n: ", "either `press_depth` (mm) or `press_force_n` (N), not both"],
+        ),
+        ("- { kind: sample, press_force_n: 0 }", &["task[0].press_force_n: ", "> 0 and below the abort force"]),
+        (
+            "- { kind: sample, press_force_n: 1.0, abort_force_n: 0.9 }",
+            &["task[0].press_force_n: ", "below the abort force (0.9 N), got 1"],
+        ),
         ("- { kind: sample, stroke_length: abc }", &["task[0].stroke_length: ", "finite number"]),
         ("- { kind: sample, min_stroke_length: 0 }", &["task[0].min_stroke_length: ", "> 0"]),
         ("- { kind: sample, min_stroke_length: .nan }", &["task[0].min_stroke_length: ", "finite number"]),

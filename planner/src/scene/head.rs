@@ -30,6 +30,7 @@ use files::PoseFile;
 
 use super::mesh::{MeshDefect, MeshFile};
 use super::shapes::{aabb, capsule, hull, place_on_head, Part};
+use super::tissue::TissueFile;
 use crate::geometry::{Shape, Solid};
 
 /// The fixed names of the head's regions (`Solid::group`).
@@ -265,6 +266,9 @@ pub struct HeadFile {
     pub tonsils: Tonsils,
     pub posterior_wall: PosteriorWall,
     pub nose: Nose,
+    /// The tissue's contact stiffness per sampled region (N/mm); a missing region takes the
+    /// default and is listed as assumed.
+    pub tissue: TissueFile,
     pub mesh: Option<MeshFile>,
 }
 
@@ -288,6 +292,7 @@ impl Default for HeadFile {
             tonsils: Tonsils::default(),
             posterior_wall: PosteriorWall::default(),
             nose: Nose::default(),
+            tissue: TissueFile::default(),
             mesh: None,
         }
     }

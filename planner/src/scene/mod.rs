@@ -10,7 +10,8 @@
 //! - `platform`: the platform's adjustments (the `platform` block), [`Placement`] and the
 //!   composition that poses the platform's rigs;
 //! - [`task`]: the task model (typed steps, their kinds and parameters), read with the scene;
-//!   `schema`: the JSON Schema.
+//!   `schema`: the JSON Schema;
+//! - `tissue`: the patient's contact stiffness per sampled region (`head.tissue`).
 //!
 //! The format is documented field by field in scenes/README.md. Units: mm, and degrees in the
 //! file where a field's name ends in `_deg` (radians once loaded).
@@ -28,6 +29,7 @@ mod schema;
 mod shapes;
 mod swab;
 pub mod task;
+mod tissue;
 mod tube;
 
 pub use file::{SceneFile, DEFAULT_MARGIN};
@@ -40,4 +42,5 @@ pub use platform::{file_key, Placement, Platform, PlatformError, MM_PER_DEG};
 pub use schema::scene_json_schema;
 pub use swab::{SwabError, SwabGeometry};
 pub use task::{Region, Step, StepKind, TaskError, TaskStep};
+pub use tissue::{RegionTissue, TissueFile, DEFAULT_STIFFNESS_N_PER_MM};
 pub use tube::{TubeError, TubeGeometry, TUBE_WALL_PIECES};

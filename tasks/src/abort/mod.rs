@@ -371,7 +371,9 @@ impl Planner<'_> {
         for s in &self.scene.task {
             if let Step::Sample(p) = s {
                 for r in &p.regions {
-                    entries.push(AllowedContact::new(PartId::SwabTip, r.name(), p.press_depth + PRESS_TOLERANCE));
+                    // The region's own depth: a press given as a force depends on its stiffness.
+                    let depth = p.press_depth_in(self.scene.head.params.tissue.stiffness(*r));
+                    entries.push(AllowedContact::new(PartId::SwabTip, r.name(), depth + PRESS_TOLERANCE));
                 }
             }
         }

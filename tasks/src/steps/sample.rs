@@ -15,6 +15,11 @@
 //! to the middle; lift off; back to the corridor's end, touching nothing. Press, strokes and
 //! lift-off allow only `swab_tip` against that region, by the press depth +
 //! [`PRESS_TOLERANCE`].
+//!
+//! Force: the press at a region is the task's `press_depth`, or its `press_force_n` over the
+//! region's stiffness (`head.tissue`); a stroke whose expected force (stiffness × press, at the
+//! stroke's press and at the deepest state its contact legs reach) is not below the task's
+//! `abort_force_n` is refused with that reason, and the ladder goes on to a smaller press.
 
 use nalgebra::{Point3, Vector3};
 use planner::collision::{AllowedContact, PartId, State};
@@ -55,7 +60,14 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
         segments.push(seg);
     };
     let mut strokes = Vec::with_capacity(params.regions.len());
-    for &region in &params.regions {
+    let all = params;
+    for &region in &all.regions {
+        // The press at this region: the task's depth, or its target force over the region's
+        // stiffness; the ladder, labels and records below all see this region's depth.
+        let stiffness = scene.head.params.tissue.stiffness(region);
+        let region_params = SampleParams { press_depth: all.press_depth_in(stiffness), ..all.clone() };
+        let params = &region_params;
+        let abort_force = params.abort_force_n;
         let t: &SamplingTarget = match region {
             Region::PosteriorWall => &lm.posterior_wall,
             Region::TonsilLeft => &lm.tonsil_left,
@@ -118,14 +130,37 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
         let touch =
             |k: &Stroke| ctx.allowed(vec![AllowedContact::new(PartId::SwabTip, name, k.press_depth + PRESS_TOLERANCE)]);
         let run = |k: &Stroke| -> Result<Vec<Segment>, StepFailure> {
+            // Every planned contact tick's expected force must be below the abort force: refused
+            // before planning at the stroke's press, and after it at the deepest state reached.
+            let refuse = |press: f64| {
+                StepFailure::Geometry(format!(
+                    "{name}: the expected force {} N at a press of {press} mm ({stiffness} N/mm) is not below the \
+                     abort force of {abort_force} N",
+                    stiffness * press
+                ))
+            };
+            if stiffness * k.press_depth >= abort_force {
+                return Err(refuse(k.press_depth));
+            }
             let touch = touch(k)?;
             let mut out: Vec<Segment> = Vec::new();
             let mut st = state.clone();
+            let mut deepest = 0.0f64;
             for (label, from, to, contact) in legs(k) {
                 let allowed = if contact { touch.clone() } else { none.clone() };
                 let seg = ctx.segment(label, &tip, &st, &centres(from, to), Holding::Swab, allowed)?;
                 st = super::last_state(std::slice::from_ref(&seg), &st);
+                if contact {
+                    for s in &seg.states {
+                        let here = ctx.here(&tip, s);
+                        let centre = here.point - here.axis.into_inner() * r;
+                        deepest = deepest.max(r - n.dot(&(centre - t.point)));
+                    }
+                }
                 out.push(seg);
+            }
+            if stiffness * deepest >= abort_force {
+                return Err(refuse(deepest));
             }
             Ok(out)
         };
@@ -151,7 +186,7 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
                 for seg in segs {
                     push(seg, &mut state);
                 }
-                strokes.push(StrokeRecord::new(name, &k, params));
+                strokes.push(StrokeRecord::new(name, &k, params, stiffness));
             }
             (None, first) => {
                 // The limiting gap: why the shortest stroke, in the region's own direction,

@@ -64,7 +64,9 @@ pub fn lengths(params: &SampleParams) -> Vec<f64> {
     out
 }
 
-/// The presses tried: the task's, then [`MIN_PRESS_DEPTH`] when that is less.
+/// The presses tried: the task's, then [`MIN_PRESS_DEPTH`] when that is less. For a press given
+/// as a force (`press_force_n`), `params.press_depth` is the region's depth for that force, and
+/// the fallback is the same 0.5 mm: less force than asked, never more.
 pub fn presses(params: &SampleParams) -> Vec<f64> {
     if params.press_depth > MIN_PRESS_DEPTH {
         vec![params.press_depth, MIN_PRESS_DEPTH]
@@ -116,12 +118,19 @@ pub struct StrokeRecord {
     pub window_mm: f64,
     /// Shorter than the task's `stroke_length`: it may collect less.
     pub stroke_reduced: bool,
-    /// A press below the task's `press_depth`.
+    /// A press below the task's `press_depth` (at this region, for a press given as a force).
     pub press_reduced: bool,
+    /// The region's tissue stiffness (N/mm, `head.tissue`).
+    pub stiffness_n_per_mm: f64,
+    /// The expected force at the full press: stiffness × press_depth_mm (N).
+    pub expected_force_n: f64,
+    /// The task's abort force (N); `expected_force_n` is below it.
+    pub abort_force_n: f64,
 }
 
 impl StrokeRecord {
-    pub fn new(region: &'static str, s: &Stroke, params: &SampleParams) -> Self {
+    /// `params` with the region's own press depth; `stiffness` the region's (N/mm).
+    pub fn new(region: &'static str, s: &Stroke, params: &SampleParams, stiffness: f64) -> Self {
         Self {
             region,
             length_mm: s.length,
@@ -130,6 +139,9 @@ impl StrokeRecord {
             window_mm: s.window,
             stroke_reduced: s.length < params.stroke_length,
             press_reduced: s.press_depth < params.press_depth,
+            stiffness_n_per_mm: stiffness,
+            expected_force_n: stiffness * s.press_depth,
+            abort_force_n: params.abort_force_n,
         }
     }
 }

@@ -24,7 +24,7 @@ pub struct TaskStep {
 fn kind_schema(_: &mut SchemaGenerator) -> Schema {
     let kinds: Vec<&str> = StepKind::ALL.iter().map(|k| k.name()).collect();
     json_schema!({
-        "description": "What the step does; its parameters: insert { standoff }, sample { regions, strokes, stroke_length, press_depth, min_stroke_length }, break { angle_deg, direction }, move { to }, dwell { seconds }; the others none.",
+        "description": "What the step does; its parameters: insert { standoff }, sample { regions, strokes, stroke_length, press_depth | press_force_n, min_stroke_length, abort_force_n }, break { angle_deg, direction }, move { to }, dwell { seconds }; the others none.",
         "type": "string",
         "enum": kinds,
     })

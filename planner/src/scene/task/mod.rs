@@ -10,8 +10,9 @@
 //! - `insert { standoff: 30 }`: how far before the mouth centre the swab tip waits on the
 //!   corridor's axis before the guided insertion;
 //! - `sample { regions: [posterior_wall, tonsil_left, tonsil_right], strokes: 3,
-//!   stroke_length: 10, press_depth: 1, min_stroke_length: 6 }` (where a full stroke does not
-//!   fit, it shortens down to `min_stroke_length`; `tasks::steps::stroke`);
+//!   stroke_length: 10, press_depth: 1, min_stroke_length: 6, abort_force_n: 1.4 }` (where a
+//!   full stroke does not fit, it shortens down to `min_stroke_length`; `tasks::steps::stroke`);
+//!   `press_force_n` (N) instead of `press_depth`: the press as a target force;
 //! - `break { angle_deg: 30, direction: [x, y, z] }`: the direction (world frame) the handle is
 //!   levered toward; by default the first that works of away from the robot's base, toward
 //!   it, and either side, perpendicular to the tube's axis;
@@ -154,12 +155,24 @@ pub struct SampleParams {
     pub strokes: u32,
     /// Length of one pass (mm).
     pub stroke_length: f64,
-    /// How deep the tip presses into the region's surface (mm).
+    /// How deep the tip presses into the region's surface (mm); not used when `press_force_n`
+    /// is given.
     pub press_depth: f64,
+    /// The press given as a target force instead (N): the depth at each region is this force
+    /// over the region's stiffness ([`SampleParams::press_depth_in`]).
+    pub press_force_n: Option<f64>,
+    /// The force a controller watching contact force aborts at (N); every planned contact
+    /// tick's expected force must be below it. At most [`MAX_ABORT_FORCE_N`].
+    pub abort_force_n: f64,
     /// The shortest pass a region may be wiped with where a full one does not fit (mm), at most
     /// `stroke_length`.
     pub min_stroke_length: f64,
 }
+
+/// The default and largest `abort_force_n` (N): domain.md's highest tolerated throat-swab force,
+/// 2.4 ± 1.0 N, at the lower end of its spread, so it stays below what every volunteer within
+/// one deviation tolerated.
+pub const MAX_ABORT_FORCE_N: f64 = 1.4;
 
 /// The default `min_stroke_length` (mm), or `stroke_length` when that is shorter.
 pub const DEFAULT_MIN_STROKE_LENGTH: f64 = 6.0;
@@ -171,7 +184,20 @@ impl Default for SampleParams {
             strokes: 3,
             stroke_length: 10.0,
             press_depth: 1.0,
+            press_force_n: None,
+            abort_force_n: MAX_ABORT_FORCE_N,
             min_stroke_length: DEFAULT_MIN_STROKE_LENGTH,
+        }
+    }
+}
+
+impl SampleParams {
+    /// The press depth (mm) at a region of stiffness `stiffness_n_per_mm`: `press_depth`, or
+    /// the target force over the stiffness when the press is given as a force.
+    pub fn press_depth_in(&self, stiffness_n_per_mm: f64) -> f64 {
+        match self.press_force_n {
+            Some(f) => f / stiffness_n_per_mm,
+            None => self.press_depth,
         }
     }
 }

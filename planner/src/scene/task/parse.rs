@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 use nalgebra::{Point3, Vector3};
 use serde_yaml::Value;
 
-use super::{BreakParams, InsertParams, MoveTarget, Region, SampleParams, Step, StepKind, TaskError, TaskStep};
+use super::{
+    BreakParams, InsertParams, MoveTarget, Region, SampleParams, Step, StepKind, TaskError, TaskStep, MAX_ABORT_FORCE_N,
+};
 
 type Params = BTreeMap<String, Value>;
 
@@ -130,7 +132,15 @@ pub(super) fn step(index: usize, s: &TaskStep) -> Result<Step, TaskError> {
 }
 
 fn sample(r: &Reader) -> Result<Step, TaskError> {
-    r.only(&["regions", "strokes", "stroke_length", "press_depth", "min_stroke_length"])?;
+    r.only(&[
+        "regions",
+        "strokes",
+        "stroke_length",
+        "press_depth",
+        "press_force_n",
+        "min_stroke_length",
+        "abort_force_n",
+    ])?;
     let d = SampleParams::default();
     let regions = match r.params.get("regions") {
         None => d.regions,
@@ -166,6 +176,30 @@ fn sample(r: &Reader) -> Result<Step, TaskError> {
     };
     let stroke_length = r.num_or("stroke_length", d.stroke_length, POSITIVE)?;
     let press_depth = r.num_or("press_depth", d.press_depth, NON_NEGATIVE)?;
+    let abort_force_n = r.num_or(
+        "abort_force_n",
+        d.abort_force_n,
+        (
+            |x| x > 0.0 && x <= MAX_ABORT_FORCE_N,
+            "a force > 0 and at most 1.4 N (the tolerated 2.4 ± 1.0 N at its lower end)",
+        ),
+    )?;
+    let press_force_n = match r.params.get("press_force_n") {
+        None => None,
+        Some(_) if r.params.contains_key("press_depth") => {
+            return Err(r.bad("press_force_n", "give either `press_depth` (mm) or `press_force_n` (N), not both"))
+        }
+        Some(v) => {
+            let f = r.number("press_force_n", v)?;
+            if !(f > 0.0 && f < abort_force_n) {
+                return Err(r.bad(
+                    "press_force_n",
+                    format!("expected a force > 0 and below the abort force ({abort_force_n} N), got {f}"),
+                ));
+            }
+            Some(f)
+        }
+    };
     // Unless given, the default minimum, or the stroke itself when that is shorter.
     let min_stroke_length = r.num_or("min_stroke_length", d.min_stroke_length.min(stroke_length), POSITIVE)?;
     if min_stroke_length > stroke_length {
@@ -174,7 +208,15 @@ fn sample(r: &Reader) -> Result<Step, TaskError> {
             format!("expected at most the stroke_length ({stroke_length} mm), got {min_stroke_length}"),
         ));
     }
-    Ok(Step::Sample(SampleParams { regions, strokes, stroke_length, press_depth, min_stroke_length }))
+    Ok(Step::Sample(SampleParams {
+        regions,
+        strokes,
+        stroke_length,
+        press_depth,
+        press_force_n,
+        abort_force_n,
+        min_stroke_length,
+    }))
 }
 
 fn move_target(r: &Reader, to: &Value) -> Result<MoveTarget, TaskError> {
