@@ -6,7 +6,7 @@
 //! the process with the lock still held: status 3 past the time limit (no solution within it,
 //! as `plan`'s own `time_limit` failure), 1 on a signal. Writers create and rename their
 //! temporary files under that lock, so no half-written file is left and a set of renames made
-//! under one lock (`run`'s five files) is either complete or not started. Files that were
+//! under one lock (`run`'s six files) is either complete or not started. Files that were
 //! completely written before the stop are whole and stay.
 //!
 //! Exactly one of the main thread ([`finish`]) and the watchdog decides how the process ends.

@@ -110,7 +110,7 @@ fn an_invalid_time_limit_is_a_usage_error() {
 
 #[test]
 fn an_interrupt_while_the_outputs_are_written_leaves_no_file() {
-    // Test-only hook: the run sleeps after writing its five temporary files and before renaming
+    // Test-only hook: the run sleeps after writing its six temporary files and before renaming
     // them, so the interrupt lands mid-write every time.
     for signal in ["-INT", "-TERM"] {
         let dir = temp_dir(&format!("interrupt{signal}"));
@@ -124,7 +124,7 @@ fn an_interrupt_while_the_outputs_are_written_leaves_no_file() {
         let start = Instant::now();
         let temps = loop {
             let names = entries(&dir);
-            if names.len() == 5 && names.iter().all(|n| n.starts_with('.') && n.contains(".tmp-")) {
+            if names.len() == 6 && names.iter().all(|n| n.starts_with('.') && n.contains(".tmp-")) {
                 break names;
             }
             if let Some(status) = child.try_wait().expect("wait") {
@@ -159,12 +159,12 @@ fn interrupts_at_various_times_leave_no_temporary_file() {
         send("-INT", &child);
         let status = wait_with_timeout(&mut child, Duration::from_secs(10));
         let out = child.wait_with_output().expect("output");
-        // Interrupted (1); a run that finished first (0) must have written all five files; on a
+        // Interrupted (1); a run that finished first (0) must have written all six files; on a
         // loaded machine the signal may even come before the handler is installed (killed by it).
         let names = entries(&dir);
         match (status.code(), status.signal()) {
             (Some(1), _) | (None, Some(2)) => assert_eq!(names, Vec::<String>::new(), "after {ms} ms"),
-            (Some(0), _) => assert_eq!(names.len(), 5, "{names:?}"),
+            (Some(0), _) => assert_eq!(names.len(), 6, "{names:?}"),
             other => panic!("status {other:?} after {ms} ms: {}", stderr(&out)),
         }
         let _ = std::fs::remove_dir_all(&dir);

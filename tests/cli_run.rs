@@ -20,7 +20,8 @@ fn temp_dir(tag: &str) -> PathBuf {
     dir
 }
 
-const FILES: [&str; 5] = ["procedure.mcap", "schedule.csv", "schedule.json", "report.json", "schedule.svg"];
+const FILES: [&str; 6] =
+    ["procedure.mcap", "schedule.csv", "schedule.json", "report.json", "schedule.svg", "contacts.csv"];
 
 fn run_into(dir: &Path, seed: &str) -> Output {
     let out = dir.to_str().expect("utf-8 path");
@@ -49,7 +50,8 @@ fn run_writes_every_file_and_the_same_seed_gives_the_same_bytes() {
     assert_eq!(report["steps"].as_array().map(Vec::len), Some(8));
     assert!(std::fs::read_to_string(a.join("schedule.svg")).expect("svg").contains("suction_on"));
     assert!(run_into(&b, "7").status.success());
-    for f in ["schedule.csv", "procedure.mcap"] {
+    assert_eq!(v["files"], serde_json::json!(FILES));
+    for f in ["schedule.csv", "procedure.mcap", "contacts.csv"] {
         assert!(std::fs::read(a.join(f)).expect("a") == std::fs::read(b.join(f)).expect("b"), "{f} differs");
     }
     let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
@@ -124,9 +126,15 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
     let out = swabplan(&["dry-run", "scenes/clinic.yaml"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    // The header, one line per step, then the worst stop of an abort from motion.
-    assert_eq!(text.lines().count(), 10, "{text}");
-    assert!(text.lines().skip(1).take(8).all(|l| l.trim_end().ends_with("ok")), "{text}");
+    // The header, one line per step and the sample step's contact line under it, then the
+    // worst stop of an abort from motion.
+    assert_eq!(text.lines().count(), 11, "{text}");
+    let steps: Vec<&str> = text.lines().skip(1).filter(|l| !l.starts_with("      ")).take(8).collect();
+    assert!(steps.iter().all(|l| l.trim_end().ends_with("ok")), "{text}");
+    // The clinic's 1 mm press at the default 0.68 N/mm (scenes/README.md): 0.68 N, abort 1.4 N.
+    let contact = "      contact (press, expected force): posterior_wall 1 mm 0.68 N, tonsil_left 1 mm 0.68 N, \
+                   tonsil_right 1 mm 0.68 N; abort at 1.4 N";
+    assert!(text.lines().any(|l| l == contact), "{text}");
     assert!(
         text.lines().last().is_some_and(|l| l.starts_with("stop (abort from motion, every 0.1 s, 510 times)")),
         "{text}"

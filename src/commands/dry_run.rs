@@ -163,6 +163,15 @@ fn table(reports: &[StepReport]) -> Result<()> {
             cable,
             contacts
         ))?;
+        // The planned press and its expected force per region (stiffness × press), one line.
+        if let Some(abort) = r.strokes.iter().map(|k| k.abort_force_n).reduce(f64::min) {
+            let each: Vec<String> = r
+                .strokes
+                .iter()
+                .map(|k| format!("{} {} mm {:.2} N", k.region, k.press_depth_mm, k.expected_force_n))
+                .collect();
+            print_line(&format!("      contact (press, expected force): {}; abort at {abort} N", each.join(", ")))?;
+        }
         // The stroke achieved at each sampled region, under its step, when one was adapted
         // (the JSON always has them; a table of full strokes stays one line per step).
         let adapted = r.strokes.iter().any(|k| k.stroke_reduced || k.press_reduced || k.direction_deg != 0.0);

@@ -1,5 +1,5 @@
 //! `swabplan run`: plans the scene's whole procedure and writes it: procedure.mcap,
-//! schedule.csv, schedule.json, report.json and schedule.svg, all or none.
+//! schedule.csv, schedule.json, report.json, schedule.svg and contacts.csv, all or none.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -32,7 +32,8 @@ pub struct Args {
 }
 
 /// The output files, in the order they are written.
-pub const FILES: [&str; 5] = ["procedure.mcap", "schedule.csv", "schedule.json", "report.json", "schedule.svg"];
+pub const FILES: [&str; 6] =
+    ["procedure.mcap", "schedule.csv", "schedule.json", "report.json", "schedule.svg", "contacts.csv"];
 
 #[derive(Serialize)]
 struct Summary<'a> {
@@ -49,9 +50,47 @@ struct Summary<'a> {
     mcap_messages: u64,
     out: String,
     files: Vec<&'static str>,
+    /// contacts.csv: its rows and blocks, and each sampled region's stiffness.
+    contacts: ContactsJson,
     /// With `--place`: the placement found (as `swabplan place --json` prints it).
     #[serde(skip_serializing_if = "Option::is_none")]
     placement: Option<super::place::PlacedJson>,
+}
+
+/// The summary's `contacts`.
+#[derive(Serialize)]
+struct ContactsJson {
+    /// Contact ticks (rows of contacts.csv).
+    rows: usize,
+    /// Contact blocks (one per stroke at a region).
+    strokes: usize,
+    /// Per sampled region: its stiffness and whether it is the default.
+    tissue: Vec<TissueJson>,
+}
+
+#[derive(Serialize)]
+struct TissueJson {
+    region: &'static str,
+    stiffness_n_per_mm: f64,
+    /// Not given in the head (`head.tissue`): the default.
+    assumed: bool,
+}
+
+fn contacts_json(scene: &planner::scene::Scene, rows: &[tasks::contacts::ContactRow]) -> ContactsJson {
+    let model = tasks::contacts::ContactModel::of_scene(scene);
+    ContactsJson {
+        rows: rows.len(),
+        strokes: rows.last().map_or(0, |r| r.stroke + 1),
+        tissue: model
+            .regions
+            .iter()
+            .map(|c| TissueJson {
+                region: c.region.name(),
+                stiffness_n_per_mm: c.stiffness_n_per_mm,
+                assumed: scene.head.params.tissue.is_assumed(c.region),
+            })
+            .collect(),
+    }
 }
 
 #[derive(Serialize)]
@@ -125,9 +164,10 @@ pub fn run(args: &Args) -> Result<()> {
             TempFile::create(&target).with_context(|| format!("writing {}", target.display()))
         })
         .collect::<Result<Vec<_>>>()?;
-    let mcap_messages = write_all(args, scene, &procedure, &reports, placement.as_ref(), &mut outputs)?;
+    let contacts = tasks::contacts::contacts_of(scene, &procedure.schedule).context("the planned contacts")?;
+    let mcap_messages = write_all(args, scene, &procedure, &reports, placement.as_ref(), &contacts, &mut outputs)?;
     crate::deadline::test_pause_before_rename();
-    // All five renames under one lock of the registry: a stop sees all of them or none.
+    // All six renames under one lock of the registry: a stop sees all of them or none.
     files::commit_all(outputs).with_context(|| format!("writing the files of {}", args.out.display()))?;
     print_json(&Summary {
         success: true,
@@ -141,6 +181,7 @@ pub fn run(args: &Args) -> Result<()> {
         mcap_messages,
         out: args.out.display().to_string(),
         files: FILES.to_vec(),
+        contacts: contacts_json(scene, &contacts),
         placement,
     })
 }
@@ -153,9 +194,10 @@ fn write_all(
     p: &Procedure,
     reports: &[StepReport],
     placement: Option<&super::place::PlacedJson>,
+    contacts: &[tasks::contacts::ContactRow],
     outputs: &mut [TempFile],
 ) -> Result<u64> {
-    let [mcap, csv, json, report_file, svg] = outputs else {
+    let [mcap, csv, json, report_file, svg, contacts_csv] = outputs else {
         anyhow::bail!("internal error: {} output files for {} names", outputs.len(), FILES.len());
     };
     let context = |f: &TempFile| format!("writing {}", f.target().display());
@@ -180,5 +222,6 @@ fn write_all(
         .collect();
     svg.write_all(tasks::plot::render_schedule_svg(&p.schedule, &starts, &p.events).as_bytes())
         .with_context(|| context(svg))?;
+    contacts_csv.write_all(tasks::contacts::to_csv(contacts).as_bytes()).with_context(|| context(contacts_csv))?;
     Ok(summary.message_count)
 }

@@ -17,6 +17,13 @@
 //! `retreat_park`) holding what was held at T, `retreat` with the contacts of T's phase,
 //! `retreat_park` touching nothing.
 //!
+//! With `--contacts CONTACTS.csv` (`run`'s contacts.csv) every row's contact is recomputed from
+//! its angles and stage and the scene (`tasks::contacts`) and the file is checked against it:
+//! kinds `contact_missing`, `contact_extra`, `contact_block`, `contact_press`, `contact_force`,
+//! `above_abort_force`, `abort_force_limit` (exit 3 like any violation); the summary then has
+//! `contact_ticks` and `peak_contact_force`. A malformed contacts file is exit 2 at its
+//! `FILE:LINE:COLUMN`.
+//!
 //! The schedule is read strictly (see `tasks::schedule::read`): its header must be this robot's
 //! (`t`, optional `step`, `alpha1..alphaN`, the cable names in order, `stage` exactly when the
 //! scene has a stage, optional `<cable>_steps`); a bad file is exit 2 with `FILE:LINE:COLUMN`.
@@ -36,7 +43,7 @@
 //! `kind` is one of `angle_limit`, `stage_travel`, `cable_speed`, `cable_accel`, `not_at_rest`,
 //! `not_continuous`, `jump`,
 //! `stage_speed`, `stage_accel`, `cable_length`, `motor_steps`, `collision`, `margin`,
-//! `allowance`, `unproven_clearance`, `clearance_unchecked` (units and meaning of `value` and
+//! `allowance`, `unproven_clearance`, `clearance_unchecked`, and the contact kinds above (units and meaning of `value` and
 //! `limit` per kind in `tasks::validate::report::ViolationKind`). `t_end` is there for interval
 //! checks (speeds: the interval; clearance: the end of the last failing motion of a merged run).
 //! Without `--json`, the same as text: one line per violation, then a summary line.
@@ -48,6 +55,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use serde::Serialize;
+use tasks::contacts::ContactsFile;
 use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
 use tasks::sequencer::{Phase, SequenceOptions};
 use tasks::validate::{validate_with, Continues, ValidateError, ValidateOptions, ValidationReport, Violation};
@@ -81,6 +89,10 @@ pub struct Args {
     /// Seed of the planning that gives `--procedure` its rules (as given to `swabplan run`).
     #[arg(long, default_value_t = 0, requires = "rules", allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
+    /// The contacts file written with the schedule (`swabplan run`'s contacts.csv): every
+    /// contact tick recomputed from the schedule and the scene and compared with it.
+    #[arg(long, value_name = "CONTACTS.csv")]
+    contacts: Option<PathBuf>,
     /// Print the report as one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -94,6 +106,8 @@ struct ReportJson<'a> {
     procedure: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
     continues: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    contacts: Option<String>,
     #[serde(flatten)]
     report: &'a ValidationReport,
 }
@@ -103,6 +117,12 @@ pub fn run(args: &Args) -> Result<()> {
     let (scene, collision) = (planner.scene(), planner.collision());
     let options = ReadOptions { stage: Some(scene.stage.is_some()), period: None };
     let file = Schedule::read_csv(&args.schedule, &scene.robot, options).map_err(invalid_schedule)?;
+    let contacts = args
+        .contacts
+        .as_deref()
+        .map(ContactsFile::read)
+        .transpose()
+        .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())).context("reading the contacts file"))?;
     // The per-step rules of the scene's procedure: what each step name holds and may touch.
     let mut join = None;
     let phases = if let Some(continued) = &args.continues {
@@ -160,6 +180,7 @@ pub fn run(args: &Args) -> Result<()> {
         allowed_by_step: phases.is_some().then_some(&allowed as &dyn Fn(Phase) -> planner::collision::AllowedContacts),
         motor_steps: file.motor_steps.as_deref(),
         continues: join.as_ref(),
+        contacts: contacts.as_ref(),
         ..ValidateOptions::default()
     };
     let report = validate_with(scene, collision, &file.schedule, &validate).map_err(|e| match e {
@@ -176,6 +197,7 @@ pub fn run(args: &Args) -> Result<()> {
             attached: args.attached,
             procedure: args.procedure,
             continues: args.continues.as_ref().map(|p| p.display().to_string()),
+            contacts: args.contacts.as_ref().map(|p| p.display().to_string()),
             report: &report,
         })?;
     } else {
@@ -236,8 +258,18 @@ fn summary_text(r: &ValidationReport) -> String {
         (Some(at), None) => format!("; continues at {at} s"),
         _ => String::new(),
     };
+    let contacts = match (s.contact_ticks, &s.peak_contact_force) {
+        (Some(n), Some(p)) => {
+            format!(
+                "; {n} contact ticks, peak force {} N of abort {} N at {} at t = {} s",
+                p.value, p.limit, p.what, p.t
+            )
+        }
+        (Some(n), None) => format!("; {n} contact ticks"),
+        _ => String::new(),
+    };
     format!(
-        "{}: {} violations; duration {} s, {} rows; min clearance {clearance}; peak cable speed {speed}{join}",
+        "{}: {} violations; duration {} s, {} rows; min clearance {clearance}; peak cable speed {speed}{join}{contacts}",
         if r.valid { "valid" } else { "invalid" },
         r.violations.len(),
         s.duration,

@@ -13,6 +13,7 @@
 //! - [`sequencer`]: the steps joined into one timed [`Procedure`], and the dry-run reports;
 //! - [`abort`]: the certified retreat from any moment of a schedule;
 //! - [`schedule`]: the **cable-length schedule** (rows, CSV/JSON, motor steps, reading back);
+//! - [`contacts`]: the planned contact per tick (press, expected force, abort force: contacts.csv);
 //! - [`validate`]: the independent schedule validator;
 //! - [`mcap_export`]: the Foxglove recording; [`plot`]: the schedule's SVG;
 //! - [`sweep`]: patient-variation sweeps; [`regression`]: the regression suite and golden files.
@@ -24,6 +25,7 @@
 //! the list names them.
 
 pub mod abort;
+pub mod contacts;
 pub mod guided;
 pub mod mcap_export;
 pub mod placement;

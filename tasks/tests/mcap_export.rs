@@ -45,8 +45,10 @@ fn channels_have_their_schemas_and_json_encodings() {
         })
         .collect();
     channels.sort();
+    // `/swab/contact` is registered whatever the schedule (this one touches nothing: no message).
     let mut expected: Vec<_> = EXPECTED
         .iter()
+        .chain(&[("/swab/contact", "swabplan.Contact")])
         .map(|(t, s)| (t.to_string(), s.to_string(), "jsonschema".to_string(), "json".to_string()))
         .collect();
     expected.sort();
@@ -74,7 +76,10 @@ fn message_counts_per_channel() {
         *got.entry(m.topic.clone()).or_insert(0u64) += 1;
     }
     assert_eq!(got, expected);
-    assert_eq!(summary.messages, expected);
+    // The summary counts every channel, `/swab/contact` too (this schedule touches nothing).
+    let mut every = expected.clone();
+    every.insert("/swab/contact".to_string(), 0);
+    assert_eq!(summary.messages, every);
     assert_eq!(summary.message_count, 5 * rows + 3);
     // Sequence numbers count per channel from 0.
     for (topic, _) in EXPECTED {
@@ -130,8 +135,8 @@ fn summary_has_statistics_and_indexes() {
     let summary = mcap::Summary::read(&bytes).expect("readable").expect("a summary section");
     let stats = summary.stats.clone().expect("statistics");
     assert_eq!(stats.message_count, 5 * TIMES.len() as u64 + 3);
-    assert_eq!(stats.channel_count, 6);
-    assert_eq!(stats.schema_count, 6);
+    assert_eq!(stats.channel_count, 7);
+    assert_eq!(stats.schema_count, 7);
     assert_eq!(stats.message_start_time, 0);
     assert_eq!(stats.message_end_time, 2_500_000_000);
     assert!(stats.chunk_count >= 1);

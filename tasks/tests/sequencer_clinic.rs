@@ -129,6 +129,42 @@ fn mcap_reads_back_with_every_channel_in_time_order() {
     assert_eq!(counts.get("/events"), Some(&3));
     assert!(counts.get("/scene").is_some_and(|n| *n >= 1));
     assert_eq!(counts, summary.messages);
+    // One `/swab/contact` per contact tick, each the contacts.csv row of its tick, and each valid
+    // against the schema stored in the file.
+    let contacts = tasks::contacts::contacts_of(&p.scene, &p.procedure.schedule).expect("contacts");
+    assert!(!contacts.is_empty());
+    let mut compiler = boon::Compiler::new();
+    compiler.set_default_draft(boon::Draft::V2020_12);
+    let mut schemas = boon::Schemas::new();
+    let mut index = None;
+    let mut seen = Vec::new();
+    for m in mcap::MessageStream::new(&bytes).expect("stream") {
+        let m = m.expect("message");
+        if m.channel.topic != "/swab/contact" {
+            continue;
+        }
+        let schema = m.channel.schema.as_ref().expect("schema");
+        assert_eq!(schema.name, "swabplan.Contact");
+        let index = *index.get_or_insert_with(|| {
+            let doc: serde_json::Value = serde_json::from_slice(&schema.data).expect("schema is JSON");
+            compiler.add_resource("urn:swabplan:swabplan.Contact", doc).expect("resource");
+            compiler.compile("urn:swabplan:swabplan.Contact", &mut schemas).expect("compiles")
+        });
+        let json: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON message");
+        schemas.validate(&json, index).unwrap_or_else(|e| panic!("contact at {} ns: {e:#}", m.log_time));
+        seen.push((m.log_time, json));
+    }
+    assert_eq!(seen.len(), contacts.len());
+    for ((ns, json), c) in seen.iter().zip(&contacts) {
+        assert_eq!(*ns, (c.t * 100.0).round() as u64 * 10_000_000);
+        assert_eq!(json["region"], c.region.name());
+        assert_eq!((json["press_mm"].as_f64(), json["force_n"].as_f64()), (Some(c.press_mm), Some(c.force_n)));
+        assert_eq!(json["abort_force_n"].as_f64(), Some(1.4));
+    }
+    // A message without its press does not validate: the check can fail.
+    let mut broken = seen[0].1.clone();
+    broken.as_object_mut().expect("object").remove("press_mm");
+    assert!(schemas.validate(&broken, index.expect("compiled")).is_err());
 }
 
 #[test]

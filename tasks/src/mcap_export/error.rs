@@ -27,6 +27,9 @@ pub enum McapError {
     },
     #[error(transparent)]
     Collision(#[from] CollisionError),
+    /// The planned contacts could not be computed (`crate::contacts`).
+    #[error("the planned contacts: {0}")]
+    Contacts(#[from] crate::contacts::ContactsError),
     #[error("solid `{name}` cannot be drawn: {what}")]
     BadSolid { name: String, what: String },
     #[error("cannot encode a message as JSON: {0}")]

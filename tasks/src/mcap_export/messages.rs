@@ -276,6 +276,17 @@ pub struct Cables {
     pub lengths_mm: Vec<f64>,
 }
 
+/// swabplan.Contact (`/swab/contact`): one contact tick, as a row of contacts.csv.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactMessage {
+    pub timestamp: Time,
+    pub stroke: usize,
+    pub region: &'static str,
+    pub press_mm: f64,
+    pub force_n: f64,
+    pub abort_force_n: f64,
+}
+
 /// swabplan.Event (`/events`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EventMessage {

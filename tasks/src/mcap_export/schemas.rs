@@ -49,5 +49,11 @@ pub const EVENTS: ChannelSpec = ChannelSpec {
     schema: include_str!("schemas/swabplan.Event.json"),
 };
 
+pub const CONTACT: ChannelSpec = ChannelSpec {
+    topic: "/swab/contact",
+    schema_name: "swabplan.Contact",
+    schema: include_str!("schemas/swabplan.Contact.json"),
+};
+
 /// Every channel, in the order they are registered (so channel and schema ids are fixed).
-pub const CHANNELS: [ChannelSpec; 6] = [TF, SCENE, TOOL, ANGLES, CABLES, EVENTS];
+pub const CHANNELS: [ChannelSpec; 7] = [TF, SCENE, TOOL, ANGLES, CABLES, EVENTS, CONTACT];

@@ -4,7 +4,8 @@
 //!
 //! Per schedule row, at the row's time: one `/tf`, one `/scene` (robot and swab; the static
 //! scene too on the first row and then every [`McapOptions::static_period`]), one `/tool`, one
-//! `/robot/angles`, one `/robot/cables`. One `/events` message per event at its time. The
+//! `/robot/angles`, one `/robot/cables`, and at a contact tick one `/swab/contact` (the row of
+//! contacts.csv, [`crate::contacts::contacts_of`]). One `/events` message per event at its time. The
 //! mcap crate's writer adds message indexes, chunk indexes, statistics and summary offsets
 //! (its defaults, kept); zstd runs single-threaded, whose output does not depend on the
 //! machine's core count.
@@ -21,7 +22,7 @@ use planner::collision::{SceneCollision, State};
 use planner::scene::Scene;
 use serde::Serialize;
 
-use super::messages::{Angles, Cables, EventMessage, Pose, PoseInFrame, SceneUpdate, Time};
+use super::messages::{Angles, Cables, ContactMessage, EventMessage, Pose, PoseInFrame, SceneUpdate, Time};
 use super::scene_entities::{robot_entity, static_entities, swab_entities};
 use super::schemas::{ChannelSpec, CHANNELS, MESSAGE_ENCODING, SCHEMA_ENCODING};
 use super::swab_timeline::SwabTimeline;
@@ -156,6 +157,8 @@ struct Plan<'a> {
     world_from_tool: Vec<Isometry3<f64>>,
     world_from_held_swab: Vec<Isometry3<f64>>,
     timeline: SwabTimeline,
+    /// Per row, its contact tick, if it is one.
+    contacts: Vec<Option<crate::contacts::ContactRow>>,
 }
 
 impl<'a> Plan<'a> {
@@ -186,6 +189,13 @@ impl<'a> Plan<'a> {
         let row_times: Vec<f64> = schedule.rows.iter().map(|r| r.t).collect();
         let sorted: Vec<Event> = events.iter().map(|e| e.event.clone()).collect();
         let timeline = SwabTimeline::new(&row_times, &world_from_held_swab, &sorted);
+        let mut contacts = vec![None; schedule.rows.len()];
+        let mut rows = crate::contacts::contacts_of(scene, schedule)?.into_iter().peekable();
+        for (slot, r) in contacts.iter_mut().zip(&schedule.rows) {
+            if let Some(c) = rows.next_if(|c| c.t == r.t) {
+                *slot = Some(c);
+            }
+        }
         Ok(Self {
             scene,
             schedule,
@@ -197,6 +207,7 @@ impl<'a> Plan<'a> {
             world_from_tool,
             world_from_held_swab,
             timeline,
+            contacts,
         })
     }
 
@@ -260,6 +271,17 @@ impl<'a> Plan<'a> {
                 lengths_mm: row.cables.clone(),
             };
             out.write(CABLES, ns, &cables)?;
+            if let Some(c) = &self.contacts[i] {
+                let contact = ContactMessage {
+                    timestamp: time,
+                    stroke: c.stroke,
+                    region: c.region.name(),
+                    press_mm: c.press_mm,
+                    force_n: c.force_n,
+                    abort_force_n: c.abort_force_n,
+                };
+                out.write(CONTACT, ns, &contact)?;
+            }
         }
         for e in &self.events[next_event..] {
             out.event(e)?;
@@ -275,6 +297,7 @@ const TOOL: usize = 2;
 const ANGLES: usize = 3;
 const CABLES: usize = 4;
 const EVENTS: usize = 5;
+const CONTACT: usize = 6;
 
 /// The message `timestamp` of a log time that `log_time` accepted.
 fn stamp(ns: u64) -> Time {

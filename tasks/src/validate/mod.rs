@@ -14,15 +14,20 @@
 //!   the first row equal to the continued schedule's row at the join (angles, cables, stage,
 //!   [`ViolationKind::Jump`]), the acceleration across the join within the limits
 //!   ([`ViolationKind::NotContinuous`]);
+//! - with a contacts file (`run`'s contacts.csv), every contact tick recomputed from the row's
+//!   geometry and the scene and compared with the file: a tick missing or extra, its region or
+//!   stroke, its press (within [`Tolerances::contact_press`]), its force against stiffness ×
+//!   press, the force below the abort force, the abort force at most the task's (`contacts`);
 //! - certified clearance of the motion between consecutive rows (`clearance`), with the
 //!   scene's margin and no contact allowed, or the step's table from a hook; what the tool
 //!   holds (the whole swab, the handle part after the break, nothing) by a flag or a per-step
 //!   hook.
 //!
-//! Where to look: [`report`] for the output, `rows`, `rates`, `clearance`, `continues` for the
-//! checks.
+//! Where to look: [`report`] for the output, `rows`, `rates`, `clearance`, `continues`,
+//! `contacts` for the checks.
 
 mod clearance;
+mod contacts;
 mod continues;
 mod rates;
 pub mod report;
@@ -35,23 +40,36 @@ use thiserror::Error;
 pub use continues::{Continues, ContinuesError};
 pub use report::{MinClearance, Peak, Summary, ValidationReport, Violation, ViolationKind};
 
+use crate::contacts::ContactsFile;
 use crate::schedule::{MotorSteps, Schedule, ScheduleError};
 use crate::sequencer::Phase;
 use crate::steps::Holding;
 
 /// Default tolerance of a listed cable length against the cable map (mm).
 pub const DEFAULT_CABLE_LENGTH_TOLERANCE: f64 = 1e-6;
+/// Default tolerance of a contact tick's listed press against the recomputed one (mm).
+pub const DEFAULT_CONTACT_PRESS_TOLERANCE: f64 = 1e-6;
+/// Default tolerance of a contact tick's force against stiffness × its press (N).
+pub const DEFAULT_CONTACT_FORCE_TOLERANCE: f64 = 1e-6;
 
 /// Tolerances of the checks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
     /// Largest |listed − computed| cable length (mm).
     pub cable_length: f64,
+    /// Largest |listed − recomputed| press of a contact tick (mm).
+    pub contact_press: f64,
+    /// Largest |listed force − stiffness × listed press| of a contact tick (N).
+    pub contact_force: f64,
 }
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self { cable_length: DEFAULT_CABLE_LENGTH_TOLERANCE }
+        Self {
+            cable_length: DEFAULT_CABLE_LENGTH_TOLERANCE,
+            contact_press: DEFAULT_CONTACT_PRESS_TOLERANCE,
+            contact_force: DEFAULT_CONTACT_FORCE_TOLERANCE,
+        }
     }
 }
 
@@ -74,6 +92,8 @@ pub struct ValidateOptions<'a> {
     pub motion: MotionOptions,
     /// The schedule continues another at its start (instead of starting at rest).
     pub continues: Option<&'a Continues>,
+    /// The contacts file written with the schedule, to check against it.
+    pub contacts: Option<&'a ContactsFile>,
 }
 
 /// Largest difference of a position at the join (rad, mm) that counts as the same.
@@ -166,6 +186,10 @@ pub fn validate_with(
     }
 
     let stats = clearance::check_clearance(collision, schedule, &row_ok, options, &mut violations)?;
+    let contact = match options.contacts {
+        Some(file) => Some(contacts::check_contacts(scene, schedule, file, &options.tolerances, &mut violations)?),
+        None => None,
+    };
 
     let summary = Summary {
         duration: schedule.duration(),
@@ -182,6 +206,8 @@ pub fn validate_with(
         unchecked,
         continues_at: options.continues.map(|c| c.at),
         velocity_jump: options.continues.and_then(|c| velocity_jump(scene, schedule, c)),
+        contact_ticks: contact.as_ref().map(|c| c.ticks),
+        peak_contact_force: contact.and_then(|c| c.peak),
     };
     Ok(ValidationReport { valid: violations.is_empty(), violations, summary })
 }

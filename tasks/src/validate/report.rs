@@ -54,6 +54,26 @@ pub enum ViolationKind {
     /// A row's state could not be checked for clearance (outside the angle or stage limits, or
     /// the model refused it); `what` says why.
     ClearanceUnchecked,
+    /// `what` = the region: the schedule is in contact at this tick, the contacts file has no
+    /// row for it; value = the recomputed press (mm), limit null.
+    ContactMissing,
+    /// `what` = the region: the contacts file has a row at a tick the schedule is not in
+    /// contact (or not with a sampled region); value = the listed press (mm), limit null.
+    ContactExtra,
+    /// `what` = the listed region and stroke, and the recomputed ones: the tick's contact is
+    /// with another region or in another block; value and limit null.
+    ContactBlock,
+    /// `what` = the region; value = |listed − recomputed| press (mm), limit = the tolerance.
+    ContactPress,
+    /// `what` = the region; value = |listed force − stiffness × listed press| (N), limit = the
+    /// tolerance.
+    ContactForce,
+    /// `what` = the region; value = the listed force (N), limit = the listed abort force (N):
+    /// the force is not below it.
+    AboveAbortForce,
+    /// `what` = the region; value = the listed abort force (N), limit = the task's
+    /// `abort_force_n` for the region (N).
+    AbortForceLimit,
 }
 
 impl ViolationKind {
@@ -76,6 +96,13 @@ impl ViolationKind {
             Self::Allowance => "allowance",
             Self::UnprovenClearance => "unproven_clearance",
             Self::ClearanceUnchecked => "clearance_unchecked",
+            Self::ContactMissing => "contact_missing",
+            Self::ContactExtra => "contact_extra",
+            Self::ContactBlock => "contact_block",
+            Self::ContactPress => "contact_press",
+            Self::ContactForce => "contact_force",
+            Self::AboveAbortForce => "above_abort_force",
+            Self::AbortForceLimit => "abort_force_limit",
         }
     }
 }
@@ -153,6 +180,13 @@ pub struct Summary {
     pub continues_at: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub velocity_jump: Option<Peak>,
+    /// With a contacts file: the contact ticks recomputed from the schedule, and the file's
+    /// largest force against its abort force (`what` the region, `value` N, `limit` the abort
+    /// force, `t` its tick); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_ticks: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_contact_force: Option<Peak>,
 }
 
 /// The validator's verdict.
