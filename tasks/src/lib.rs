@@ -12,6 +12,7 @@
 //! - [`guided`]: guided, certified segments within a step (inverse kinematics along a line);
 //! - [`sequencer`]: the steps joined into one timed [`Procedure`], and the dry-run reports;
 //! - [`abort`]: the certified retreat from any moment of a schedule;
+//! - [`replan`]: re-planning for a moved head (so far: whether the plan is still certified);
 //! - [`schedule`]: the **cable-length schedule** (rows, CSV/JSON, motor steps, reading back);
 //! - [`contacts`]: the planned contact per tick (press, expected force, abort force: contacts.csv);
 //! - [`validate`]: the independent schedule validator;
@@ -32,6 +33,7 @@ pub mod placement;
 mod planner;
 pub mod plot;
 pub mod regression;
+pub mod replan;
 pub mod schedule;
 pub mod sequencer;
 pub mod steps;

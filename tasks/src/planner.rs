@@ -23,6 +23,7 @@ use planner::geometry::{Adjustment, Rides, Rig, RigPoses};
 use planner::scene::{load_scene, load_scene_with_head, Placement, Scene};
 
 use crate::abort::{plan_abort, AbortError, Retreat};
+use crate::replan::{certify_remainder, Certified, CertifyError};
 use crate::schedule::Schedule;
 use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceOptions};
 
@@ -135,6 +136,19 @@ impl Planner {
         options: &SequenceOptions,
     ) -> Result<Retreat, AbortError> {
         plan_abort(&self.scene, &self.collision, procedure, schedule, at, options)
+    }
+
+    /// Whether `procedure` (this planner's plan, made before the rigs moved) is still proven
+    /// free against the world as it is now, from `at` to `until` (s), with the margin widened by
+    /// `widening` mm (see [`crate::replan`]).
+    pub fn certify_remainder(
+        &self,
+        procedure: &Procedure,
+        at: f64,
+        until: f64,
+        widening: f64,
+    ) -> Result<Certified, CertifyError> {
+        certify_remainder(&self.collision, procedure, at, until, widening)
     }
 
     /// The scene at the current rig poses.

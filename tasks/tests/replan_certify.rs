@@ -1,0 +1,101 @@
+//! Whether the clinic plan is still certified once the head moved (`Planner::certify_remainder`):
+//! against the head where it was planned for, with the margin widened up to what the validator's
+//! smallest clearance leaves, and against heads moved by amounts whose effect is plain from the
+//! geometry (the grasp happens at the tray, far from the head; 40 mm toward the robot puts the
+//! face where the swab enters).
+
+use std::sync::OnceLock;
+
+use nalgebra::Translation3;
+use planner::collision::FailureReason;
+use tasks::replan::CertifyError;
+use tasks::sequencer::{Phase, Procedure, SequenceOptions};
+use tasks::steps::Holding;
+use tasks::validate::{validate_with, ValidateOptions};
+use tasks::Planner;
+
+const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
+
+fn planned() -> &'static (Planner, Procedure) {
+    static P: OnceLock<(Planner, Procedure)> = OnceLock::new();
+    P.get_or_init(|| {
+        let planner = Planner::load(CLINIC).unwrap_or_else(|e| panic!("{e}"));
+        let procedure = planner.plan(&SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
+        (planner, procedure)
+    })
+}
+
+/// The independent validator's smallest clearance of the whole schedule and where.
+fn validator_min(planner: &Planner, procedure: &Procedure) -> (f64, f64) {
+    let collision = planner.collision();
+    let phases = &procedure.phases;
+    let holding = |p: Phase| phases.get(&p).map_or(Holding::Nothing, |(h, _)| *h);
+    let allowed = |p: Phase| phases.get(&p).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
+    let options =
+        ValidateOptions { attached_by_step: Some(&holding), allowed_by_step: Some(&allowed), ..Default::default() };
+    let report = validate_with(planner.scene(), collision, &procedure.schedule, &options).expect("validates");
+    let m = report.summary.min_clearance.expect("motions");
+    (m.mm, m.t)
+}
+
+#[test]
+fn the_unmoved_plan_holds_up_to_the_margin_the_validator_leaves() {
+    let (planner, procedure) = planned();
+    let end = procedure.schedule.duration();
+    let all = planner.certify_remainder(procedure, 0.0, end, 0.0).expect("certify");
+    assert!(all.holds(), "{:?}", all.failure);
+    assert_eq!(all.certified_until, end);
+    assert_eq!(all.motions, procedure.schedule.rows.len() - 1);
+    let (c, t) = validator_min(planner, procedure);
+    assert!((all.min_clearance - c).abs() < 1e-9, "{} vs the validator's {c}", all.min_clearance);
+    let slack = c - planner.scene().margin;
+    assert!(slack > 0.1, "{slack}");
+    // Widened by a little less than the slack: still proven; a little more: not, at the latest
+    // where the validator's smallest clearance is.
+    let below = planner.certify_remainder(procedure, 0.0, end, slack - 0.05).expect("certify");
+    assert!(below.holds(), "{:?}", below.failure);
+    let above = planner.certify_remainder(procedure, 0.0, end, slack + 0.05).expect("certify");
+    let f = above.failure.as_ref().expect("fails");
+    assert_eq!(f.reason, FailureReason::Margin, "{f:?}");
+    assert!(f.t0 <= t && above.certified_until == f.t0, "{f:?} vs {t}");
+}
+
+#[test]
+fn a_moved_head_breaks_the_motions_near_it_only() {
+    let (planner, procedure) = planned();
+    let home = *planner.head_pose();
+    let insert = procedure.step_interval(2).expect("insert");
+    let grasp = procedure.step_interval(1).expect("grasp");
+    // 40 mm out of the mouth (the head frame's x), toward the robot.
+    let mut toward = planner.clone();
+    toward.set_head_pose(home * Translation3::new(40.0, 0.0, 0.0)).expect("pose");
+    let c = toward.certify_remainder(procedure, insert.0, insert.1, 0.0).expect("certify");
+    let f = c.failure.as_ref().expect("the insertion meets the moved face");
+    assert!(f.t0 >= insert.0 && f.t1 <= insert.1, "{f:?}");
+    // The grasp, at the tray, does not notice 5 mm.
+    let mut shifted = planner.clone();
+    shifted.set_head_pose(home * Translation3::new(0.0, 5.0, 0.0)).expect("pose");
+    let g = shifted.certify_remainder(procedure, grasp.0, grasp.1, 0.0).expect("certify");
+    assert!(g.holds(), "{:?}", g.failure);
+    assert_eq!(g.certified_until, grasp.1);
+    // From the middle of a tick interval: the row before it.
+    let mid = planner.certify_remainder(procedure, 1.005, 1.5, 0.0).expect("certify");
+    assert_eq!((mid.from, mid.certified_until, mid.motions), (1.0, 1.5, 50));
+}
+
+#[test]
+fn bad_requests_are_errors() {
+    let (planner, procedure) = planned();
+    let end = procedure.schedule.duration();
+    assert!(matches!(
+        planner.certify_remainder(procedure, end + 1.0, end + 2.0, 0.0),
+        Err(CertifyError::OutsideSchedule { .. })
+    ));
+    assert!(matches!(planner.certify_remainder(procedure, -0.5, 1.0, 0.0), Err(CertifyError::OutsideSchedule { .. })));
+    assert!(matches!(planner.certify_remainder(procedure, 1.0, 2.0, f64::NAN), Err(CertifyError::BadWidening(_))));
+    assert!(matches!(planner.certify_remainder(procedure, 1.0, 2.0, -1.0), Err(CertifyError::BadWidening(_))));
+    assert!(matches!(planner.certify_remainder(procedure, 2.0, 1.0, 0.0), Err(CertifyError::BadHorizon { .. })));
+    // Past the end: clamped to the end.
+    let c = planner.certify_remainder(procedure, end - 0.5, end + 10.0, 0.0).expect("certify");
+    assert_eq!((c.horizon, c.certified_until), (end, end));
+}
