@@ -8,18 +8,12 @@
 use std::path::PathBuf;
 
 use tasks::sequencer::{Procedure, SequenceOptions};
-use tasks::steps::Holding;
-use tasks::validate::{validate_with, ValidateOptions, ValidationReport, ViolationKind};
+use tasks::validate::{validate_with_plan, ValidateOptions, ValidationReport, ViolationKind};
 use tasks::Planner;
 
 fn check(planner: &Planner, procedure: &Procedure) -> Result<ValidationReport, Box<dyn std::error::Error>> {
-    let collision = planner.collision();
-    let phases = &procedure.phases;
-    let holding = |p| phases.get(&p).map_or(Holding::Nothing, |(h, _)| *h);
-    let allowed = |p| phases.get(&p).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
-    let options =
-        ValidateOptions { attached_by_step: Some(&holding), allowed_by_step: Some(&allowed), ..Default::default() };
-    Ok(validate_with(planner.scene(), collision, &procedure.schedule, &options)?)
+    let options = ValidateOptions::default();
+    Ok(validate_with_plan(planner.scene(), planner.collision(), procedure, &procedure.schedule, &options)?)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

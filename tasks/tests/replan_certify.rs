@@ -9,9 +9,8 @@ use std::sync::OnceLock;
 use nalgebra::Translation3;
 use planner::collision::FailureReason;
 use tasks::replan::CertifyError;
-use tasks::sequencer::{Phase, Procedure, SequenceOptions};
-use tasks::steps::Holding;
-use tasks::validate::{validate_with, ValidateOptions};
+use tasks::sequencer::{Procedure, SequenceOptions};
+use tasks::validate::{validate_with_plan, ValidateOptions};
 use tasks::Planner;
 
 const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
@@ -27,13 +26,9 @@ fn planned() -> &'static (Planner, Procedure) {
 
 /// The independent validator's smallest clearance of the whole schedule and where.
 fn validator_min(planner: &Planner, procedure: &Procedure) -> (f64, f64) {
-    let collision = planner.collision();
-    let phases = &procedure.phases;
-    let holding = |p: Phase| phases.get(&p).map_or(Holding::Nothing, |(h, _)| *h);
-    let allowed = |p: Phase| phases.get(&p).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
-    let options =
-        ValidateOptions { attached_by_step: Some(&holding), allowed_by_step: Some(&allowed), ..Default::default() };
-    let report = validate_with(planner.scene(), collision, &procedure.schedule, &options).expect("validates");
+    let options = ValidateOptions::default();
+    let report = validate_with_plan(planner.scene(), planner.collision(), procedure, &procedure.schedule, &options)
+        .expect("validates");
     let m = report.summary.min_clearance.expect("motions");
     (m.mm, m.t)
 }

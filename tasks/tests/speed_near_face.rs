@@ -5,20 +5,20 @@
 //! it, the schedule passes.
 
 use tasks::sequencer::{Phase, Procedure, SequenceOptions};
-use tasks::steps::Holding;
-use tasks::validate::{validate_with, ValidateOptions, ValidationReport, ViolationKind};
+use tasks::validate::{validate_with_plan, ValidateOptions, ValidationReport, ViolationKind};
 use tasks::Planner;
 
 const YAW_LEFT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/variants/yaw_left_20.yaml");
 
 fn check(planner: &Planner, procedure: &Procedure) -> ValidationReport {
-    let collision = planner.collision();
-    let phases = &procedure.phases;
-    let holding = |p: Phase| phases.get(&p).map_or(Holding::Nothing, |(h, _)| *h);
-    let allowed = |p: Phase| phases.get(&p).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
-    let options =
-        ValidateOptions { attached_by_step: Some(&holding), allowed_by_step: Some(&allowed), ..Default::default() };
-    validate_with(planner.scene(), collision, &procedure.schedule, &options).expect("validates")
+    validate_with_plan(
+        planner.scene(),
+        planner.collision(),
+        procedure,
+        &procedure.schedule,
+        &ValidateOptions::default(),
+    )
+    .expect("validates")
 }
 
 #[test]

@@ -304,6 +304,24 @@ fn velocity_jump(scene: &Scene, schedule: &Schedule, c: &Continues) -> Option<Pe
     peak
 }
 
+/// Validates `schedule` with the rules `procedure` (a plan of the scene's task) gives each
+/// phase: what the tool holds and the contacts allowed (the hooks of `options` are replaced;
+/// rows of a phase the plan does not have hold nothing and touch nothing), as `validate
+/// --procedure` does. `collision` must be the world the plan's tables were resolved against.
+pub fn validate_with_plan(
+    scene: &Scene,
+    collision: &SceneCollision,
+    procedure: &crate::sequencer::Procedure,
+    schedule: &Schedule,
+    options: &ValidateOptions,
+) -> Result<ValidationReport, ValidateError> {
+    let phases = &procedure.phases;
+    let holding = |p: Phase| phases.get(&p).map_or(Holding::Nothing, |(h, _)| *h);
+    let allowed = |p: Phase| phases.get(&p).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
+    let options = ValidateOptions { attached_by_step: Some(&holding), allowed_by_step: Some(&allowed), ..*options };
+    validate_with(scene, collision, schedule, &options)
+}
+
 /// What every check relies on: the schedule's columns are this robot's and this scene's, rows
 /// consistent and finite, times strictly increasing from 0.
 fn check_shape(scene: &Scene, schedule: &Schedule, options: &ValidateOptions) -> Result<(), ValidateError> {
