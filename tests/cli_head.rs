@@ -37,7 +37,7 @@ fn dry_run_with_a_measured_head_lists_the_assumed_anatomy() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     assert_eq!(v["head"]["file"], head.as_str());
     let assumed: Vec<&str> = v["head"]["assumed"].as_array().expect("list").iter().filter_map(|x| x.as_str()).collect();
-    assert_eq!(assumed.len(), 47 - 2, "{assumed:?}");
+    assert_eq!(assumed.len(), 49 - 2, "{assumed:?}");
     assert!(
         assumed.contains(&"tonsils.height") && !assumed.contains(&"tonsils.gap") && !assumed.contains(&"mouth.height")
     );
@@ -66,7 +66,7 @@ fn run_with_a_measured_head_records_it_in_the_report() {
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out_dir.join("report.json")).expect("report")).expect("JSON");
     assert_eq!(report["head"]["file"], head.as_str());
-    assert_eq!(report["head"]["assumed"].as_array().map(Vec::len), Some(46));
+    assert_eq!(report["head"]["assumed"].as_array().map(Vec::len), Some(48));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

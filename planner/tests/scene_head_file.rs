@@ -21,13 +21,20 @@ fn head(text: &str) -> Result<planner::scene::MeasuredHead, files::FileError> {
 }
 
 #[test]
-fn the_anatomy_fields_are_the_47_parameters_of_the_head_block() {
+fn the_anatomy_fields_are_the_49_parameters_of_the_head_block() {
     // Counted by hand in head.rs: size 4, mouth 2, oral_depth 1, lips 2, teeth 6, tongue 5, hard
     // palate 3, soft palate 3, uvula 2, cheeks 1, arches 4, tonsils 4, posterior wall 4, nose 3,
-    // and the tissue's stiffness of the 3 sampled regions (tissue.rs).
+    // the tissue's stiffness of the 3 sampled regions (tissue.rs), and the pose's 2 uncertainties
+    // (uncertainty.rs: not anatomy, but an assumption when a measurement leaves them out).
     let f = anatomy_fields();
-    assert_eq!(f.len(), 47, "{f:?}");
-    for name in ["tissue.posterior_wall", "tissue.tonsil_left", "tissue.tonsil_right"] {
+    assert_eq!(f.len(), 49, "{f:?}");
+    for name in [
+        "tissue.posterior_wall",
+        "tissue.tonsil_left",
+        "tissue.tonsil_right",
+        "uncertainty.position_mm",
+        "uncertainty.angle_deg",
+    ] {
         assert!(f.iter().any(|x| x == name), "{name} in {f:?}");
     }
     for name in ["oral_depth", "mouth.height", "tonsils.gap", "posterior_wall.palatopharyngeal_gap", "nose.length"] {
@@ -42,7 +49,7 @@ fn the_anatomy_fields_are_the_47_parameters_of_the_head_block() {
 fn omitted_anatomy_is_listed_as_assumed_and_given_fields_are_not() {
     let h = head(&format!("{POSE}mouth: {{ height: 40 }}\ntonsils: {{ gap: 20, radius: 6 }}\noral_depth: 90\n"))
         .expect("a valid head file");
-    assert_eq!(h.assumed.len(), 47 - 4, "{:?}", h.assumed);
+    assert_eq!(h.assumed.len(), 49 - 4, "{:?}", h.assumed);
     for given in ["mouth.height", "tonsils.gap", "tonsils.radius", "oral_depth"] {
         assert!(!h.assumed.iter().any(|x| x == given), "{given} was measured");
     }
@@ -50,6 +57,21 @@ fn omitted_anatomy_is_listed_as_assumed_and_given_fields_are_not() {
         assert!(h.assumed.iter().any(|x| x == defaulted), "{defaulted} assumed");
     }
     assert_eq!((h.head.mouth.height.0, h.head.tonsils.gap.0, h.head.oral_depth.0), (40.0, 20.0, 90.0));
+}
+
+#[test]
+fn the_pose_uncertainty_is_read_and_a_negative_one_refused_at_its_place() {
+    let h = head(&format!("{POSE}mouth: {{ height: 40 }}\nuncertainty: {{ position_mm: 0.5 }}\n")).expect("valid");
+    assert_eq!((h.head.uncertainty.position_mm.0, h.head.uncertainty.angle_deg.0), (0.5, 1.0));
+    assert!(!h.assumed.iter().any(|x| x == "uncertainty.position_mm"));
+    assert!(h.assumed.iter().any(|x| x == "uncertainty.angle_deg"));
+    let e = head(&format!("{POSE}mouth: {{ height: 40 }}\nuncertainty: {{ angle_deg: -1 }}\n")).expect_err("negative");
+    let text = e.to_string();
+    // Line 6 (four of pose, one of mouth), column 27: where `-1` starts.
+    assert!(
+        text.starts_with("patient.yaml:6:27:") && text.contains("uncertainty.angle_deg") && text.contains("≥ 0"),
+        "{text}"
+    );
 }
 
 #[test]

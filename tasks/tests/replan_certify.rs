@@ -94,3 +94,25 @@ fn bad_requests_are_errors() {
     let c = planner.certify_remainder(procedure, end - 0.5, end + 10.0, 0.0).expect("certify");
     assert_eq!((c.horizon, c.certified_until), (end, end));
 }
+
+/// scenes/README.md's arithmetic: the default uncertainty (1 mm, 1°) with a 30 mm/s head and
+/// 43 ms of latency widens the margin by about 4 mm, more than the 0.28 mm the plan keeps above
+/// the margin inside the mouth, so `sample` does not certify against such a report; `park`, whose
+/// smallest clearance is 18 mm, does. The widening applies to every pair (the holder's too: the
+/// grasp, 3 mm from the holder, does not certify either, stricter than the head needs).
+#[test]
+fn the_default_uncertainty_is_too_much_for_the_mouth_and_not_for_the_park() {
+    let (planner, procedure) = planned();
+    let head = &planner.scene().head;
+    let w = head.params.uncertainty.widening(head.landmarks.corridor_length, 30.0, 0.043);
+    assert!((3.5..4.5).contains(&w), "{w}");
+    let sample = procedure.step_interval(3).expect("sample");
+    let s = planner.certify_remainder(procedure, sample.0, sample.1, w).expect("certify");
+    assert!(s.failure.is_some_and(|f| f.reason == FailureReason::Margin && f.t0 < sample.1));
+    let park = procedure.step_interval(8).expect("park");
+    let p = planner.certify_remainder(procedure, park.0, park.1, w).expect("certify");
+    assert!(p.holds(), "{:?}", p.failure);
+    let grasp = procedure.step_interval(1).expect("grasp");
+    let g = planner.certify_remainder(procedure, grasp.0, grasp.1, w).expect("certify");
+    assert!(g.failure.is_some_and(|f| f.pair.as_ref().is_some_and(|p| p[1] == "holder")));
+}

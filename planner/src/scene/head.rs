@@ -31,6 +31,7 @@ use files::PoseFile;
 use super::mesh::{MeshDefect, MeshFile};
 use super::shapes::{aabb, capsule, hull, place_on_head, Part};
 use super::tissue::TissueFile;
+use super::uncertainty::PoseUncertainty;
 use crate::geometry::{Shape, Solid};
 
 /// The fixed names of the head's regions (`Solid::group`).
@@ -269,6 +270,8 @@ pub struct HeadFile {
     /// The tissue's contact stiffness per sampled region (N/mm); a missing region takes the
     /// default and is listed as assumed.
     pub tissue: TissueFile,
+    /// The error of the reported pose (`super::uncertainty`); assumed when not given.
+    pub uncertainty: PoseUncertainty,
     pub mesh: Option<MeshFile>,
 }
 
@@ -293,6 +296,7 @@ impl Default for HeadFile {
             posterior_wall: PosteriorWall::default(),
             nose: Nose::default(),
             tissue: TissueFile::default(),
+            uncertainty: PoseUncertainty::default(),
             mesh: None,
         }
     }

@@ -11,7 +11,9 @@
 //!   composition that poses the platform's rigs;
 //! - [`task`]: the task model (typed steps, their kinds and parameters), read with the scene;
 //!   `schema`: the JSON Schema;
-//! - `tissue`: the patient's contact stiffness per sampled region (`head.tissue`).
+//! - `tissue`: the patient's contact stiffness per sampled region (`head.tissue`);
+//! - `uncertainty`: the error of a reported head pose (`head.uncertainty`) and the margin it
+//!   adds to a certification against the report.
 //!
 //! The format is documented field by field in scenes/README.md. Units: mm, and degrees in the
 //! file where a field's name ends in `_deg` (radians once loaded).
@@ -31,6 +33,7 @@ mod swab;
 pub mod task;
 mod tissue;
 mod tube;
+mod uncertainty;
 
 pub use file::{SceneFile, DEFAULT_MARGIN};
 pub use furniture::{DiscardBinError, DiscardBinGeometry, TableGeometry};
@@ -44,3 +47,4 @@ pub use swab::{SwabError, SwabGeometry};
 pub use task::{Region, Step, StepKind, TaskError, TaskStep};
 pub use tissue::{RegionTissue, TissueFile, DEFAULT_STIFFNESS_N_PER_MM};
 pub use tube::{TubeError, TubeGeometry, TUBE_WALL_PIECES};
+pub use uncertainty::{PoseUncertainty, DEFAULT_ANGLE_ERROR_DEG, DEFAULT_POSITION_ERROR_MM};

@@ -4,7 +4,8 @@
 //! validator proves it (the rows' straight lines in angles and stage), with the rules of the
 //! phase the plan gives the motion (never the schedule's phase names) and the margin widened by
 //! `widening` (mm) for every pair, allowed contacts keeping their allowance. The first motion
-//! not proven ends the certification at its start.
+//! not proven ends the certification at its start. Every pair is widened, the room's and the
+//! tray's as well as the head's: safe, and stricter than a head's uncertainty needs.
 
 use std::collections::BTreeMap;
 
