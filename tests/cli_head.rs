@@ -3,16 +3,7 @@
 
 mod support;
 
-use support::swabplan;
-
-use std::path::PathBuf;
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("swabplan-cli-head-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
+use support::{swabplan, temp_dir};
 
 /// The clinic's head as a camera would give it (the pose of scenes/clinic.yaml), mouth measured.
 const CLINIC_HEAD: &str =
@@ -26,7 +17,7 @@ fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
 
 #[test]
 fn dry_run_with_a_measured_head_lists_the_assumed_anatomy() {
-    let dir = temp_dir("ok");
+    let dir = temp_dir("cli-head-ok");
     let head = write(
         &dir,
         "head.json",
@@ -58,7 +49,7 @@ fn dry_run_with_a_measured_head_lists_the_assumed_anatomy() {
 
 #[test]
 fn run_with_a_measured_head_records_it_in_the_report() {
-    let dir = temp_dir("run");
+    let dir = temp_dir("cli-head-run");
     let head = write(&dir, "head.yaml", CLINIC_HEAD);
     let out_dir = dir.join("out");
     let out = swabplan(&["run", "scenes/clinic.yaml", "--head", &head, "--out", out_dir.to_str().expect("utf-8")]);
@@ -72,7 +63,7 @@ fn run_with_a_measured_head_records_it_in_the_report() {
 
 #[test]
 fn bad_head_files_exit_2_located_and_write_nothing() {
-    let dir = temp_dir("bad");
+    let dir = temp_dir("cli-head-bad");
     let pose = "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\n";
     let cases = [
         ("typo.yaml", format!("{pose}mouth: {{ height: 45 }}\ntonsil: {{ gap: 20 }}\n"), ":5:1: tonsil: unknown field"),

@@ -5,22 +5,9 @@
 
 mod support;
 
-use support::swabplan;
+use support::{json, swabplan, temp_dir};
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
-
-fn json(out: &Output) -> serde_json::Value {
-    let text = String::from_utf8_lossy(&out.stdout);
-    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("swabplan-cli-place-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")
@@ -29,7 +16,7 @@ fn s(p: &Path) -> &str {
 /// `place SCENE --out`, then `run` on the placed file and `run SCENE --place`: the same
 /// schedule bytes; the placed schedule passes `validate --procedure`. Returns place's JSON.
 fn placed_plans_as_found(scene: &str, tag: &str) -> serde_json::Value {
-    let dir = temp_dir(tag);
+    let dir = temp_dir(&format!("cli-place-{tag}"));
     let placed = dir.join("placed.yaml");
     let out = swabplan(&["place", scene, "--json", "--out", s(&placed)]);
     assert!(out.status.success(), "{scene}: {}", String::from_utf8_lossy(&out.stderr));
@@ -130,7 +117,7 @@ fn bad_platform_blocks_are_located_errors_and_write_nothing() {
     ];
     for (from, to, field, message, tag) in cases {
         let scene = edited_clinic(from, to, tag);
-        let dir = temp_dir(tag);
+        let dir = temp_dir(&format!("cli-place-{tag}"));
         let placed = dir.join("placed.yaml");
         let out = swabplan(&["place", s(&scene), "--out", s(&placed)]);
         let _ = std::fs::remove_file(&scene);
@@ -161,7 +148,7 @@ fn a_head_nobody_can_reach_is_no_placement_and_writes_nothing() {
         text.replace("    pose: { position: [840, 0, 880] }\n", "    pose: { position: [1840, 0, 880] }\n"),
     )
     .expect("write");
-    let dir = temp_dir("far");
+    let dir = temp_dir("cli-place-far");
     let placed = dir.join("placed.yaml");
     let out = swabplan(&["place", s(&scene), "--json", "--out", s(&placed)]);
     let _ = std::fs::remove_file(&scene);
@@ -181,7 +168,7 @@ fn a_measured_head_is_placed_and_the_placed_file_carries_it() {
     // The head of variants/turned_25_pitched_down_15.yaml, as a perception pipeline would write
     // it: the clinic cannot serve it unplaced (that scene's test above), the placed file must
     // plan it with `run` alone.
-    let dir = temp_dir("measured");
+    let dir = temp_dir("cli-place-measured");
     let head = dir.join("patient.yaml");
     std::fs::write(
         &head,

@@ -4,16 +4,11 @@
 
 mod support;
 
-use support::swabplan;
+use support::{json, swabplan};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
 use std::time::{Duration, Instant};
-
-fn json(out: &Output) -> serde_json::Value {
-    let text = String::from_utf8_lossy(&out.stdout);
-    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
-}
 
 fn temp_dir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("swabplan-cli-plan-{}", std::process::id()));

@@ -3,22 +3,10 @@
 
 mod support;
 
-use support::swabplan;
+use support::{json, swabplan, temp_dir};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
-
-fn json(out: &Output) -> serde_json::Value {
-    let text = String::from_utf8_lossy(&out.stdout);
-    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
-}
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("swabplan-cli-run-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
 
 const FILES: [&str; 6] =
     ["procedure.mcap", "schedule.csv", "schedule.json", "report.json", "schedule.svg", "contacts.csv"];
@@ -30,7 +18,7 @@ fn run_into(dir: &Path, seed: &str) -> Output {
 
 #[test]
 fn run_writes_every_file_and_the_same_seed_gives_the_same_bytes() {
-    let (a, b) = (temp_dir("a"), temp_dir("b"));
+    let (a, b) = (temp_dir("cli-run-a"), temp_dir("cli-run-b"));
     let out = run_into(&a, "7");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json(&out);
@@ -67,7 +55,7 @@ fn a_tube_out_of_reach_fails_at_the_tube_step_with_status_3_and_no_files() {
             &format!("robot: {}/scenes/robots/cruciform.yaml", env!("CARGO_MANIFEST_DIR")),
         );
     assert_ne!(moved, text);
-    let dir = temp_dir("tube");
+    let dir = temp_dir("cli-run-tube");
     let scene = dir.join("far_tube.yaml");
     std::fs::write(&scene, moved).expect("scene");
     let out_dir = dir.join("out");
@@ -189,7 +177,7 @@ fn printed_field<'a>(line: &'a str, key: &str) -> &'a str {
 
 #[test]
 fn every_time_is_an_exact_tick_and_abort_at_the_printed_duration_works() {
-    let dir = temp_dir("ticks");
+    let dir = temp_dir("cli-run-ticks");
     let out = run_into(&dir, "0");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("schedule.csv")).expect("csv");

@@ -2,15 +2,9 @@
 
 mod support;
 
-use support::swabplan;
+use support::{json, swabplan};
 
 use std::path::PathBuf;
-use std::process::Output;
-
-fn json(out: &Output) -> serde_json::Value {
-    let text = String::from_utf8_lossy(&out.stdout);
-    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
-}
 
 /// A scene with the robot standing straight up at the origin, a ball beside it at a known
 /// distance, and the head, holder and tube far away.

@@ -3,15 +3,10 @@
 
 mod support;
 
-use support::{first_step_cell, swabplan};
+use support::{first_step_cell, json, swabplan};
 
 use std::path::PathBuf;
 use std::process::Output;
-
-fn json(out: &Output) -> serde_json::Value {
-    let text = String::from_utf8_lossy(&out.stdout);
-    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
-}
 
 fn dir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("swabplan-cli-validate-{}", std::process::id()));

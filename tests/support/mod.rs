@@ -1,7 +1,9 @@
-//! What the program's integration tests share: running the `swabplan` binary, reading its CSV.
+//! What the program's integration tests share: running the `swabplan` binary, reading its JSON
+//! and CSV, a fresh temporary directory.
 // Each test binary uses its own part of this module.
 #![allow(dead_code)]
 
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 /// Runs the built `swabplan` with `args` from the repository root and waits for it.
@@ -11,6 +13,21 @@ pub fn swabplan(args: &[&str]) -> Output {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("the binary runs")
+}
+
+/// The first line of `out`'s stdout, as JSON.
+pub fn json(out: &Output) -> serde_json::Value {
+    let text = String::from_utf8_lossy(&out.stdout);
+    serde_json::from_str(text.lines().next().expect("a line of output")).expect("JSON")
+}
+
+/// An empty directory `swabplan-NAME-PID` in the system's temporary directory (emptied first
+/// when a run before left it): one per test, so `name` must be unique across the test binaries.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swabplan-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
 }
 
 /// The 1-based line and column of the `step` cell (the second) of the first row whose phase is
