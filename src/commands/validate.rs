@@ -58,8 +58,10 @@ use anyhow::Result;
 use serde::Serialize;
 use tasks::contacts::ContactsFile;
 use tasks::schedule::{ReadOptions, Schedule, ScheduleError};
-use tasks::sequencer::{Phase, SequenceOptions};
-use tasks::validate::{validate_with, Continues, ValidateError, ValidateOptions, ValidationReport, Violation};
+use tasks::sequencer::SequenceOptions;
+use tasks::validate::{
+    validate_with, validate_with_rules, Continues, ValidateError, ValidateOptions, ValidationReport, Violation,
+};
 
 use crate::exit::{InvalidInput, NoSolution};
 use crate::output::{print_json, print_line};
@@ -170,21 +172,18 @@ pub fn run(args: &Args) -> Result<()> {
         }
         None
     };
-    let holding =
-        |phase: Phase| phases.as_ref().and_then(|p| p.get(&phase)).map_or(tasks::steps::Holding::Nothing, |(h, _)| *h);
-    let allowed = |phase: Phase| {
-        phases.as_ref().and_then(|p| p.get(&phase)).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone())
-    };
     let validate = ValidateOptions {
         attached: args.attached,
-        attached_by_step: phases.is_some().then_some(&holding as &dyn Fn(Phase) -> tasks::steps::Holding),
-        allowed_by_step: phases.is_some().then_some(&allowed as &dyn Fn(Phase) -> planner::collision::AllowedContacts),
         motor_steps: file.motor_steps.as_deref(),
         continues: join.as_ref(),
         contacts: contacts.as_ref(),
         ..ValidateOptions::default()
     };
-    let report = validate_with(scene, collision, &file.schedule, &validate).map_err(|e| match e {
+    let report = match &phases {
+        Some(rules) => validate_with_rules(scene, collision, &file.schedule, rules, &validate),
+        None => validate_with(scene, collision, &file.schedule, &validate),
+    }
+    .map_err(|e| match e {
         // The file read, but does not fit this robot or scene: still invalid input.
         ValidateError::Shape(_) | ValidateError::Schedule(_) => {
             anyhow::Error::new(InvalidInput(format!("{}: {e}", args.schedule.display())))

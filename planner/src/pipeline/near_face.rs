@@ -76,11 +76,6 @@ impl NearFace {
         }
         self.cap(d)
     }
-
-    /// Whether the parameters are usable: positive and finite.
-    pub fn is_valid(&self) -> bool {
-        [self.time_to_contact, self.floor, self.reach].iter().all(|v| v.is_finite() && *v > 0.0)
-    }
 }
 
 /// The capsules of the tool and of the held swab (or part of it) in the tip frame: what the

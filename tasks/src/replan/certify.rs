@@ -114,13 +114,19 @@ pub fn certify_remainder(
             Holding::Handle => Some(&collision.handle_part),
         }
     };
-    // Every phase's table with the widened margin, made once.
+    // The widened table of every phase the checked motions belong to (the plan's spans that
+    // overlap them), made once per call, not per motion nor for the whole plan.
+    let t_first = rows[first].t;
     let mut widened: BTreeMap<Phase, (Holding, AllowedContacts)> = BTreeMap::new();
-    for (phase, (holding, allowed)) in &procedure.phases {
+    for span in procedure.spans.iter().filter(|s| s.t1 > t_first && s.t0 < horizon) {
+        if widened.contains_key(&span.phase) {
+            continue;
+        }
+        let Some((holding, allowed)) = procedure.phases.get(&span.phase) else { continue };
         let entries = allowed.entries().to_vec();
         let table = AllowedContacts::new(model.world(), model.dof(), allowed.margin() + widening, entries)
             .map_err(CertifyError::Table)?;
-        widened.insert(*phase, (*holding, table));
+        widened.insert(span.phase, (*holding, table));
     }
     let mut out = Certified {
         from: rows[first].t,

@@ -37,6 +37,8 @@ pub mod report;
 mod rows;
 mod speeds;
 
+use std::collections::BTreeMap;
+
 use planner::collision::{AllowedContacts, CollisionError, MotionOptions, SceneCollision};
 use planner::pipeline::NearFace;
 use planner::scene::Scene;
@@ -108,7 +110,6 @@ pub struct ValidateOptions<'a> {
 
 impl Default for ValidateOptions<'_> {
     fn default() -> Self {
-        let (mouth_tip_speed, near_face) = speeds::default_rules();
         Self {
             attached: false,
             attached_by_step: None,
@@ -118,8 +119,8 @@ impl Default for ValidateOptions<'_> {
             motion: MotionOptions::default(),
             continues: None,
             contacts: None,
-            mouth_tip_speed,
-            near_face,
+            mouth_tip_speed: planner::timing::DEFAULT_MOUTH_TIP_SPEED,
+            near_face: Some(NearFace::default()),
         }
     }
 }
@@ -304,10 +305,28 @@ fn velocity_jump(scene: &Scene, schedule: &Schedule, c: &Continues) -> Option<Pe
     peak
 }
 
-/// Validates `schedule` with the rules `procedure` (a plan of the scene's task) gives each
-/// phase: what the tool holds and the contacts allowed (the hooks of `options` are replaced;
-/// rows of a phase the plan does not have hold nothing and touch nothing), as `validate
-/// --procedure` does. `collision` must be the world the plan's tables were resolved against.
+/// What the tool holds and the contacts allowed, per phase (a plan's `Procedure::phases`, or
+/// an abort's `Procedure::continuation_rules`).
+pub type PhaseRules = BTreeMap<Phase, (Holding, AllowedContacts)>;
+
+/// Validates `schedule` with `rules` for each row's phase (the hooks of `options` are
+/// replaced; a phase without rules holds nothing and touches nothing), as `validate
+/// --procedure` does. `collision` must be the world the rules' tables were resolved against.
+pub fn validate_with_rules(
+    scene: &Scene,
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    rules: &PhaseRules,
+    options: &ValidateOptions,
+) -> Result<ValidationReport, ValidateError> {
+    let holding = |p: Phase| rules.get(&p).map_or(Holding::Nothing, |(h, _)| *h);
+    let allowed = |p: Phase| rules.get(&p).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
+    let options = ValidateOptions { attached_by_step: Some(&holding), allowed_by_step: Some(&allowed), ..*options };
+    validate_with(scene, collision, schedule, &options)
+}
+
+/// [`validate_with_rules`] with the rules `procedure` (a plan of the scene's task) gives each
+/// phase.
 pub fn validate_with_plan(
     scene: &Scene,
     collision: &SceneCollision,
@@ -315,11 +334,7 @@ pub fn validate_with_plan(
     schedule: &Schedule,
     options: &ValidateOptions,
 ) -> Result<ValidationReport, ValidateError> {
-    let phases = &procedure.phases;
-    let holding = |p: Phase| phases.get(&p).map_or(Holding::Nothing, |(h, _)| *h);
-    let allowed = |p: Phase| phases.get(&p).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
-    let options = ValidateOptions { attached_by_step: Some(&holding), allowed_by_step: Some(&allowed), ..*options };
-    validate_with(scene, collision, schedule, &options)
+    validate_with_rules(scene, collision, schedule, &procedure.phases, options)
 }
 
 /// What every check relies on: the schedule's columns are this robot's and this scene's, rows

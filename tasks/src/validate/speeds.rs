@@ -3,7 +3,7 @@
 //! - in the mouth zone: the held part's far end (the tool's origin when nothing is held) moves at
 //!   most the zone's cap over every interval with either row inside the zone
 //!   ([`ViolationKind::MouthSpeed`]);
-//! - near the face ([`NearFace`]): over every interval, no point of the tool and of the held part
+//! - near the face ([`planner::pipeline::NearFace`]): over every interval, no point of the tool and of the held part
 //!   moves faster than the cap at the smaller of the two rows' distances from the head
 //!   ([`ViolationKind::FaceSpeed`]). A capsule `(a, b, r)` moves at most
 //!   `max(|Δa|, |Δb|) + r·θ` (θ the tip frame's rotation over the interval): the same bound the
@@ -16,7 +16,7 @@
 
 use nalgebra::{Isometry3, Point3};
 use planner::collision::{PartId, SceneCollision, State};
-use planner::pipeline::{MouthZone, NearFace};
+use planner::pipeline::MouthZone;
 use planner::scene::Scene;
 
 use super::clearance::held;
@@ -72,55 +72,67 @@ pub(crate) fn check_speeds(
         Ok(Posed { world_from_tip, capsules, point })
     };
     let over = |v: f64, limit: f64| v > limit * (1.0 + RELATIVE_TOLERANCE);
+    // Row k posed with the holding of the interval ending at it, kept for the next interval
+    // when that holds the same: each row is posed once, twice only where the holding changes.
+    let mut last: Option<(usize, Holding, Posed)> = None;
     for k in 0..schedule.rows.len().saturating_sub(1) {
         let (Some(from), Some(to)) = (&states[k], &states[k + 1]) else { continue };
         let step = schedule.rows[k + 1].step.filter(|_| schedule.has_step);
         let holding = super::clearance::holding_of(step, options);
-        let (a, b) = (pose(from, holding)?, pose(to, holding)?);
-        let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
-        let h = t1 - t0;
-        if zone.contains(&a.point) || zone.contains(&b.point) {
-            let speed = (b.point - a.point).norm() / h;
-            let cap = options.mouth_tip_speed;
-            keep_peak(&mut peaks.mouth, "swab end", speed, cap, t0);
+        let a = match last.take() {
+            Some((row, h, posed)) if row == k && h == holding => posed,
+            _ => pose(from, holding)?,
+        };
+        let b = pose(to, holding)?;
+        'interval: {
+            let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
+            let h = t1 - t0;
+            if zone.contains(&a.point) || zone.contains(&b.point) {
+                let speed = (b.point - a.point).norm() / h;
+                let cap = options.mouth_tip_speed;
+                keep_peak(&mut peaks.mouth, "swab end", speed, cap, t0);
+                if over(speed, cap) {
+                    out.push(violation(
+                        t0,
+                        t1,
+                        ViolationKind::MouthSpeed,
+                        "swab end in the mouth zone".into(),
+                        speed,
+                        cap,
+                    ));
+                }
+            }
+            let Some(rule) = rule else { break 'interval };
+            let theta = a.world_from_tip.rotation.angle_to(&b.world_from_tip.rotation);
+            let moved = a
+                .capsules
+                .iter()
+                .zip(&b.capsules)
+                .map(|((a0, a1, r), (b0, b1, _))| (b0 - a0).norm().max((b1 - a1).norm()) + r * theta)
+                .fold(0.0, f64::max);
+            let speed = moved / h;
+            // No cap is below the floor: a slower interval needs no distance.
+            if speed <= rule.floor {
+                break 'interval;
+            }
+            let swab = held(collision, holding);
+            let d = rule.distance(model, from, swab).min(rule.distance(model, to, swab));
+            let Some(cap) = rule.cap(d) else { break 'interval };
+            keep_peak(&mut peaks.face, "tool and swab", speed, cap, t0);
             if over(speed, cap) {
-                out.push(violation(t0, t1, ViolationKind::MouthSpeed, "swab end in the mouth zone".into(), speed, cap));
+                let what = if d <= rule.floor_distance() {
+                    format!("tool and swab within {:.1} mm of the head", rule.floor_distance())
+                } else {
+                    format!("tool and swab {d:.1} mm from the head")
+                };
+                out.push(violation(t0, t1, ViolationKind::FaceSpeed, what, speed, cap));
             }
         }
-        let Some(rule) = rule else { continue };
-        let theta = a.world_from_tip.rotation.angle_to(&b.world_from_tip.rotation);
-        let moved = a
-            .capsules
-            .iter()
-            .zip(&b.capsules)
-            .map(|((a0, a1, r), (b0, b1, _))| (b0 - a0).norm().max((b1 - a1).norm()) + r * theta)
-            .fold(0.0, f64::max);
-        let speed = moved / h;
-        // No cap is below the floor: a slower interval needs no distance.
-        if speed <= rule.floor {
-            continue;
-        }
-        let swab = held(collision, holding);
-        let d = rule.distance(model, from, swab).min(rule.distance(model, to, swab));
-        let Some(cap) = rule.cap(d) else { continue };
-        keep_peak(&mut peaks.face, "tool and swab", speed, cap, t0);
-        if over(speed, cap) {
-            let what = if d <= rule.floor_distance() {
-                format!("tool and swab within {:.1} mm of the head", rule.floor_distance())
-            } else {
-                format!("tool and swab {d:.1} mm from the head")
-            };
-            out.push(violation(t0, t1, ViolationKind::FaceSpeed, what, speed, cap));
-        }
+        last = Some((k + 1, holding, b));
     }
     Ok(peaks)
 }
 
 fn violation(t: f64, t_end: f64, kind: ViolationKind, what: String, value: f64, limit: f64) -> Violation {
     Violation { t, t_end: Some(t_end), kind, what, value: Some(value), limit: Some(limit), pair: None }
-}
-
-/// The default rules: the mouth zone's 20 mm/s and [`NearFace::default`].
-pub(crate) fn default_rules() -> (f64, Option<NearFace>) {
-    (planner::timing::DEFAULT_MOUTH_TIP_SPEED, Some(NearFace::default()))
 }
