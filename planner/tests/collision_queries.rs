@@ -330,3 +330,50 @@ fn tool_distance_to_the_head_only() {
     let room = m.tool_distance_to(&s, Some(&swab), planner::geometry::Rig::Room, f64::NEG_INFINITY, f64::INFINITY);
     assert!((room - 34.0).abs() < 1e-3, "{room}");
 }
+
+/// The head's solids grown by 4 mm (`AllowedContacts::grown`), worked by hand on the straight
+/// robot with the swab: a head ball of radius 20 at (0, 30, 330) is 30 − 20 − 1 = 9 mm from the
+/// shaft, so 5 mm to the grown ball (margin 2 kept, 6 with the growth); a room ball 6 mm from
+/// the body (at (37, 0, 100), radius 10: 37 − 10 − 21) is not grown; an allowed contact keeps
+/// its allowance against the head's wall as it is; grown by 8 mm the ball is a collision.
+#[test]
+fn grown_head_solids_count_nearer_for_pairs_not_allowed() {
+    use planner::geometry::Rig;
+    let mut head = ball("head_ball", "face", [0.0, 30.0, 330.0], 20.0);
+    head.rig = Rig::Head;
+    let mut wall = cuboid("wall", "posterior_wall", at(0.0, 0.0, 412.5 + 5.0), [20.0, 20.0, 5.0]);
+    wall.rig = Rig::Head;
+    let room = ball("room_ball", "thing", [37.0, 0.0, 100.0], 10.0);
+    let m = model(vec![head, wall, room]);
+    let s = m.state(&[0.0; 4], 0.0).unwrap();
+    let swab = swab();
+    let rules = || m.allowed_contacts(2.0, vec![AllowedContact::new(PartId::SwabTip, "posterior_wall", 1.0)]).unwrap();
+    let plain = m.clearance(&s, Some(&swab), &rules());
+    assert!((plain.obstacle_distance - 6.0).abs() < F32, "the room ball: {}", plain.obstacle_distance);
+    assert!((plain.allowed_slack - 0.5).abs() < F32);
+    let grown = rules().grown(m.world(), Rig::Head, 4.0).unwrap();
+    assert_eq!(grown.growth_of_rig(), Some((Rig::Head, 4.0)));
+    let c = m.clearance(&s, Some(&swab), &grown);
+    assert!((c.obstacle_distance - 5.0).abs() < F32, "the grown head ball: {}", c.obstacle_distance);
+    assert_eq!(
+        c.obstacle_closest.as_ref().unwrap().other,
+        Other::Obstacle { solid: "head_ball".into(), group: "face".into() }
+    );
+    assert!((c.allowed_slack - 0.5).abs() < F32, "the allowance is not grown: {}", c.allowed_slack);
+    assert!(c.margin_ok && !c.collision && m.keeps_margin(&s, Some(&swab), &grown));
+    // Grown by 7.5: 1.5 mm to the grown ball, inside the margin, not a collision.
+    let near = rules().grown(m.world(), Rig::Head, 7.5).unwrap();
+    let c = m.clearance(&s, Some(&swab), &near);
+    assert!((c.obstacle_distance - 1.5).abs() < F32 && !c.margin_ok && !c.collision);
+    assert!(!m.keeps_margin(&s, Some(&swab), &near) && !m.in_collision(&s, Some(&swab), &near));
+    // Grown by 10: 1 mm into the grown ball.
+    let into = rules().grown(m.world(), Rig::Head, 10.0).unwrap();
+    let c = m.clearance(&s, Some(&swab), &into);
+    assert!((c.obstacle_distance + 1.0).abs() < F32 && c.collision);
+    assert!(m.in_collision(&s, Some(&swab), &into));
+    // The room grown instead: the room ball, 6 − 3 = 3 mm.
+    let room = rules().grown(m.world(), Rig::Room, 3.0).unwrap();
+    assert!((m.clearance(&s, Some(&swab), &room).obstacle_distance - 3.0).abs() < F32);
+    assert!(rules().grown(m.world(), Rig::Head, f64::NAN).is_err());
+    assert!(rules().grown(m.world(), Rig::Head, -1.0).is_err());
+}

@@ -1,6 +1,6 @@
 //! Whether the clinic plan is still certified once the head moved (`Planner::certify_remainder`):
-//! against the head where it was planned for, with the margin widened up to what the validator's
-//! smallest clearance leaves, and against heads moved by amounts whose effect is plain from the
+//! against the head where it was planned for, with the head grown up to what the validator's
+//! smallest clearance (a head pair's, inside the mouth) leaves, and against heads moved by amounts whose effect is plain from the
 //! geometry (the grasp happens at the tray, far from the head; 40 mm toward the robot puts the
 //! face where the swab enters).
 
@@ -98,8 +98,8 @@ fn bad_requests_are_errors() {
 /// scenes/README.md's arithmetic: the default uncertainty (1 mm, 1°) with a 30 mm/s head and
 /// 43 ms of latency widens the margin by about 4 mm, more than the 0.28 mm the plan keeps above
 /// the margin inside the mouth, so `sample` does not certify against such a report; `park`, whose
-/// smallest clearance is 18 mm, does. The widening applies to every pair (the holder's too: the
-/// grasp, 3 mm from the holder, does not certify either, stricter than the head needs).
+/// smallest clearance is 18 mm, does. Only the head's solids are grown: the grasp, 3 mm from
+/// the holder and far from the head, certifies.
 #[test]
 fn the_default_uncertainty_is_too_much_for_the_mouth_and_not_for_the_park() {
     let (planner, procedure) = planned();
@@ -114,5 +114,6 @@ fn the_default_uncertainty_is_too_much_for_the_mouth_and_not_for_the_park() {
     assert!(p.holds(), "{:?}", p.failure);
     let grasp = procedure.step_interval(1).expect("grasp");
     let g = planner.certify_remainder(procedure, grasp.0, grasp.1, w).expect("certify");
-    assert!(g.failure.is_some_and(|f| f.pair.as_ref().is_some_and(|p| p[1] == "holder")));
+    assert!(g.holds(), "{:?}", g.failure);
+    assert!(g.min_clearance < planner.scene().margin + w, "the holder is nearer than margin + widening");
 }

@@ -12,10 +12,18 @@
 //!
 //! An allowance holds for the named group only: the same penetration into another group is a
 //! collision.
+//!
+//! **Grown solids** ([`AllowedContacts::grown`]): the solids of one rig (the head, whose
+//! reported pose has an error) may count as grown by a distance `w` (swept by a ball of radius
+//! `w`) for every pair **not** in the table: its signed distance is `d − w`, so keeping the
+//! margin means `d ≥ margin + w` and touching the grown solid is a collision. Allowed pairs keep
+//! their allowance against the solid as it is (a planned contact is bounded by its force limit,
+//! not by where the wall is thought to be). Without growth (the default) nothing changes.
 
 use super::parts::PartId;
 use super::world::World;
 use super::CollisionError;
+use crate::geometry::Rig;
 
 /// One row of the table: `part` may touch solids of `group` and press up to
 /// `max_penetration` mm into them.
@@ -43,6 +51,10 @@ pub struct AllowedContacts {
     /// For each part row, its allowed (group, allowance) pairs.
     by_part: Vec<Vec<(usize, f32)>>,
     world_id: u64,
+    /// Growth (mm) per solid of the world, empty when none is grown.
+    growth: Vec<f32>,
+    /// The rig grown and by how much (mm), as asked.
+    grown: Option<(Rig, f64)>,
 }
 
 impl AllowedContacts {
@@ -85,7 +97,40 @@ impl AllowedContacts {
             table[row * groups + g] = p;
             by_part[row].push((g, p));
         }
-        Ok(Self { margin, entries, table, groups, by_part, world_id: world.id() })
+        Ok(Self { margin, entries, table, groups, by_part, world_id: world.id(), growth: Vec::new(), grown: None })
+    }
+
+    /// These contacts with every solid riding `rig` grown by `by` mm for the pairs not in the
+    /// table (see the module documentation); `by` finite and ≥ 0. `world` must be the world the
+    /// table was resolved against. Replaces an earlier growth.
+    pub fn grown(mut self, world: &World, rig: Rig, by: f64) -> Result<Self, CollisionError> {
+        if !(by.is_finite() && by >= 0.0) {
+            return Err(CollisionError::BadParameter(format!(
+                "the growth of the {rig}'s solids must be ≥ 0 mm, got {by}"
+            )));
+        }
+        if !self.belongs_to(world) {
+            return Err(CollisionError::BadParameter("growing solids of another world than the table's".into()));
+        }
+        // f32 like every distance of the model, rounded up so the growth is never less than asked.
+        let mut w = by as f32;
+        if f64::from(w) < by {
+            w = w.next_up();
+        }
+        self.growth = (0..world.len()).map(|o| if world.solid_rig(o) == Some(rig) { w } else { 0.0 }).collect();
+        self.grown = Some((rig, by));
+        Ok(self)
+    }
+
+    /// The rig whose solids are grown, and by how much (mm).
+    pub fn growth_of_rig(&self) -> Option<(Rig, f64)> {
+        self.grown
+    }
+
+    /// Growth (mm) of solid `o` for the pairs not in the table.
+    #[inline]
+    pub(crate) fn growth(&self, o: usize) -> f32 {
+        self.growth.get(o).copied().unwrap_or(0.0)
     }
 
     /// No allowed contacts: every pair keeps `margin`.

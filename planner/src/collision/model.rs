@@ -103,7 +103,8 @@ pub struct Pair {
 pub struct Clearance {
     /// Smallest signed distance (negative = penetration) over the pairs that must keep the
     /// margin: parts against solids not allowed by the table, and non-adjacent part pairs.
-    /// `+∞` when there is no such pair.
+    /// `+∞` when there is no such pair. To a grown solid ([`AllowedContacts::grown`]) the
+    /// distance is to the grown solid: its growth less.
     pub distance: f64,
     /// The pair at `distance`.
     pub closest: Option<Pair>,
@@ -365,18 +366,23 @@ impl CollisionModel {
         let world = &self.world;
         for o in 0..world.len() {
             let ob = world.aabb(o);
-            if !posed.all.within(ob, gap) {
+            // A grown solid (a pair not in the table) is `grow` nearer: the boxes widen by it.
+            let grow = allowed.growth(o);
+            let reach = gap + grow;
+            if !posed.all.within(ob, reach) {
                 continue;
             }
             let group = world.group_of(o);
             for &(lb, start, end) in &posed.links {
-                if !lb.within(ob, gap) {
+                if !lb.within(ob, reach) {
                     continue;
                 }
                 for cap in &posed.caps[start..end] {
                     match allowed.allowance(cap.row as usize, group) {
                         None => {
-                            if cap.aabb.within(ob, gap) && world.within(o, &cap.segment, cap.radius, gap, strict) {
+                            if cap.aabb.within(ob, reach)
+                                && world.within(o, &cap.segment, cap.radius + grow, gap, strict)
+                            {
                                 return true;
                             }
                         }
@@ -479,8 +485,10 @@ impl CollisionModel {
         // Obstacles, best first: solids by the lower bound to the whole robot's box, then
         // (solid, link), then (solid, capsule), each expanded only while its bound is below
         // the best distance found; the first bound at or above it ends the search.
-        let mut heap: BinaryHeap<Node> =
-            (0..world.len()).map(|o| Node::new(posed.all.signed_lower_bound(world.aabb(o)), 0, o, 0)).collect();
+        // A grown solid's distances are `growth` less (allowed pairs excepted, below).
+        let mut heap: BinaryHeap<Node> = (0..world.len())
+            .map(|o| Node::new(posed.all.signed_lower_bound(world.aabb(o)) - allowed.growth(o), 0, o, 0))
+            .collect();
         let mut obs = (f32::INFINITY, usize::MAX, usize::MAX);
         while let Some(n) = heap.pop() {
             if n.bound >= obs.0 {
@@ -488,11 +496,12 @@ impl CollisionModel {
             }
             let (o, i) = (n.a as usize, n.b as usize);
             let ob = world.aabb(o);
+            let grow = allowed.growth(o);
             match n.level {
                 0 => {
                     for (l, (lb, start, end)) in posed.links.iter().enumerate() {
                         if start < end {
-                            let b = lb.signed_lower_bound(ob);
+                            let b = lb.signed_lower_bound(ob) - grow;
                             if b < obs.0 {
                                 heap.push(Node::new(b, 1, o, l));
                             }
@@ -504,7 +513,7 @@ impl CollisionModel {
                     let group = world.group_of(o);
                     for (c, cap) in caps.iter().enumerate().take(end).skip(start) {
                         if allowed.allowance(cap.row as usize, group).is_none() {
-                            let b = cap.aabb.signed_lower_bound(ob);
+                            let b = cap.aabb.signed_lower_bound(ob) - grow;
                             if b < obs.0 {
                                 heap.push(Node::new(b, 2, o, c));
                             }
@@ -513,7 +522,7 @@ impl CollisionModel {
                 }
                 _ => {
                     let cap = &caps[i];
-                    let d = world.signed_distance(o, &cap.segment, cap.radius);
+                    let d = world.signed_distance(o, &cap.segment, cap.radius + grow);
                     if d < obs.0 {
                         obs = (d, i, o);
                     }

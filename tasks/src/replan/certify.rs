@@ -2,16 +2,17 @@
 //! is (a re-posed head): the motion between every two consecutive rows from the row at or
 //! before `at` until `until`, each proven by the certified motion check exactly as the
 //! validator proves it (the rows' straight lines in angles and stage), with the rules of the
-//! phase the plan gives the motion (never the schedule's phase names) and the margin widened by
-//! `widening` (mm) for every pair, allowed contacts keeping their allowance. The first motion
-//! not proven ends the certification at its start. Every pair is widened, the room's and the
-//! tray's as well as the head's: safe, and stricter than a head's uncertainty needs.
+//! phase the plan gives the motion (never the schedule's phase names) and the head's solids
+//! grown by `widening` (mm; [`AllowedContacts::grown`]): every pair with the head keeps the
+//! margin plus the widening, the room's and the tray's keep the margin, allowed contacts keep
+//! their allowance. The first motion not proven ends the certification at its start.
 
 use std::collections::BTreeMap;
 
 use planner::collision::{
     pair_names, AllowedContacts, CollisionError, FailureReason, MotionChain, MotionOptions, SceneCollision, State, Swab,
 };
+use planner::geometry::Rig;
 use thiserror::Error;
 
 use crate::sequencer::{Phase, Procedure};
@@ -79,8 +80,8 @@ pub enum CertifyError {
 }
 
 /// Checks `procedure`'s schedule from `at` to `until` (both s, within the schedule; `until` is
-/// clamped to its end) against `collision` (the world as it now is) with the margin widened by
-/// `widening` mm; see the module documentation.
+/// clamped to its end) against `collision` (the world as it now is) with the head's solids
+/// grown by `widening` mm; see the module documentation.
 pub fn certify_remainder(
     collision: &SceneCollision,
     procedure: &Procedure,
@@ -124,7 +125,8 @@ pub fn certify_remainder(
         }
         let Some((holding, allowed)) = procedure.phases.get(&span.phase) else { continue };
         let entries = allowed.entries().to_vec();
-        let table = AllowedContacts::new(model.world(), model.dof(), allowed.margin() + widening, entries)
+        let table = AllowedContacts::new(model.world(), model.dof(), allowed.margin(), entries)
+            .and_then(|t| t.grown(model.world(), Rig::Head, widening))
             .map_err(CertifyError::Table)?;
         widened.insert(span.phase, (*holding, table));
     }
