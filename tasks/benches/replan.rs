@@ -1,11 +1,20 @@
-//! The still-certified check of issue 13's first decision: the clinic plan's next 0.5 s proven
-//! against the head where it is (`Planner::certify_remainder`), from times cycling through the
-//! schedule every 0.5 s (target ≤ 1 ms).
+//! Issue 13's answers on the clinic plan:
+//! - `replan/certify_next_0.5s`: the still-certified check of the first decision, the next 0.5 s
+//!   proven against the head where it is (`Planner::certify_remainder`), from times cycling
+//!   through the schedule every 0.5 s (target ≤ 1 ms);
+//! - `replan/continue_head_update`: a whole `Planner::replan` answering `continue` (the head
+//!   moved 1 mm, the default uncertainty), re-pose included;
+//! - `replan/replanned_remainder`: a whole answer re-planning the remainder (the head 60 mm
+//!   nearer at 4.89 s, before the insertion; target ≤ 100 ms);
+//! - `replan/retreat_and_retry`: the head turned 5° while sampling, a report known exactly.
 
 use std::hint::black_box;
 use std::path::Path;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use planner::scene::PoseUncertainty;
+use tasks::replan::{Decision, ReplanSettings};
 use tasks::{Planner, SequenceOptions};
 
 fn bench(c: &mut Criterion) {
@@ -27,6 +36,46 @@ fn bench(c: &mut Criterion) {
             black_box(planner.certify_remainder(&procedure, t, t + 0.5, 0.0)).is_ok()
         })
     });
+    let home = *planner.head_pose();
+    let exact = ReplanSettings { uncertainty: Some(PoseUncertainty::exact()), head_speed: 0.0, ..Default::default() };
+    let turned = home
+        * Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, 5f64.to_radians()),
+        );
+    let cases = [
+        (
+            "replan/continue_head_update",
+            8.0,
+            home * Translation3::new(0.0, 1.0, 0.0),
+            ReplanSettings::default(),
+            Decision::Continue,
+        ),
+        (
+            "replan/replanned_remainder",
+            4.89,
+            home * Translation3::new(60.0, 0.0, 0.0),
+            ReplanSettings::default(),
+            Decision::Replanned,
+        ),
+        ("replan/retreat_and_retry", 16.0, turned, exact, Decision::RetreatAndRetry),
+    ];
+    let mut group = c.benchmark_group("replan");
+    group.sample_size(10);
+    for (name, at, pose, settings, expected) in cases {
+        let mut p = planner.clone();
+        let r = p.replan(&procedure, at, pose, &settings).expect("an answer");
+        assert_eq!(r.decision, expected, "{name}: {}", r.reason());
+        group.bench_function(name.trim_start_matches("replan/"), |b| {
+            // The clone (the planner at the plan's head) is set up outside the timing.
+            b.iter_batched(
+                || planner.clone(),
+                |mut p| black_box(p.replan(&procedure, at, pose, &settings)).is_ok(),
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    group.finish();
 }
 
 criterion_group!(benches, bench);

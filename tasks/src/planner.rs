@@ -166,6 +166,10 @@ impl Planner {
         &self.collision
     }
 
+    pub(crate) fn collision_mut(&mut self) -> &mut SceneCollision {
+        &mut self.collision
+    }
+
     /// Where the platform and the head are.
     pub fn rig_poses(&self) -> &RigPoses {
         &self.scene.rigs

@@ -115,7 +115,8 @@ impl AllowedContacts {
         // f32 like every distance of the model, rounded up so the growth is never less than asked.
         let mut w = by as f32;
         if f64::from(w) < by {
-            w = w.next_up();
+            // The next f32 up (w ≥ 0 here, so its bits count up).
+            w = f32::from_bits(w.to_bits() + 1);
         }
         self.growth = (0..world.len()).map(|o| if world.solid_rig(o) == Some(rig) { w } else { 0.0 }).collect();
         self.grown = Some((rig, by));

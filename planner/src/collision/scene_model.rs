@@ -43,6 +43,21 @@ impl SceneCollision {
         self.model.set_rig_poses(rigs)
     }
 
+    /// Grows the solids of a rig (the head's, by its report's uncertainty) in `touch_nothing`,
+    /// the rule of every free motion ([`AllowedContacts::grown`]); `None` takes it back. Guided
+    /// segments, with their own tables, keep the margin.
+    pub fn set_free_motion_growth(
+        &mut self,
+        growth: Option<(crate::geometry::Rig, f64)>,
+    ) -> Result<(), CollisionError> {
+        let plain = self.model.allowed_contacts(self.touch_nothing.margin(), Vec::new())?;
+        self.touch_nothing = match growth {
+            Some((rig, by)) => plain.grown(self.model.world(), rig, by)?,
+            None => plain,
+        };
+        Ok(())
+    }
+
     /// The scene's start (park) state.
     pub fn start_state(&self, scene: &Scene) -> Result<State, CollisionError> {
         self.model.state(&scene.start, scene.start_stage)

@@ -43,6 +43,19 @@ impl Default for PoseUncertainty {
 }
 
 impl PoseUncertainty {
+    /// A report known exactly (no position or angle error): what a simulation that knows its
+    /// true head reports, and the zero of the widening.
+    pub fn exact() -> Self {
+        Self { position_mm: NonNegative(0.0), angle_deg: NonNegative(0.0) }
+    }
+
+    /// A report's uncertainty: `position_mm` and `angle_deg` must be finite and ≥ 0.
+    pub fn new(position_mm: f64, angle_deg: f64) -> Option<Self> {
+        let ok = |v: f64| v.is_finite() && v >= 0.0;
+        (ok(position_mm) && ok(angle_deg))
+            .then_some(Self { position_mm: NonNegative(position_mm), angle_deg: NonNegative(angle_deg) })
+    }
+
     /// How far (mm) a head point within `lever_mm` of the head frame's origin can be from where
     /// the report puts it, the head moving at most `head_speed_mm_s` during `latency_s` (see
     /// the module documentation). The inputs count by their size (a sign cannot make it

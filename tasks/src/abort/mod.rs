@@ -235,6 +235,48 @@ pub fn state_at(schedule: &Schedule, at: f64, period: ControlPeriod) -> Result<(
     Ok((q, step, row.t, at))
 }
 
+/// The abort's stop and guided legs from the schedule's state at `at`, without the free motion
+/// to park (a re-plan's way out of the mouth before it tries again).
+pub(crate) fn plan_way_out(
+    scene: &Scene,
+    collision: &SceneCollision,
+    procedure: &Procedure,
+    schedule: &Schedule,
+    at: f64,
+    options: &SequenceOptions,
+) -> Result<WayOut, AbortError> {
+    let ctx =
+        Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
+    Planner { ctx: &ctx, scene, collision, options }.way_out(procedure, schedule, at)
+}
+
+/// The abort's stop alone from the schedule's state at `at` (a re-plan from where it rests): as
+/// [`plan_way_out`] without the guided legs.
+pub(crate) fn plan_stop_at(
+    scene: &Scene,
+    collision: &SceneCollision,
+    procedure: &Procedure,
+    schedule: &Schedule,
+    at: f64,
+    options: &SequenceOptions,
+) -> Result<WayOut, AbortError> {
+    let ctx =
+        Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
+    let planner = Planner { ctx: &ctx, scene, collision, options };
+    let (stopped, origin, step, holding, at) = planner.stop_at(procedure, schedule, at)?;
+    Ok(WayOut {
+        summary: stopped.summary,
+        origin,
+        step,
+        holding,
+        at,
+        pieces: stopped.piece.into_iter().collect(),
+        end: stopped.end,
+        guided: false,
+        min_clearance: f64::INFINITY,
+    })
+}
+
 /// Plans the retreat from the schedule's state at `at` (see the module documentation);
 /// `procedure` is the scene's task planned with `options.seed`, which `schedule` follows.
 pub(crate) fn plan_abort(
@@ -245,68 +287,19 @@ pub(crate) fn plan_abort(
     at: f64,
     options: &SequenceOptions,
 ) -> Result<Retreat, AbortError> {
-    let period = ControlPeriod::from_seconds(options.period)
-        .map_err(|e| AbortError::Internal(AbortInternal::ControlPeriod(e)))?;
-    let (q, step, row_t, at) = state_at(schedule, at, period)?;
-    // What is held comes from the planned motion of that row.
-    let span_index = period.nearest(row_t).and_then(|k| procedure.spans.iter().position(|s| k <= s.ticks.1));
-    let holding = match procedure.span_at(row_t) {
-        Some(span) if span.phase == step => span.holding,
-        Some(span) => {
-            return Err(AbortRequestError::PhaseMismatch { t: row_t, found: step, planned: span.phase }.into())
-        }
-        None => return Err(AbortRequestError::PastEnd { t: row_t }.into()),
-    };
-    let dof = scene.robot.dof();
-    if q.len() != dof + usize::from(scene.stage.is_some()) {
-        return Err(AbortRequestError::Dimension.into());
-    }
-    let stage = if scene.stage.is_some() { q[dof] } else { scene.start_stage };
-    let origin = collision.model.state(&q[..dof], stage).map_err(AbortRequestError::State)?;
     let ctx =
         Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
-    let no = |reason: RetreatError| AbortError::NoRetreat { step, at, reason };
     let planner = Planner { ctx: &ctx, scene, collision, options };
-    // First the stop from the schedule's motion at `at`; the legs start where it rests.
-    let tick = period.nearest(at).unwrap_or(0);
-    let stopped = stop::plan_stop(
-        &planner.timing(),
-        (scene, collision),
-        (procedure, schedule),
-        (tick, period),
-        span_index.unwrap_or(usize::MAX),
-        &origin,
-    )
-    .map_err(no)?;
-    let start = stopped.end.clone();
-    use StepKind as K;
-    let segments = match step {
-        Phase::Step(K::Insert | K::Sample | K::Retract) => {
-            planner.out_of_mouth(&start, step == Phase::Step(K::Sample)).map_err(no)?
-        }
-        Phase::Step(K::Tube | K::Break) | Phase::Handle(K::Break) => {
-            planner.up_the_tube(&start, holding, step).map_err(no)?
-        }
-        Phase::Step(K::Grasp) | Phase::GraspLift => planner.off_the_holder(&start, holding).map_err(no)?,
-        _ => Vec::new(),
-    };
-    let mut pieces: Vec<Piece> = stopped.piece.into_iter().collect();
-    let mut min_clearance = f64::INFINITY;
-    let mut here = start.clone();
-    for seg in &segments {
-        min_clearance = min_clearance.min(seg.certificate.min_clearance);
-        if let Some(p) = planner.timed(seg).map_err(no)? {
-            pieces.push(p);
-        }
-        if let Some(s) = seg.states.last() {
-            here = s.clone();
-        }
-    }
+    let WayOut { summary, origin, step, holding, at, mut pieces, end: here, guided, mut min_clearance } =
+        planner.way_out(procedure, schedule, at)?;
+    let no = |reason: RetreatError| AbortError::NoRetreat { step, at, reason };
+    let period = ControlPeriod::from_seconds(options.period)
+        .map_err(|e| AbortError::Internal(AbortInternal::ControlPeriod(e)))?;
     let park = collision.start_state(scene).map_err(|e| AbortError::Internal(AbortInternal::Park(e)))?;
     if !ctx.free(&here, holding) {
         let c = collision.model.clearance(&here, ctx.attached(holding), &collision.touch_nothing);
         let pair = c.closest.as_ref().map(planner::collision::pair_names);
-        return Err(no(RetreatError::NotFree { guided: !segments.is_empty(), clearance: c.distance, pair }));
+        return Err(no(RetreatError::NotFree { guided, clearance: c.distance, pair }));
     }
     if let Some((p, clearance)) = planner.free_motion(&here, &park, holding).map_err(no)? {
         min_clearance = min_clearance.min(clearance);
@@ -345,12 +338,31 @@ pub(crate) fn plan_abort(
         at,
         holding,
         start: origin,
-        stop: stopped.summary,
+        stop: summary,
         pieces,
         trajectory: assembly.trajectory,
         schedule: assembly.schedule,
         min_clearance,
     })
+}
+
+/// An abort's stop and guided legs, and where they end.
+pub(crate) struct WayOut {
+    pub summary: StopSummary,
+    /// The state at `at`.
+    pub origin: State,
+    /// The phase at `at` and what is held (from the plan).
+    pub step: Phase,
+    pub holding: Holding,
+    /// `at` snapped to its tick.
+    pub at: f64,
+    /// The stop (when it moves), then the guided legs.
+    pub pieces: Vec<Piece>,
+    pub end: State,
+    /// Whether there are guided legs.
+    pub guided: bool,
+    /// Smallest certified clearance of the guided legs (mm).
+    pub min_clearance: f64,
 }
 
 struct Planner<'a> {
@@ -361,6 +373,91 @@ struct Planner<'a> {
 }
 
 impl Planner<'_> {
+    /// The stop and the guided legs of the retreat (out of the mouth, up the tube, off the
+    /// holder), without the free motion to park.
+    fn way_out(&self, procedure: &Procedure, schedule: &Schedule, at: f64) -> Result<WayOut, AbortError> {
+        let planner = self;
+        let (stopped, origin, step, holding, at) = planner.stop_at(procedure, schedule, at)?;
+        let no = |reason: RetreatError| AbortError::NoRetreat { step, at, reason };
+        let start = stopped.end.clone();
+        use StepKind as K;
+        let segments = match step {
+            Phase::Step(K::Insert | K::Sample | K::Retract) => {
+                planner.out_of_mouth(&start, step == Phase::Step(K::Sample)).map_err(no)?
+            }
+            Phase::Step(K::Tube | K::Break) | Phase::Handle(K::Break) => {
+                planner.up_the_tube(&start, holding, step).map_err(no)?
+            }
+            Phase::Step(K::Grasp) | Phase::GraspLift => planner.off_the_holder(&start, holding).map_err(no)?,
+            _ => Vec::new(),
+        };
+        let mut pieces: Vec<Piece> = stopped.piece.into_iter().collect();
+        let mut min_clearance = f64::INFINITY;
+        let mut here = start.clone();
+        for seg in &segments {
+            min_clearance = min_clearance.min(seg.certificate.min_clearance);
+            if let Some(p) = planner.timed(seg).map_err(no)? {
+                pieces.push(p);
+            }
+            if let Some(s) = seg.states.last() {
+                here = s.clone();
+            }
+        }
+        Ok(WayOut {
+            summary: stopped.summary,
+            origin,
+            step,
+            holding,
+            at,
+            pieces,
+            end: here,
+            guided: !segments.is_empty(),
+            min_clearance,
+        })
+    }
+
+    /// The stop from the schedule's motion at `at` (see the module documentation): the stop,
+    /// the state at `at`, the phase and what is held there (from the plan), and `at` snapped
+    /// to its tick.
+    fn stop_at(
+        &self,
+        procedure: &Procedure,
+        schedule: &Schedule,
+        at: f64,
+    ) -> Result<(stop::Stop, State, Phase, Holding, f64), AbortError> {
+        let (scene, collision, options) = (self.scene, self.collision, self.options);
+        let period = ControlPeriod::from_seconds(options.period)
+            .map_err(|e| AbortError::Internal(AbortInternal::ControlPeriod(e)))?;
+        let (q, step, row_t, at) = state_at(schedule, at, period)?;
+        // What is held comes from the planned motion of that row.
+        let span_index = period.nearest(row_t).and_then(|k| procedure.spans.iter().position(|s| k <= s.ticks.1));
+        let holding = match procedure.span_at(row_t) {
+            Some(span) if span.phase == step => span.holding,
+            Some(span) => {
+                return Err(AbortRequestError::PhaseMismatch { t: row_t, found: step, planned: span.phase }.into())
+            }
+            None => return Err(AbortRequestError::PastEnd { t: row_t }.into()),
+        };
+        let dof = scene.robot.dof();
+        if q.len() != dof + usize::from(scene.stage.is_some()) {
+            return Err(AbortRequestError::Dimension.into());
+        }
+        let stage = if scene.stage.is_some() { q[dof] } else { scene.start_stage };
+        let origin = collision.model.state(&q[..dof], stage).map_err(AbortRequestError::State)?;
+        let no = |reason: RetreatError| AbortError::NoRetreat { step, at, reason };
+        let tick = period.nearest(at).unwrap_or(0);
+        let stopped = stop::plan_stop(
+            &self.timing(),
+            (scene, collision),
+            (procedure, schedule),
+            (tick, period),
+            span_index.unwrap_or(usize::MAX),
+            &origin,
+        )
+        .map_err(no)?;
+        Ok((stopped, origin, step, holding, at))
+    }
+
     fn none(&self) -> Result<AllowedContacts, RetreatError> {
         self.ctx.allowed(Vec::new()).map_err(RetreatError::Contacts)
     }

@@ -19,7 +19,7 @@ use serde::Serialize;
 
 use crate::schedule::Schedule;
 use crate::sequencer::sequence::SegmentTiming;
-use crate::sequencer::{Piece, Procedure};
+use crate::sequencer::{Piece, Procedure, SequenceOptions};
 
 /// Ticks of the schedule's path the braking stop tries first (then the motion's whole rest).
 pub const WINDOW: Tick = 50;
@@ -110,16 +110,26 @@ pub(crate) fn plan_stop(
     };
     let label = ("stop along the path", phase, &allowed);
     let mut braking = None;
-    for end in [(tick + WINDOW).min(k1), k1] {
-        let Some(path) = path_to(end) else { break };
-        match timing.stop(&path, &before, holding, label) {
-            Ok(Some(p)) => {
-                braking = Some(p);
-                break;
+    // When the face is nearer than the plan was made for (a moved head), the speed rule near
+    // the face may already be broken at `tick`, and no stop keeps it: braking within the drives'
+    // limits alone then still slows every point sooner than the schedule's own motion would.
+    let without_rule = SequenceOptions { near_face: None, ..timing.options.clone() };
+    let unruled = SegmentTiming { options: &without_rule, ..*timing };
+    'timings: for t in [timing, &unruled] {
+        for end in [(tick + WINDOW).min(k1), k1] {
+            let Some(path) = path_to(end) else { break };
+            match t.stop(&path, &before, holding, label) {
+                Ok(Some(p)) => {
+                    braking = Some(p);
+                    break 'timings;
+                }
+                Ok(None) => return Ok(at_rest(start, speed)),
+                Err(_) if end < k1 => continue,
+                Err(_) => break,
             }
-            Ok(None) => return Ok(at_rest(start, speed)),
-            Err(_) if end < k1 => continue,
-            Err(_) => break,
+        }
+        if timing.options.near_face.is_none() {
+            break;
         }
     }
     let certified = braking.filter(|p| certify(scene, collision, timing, p));

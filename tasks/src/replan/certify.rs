@@ -15,6 +15,7 @@ use planner::collision::{
 use planner::geometry::Rig;
 use thiserror::Error;
 
+use crate::schedule::Schedule;
 use crate::sequencer::{Phase, Procedure};
 use crate::steps::Holding;
 
@@ -89,9 +90,24 @@ pub fn certify_remainder(
     until: f64,
     widening: f64,
 ) -> Result<Certified, CertifyError> {
-    let rows = &procedure.schedule.rows;
-    let end = procedure.schedule.duration();
-    if !(at.is_finite() && (0.0..=end + 1e-9).contains(&at)) {
+    certify_schedule(collision, &procedure.schedule, &|t| procedure.phase_at(t), &procedure.phases, at, until, widening)
+}
+
+/// As [`certify_remainder`] for any schedule whose motion ending at the row of time `t` has
+/// the phase `phase_of(t)`, with the rules (what is held, the contacts allowed) of `rules`: an
+/// abort's retreat with its procedure's [`Procedure::continuation_rules`], say.
+pub fn certify_schedule(
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    phase_of: &dyn Fn(f64) -> Option<Phase>,
+    rules: &BTreeMap<Phase, (Holding, AllowedContacts)>,
+    at: f64,
+    until: f64,
+    widening: f64,
+) -> Result<Certified, CertifyError> {
+    let rows = &schedule.rows;
+    let end = schedule.duration();
+    if rows.is_empty() || !(at.is_finite() && (0.0..=end + 1e-9).contains(&at)) {
         return Err(CertifyError::OutsideSchedule { at, end });
     }
     if !(widening.is_finite() && widening >= 0.0) {
@@ -115,21 +131,8 @@ pub fn certify_remainder(
             Holding::Handle => Some(&collision.handle_part),
         }
     };
-    // The widened table of every phase the checked motions belong to (the plan's spans that
-    // overlap them), made once per call, not per motion nor for the whole plan.
-    let t_first = rows[first].t;
+    // The widened table of each phase met, made once per call when first needed.
     let mut widened: BTreeMap<Phase, (Holding, AllowedContacts)> = BTreeMap::new();
-    for span in procedure.spans.iter().filter(|s| s.t1 > t_first && s.t0 < horizon) {
-        if widened.contains_key(&span.phase) {
-            continue;
-        }
-        let Some((holding, allowed)) = procedure.phases.get(&span.phase) else { continue };
-        let entries = allowed.entries().to_vec();
-        let table = AllowedContacts::new(model.world(), model.dof(), allowed.margin(), entries)
-            .and_then(|t| t.grown(model.world(), Rig::Head, widening))
-            .map_err(CertifyError::Table)?;
-        widened.insert(span.phase, (*holding, table));
-    }
     let mut out = Certified {
         from: rows[first].t,
         certified_until: rows[first].t,
@@ -144,10 +147,18 @@ pub fn certify_remainder(
     let mut k = first;
     let mut from = state(k)?;
     while k + 1 < rows.len() && rows[k].t < horizon - 1e-9 {
-        // The motion k → k+1 is the phase of the row it ends at, by the plan.
+        // The motion k → k+1 is the phase of the row it ends at.
         let t1 = rows[k + 1].t;
-        let phase = procedure.phase_at(t1).ok_or(CertifyError::NoRules { t: t1 })?;
+        let phase = phase_of(t1).ok_or(CertifyError::NoRules { t: t1 })?;
         if chain.as_ref().is_none_or(|(p, _)| *p != phase) {
+            if let std::collections::btree_map::Entry::Vacant(slot) = widened.entry(phase) {
+                let (holding, allowed) = rules.get(&phase).ok_or(CertifyError::NoRules { t: t1 })?;
+                let table =
+                    AllowedContacts::new(model.world(), model.dof(), allowed.margin(), allowed.entries().to_vec())
+                        .and_then(|t| t.grown(model.world(), Rig::Head, widening))
+                        .map_err(CertifyError::Table)?;
+                slot.insert((*holding, table));
+            }
             let (holding, table) = widened.get(&phase).ok_or(CertifyError::NoRules { t: t1 })?;
             chain = Some((phase, MotionChain::new(model, held(*holding), table, MotionOptions::default())));
         }

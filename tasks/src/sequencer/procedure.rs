@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision};
+use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision, State};
 use planner::scene::task::StepKind;
 use planner::scene::Scene;
 use planner::space::Config;
@@ -15,7 +15,9 @@ use planner::timing::{ControlPeriod, Tick, Trajectory};
 use super::assembly::assemble;
 use super::event::Event;
 use super::phase::Phase;
-use super::sequence::{sequence, Piece, SequenceError, SequenceInternal, SequenceOptions, StepMotion};
+use super::sequence::{
+    sequence_from, Piece, SequenceError, SequenceInternal, SequenceOptions, SequenceStart, StepMotion,
+};
 use crate::schedule::{Schedule, ScheduleError, ScheduleFile};
 use crate::steps::Holding;
 
@@ -196,17 +198,39 @@ pub(crate) fn plan_procedure(
     options: &SequenceOptions,
     on_step: &mut dyn FnMut(usize, usize, &str),
 ) -> Result<Procedure, Box<ProcedureFailure>> {
-    let seq = sequence(scene, collision, options, on_step);
+    plan_remainder(scene, collision, options, &SequenceStart::Scene, None, Vec::new(), on_step)
+}
+
+/// Plans the task from `from` (the scene's start, or a step of the task from a state) as a
+/// procedure whose first row is `first` (the state at the re-plan's time; `None`: the scene's
+/// start): `lead` (timed motions from `first`, e.g. a stop from motion, a way out of the mouth)
+/// come first, as the first planned step's first motions, then every step from `from` on.
+pub(crate) fn plan_remainder(
+    scene: &Scene,
+    collision: &SceneCollision,
+    options: &SequenceOptions,
+    from: &SequenceStart,
+    first: Option<&State>,
+    lead: Vec<Piece>,
+    on_step: &mut dyn FnMut(usize, usize, &str),
+) -> Result<Procedure, Box<ProcedureFailure>> {
+    let seq = sequence_from(scene, collision, options, from, on_step);
     if let Some(error) = seq.failure {
         return Err(Box::new(ProcedureFailure { error, steps: seq.steps, kinds: seq.kinds }));
     }
-    let steps = seq.steps;
+    let mut steps = seq.steps;
+    if let Some(m) = steps.first_mut() {
+        m.pieces.splice(0..0, lead);
+    }
     let fail = |e: SequenceInternal, steps: Vec<StepMotion>| {
         Box::new(ProcedureFailure { error: SequenceError::Internal(e), steps, kinds: Vec::new() })
     };
-    let start = match collision.start_state(scene) {
-        Ok(s) => s,
-        Err(e) => return Err(fail(SequenceInternal::Start(e), steps)),
+    let start = match first {
+        Some(s) => s.clone(),
+        None => match collision.start_state(scene) {
+            Ok(s) => s,
+            Err(e) => return Err(fail(SequenceInternal::Start(e), steps)),
+        },
     };
     let mut first: Config = start.angles().to_vec();
     if scene.stage.is_some() {

@@ -196,11 +196,21 @@ pub struct Sequenced {
     pub kinds: Vec<StepKind>,
 }
 
-/// Plans the scene's task, step by step; stops at the first failure.
-pub(crate) fn sequence(
+/// Where a sequence starts: the scene's start (park) with nothing held, or step `index`
+/// (1-based) of the task from `state` holding `holding` (a re-plan of the task's remainder; the
+/// steps before it are taken as done).
+#[derive(Debug, Clone)]
+pub(crate) enum SequenceStart {
+    Scene,
+    Step { index: usize, state: State, holding: Holding },
+}
+
+/// Plans the scene's task, step by step from `from`; stops at the first failure.
+pub(crate) fn sequence_from(
     scene: &Scene,
     collision: &SceneCollision,
     options: &SequenceOptions,
+    from: &SequenceStart,
     on_step: &mut dyn FnMut(usize, usize, &str),
 ) -> Sequenced {
     let mut out = Sequenced { steps: Vec::new(), failure: None, kinds: Vec::new() };
@@ -230,14 +240,21 @@ pub(crate) fn sequence(
         }
     };
     let seq = Sequencer { ctx: &ctx, scene, collision, options, period, start: start.clone() };
-    // Checked here, as `plan` checks its start: otherwise the first free motion's planner
-    // reports the invalid start as an internal failure.
-    if let Err(e) = resolve_start(scene, &seq.world(Holding::Nothing), &StartSpec::SceneStart) {
-        out.failure = Some(at_start(FailureKind::of_plan(&e), e.to_string()));
-        return out;
-    }
-    let mut progress = Progress { state: start, holding: Holding::Nothing, insertion: None };
-    for (i, step) in steps.iter().enumerate() {
+    let (first, mut progress) = match from {
+        SequenceStart::Scene => {
+            // Checked here, as `plan` checks its start: otherwise the first free motion's planner
+            // reports the invalid start as an internal failure.
+            if let Err(e) = resolve_start(scene, &seq.world(Holding::Nothing), &StartSpec::SceneStart) {
+                out.failure = Some(at_start(FailureKind::of_plan(&e), e.to_string()));
+                return out;
+            }
+            (1, Progress { state: start, holding: Holding::Nothing, insertion: None })
+        }
+        SequenceStart::Step { index, state, holding } => {
+            (*index, Progress { state: state.clone(), holding: *holding, insertion: None })
+        }
+    };
+    for (i, step) in steps.iter().enumerate().skip(first.saturating_sub(1)) {
         on_step(i + 1, steps.len(), step.kind().name());
         match seq.step(&mut progress, i + 1, step) {
             Ok(m) => out.steps.push(m),
@@ -466,6 +483,7 @@ pub(crate) struct FreeMotion {
     pub min_clearance: f64,
 }
 
+#[derive(Clone, Copy)]
 pub(crate) struct SegmentTiming<'a> {
     pub ctx: &'a Context<'a>,
     pub scene: &'a Scene,

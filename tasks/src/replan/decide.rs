@@ -1,0 +1,476 @@
+//! The answer to a head update: the cheapest decision whose plan is still proven against the
+//! reported head, with its solids grown by the report's widening
+//! ([`PoseUncertainty::widening`]), for at least the next `horizon` seconds:
+//! 1. `continue`: the current plan itself ([`certify_remainder`]);
+//! 2. `replanned`, the swab (or the tool) outside the mouth zone: the stop along the current
+//!    path (the abort's), then the task's remainder planned again against the reported head
+//!    from where it rests, starting with the step under way (only when that step has not yet
+//!    changed what is held: a grasp that gripped, a break that broke, is not restarted);
+//! 3. `reanchored`: not built (see the module root); always refused with that reason;
+//! 4. `retreat_and_retry`, the swab in the mouth zone: the abort's stop and way out of the mouth
+//!    along the reported head's corridor, then the task again from its `insert` step;
+//! 5. `abort`: the certified retreat to park, planned against the reported head.
+//!
+//! Every new plan is planned with the scene's margin against the reported head (the best
+//! estimate of where it is), then certified with the widening from its first row, the state at
+//! `at`, whose first motion continues the current plan's (the stop from motion). The answer says
+//! how far each plan is proven (`certified_until`); past it a controller needs a newer answer.
+//! When not even the abort is proven for the horizon, the answer is an error: nothing to do that
+//! is known to be free.
+
+use std::fmt;
+
+use nalgebra::{Isometry3, Point3};
+use thiserror::Error;
+
+use kinematics::forward::base_from_tip;
+use kinematics::KinematicsError;
+use planner::collision::{SceneCollision, State, Swab};
+use planner::pipeline::MouthZone;
+use planner::scene::task::Step;
+use planner::scene::{PoseUncertainty, Scene};
+
+use super::certify::{certify_remainder, certify_schedule, Certified, CertifyError, CertifyFailure};
+use crate::abort::{plan_stop_at, plan_way_out, AbortError, Retreat};
+use crate::schedule::Schedule;
+use crate::sequencer::{plan_remainder, Procedure, SequenceOptions, SequenceStart};
+use crate::steps::Holding;
+use crate::{Planner, PlannerError};
+
+/// How a head update is answered.
+#[derive(Debug, Clone)]
+pub struct ReplanSettings {
+    /// From the camera's frame to the answer being used (s): one 30 Hz frame plus the answer.
+    pub latency: f64,
+    /// Bound on the speed of every head point (mm/s).
+    pub head_speed: f64,
+    /// How far ahead (s) a decision must be proven: the next 0.5 s by default.
+    pub horizon: f64,
+    /// The report's own uncertainty; `None`: the scene head's (`head.uncertainty`).
+    pub uncertainty: Option<PoseUncertainty>,
+    /// How every new plan is planned (the seed, the control period...).
+    pub options: SequenceOptions,
+}
+
+impl Default for ReplanSettings {
+    fn default() -> Self {
+        Self {
+            latency: DEFAULT_LATENCY_S,
+            head_speed: DEFAULT_HEAD_SPEED_MM_S,
+            horizon: DEFAULT_HORIZON_S,
+            uncertainty: None,
+            options: SequenceOptions::default(),
+        }
+    }
+}
+
+/// One 30 Hz camera frame (33 ms) plus about 10 ms for the answer.
+pub const DEFAULT_LATENCY_S: f64 = 0.043;
+/// A patient's head at rest sways at a few mm/s; 30 mm/s bounds a slow deliberate motion.
+pub const DEFAULT_HEAD_SPEED_MM_S: f64 = 30.0;
+/// The "next 0.5 s": the time to contact the speed rule near the face keeps.
+pub const DEFAULT_HORIZON_S: f64 = 0.5;
+
+/// What to do now.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Decision {
+    Continue,
+    Replanned,
+    Reanchored,
+    RetreatAndRetry,
+    Abort,
+}
+
+impl Decision {
+    /// The answer's `decision` string.
+    pub fn name(self) -> &'static str {
+        match self {
+            Decision::Continue => "continue",
+            Decision::Replanned => "replanned",
+            Decision::Reanchored => "reanchored",
+            Decision::RetreatAndRetry => "retreat_and_retry",
+            Decision::Abort => "abort",
+        }
+    }
+}
+
+impl fmt::Display for Decision {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Why a decision was not taken.
+#[derive(Debug, Clone)]
+pub enum Refusal {
+    /// Its plan is proven only up to `until` (s, the current plan's clock), short of the horizon.
+    NotCertified { until: f64, failure: Option<CertifyFailure> },
+    /// The swab or the tool is in the mouth zone (of the planned or of the reported head).
+    InMouth,
+    /// Neither is: nothing to retreat from the mouth.
+    OutsideMouth,
+    /// The step under way already changed what is held: it cannot start again from here.
+    NotRestartable { step: usize },
+    /// The task has no `insert` step up to the one under way.
+    NoInsert,
+    /// Re-anchoring the mouth segments in the head's frame is not built.
+    NotBuilt,
+    /// Planning the new plan failed (the planner's message).
+    Planning(String),
+}
+
+impl fmt::Display for Refusal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Refusal::NotCertified { until, failure } => {
+                write!(f, "proven against the reported head only until {until:.2} s")?;
+                if let Some(x) = failure {
+                    write!(f, " ({:?} in the motion from {:.2} s", x.reason, x.t0)?;
+                    if let Some([a, b]) = &x.pair {
+                        write!(f, ", {a} against {b}")?;
+                    }
+                    f.write_str(")")?;
+                }
+                Ok(())
+            }
+            Refusal::InMouth => f.write_str("the swab is in the mouth zone"),
+            Refusal::OutsideMouth => f.write_str("the swab is outside the mouth zone"),
+            Refusal::NotRestartable { step } => write!(f, "step {step} already changed what is held"),
+            Refusal::NoInsert => f.write_str("the task has no insert step to retry"),
+            Refusal::NotBuilt => f.write_str("re-anchoring in the head's frame is not built"),
+            Refusal::Planning(m) => write!(f, "planning: {m}"),
+        }
+    }
+}
+
+/// A new plan from the state at `at`: its first row is that state, its time 0 is `at`.
+#[derive(Debug, Clone)]
+pub enum NewPlan {
+    /// The task (or its remainder) again: a procedure, to be re-planned again on a newer update.
+    Procedure(Box<Procedure>),
+    /// The retreat to park.
+    Retreat(Box<Retreat>),
+}
+
+impl NewPlan {
+    pub fn schedule(&self) -> &Schedule {
+        match self {
+            NewPlan::Procedure(p) => &p.schedule,
+            NewPlan::Retreat(r) => &r.schedule,
+        }
+    }
+}
+
+/// The answer to a head update.
+#[derive(Debug, Clone)]
+pub struct Replan {
+    pub decision: Decision,
+    /// The update's time snapped to its tick (s, the current plan's clock).
+    pub at: f64,
+    /// Up to when the chosen plan is proven against the reported head (s, the current plan's
+    /// clock): at least `at + horizon` (or the plan's end); for `abort`, how far the whole
+    /// retreat is.
+    pub certified_until: f64,
+    /// The widening the certification used (mm).
+    pub widening: f64,
+    /// The chosen plan's certification (its own clock: 0 is `at` for a new plan).
+    pub certified: Certified,
+    /// The new plan; `None` for `continue`.
+    pub plan: Option<NewPlan>,
+    /// The cheaper decisions refused, in order, and why.
+    pub refused: Vec<(Decision, Refusal)>,
+}
+
+impl Replan {
+    /// One sentence: why this decision (the refusals before it).
+    pub fn reason(&self) -> String {
+        let mut s = format!(
+            "{}: proven against the reported head (grown by {:.2} mm) until {:.2} s",
+            self.decision, self.widening, self.certified_until
+        );
+        for (d, r) in &self.refused {
+            s.push_str(&format!("; not {d}: {r}"));
+        }
+        s
+    }
+}
+
+/// Why a head update has no answer.
+#[derive(Debug, Error)]
+pub enum ReplanError {
+    #[error("time {at} s is outside the plan (0 to {end} s)")]
+    OutsideSchedule { at: f64, end: f64 },
+    #[error("the settings: {0}")]
+    Settings(&'static str),
+    /// The reported pose cannot be applied (not finite).
+    #[error(transparent)]
+    Pose(#[from] PlannerError),
+    /// A certification could not be made (a broken invariant of a plan).
+    #[error("certifying: {0}")]
+    Certify(#[from] CertifyError),
+    /// Where the tool is at `at` (a broken invariant: the plan's own row).
+    #[error("the tool's pose at the update's time: {0}")]
+    Kinematics(#[from] KinematicsError),
+    /// Not even the retreat is proven against the reported head for the horizon.
+    #[error("no retreat is proven against the reported head: {}", .refused.iter().map(|(d, r)| format!("not {d}: {r}")).collect::<Vec<_>>().join("; "))]
+    NoRetreat { refused: Vec<(Decision, Refusal)> },
+}
+
+impl Planner {
+    /// Answers a head update at `at` (s) on `current` (this planner's plan, made with the head
+    /// where the planner has it now): the head is re-posed to `world_from_head` (the planner
+    /// stays there), then the decisions are tried cheapest first (see [`crate::replan`]).
+    pub fn replan(
+        &mut self,
+        current: &Procedure,
+        at: f64,
+        world_from_head: Isometry3<f64>,
+        settings: &ReplanSettings,
+    ) -> Result<Replan, ReplanError> {
+        if !(settings.latency.is_finite() && settings.latency >= 0.0) {
+            return Err(ReplanError::Settings("the latency must be a finite time ≥ 0 s"));
+        }
+        if !(settings.head_speed.is_finite() && settings.head_speed >= 0.0) {
+            return Err(ReplanError::Settings("the head's speed bound must be finite and ≥ 0 mm/s"));
+        }
+        if !(settings.horizon.is_finite() && settings.horizon > 0.0) {
+            return Err(ReplanError::Settings("the horizon must be a finite time > 0 s"));
+        }
+        let end = current.schedule.duration();
+        let outside = ReplanError::OutsideSchedule { at, end };
+        let period = current.period;
+        let Some(tick) = period.nearest(at).filter(|_| at.is_finite() && at >= -0.5 * period.as_seconds()) else {
+            return Err(outside);
+        };
+        let at = period.seconds(tick);
+        let (Some(span), Some(row)) = (current.span_at(at).cloned(), current.schedule.rows.get(tick as usize)) else {
+            return Err(outside);
+        };
+        let model = &self.collision().model;
+        let here = model
+            .state(&row.angles, row.stage.unwrap_or(self.scene().start_stage))
+            .map_err(|source| CertifyError::Row { t: at, source })?;
+        let held = held(self.collision(), span.holding);
+        let planned_zone = MouthZone::from_landmarks(&self.scene().head.landmarks);
+        let points = tool_points(self.scene(), self.collision(), &here, held)?;
+        self.set_head_pose(world_from_head)?;
+        let scene = self.scene();
+        let reported_zone = MouthZone::from_landmarks(&scene.head.landmarks);
+        let in_mouth = points.iter().any(|p| planned_zone.contains(p) || reported_zone.contains(p));
+        let uncertainty = settings.uncertainty.unwrap_or(scene.head.params.uncertainty);
+        let widening =
+            uncertainty.widening(scene.head.landmarks.corridor_length, settings.head_speed, settings.latency);
+        let need = (at + settings.horizon).min(end);
+        let mut refused = Vec::new();
+
+        // 1. The plan as it is, for the horizon (checking further would cost time the answer
+        // does not have; a newer update extends it).
+        let c = self.certify_remainder(current, at, need, widening)?;
+        if c.certified_until >= need - 1e-9 {
+            let certified_until = c.certified_until;
+            return Ok(Replan {
+                decision: Decision::Continue,
+                at,
+                certified_until,
+                widening,
+                certified: c,
+                plan: None,
+                refused,
+            });
+        }
+        refused.push((Decision::Continue, Refusal::NotCertified { until: c.certified_until, failure: c.failure }));
+        // Every new plan's free motions keep the margin plus the widening from the head, so
+        // that they certify; its guided segments (the corridor, the strokes: the mouth leaves no
+        // room for more, the plan keeps 0.28 mm beyond the margin there) keep the margin and
+        // are certified like the rest, as far as the horizon.
+        self.set_head_growth(Some(widening))?;
+        let ladder = Ladder { at, end, need, widening, in_mouth, span_step: span.step, holding: span.holding };
+        let answer = self.ladder(current, &ladder, settings, refused);
+        self.set_head_growth(None)?;
+        answer
+    }
+
+    /// Grows the head's solids by `by` mm for the free motions the planner plans from now on
+    /// (they then keep the margin plus `by` from the head); `None` stops it.
+    pub fn set_head_growth(&mut self, by: Option<f64>) -> Result<(), PlannerError> {
+        self.collision_mut()
+            .set_free_motion_growth(by.map(|w| (planner::geometry::Rig::Head, w)))
+            .map_err(|source| PlannerError::Pose { rig: planner::geometry::Rig::Head, source })
+    }
+
+    /// Steps 2 to 5 of the decisions.
+    fn ladder(
+        &self,
+        current: &Procedure,
+        l: &Ladder,
+        settings: &ReplanSettings,
+        mut refused: Vec<(Decision, Refusal)>,
+    ) -> Result<Replan, ReplanError> {
+        let Ladder { at, end, need, widening, in_mouth, span_step, holding } = *l;
+        let scene = self.scene();
+        let period = current.period;
+        let tries: [(Decision, Attempt); 3] = if in_mouth {
+            [
+                (Decision::Replanned, Attempt::Refuse(Refusal::InMouth)),
+                (Decision::Reanchored, Attempt::Refuse(Refusal::NotBuilt)),
+                (Decision::RetreatAndRetry, Attempt::Retry),
+            ]
+        } else {
+            [
+                (Decision::Replanned, Attempt::Restart),
+                (Decision::Reanchored, Attempt::Refuse(Refusal::OutsideMouth)),
+                (Decision::RetreatAndRetry, Attempt::Refuse(Refusal::OutsideMouth)),
+            ]
+        };
+        let job = Job { scene, collision: self.collision(), current, at, span_step, holding };
+        for (decision, attempt) in tries {
+            let planned = match attempt {
+                Attempt::Refuse(r) => Err(r),
+                Attempt::Restart => job.restart(&settings.options),
+                Attempt::Retry => job.retry(&settings.options),
+            };
+            match planned.and_then(|p| job.proven(p, need, widening)) {
+                Ok((p, c)) => {
+                    return Ok(Replan {
+                        decision,
+                        at,
+                        certified_until: at + c.certified_until,
+                        widening,
+                        certified: c,
+                        plan: Some(NewPlan::Procedure(Box::new(p))),
+                        refused,
+                    })
+                }
+                Err(r) => refused.push((decision, r)),
+            }
+        }
+
+        // 5. The retreat to park.
+        let retreat = match self.abort(current, &current.schedule, at, &settings.options) {
+            Ok(r) => r,
+            Err(e) => {
+                refused.push((Decision::Abort, Refusal::Planning(e.to_string())));
+                return Err(ReplanError::NoRetreat { refused });
+            }
+        };
+        let collision = self.collision();
+        let Some(rules) = current.continuation_rules(at, &collision.touch_nothing) else {
+            return Err(ReplanError::OutsideSchedule { at, end });
+        };
+        let rows = &retreat.schedule.rows;
+        let phase_of = |t: f64| period.nearest(t).and_then(|k| rows.get(k as usize)).and_then(|r| r.step);
+        // The whole retreat: it is the last plan, a controller should know how far it holds.
+        let r_end = retreat.schedule.duration();
+        let c = certify_schedule(collision, &retreat.schedule, &phase_of, &rules, 0.0, r_end, widening)?;
+        if c.certified_until < settings.horizon.min(r_end) - 1e-9 {
+            refused
+                .push((Decision::Abort, Refusal::NotCertified { until: at + c.certified_until, failure: c.failure }));
+            return Err(ReplanError::NoRetreat { refused });
+        }
+        Ok(Replan {
+            decision: Decision::Abort,
+            at,
+            certified_until: at + c.certified_until,
+            widening,
+            certified: c,
+            plan: Some(NewPlan::Retreat(Box::new(retreat))),
+            refused,
+        })
+    }
+}
+
+/// What the ladder needs of the update.
+#[derive(Clone, Copy)]
+struct Ladder {
+    at: f64,
+    end: f64,
+    need: f64,
+    widening: f64,
+    in_mouth: bool,
+    span_step: usize,
+    holding: Holding,
+}
+
+enum Attempt {
+    Refuse(Refusal),
+    /// The step under way again from where the stop rests.
+    Restart,
+    /// Out of the mouth, then the task again from its insert.
+    Retry,
+}
+
+/// What every attempt shares.
+struct Job<'a> {
+    scene: &'a Scene,
+    collision: &'a SceneCollision,
+    current: &'a Procedure,
+    at: f64,
+    span_step: usize,
+    holding: Holding,
+}
+
+impl Job<'_> {
+    fn restart(&self, options: &SequenceOptions) -> Result<Procedure, Refusal> {
+        let first_holding = self.current.spans.iter().find(|s| s.step == self.span_step).map(|s| s.holding);
+        if first_holding != Some(self.holding) {
+            return Err(Refusal::NotRestartable { step: self.span_step });
+        }
+        let way = plan_stop_at(self.scene, self.collision, self.current, &self.current.schedule, self.at, options)
+            .map_err(|e: AbortError| Refusal::Planning(e.to_string()))?;
+        let from = SequenceStart::Step { index: self.span_step, state: way.end, holding: self.holding };
+        plan_remainder(self.scene, self.collision, options, &from, Some(&way.origin), way.pieces, &mut |_, _, _| {})
+            .map_err(|f| Refusal::Planning(f.error.to_string()))
+    }
+
+    fn retry(&self, options: &SequenceOptions) -> Result<Procedure, Refusal> {
+        let insert = self.scene.task[..self.span_step.min(self.scene.task.len())]
+            .iter()
+            .rposition(|s| matches!(s, Step::Insert(_)))
+            .map(|i| i + 1)
+            .ok_or(Refusal::NoInsert)?;
+        let way = plan_way_out(self.scene, self.collision, self.current, &self.current.schedule, self.at, options)
+            .map_err(|e| Refusal::Planning(e.to_string()))?;
+        let from = SequenceStart::Step { index: insert, state: way.end, holding: way.holding };
+        plan_remainder(self.scene, self.collision, options, &from, Some(&way.origin), way.pieces, &mut |_, _, _| {})
+            .map_err(|f| Refusal::Planning(f.error.to_string()))
+    }
+
+    /// The new plan with its certification when it is proven for the horizon (`need`, the
+    /// current plan's clock).
+    fn proven(&self, p: Procedure, need: f64, widening: f64) -> Result<(Procedure, Certified), Refusal> {
+        let end = p.schedule.duration();
+        let until = (need - self.at).min(end);
+        let c = certify_remainder(self.collision, &p, 0.0, until, widening)
+            .map_err(|e| Refusal::Planning(format!("certifying the new plan: {e}")))?;
+        if c.certified_until < (need - self.at).min(end) - 1e-9 {
+            return Err(Refusal::NotCertified { until: self.at + c.certified_until, failure: c.failure });
+        }
+        Ok((p, c))
+    }
+}
+
+fn held(collision: &SceneCollision, holding: Holding) -> Option<&Swab> {
+    match holding {
+        Holding::Nothing => None,
+        Holding::Swab => Some(&collision.swab),
+        Holding::Handle => Some(&collision.handle_part),
+    }
+}
+
+/// The tool's origin and, when something is held, its far end (the swab's tip), in the world.
+fn tool_points(
+    scene: &Scene,
+    collision: &SceneCollision,
+    state: &State,
+    held: Option<&Swab>,
+) -> Result<Vec<Point3<f64>>, KinematicsError> {
+    let robot = &scene.robot;
+    let base_from_tip = base_from_tip(robot, state.angles())?;
+    let world_from_tip = collision.model.world_from_base_at(state.stage()) * base_from_tip;
+    let world_from_tool = world_from_tip * robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
+    let mut points = vec![world_from_tool * Point3::origin()];
+    if let Some(s) = held {
+        points.push(world_from_tool * s.tool_from_swab() * Point3::new(0.0, 0.0, s.length()));
+    }
+    Ok(points)
+}
