@@ -24,7 +24,7 @@ struct Cli {
     #[command(subcommand)]
     command: Command,
     /// Overall time limit in seconds (default 600 for run, dry-run, plan, validate, bench, abort,
-    /// sweep, suite, place, fk and clearance; 60 for the others). Past it the command removes its
+    /// replan, sweep, suite, place, fk and clearance; 60 for the others). Past it the command removes its
     /// temporary files, writes nothing more and exits with status 3.
     #[arg(long, global = true, value_name = "SECONDS", allow_hyphen_values = true, value_parser = deadline::parse_seconds)]
     time_limit: Option<f64>,
@@ -60,6 +60,8 @@ enum Command {
     Place(commands::place::Args),
     /// Plan a certified retreat to park from a procedure's schedule at a given time.
     Abort(commands::abort::Args),
+    /// Answer a head report at a given time: continue, re-plan, retreat and retry, or abort.
+    Replan(commands::replan::Args),
     /// Run the procedure over sampled patients (anatomy and head pose) for several margins.
     Sweep(commands::sweep::Args),
     /// Run a directory of regression scenes and compare each with its stated expectation.
@@ -84,6 +86,7 @@ impl Command {
             Command::DryRun(_) => "dry-run",
             Command::Place(_) => "place",
             Command::Abort(_) => "abort",
+            Command::Replan(_) => "replan",
             Command::Sweep(_) => "sweep",
             Command::Suite(_) => "suite",
         }
@@ -100,6 +103,7 @@ impl Command {
             | Command::Validate(_)
             | Command::Bench(_)
             | Command::Abort(_)
+            | Command::Replan(_)
             | Command::Sweep(_)
             | Command::Suite(_)
             | Command::Fk(_)
@@ -135,6 +139,7 @@ fn main() -> ExitCode {
         Command::DryRun(args) => commands::dry_run::run(&args),
         Command::Place(args) => commands::place::run(&args),
         Command::Abort(args) => commands::abort::run(&args),
+        Command::Replan(args) => commands::replan::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Suite(args) => commands::suite::run(&args),
     };

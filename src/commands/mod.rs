@@ -10,6 +10,7 @@ pub mod fk;
 pub mod ik;
 pub mod place;
 pub mod plan;
+pub mod replan;
 pub mod run;
 pub mod scene;
 pub mod schema;

@@ -1,0 +1,173 @@
+//! `swabplan replan SCENE SCHEDULE.csv --at T (--head FILE | --head-pose X,Y,Z,ROLL,PITCH,YAW)
+//! [--out FILE.csv] [--seed N] [--latency-ms MS] [--head-speed-mm-s V] [--horizon-s S]`: what to
+//! do now that the head is where the report says (see `tasks::replan`): `continue`, `replanned`,
+//! `retreat_and_retry` or `abort`. The schedule must be the scene's procedure as planned with
+//! `--seed` (as for `abort`). Prints `{"schema_version", "decision", "t", "certified_until",
+//! "reason", "out", "widening_mm", "refused": [{"decision", "reason"}], "rows"}`; a new plan's
+//! CSV (with `--out`) starts at the state at T, its time 0 being T. Exit 0 for every decision,
+//! abort included; 3 when not even a retreat is proven; 2 for bad input.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use serde::Serialize;
+use tasks::replan::{Decision, ReplanError, ReplanSettings};
+use tasks::schedule::{ReadOptions, Schedule};
+use tasks::sequencer::SequenceOptions;
+
+use crate::exit::{InvalidInput, NoSolution};
+use crate::output::print_json;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scene file (YAML): the scene the schedule was planned in.
+    scene: PathBuf,
+    /// The procedure's schedule (CSV, with its `step` column).
+    schedule: PathBuf,
+    /// Time of the head report (s from the schedule's start).
+    #[arg(long, allow_negative_numbers = true)]
+    at: f64,
+    /// The reported head: a measured head file (`swabplan schema head`) with the scene head's
+    /// anatomy (its pose and `uncertainty` are what it reports).
+    #[arg(long, value_name = "FILE", conflicts_with = "head_pose", required_unless_present = "head_pose")]
+    head: Option<PathBuf>,
+    /// The reported head as `world_from_head`: position (mm) and roll, pitch, yaw (degrees) as
+    /// a scene pose's `position` and `rpy_deg`, replacing `head.pose` (the scene's `pitch_deg`
+    /// and `yaw_deg` then 0); its uncertainty is the scene head's.
+    #[arg(long, value_name = "X,Y,Z,ROLL_DEG,PITCH_DEG,YAW_DEG", value_parser = parse_pose, allow_hyphen_values = true)]
+    head_pose: Option<[f64; 6]>,
+    /// Write the new plan's schedule here (CSV; not written for `continue`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Seed of the planning of the scene's task (as given to `swabplan run`) and of the new plan.
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
+    seed: u64,
+    /// From the camera's frame to the answer being used (ms).
+    #[arg(long, default_value_t = tasks::replan::DEFAULT_LATENCY_S * 1e3)]
+    latency_ms: f64,
+    /// Bound on the head's speed (mm/s).
+    #[arg(long, default_value_t = tasks::replan::DEFAULT_HEAD_SPEED_MM_S)]
+    head_speed_mm_s: f64,
+    /// How far ahead every decision must be proven (s).
+    #[arg(long, default_value_t = tasks::replan::DEFAULT_HORIZON_S)]
+    horizon_s: f64,
+}
+
+fn parse_pose(s: &str) -> Result<[f64; 6], String> {
+    let v: Vec<f64> =
+        s.split(',').map(|p| p.trim().parse::<f64>().map_err(|e| format!("`{p}`: {e}"))).collect::<Result<_, _>>()?;
+    let pose: [f64; 6] = v.try_into().map_err(|v: Vec<f64>| format!("six numbers expected, got {}", v.len()))?;
+    if pose.iter().any(|x| !x.is_finite()) {
+        return Err("every value must be finite".into());
+    }
+    Ok(pose)
+}
+
+#[derive(Serialize)]
+struct RefusedJson {
+    decision: &'static str,
+    reason: String,
+}
+
+#[derive(Serialize)]
+struct Answer {
+    decision: &'static str,
+    t: f64,
+    certified_until: f64,
+    reason: String,
+    out: Option<String>,
+    widening_mm: f64,
+    refused: Vec<RefusedJson>,
+    /// Rows of the new plan (0 for `continue`).
+    rows: usize,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let mut planner = super::scene::load(&args.scene)?;
+    let scene = planner.scene().clone();
+    let file = Schedule::read_csv(
+        &args.schedule,
+        &scene.robot,
+        ReadOptions { stage: Some(scene.stage.is_some()), period: None },
+    )
+    .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
+    .context("reading the schedule")?;
+    let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
+    let procedure = planner
+        .plan(&options)
+        .map_err(|f| NoSolution(format!("planning the scene's task to know what is held: {}", f.error)))?;
+    procedure
+        .check_phases(&file, &args.schedule)
+        .and_then(|()| procedure.check_rows(&file, &args.schedule))
+        .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
+        .context("reading the schedule")?;
+    let (world_from_head, uncertainty) = match (&args.head, args.head_pose) {
+        (Some(path), _) => {
+            let reported = super::scene::load_with_head(&args.scene, Some(path))?;
+            let same = |s: &planner::scene::Scene| -> Vec<_> {
+                s.solids
+                    .iter()
+                    .filter(|x| x.rig == planner::geometry::Rig::Head)
+                    .map(|x| (x.name.clone(), x.rig_from_shape, x.shape.clone()))
+                    .collect()
+            };
+            if same(reported.scene()) != same(&scene) {
+                return Err(InvalidInput(format!(
+                    "{}: the head's anatomy (its mouth opening, say) differs from the scene's head: re-planning for a \
+                     changed mouth is not built, only a moved head",
+                    path.display()
+                ))
+                .into());
+            }
+            (*reported.head_pose(), Some(reported.scene().head.params.uncertainty))
+        }
+        (None, Some([x, y, z, roll, pitch, yaw])) => {
+            let r = UnitQuaternion::from_euler_angles(roll.to_radians(), pitch.to_radians(), yaw.to_radians());
+            (Isometry3::from_parts(Translation3::new(x, y, z), r), None)
+        }
+        (None, None) => return Err(InvalidInput("give --head FILE or --head-pose".into()).into()),
+    };
+    let settings = ReplanSettings {
+        latency: args.latency_ms * 1e-3,
+        head_speed: args.head_speed_mm_s,
+        horizon: args.horizon_s,
+        uncertainty,
+        options,
+    };
+    let answer = match planner.replan(&procedure, args.at, world_from_head, &settings) {
+        Ok(a) => a,
+        Err(e @ (ReplanError::OutsideSchedule { .. } | ReplanError::Settings(_) | ReplanError::Pose(_))) => {
+            return Err(InvalidInput(e.to_string()).into())
+        }
+        Err(e @ ReplanError::NoRetreat { .. }) => {
+            print_json(
+                &serde_json::json!({ "success": false, "kind": "no_retreat", "t": args.at, "reason": e.to_string() }),
+            )?;
+            return Err(NoSolution(e.to_string()).into());
+        }
+        Err(e) => return Err(anyhow::anyhow!("{e}")),
+    };
+    let schedule = answer.plan.as_ref().map(|p| p.schedule());
+    let out = match (schedule, &args.out) {
+        (Some(s), Some(path)) => {
+            s.write_csv(path).with_context(|| format!("writing {}", path.display()))?;
+            Some(path.display().to_string())
+        }
+        _ => None,
+    };
+    print_json(&Answer {
+        decision: answer.decision.name(),
+        t: answer.at,
+        certified_until: answer.certified_until,
+        reason: answer.reason(),
+        out,
+        widening_mm: answer.widening,
+        refused: answer
+            .refused
+            .iter()
+            .map(|(d, r): &(Decision, _)| RefusedJson { decision: d.name(), reason: r.to_string() })
+            .collect(),
+        rows: schedule.map_or(0, |s| s.rows.len()),
+    })
+}
