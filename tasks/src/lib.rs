@@ -35,6 +35,7 @@ pub mod plot;
 pub mod regression;
 pub mod replan;
 pub mod schedule;
+pub mod simulate;
 pub mod sequencer;
 pub mod steps;
 pub mod sweep;

@@ -1,0 +1,53 @@
+//! The closed-loop simulation of the clinic procedure with a moving head (`tasks::simulate`):
+//! `RUNS` seeded runs (seeds 0..RUNS) on all cores, one JSON line per run, then the totals.
+//!
+//! `cargo run --release -p swabplan-tasks --example closed_loop -- [RUNS] [HEAD_SPEED_MM_S]`
+//! (defaults 200 and 30). Reports are the true head one frame late, with no measurement error
+//! (their uncertainty 0): the widening is the head-speed bound times the latency (43 ms).
+
+use planner::scene::PoseUncertainty;
+use rayon::prelude::*;
+use tasks::replan::ReplanSettings;
+use tasks::simulate::{run, LoopSettings, Outcome};
+use tasks::{Planner, SequenceOptions};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let runs: u64 = args.next().map(|a| a.parse()).transpose()?.unwrap_or(200);
+    let speed: f64 = args.next().map(|a| a.parse()).transpose()?.unwrap_or(30.0);
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
+    let planner = Planner::load(scene)?;
+    let procedure = planner.plan(&SequenceOptions::default()).map_err(|f| f.error)?;
+    let settings = LoopSettings {
+        replan: ReplanSettings { uncertainty: Some(PoseUncertainty::exact()), head_speed: speed, ..Default::default() },
+        ..Default::default()
+    };
+    let stats: Vec<_> = (0..runs).into_par_iter().map(|seed| run(&planner, &procedure, seed, &settings)).collect();
+    let mut n = [0usize; 3];
+    let (mut below_zero, mut below_margin, mut min) = (0, 0, f64::INFINITY);
+    let mut decisions = std::collections::BTreeMap::new();
+    for s in &stats {
+        let s = s.as_ref().map_err(|e| e.to_string())?;
+        println!("{}", serde_json::to_string(s)?);
+        n[match s.outcome {
+            Outcome::Finished => 0,
+            Outcome::Aborted => 1,
+            Outcome::NoRetreat => 2,
+        }] += 1;
+        below_zero += s.below_zero;
+        below_margin += s.below_margin;
+        min = f64::min(min, s.min_clearance);
+        for (d, c) in &s.decisions {
+            *decisions.entry(*d).or_insert(0usize) += c;
+        }
+    }
+    println!(
+        "{}",
+        serde_json::json!({
+            "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2],
+            "ticks_below_zero": below_zero, "ticks_below_margin": below_margin, "min_clearance": min,
+            "decisions": decisions,
+        })
+    );
+    Ok(())
+}

@@ -1,0 +1,203 @@
+//! One simulated execution of a procedure with a moving head (see the module root).
+
+use std::collections::BTreeMap;
+
+use planner::collision::{AllowedContacts, Swab};
+use serde::Serialize;
+use thiserror::Error;
+
+use super::head_motion::{HeadMotion, HeadMotionSettings};
+use crate::replan::{NewPlan, ReplanError, ReplanSettings};
+use crate::schedule::Schedule;
+use crate::sequencer::{Phase, Procedure};
+use crate::steps::Holding;
+use crate::{Planner, PlannerError};
+
+/// How the controller and the camera run.
+#[derive(Debug, Clone)]
+pub struct LoopSettings {
+    /// The answers' settings; its `latency` should be one camera frame plus `answer_s`.
+    pub replan: ReplanSettings,
+    pub head: HeadMotionSettings,
+    /// Camera rate (Hz): a report is the true head at its frame, delivered one frame later plus
+    /// `answer_s`.
+    pub camera_hz: f64,
+    /// The answer's time, modelled (s): a simulation that timed the answers would not repeat.
+    pub answer_s: f64,
+}
+
+impl Default for LoopSettings {
+    fn default() -> Self {
+        Self {
+            replan: ReplanSettings::default(),
+            head: HeadMotionSettings::default(),
+            camera_hz: 30.0,
+            answer_s: 0.010,
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// The task's last row reached.
+    Finished,
+    /// An abort's retreat followed to park.
+    Aborted,
+    /// A report with no proven answer: the controller stopped there (the run ends).
+    NoRetreat,
+}
+
+/// What one run measured against the true head.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunStats {
+    pub seed: u64,
+    pub outcome: Outcome,
+    /// Ticks executed (100 Hz with the clinic's period).
+    pub ticks: usize,
+    /// Smallest distance of the pairs that must keep the margin, against the true head (mm).
+    pub min_clearance: f64,
+    /// Ticks below the margin, and below 0 (a collision, or an allowed contact beyond its
+    /// allowance), against the true head.
+    pub below_margin: usize,
+    pub below_zero: usize,
+    /// Answers by decision (`continue`, `replanned`, ...).
+    pub decisions: BTreeMap<&'static str, usize>,
+    /// Ticks executed past the latest answer's `certified_until` (0: every tick was proven
+    /// against the last report).
+    pub beyond_certified: usize,
+    /// The jerks' start times (s).
+    pub jerks: Vec<f64>,
+}
+
+#[derive(Debug, Error)]
+pub enum LoopError {
+    #[error(transparent)]
+    Replan(ReplanError),
+    #[error(transparent)]
+    Pose(#[from] PlannerError),
+    #[error("the plan's row at tick {0} is not a state of the robot")]
+    Row(usize),
+}
+
+/// What the controller executes: a plan, the rules of its phases, and where it started.
+struct Current {
+    procedure: Option<Procedure>,
+    schedule: Schedule,
+    rules: BTreeMap<Phase, (Holding, AllowedContacts)>,
+    /// Global tick of its row 0.
+    start: usize,
+}
+
+impl Current {
+    fn phase(&self, local: usize) -> Option<Phase> {
+        match &self.procedure {
+            Some(p) => p.phase_at(p.period.seconds(local as u64)),
+            None => self.schedule.rows.get(local).and_then(|r| r.step),
+        }
+    }
+}
+
+/// Runs `procedure` (planned by `planner`, with the head where it is) against a head moving as
+/// `seed` draws it; `planner` is cloned twice (the controller's, the truth's).
+pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings) -> Result<RunStats, LoopError> {
+    let period = procedure.period.as_seconds();
+    let planned_head = *planner.head_pose();
+    let mut service = planner.clone();
+    let mut truth = planner.clone();
+    // Long enough for a retry or two (the motion keeps its last offset past the draw).
+    let duration = procedure.schedule.duration();
+    let motion = HeadMotion::draw(seed, (3.0 * duration / period) as usize, period, duration, &s.head);
+    let mut stats = RunStats {
+        seed,
+        outcome: Outcome::Finished,
+        ticks: 0,
+        min_clearance: f64::INFINITY,
+        below_margin: 0,
+        below_zero: 0,
+        decisions: BTreeMap::new(),
+        beyond_certified: 0,
+        jerks: motion.jerks.iter().map(|j| j.t0).collect(),
+    };
+    let mut current = Current {
+        procedure: Some(procedure.clone()),
+        schedule: procedure.schedule.clone(),
+        rules: procedure.phases.clone(),
+        start: 0,
+    };
+    let frame = 1.0 / s.camera_hz;
+    let mut next_frame = 0usize;
+    let mut certified_until = f64::INFINITY; // the plan as made: proven for the still head
+    let margin = planner.scene().margin;
+    let model_held = |h: Holding, p: &Planner| -> Option<Swab> {
+        match h {
+            Holding::Nothing => None,
+            Holding::Swab => Some(p.collision().swab.clone()),
+            Holding::Handle => Some(p.collision().handle_part.clone()),
+        }
+    };
+    let mut k = 0usize;
+    loop {
+        let t = k as f64 * period;
+        // Reports delivered by now: the head at frame j, delivered at j·frame + frame + answer.
+        while (next_frame as f64) * frame + frame + s.answer_s <= t + 1e-9 {
+            let captured = next_frame as f64 * frame;
+            next_frame += 1;
+            let Some(p) = current.procedure.as_ref() else { continue }; // a retreat is followed to its end
+            let local = (k - current.start) as f64 * period;
+            if local > p.schedule.duration() {
+                continue;
+            }
+            let reported = planned_head * motion.at(captured);
+            match service.replan(p, local, reported, &s.replan) {
+                Ok(a) => {
+                    *stats.decisions.entry(a.decision.name()).or_default() += 1;
+                    certified_until = t + (a.certified_until - local);
+                    match a.plan {
+                        None => {}
+                        Some(NewPlan::Procedure(new)) => {
+                            current = Current {
+                                schedule: new.schedule.clone(),
+                                rules: new.phases.clone(),
+                                procedure: Some(*new),
+                                start: k,
+                            };
+                        }
+                        Some(NewPlan::Retreat(r)) => {
+                            let rules = p.continuation_rules(local, &service.collision().touch_nothing).unwrap_or_default();
+                            current = Current { procedure: None, schedule: r.schedule.clone(), rules, start: k };
+                        }
+                    }
+                }
+                Err(ReplanError::NoRetreat { .. }) => {
+                    *stats.decisions.entry("no_retreat").or_default() += 1;
+                    stats.outcome = Outcome::NoRetreat;
+                    return Ok(stats);
+                }
+                Err(e) => return Err(LoopError::Replan(e)),
+            }
+        }
+        let local = k - current.start;
+        let Some(row) = current.schedule.rows.get(local) else {
+            stats.outcome = if current.procedure.is_some() { Outcome::Finished } else { Outcome::Aborted };
+            return Ok(stats);
+        };
+        if t > certified_until + 1e-9 {
+            stats.beyond_certified += 1;
+        }
+        // Against the true head, with the rules of the tick's phase.
+        truth.set_head_pose(planned_head * motion.at(t))?;
+        let phase = current.phase(local).ok_or(LoopError::Row(k))?;
+        let (holding, table) = current.rules.get(&phase).ok_or(LoopError::Row(k))?;
+        let model = &truth.collision().model;
+        let state = model.state(&row.angles, row.stage.unwrap_or(0.0)).map_err(|_| LoopError::Row(k))?;
+        let held = model_held(*holding, &truth);
+        let c = model.clearance(&state, held.as_ref(), table);
+        stats.min_clearance = stats.min_clearance.min(c.distance);
+        stats.below_margin += usize::from(c.distance < margin);
+        stats.below_zero += usize::from(c.collision);
+        stats.ticks += 1;
+        k += 1;
+    }
+}

@@ -1,0 +1,110 @@
+//! The simulated patient's head: where it truly is at every tick, as an offset from the head the
+//! plan was made for (in that head's frame).
+//!
+//! - A random walk of position and angle (an Ornstein–Uhlenbeck process per axis: standard
+//!   deviation `sway_mm`, `sway_deg`, time constant `sway_tau_s`), drawn on the ticks.
+//! - A few jerks: a displacement of 10–20 mm in a uniformly random direction, at 50–100 mm/s,
+//!   lasting at least 0.15 s (a linear ramp), after which the head stays where it went.
+//!
+//! Randomness: one ChaCha8 stream per run seed, floats built from the raw 64-bit words (as the
+//! sweep's patients are), normal draws by Box–Muller, so a run depends on its seed only.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rand_chacha::rand_core::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// How the head moves.
+#[derive(Debug, Clone)]
+pub struct HeadMotionSettings {
+    pub sway_mm: f64,
+    pub sway_deg: f64,
+    pub sway_tau_s: f64,
+    /// How many jerks a run has, inclusive.
+    pub jerks: (u32, u32),
+    pub jerk_mm: (f64, f64),
+    pub jerk_speed_mm_s: (f64, f64),
+    pub jerk_min_s: f64,
+}
+
+impl Default for HeadMotionSettings {
+    fn default() -> Self {
+        Self {
+            sway_mm: 2.0,
+            sway_deg: 2.0,
+            sway_tau_s: 1.0,
+            jerks: (2, 4),
+            jerk_mm: (10.0, 20.0),
+            jerk_speed_mm_s: (50.0, 100.0),
+            jerk_min_s: 0.15,
+        }
+    }
+}
+
+/// A jerk: from `t0` for `duration` s, `displacement` mm (head frame) added linearly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Jerk {
+    pub t0: f64,
+    pub duration: f64,
+    pub displacement: Vector3<f64>,
+}
+
+/// The head's true offset at every tick: `planned_head_from_true_head`.
+#[derive(Debug, Clone)]
+pub struct HeadMotion {
+    pub period: f64,
+    pub offsets: Vec<Isometry3<f64>>,
+    pub jerks: Vec<Jerk>,
+}
+
+impl HeadMotion {
+    /// `ticks` ticks of `period` s from the run's `seed`, the jerks starting between 1 s and
+    /// `duration` − 1 s (the procedure's length; the ticks may run longer, for a retry).
+    pub fn draw(seed: u64, ticks: usize, period: f64, duration: f64, s: &HeadMotionSettings) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut uniform = move || (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        // Jerks first, so that the walk's draws do not depend on how many there are.
+        let n = s.jerks.0 + ((uniform() * f64::from(s.jerks.1 - s.jerks.0 + 1)) as u32).min(s.jerks.1 - s.jerks.0);
+        let mut jerks = Vec::new();
+        for _ in 0..n {
+            let t0 = 1.0 + uniform() * (duration - 2.0).max(0.0);
+            let size = s.jerk_mm.0 + uniform() * (s.jerk_mm.1 - s.jerk_mm.0);
+            let speed = s.jerk_speed_mm_s.0 + uniform() * (s.jerk_speed_mm_s.1 - s.jerk_speed_mm_s.0);
+            // Uniform on the sphere: z uniform in [-1, 1], azimuth uniform.
+            let z = 2.0 * uniform() - 1.0;
+            let phi = std::f64::consts::TAU * uniform();
+            let r = (1.0 - z * z).max(0.0).sqrt();
+            let dir = Vector3::new(r * phi.cos(), r * phi.sin(), z);
+            jerks.push(Jerk { t0, duration: (size / speed).max(s.jerk_min_s), displacement: dir * size });
+        }
+        jerks.sort_by(|a, b| a.t0.total_cmp(&b.t0));
+        let decay = (-period / s.sway_tau_s).exp();
+        let kick = (1.0 - decay * decay).sqrt();
+        let mut normal = move || {
+            let (u1, u2) = (uniform().max(1e-300), uniform());
+            (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        };
+        let mut walk = [0.0f64; 6];
+        let sd = [s.sway_mm, s.sway_mm, s.sway_mm, s.sway_deg, s.sway_deg, s.sway_deg];
+        let mut offsets = Vec::with_capacity(ticks);
+        for k in 0..ticks {
+            let t = k as f64 * period;
+            for (w, sd) in walk.iter_mut().zip(sd) {
+                *w = *w * decay + sd * kick * normal();
+            }
+            let jerked: Vector3<f64> = jerks
+                .iter()
+                .map(|j| j.displacement * ((t - j.t0) / j.duration).clamp(0.0, 1.0))
+                .fold(Vector3::zeros(), |a, b| a + b);
+            let p = Vector3::new(walk[0], walk[1], walk[2]) + jerked;
+            let r = UnitQuaternion::from_euler_angles(walk[3].to_radians(), walk[4].to_radians(), walk[5].to_radians());
+            offsets.push(Isometry3::from_parts(Translation3::from(p), r));
+        }
+        Self { period, offsets, jerks }
+    }
+
+    /// The offset at time `t` (s), the last one past the end.
+    pub fn at(&self, t: f64) -> Isometry3<f64> {
+        let k = ((t / self.period).round().max(0.0) as usize).min(self.offsets.len().saturating_sub(1));
+        self.offsets.get(k).copied().unwrap_or_else(Isometry3::identity)
+    }
+}

@@ -1,0 +1,79 @@
+//! The closed-loop simulation (`tasks::simulate`): its measure against the true head agrees with
+//! the independent validator when the head stands still (the plan finishes with the validator's
+//! smallest clearance, every answer `continue`), a run repeats exactly from its seed, and no
+//! tick is executed past what the last answer proved. The 200-run sweep is `--ignored` (its
+//! numbers are in BENCHMARKS.md, from `cargo run --release -p swabplan-tasks --example
+//! closed_loop`).
+
+use std::sync::OnceLock;
+
+use planner::scene::PoseUncertainty;
+use tasks::replan::ReplanSettings;
+use tasks::sequencer::{Procedure, SequenceOptions};
+use tasks::simulate::{run, HeadMotionSettings, LoopSettings, Outcome};
+use tasks::validate::{validate_with_plan, ValidateOptions};
+use tasks::Planner;
+
+const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
+
+fn planned() -> &'static (Planner, Procedure) {
+    static P: OnceLock<(Planner, Procedure)> = OnceLock::new();
+    P.get_or_init(|| {
+        let planner = Planner::load(CLINIC).unwrap_or_else(|e| panic!("{e}"));
+        let procedure = planner.plan(&SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
+        (planner, procedure)
+    })
+}
+
+fn settings(head_speed: f64, head: HeadMotionSettings) -> LoopSettings {
+    LoopSettings {
+        replan: ReplanSettings { uncertainty: Some(PoseUncertainty::exact()), head_speed, ..Default::default() },
+        head,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_still_head_finishes_with_the_validators_smallest_clearance() {
+    let (planner, procedure) = planned();
+    let still = HeadMotionSettings { sway_mm: 0.0, sway_deg: 0.0, jerks: (0, 0), ..Default::default() };
+    let s = run(planner, procedure, 7, &settings(0.0, still)).expect("runs");
+    assert_eq!(s.outcome, Outcome::Finished, "{s:?}");
+    assert_eq!(s.ticks, procedure.schedule.rows.len());
+    assert!(s.decisions.keys().all(|d| *d == "continue") && s.decisions["continue"] > 1000, "{:?}", s.decisions);
+    let report = validate_with_plan(planner.scene(), planner.collision(), procedure, &procedure.schedule, &ValidateOptions::default())
+        .expect("validates");
+    let v = report.summary.min_clearance.expect("motions").mm;
+    // The validator's minimum is over the motions between rows, the simulation's over the rows.
+    assert!(s.min_clearance >= v - 1e-6 && s.min_clearance - v < 0.05, "{} vs {v}", s.min_clearance);
+    assert_eq!((s.below_margin, s.below_zero, s.beyond_certified), (0, 0, 0));
+}
+
+#[test]
+fn a_moving_head_repeats_from_its_seed_and_never_runs_past_what_was_proven() {
+    let (planner, procedure) = planned();
+    let s = settings(30.0, HeadMotionSettings::default());
+    for seed in [0, 1] {
+        let a = run(planner, procedure, seed, &s).expect("runs");
+        let b = run(planner, procedure, seed, &s).expect("runs");
+        assert_eq!(serde_json::to_string(&a).expect("json"), serde_json::to_string(&b).expect("json"));
+        assert_eq!(a.beyond_certified, 0, "{a:?}");
+        assert!(a.ticks > 0 && a.jerks.len() >= 2);
+    }
+}
+
+/// 200 runs with the head-speed bound at the jerks' 100 mm/s: no tick below 0 against the true
+/// head (BENCHMARKS.md has the outcomes; with a 30 mm/s bound there are ticks below 0).
+#[test]
+#[ignore = "200 runs: about 2 minutes in release"]
+fn two_hundred_runs_with_the_jerks_bound_never_touch_the_true_head() {
+    let (planner, procedure) = planned();
+    let s = settings(100.0, HeadMotionSettings::default());
+    let mut below_zero = 0;
+    for seed in 0..200 {
+        let r = run(planner, procedure, seed, &s).expect("runs");
+        assert_eq!(r.beyond_certified, 0);
+        below_zero += r.below_zero;
+    }
+    assert_eq!(below_zero, 0);
+}
