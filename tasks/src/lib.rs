@@ -12,6 +12,7 @@
 //! - [`guided`]: guided, certified segments within a step (inverse kinematics along a line);
 //! - [`sequencer`]: the steps joined into one timed [`Procedure`], and the dry-run reports;
 //! - [`abort`]: the certified retreat from any moment of a schedule;
+//! - [`hold`]: a hold (the abort's stop) and its resumption along the same path;
 //! - [`replan`]: re-planning for a moved head (so far: whether the plan is still certified);
 //! - [`schedule`]: the **cable-length schedule** (rows, CSV/JSON, motor steps, reading back);
 //! - [`contacts`]: the planned contact per tick (press, expected force, abort force: contacts.csv);
@@ -28,6 +29,7 @@
 pub mod abort;
 pub mod contacts;
 pub mod guided;
+pub mod hold;
 pub mod mcap_export;
 pub mod placement;
 mod planner;

@@ -23,6 +23,7 @@ use planner::geometry::{Adjustment, Rides, Rig, RigPoses};
 use planner::scene::{load_scene, load_scene_with_head, Placement, Scene};
 
 use crate::abort::{plan_abort, AbortError, Retreat};
+use crate::hold::{plan_hold, plan_resume, Hold, HoldError, ResumeError};
 use crate::replan::{certify_remainder, Certified, CertifyError};
 use crate::schedule::Schedule;
 use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceOptions};
@@ -136,6 +137,19 @@ impl Planner {
         options: &SequenceOptions,
     ) -> Result<Retreat, AbortError> {
         plan_abort(&self.scene, &self.collision, procedure, schedule, at, options)
+    }
+
+    /// A hold from `procedure`'s schedule at `at`: the abort's stop along the path, to rest
+    /// (see [`crate::hold`]).
+    pub fn hold(&self, procedure: &Procedure, at: f64, options: &SequenceOptions) -> Result<Hold, HoldError> {
+        plan_hold(&self.scene, &self.collision, procedure, at, options)
+    }
+
+    /// The resumption of `hold` (planned on `procedure` by [`Planner::hold`]): the rest of the
+    /// interrupted motion re-timed from rest along the same path, then the rest of the
+    /// procedure, as a procedure starting where the hold rests (see [`crate::hold`]).
+    pub fn resume(&self, procedure: &Procedure, hold: &Hold, options: &SequenceOptions) -> Result<Procedure, ResumeError> {
+        plan_resume(&self.scene, &self.collision, procedure, hold, options)
     }
 
     /// Whether `procedure` (this planner's plan, made before the rigs moved) is still proven

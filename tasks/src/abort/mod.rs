@@ -30,7 +30,7 @@
 //!
 //! Modules: `stop` (the stop from motion, [`StopBy`], [`StopSummary`]).
 
-mod stop;
+pub(crate) mod stop;
 
 pub use stop::{stop_sweep, StopBy, StopSummary, StopSweep, WINDOW};
 

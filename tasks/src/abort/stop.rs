@@ -58,7 +58,7 @@ pub(crate) struct Stop {
 }
 
 /// The schedule's configuration at `t` (s), linear between rows; `None` outside it.
-fn config_at(schedule: &Schedule, t: f64) -> Option<Config> {
+pub(crate) fn config_at(schedule: &Schedule, t: f64) -> Option<Config> {
     let rows = &schedule.rows;
     let config = |r: &crate::schedule::ScheduleRow| {
         let mut q = r.angles.clone();
@@ -163,7 +163,7 @@ fn at_rest(start: &State, speed: f64) -> Stop {
 
 /// Every motion between consecutive samples of the braking stop passes the certified check
 /// with what is held and the motion's contacts.
-fn certify(scene: &Scene, collision: &SceneCollision, timing: &SegmentTiming, piece: &Piece) -> bool {
+pub(crate) fn certify(scene: &Scene, collision: &SceneCollision, timing: &SegmentTiming, piece: &Piece) -> bool {
     let dof = scene.robot.dof();
     let held = timing.ctx.attached(piece.holding);
     let state = |q: &Config| {

@@ -20,7 +20,7 @@ pub(crate) mod sequence;
 pub use assembly::{assemble, Assembly, AssemblyError};
 pub use event::{Event, EventKind};
 pub use phase::{Phase, UnknownPhase};
-pub(crate) use procedure::plan_procedure;
+pub(crate) use procedure::{join_steps, plan_procedure};
 pub use procedure::{Procedure, ProcedureFailure, Span};
 pub use report::{
     add_retreats, step_clearances, step_reports, RetreatReport, StepClearance, StepReport, RETREAT_SAMPLES,

@@ -212,8 +212,24 @@ pub(crate) fn plan_procedure(
     if scene.stage.is_some() {
         first.push(start.stage());
     }
+    join_steps(scene, collision, options.period, first, steps)
+}
+
+/// The procedure of `steps`' motions end to end from the configuration `first` (the start
+/// state for a plan, where a hold rests for its resumption): their trajectory and schedule,
+/// spans, events and per-phase rules.
+pub(crate) fn join_steps(
+    scene: &Scene,
+    collision: &SceneCollision,
+    period: f64,
+    first: Config,
+    steps: Vec<StepMotion>,
+) -> Result<Procedure, Box<ProcedureFailure>> {
+    let fail = |e: SequenceInternal, steps: Vec<StepMotion>| {
+        Box::new(ProcedureFailure { error: SequenceError::Internal(e), steps, kinds: Vec::new() })
+    };
     let pieces: Vec<&Piece> = steps.iter().flat_map(|m| &m.pieces).collect();
-    let assembly = match assemble(&scene.robot, scene.stage.is_some(), options.period, first, &pieces) {
+    let assembly = match assemble(&scene.robot, scene.stage.is_some(), period, first, &pieces) {
         Ok(a) => a,
         Err(e) => return Err(fail(SequenceInternal::Assembly(e), steps)),
     };

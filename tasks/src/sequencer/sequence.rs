@@ -590,6 +590,21 @@ impl<'a> SegmentTiming<'a> {
                 path.push(q);
             }
         }
+        self.timed_path(&path, holding, (label, phase, allowed), *event_at_end)
+    }
+
+    /// A path of distinct consecutive configurations time-scaled from rest to rest as
+    /// [`Self::timed`] does a segment's (the same limits and settings), its rows named `phase`;
+    /// `None` for fewer than two configurations.
+    pub(crate) fn timed_path(
+        &self,
+        path: &[Config],
+        holding: Holding,
+        (label, phase, allowed): (&str, Phase, &AllowedContacts),
+        event_at_end: Option<EventKind>,
+    ) -> Result<Option<Piece>, SegmentTimingError> {
+        let world = self.world(holding);
+        let space: &PlanningSpace = world.space();
         if path.len() < 2 {
             return Ok(None);
         }
@@ -606,16 +621,16 @@ impl<'a> SegmentTiming<'a> {
             safety: defaults.timing_safety,
             ..TimingSettings::default()
         };
-        let timed = time_scale(space, &path, &limits, &settings).map_err(SegmentTimingError::TimeScaling)?;
+        let timed = time_scale(space, path, &limits, &settings).map_err(SegmentTimingError::TimeScaling)?;
         let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
         let tip_travel_mm =
             planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &timed.trajectory.configs)
                 .map_err(SegmentTimingError::TipTravel)?;
         Ok(Some(Piece {
-            label: label.clone(),
+            label: label.into(),
             phase,
             holding,
-            event_at_end: *event_at_end,
+            event_at_end,
             allowed: allowed.clone(),
             trajectory: timed.trajectory,
             displacement_bound_mm: length,
