@@ -24,8 +24,9 @@ struct Cli {
     #[command(subcommand)]
     command: Command,
     /// Overall time limit in seconds (default 600 for run, dry-run, plan, validate, bench, abort,
-    /// sweep, suite, place, fk and clearance; 60 for the others). Past it the command removes its
-    /// temporary files, writes nothing more and exits with status 3.
+    /// sweep, suite, place, fk and clearance; none for serve, whose whole session it bounds; 60
+    /// for the others). Past it the command removes its temporary files, writes nothing more and
+    /// exits with status 3.
     #[arg(long, global = true, value_name = "SECONDS", allow_hyphen_values = true, value_parser = deadline::parse_seconds)]
     time_limit: Option<f64>,
 }
@@ -48,7 +49,8 @@ enum Command {
     Validate(commands::validate::Args),
     /// Benchmark the planners on a scene.
     Bench(commands::bench::Args),
-    /// Print the JSON Schema of scene files (or, `schema head`, of measured head files).
+    /// Print the JSON Schema of scene files (`schema head`: of measured head files; `schema serve`:
+    /// of the service's requests and answers).
     Schema(commands::schema::Args),
     /// Exact reachable bounds of the tip and cable-length ranges over the angle limits.
     Workspace(commands::workspace::Args),
@@ -64,6 +66,9 @@ enum Command {
     Sweep(commands::sweep::Args),
     /// Run a directory of regression scenes and compare each with its stated expectation.
     Suite(commands::suite::Args),
+    /// The planning service: the planner loaded once, one JSON request per line on stdin, one
+    /// answer per line on stdout (README.md, "Planning service").
+    Serve(commands::serve::Args),
 }
 
 impl Command {
@@ -86,13 +91,16 @@ impl Command {
             Command::Abort(_) => "abort",
             Command::Sweep(_) => "sweep",
             Command::Suite(_) => "suite",
+            Command::Serve(_) => "serve",
         }
     }
 
     /// The time limit without `--time-limit` (seconds): generous but finite. Long for the
-    /// commands that plan or certify many motions and for those that read `--stdin` streams.
+    /// commands that plan or certify many motions and for those that read `--stdin` streams;
+    /// none for the long-running service (`serve`), which a given limit ends as a whole.
     fn default_time_limit(&self) -> f64 {
         match self {
+            Command::Serve(_) => f64::INFINITY,
             Command::Run(_)
             | Command::DryRun(_)
             | Command::Place(_)
@@ -137,6 +145,7 @@ fn main() -> ExitCode {
         Command::Abort(args) => commands::abort::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Suite(args) => commands::suite::run(&args),
+        Command::Serve(args) => commands::serve::run(&args),
     };
     // From here on the watchdog stays out of the way (or, if it already fired, ends the process).
     deadline::finish();

@@ -7,7 +7,7 @@
 use std::process::Command;
 
 /// Every command and the test file that checks its JSON objects' `schema_version`.
-const CHECKED: [(&str, &str); 16] = [
+const CHECKED: [(&str, &str); 17] = [
     ("fk", "cli_schema_version"),
     ("cables", "cli_schema_version"),
     ("ik", "cli_schema_version"),
@@ -24,6 +24,7 @@ const CHECKED: [(&str, &str); 16] = [
     ("sweep", "cli_sweep"),
     ("suite", "regression"),
     ("place", "cli_place"),
+    ("serve", "cli_serve"),
 ];
 
 fn swabplan(args: &[&str]) -> std::process::Output {

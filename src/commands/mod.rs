@@ -13,6 +13,7 @@ pub mod plan;
 pub mod run;
 pub mod scene;
 pub mod schema;
+pub mod serve;
 pub mod suite;
 pub mod sweep;
 pub mod validate;

@@ -1,5 +1,5 @@
-//! `swabplan schema [scene|head]`: the JSON Schema of scene files or of measured head files
-//! (`--head FILE`), for YAML editors to validate and complete.
+//! `swabplan schema [scene|head|serve]`: the JSON Schema of scene files, of measured head files
+//! (`--head FILE`), for YAML editors to validate and complete, or of `serve`'s requests and answers.
 
 use anyhow::Result;
 
@@ -10,6 +10,8 @@ pub enum Format {
     Scene,
     /// Measured head files (`run`/`dry-run --head FILE`).
     Head,
+    /// The requests and answers of `swabplan serve`.
+    Serve,
 }
 
 #[derive(clap::Args)]
@@ -25,6 +27,7 @@ pub fn run(args: &Args) -> Result<()> {
     let mut schema = match args.format {
         Format::Scene => planner::scene::scene_json_schema(),
         Format::Head => planner::scene::head_json_schema(),
+        Format::Serve => super::serve::protocol::json_schema(),
     };
     if let Some(object) = schema.as_object_mut() {
         object.insert("schema_version".into(), crate::output::SCHEMA_VERSION.into());

@@ -132,7 +132,8 @@ pub(crate) fn plan_hold(
     }
     let stage = if scene.stage.is_some() { q[dof] } else { scene.start_stage };
     let origin = collision.model.state(&q[..dof], stage).map_err(AbortRequestError::State)?;
-    let ctx = Context::new(scene, collision, options.guide).map_err(|e| HoldError::Internal(AbortInternal::Context(e)))?;
+    let ctx =
+        Context::new(scene, collision, options.guide).map_err(|e| HoldError::Internal(AbortInternal::Context(e)))?;
     let timing = SegmentTiming { ctx: &ctx, scene, collision, options };
     let stopped = plan_stop(
         &timing,
@@ -205,8 +206,8 @@ pub(crate) fn plan_resume(
         let trajectory = Trajectory::new(times, configs).map_err(ResumeError::Dwell)?;
         Some(Piece { label: label.clone(), trajectory, ..original.clone() })
     } else {
-        let path = remaining_path(&procedure.schedule, period, hold, k1)
-            .ok_or(ResumeError::NotOnPath { at: hold.at })?;
+        let path =
+            remaining_path(&procedure.schedule, period, hold, k1).ok_or(ResumeError::NotOnPath { at: hold.at })?;
         let piece = timing
             .timed_path(&path, original.holding, (&label, original.phase, &original.allowed), original.event_at_end)
             .map_err(|source| ResumeError::Timing { label: original.label.clone(), source })?;
@@ -255,7 +256,11 @@ fn euclid(a: &[f64], b: &[f64]) -> f64 {
 fn distance_to_segment(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
     let ab: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
     let len2: f64 = ab.iter().map(|v| v * v).sum();
-    let s = if len2 > 0.0 { (p.iter().zip(a).zip(&ab).map(|((p, a), d)| (p - a) * d).sum::<f64>() / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let s = if len2 > 0.0 {
+        (p.iter().zip(a).zip(&ab).map(|((p, a), d)| (p - a) * d).sum::<f64>() / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let foot: Vec<f64> = a.iter().zip(&ab).map(|(a, d)| a + d * s).collect();
     euclid(p, &foot)
 }

@@ -148,7 +148,12 @@ impl Planner {
     /// The resumption of `hold` (planned on `procedure` by [`Planner::hold`]): the rest of the
     /// interrupted motion re-timed from rest along the same path, then the rest of the
     /// procedure, as a procedure starting where the hold rests (see [`crate::hold`]).
-    pub fn resume(&self, procedure: &Procedure, hold: &Hold, options: &SequenceOptions) -> Result<Procedure, ResumeError> {
+    pub fn resume(
+        &self,
+        procedure: &Procedure,
+        hold: &Hold,
+        options: &SequenceOptions,
+    ) -> Result<Procedure, ResumeError> {
         plan_resume(&self.scene, &self.collision, procedure, hold, options)
     }
 
