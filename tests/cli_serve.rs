@@ -512,3 +512,62 @@ fn requests_needing_a_plan_are_refused_before_one_and_the_exit_statuses() {
     let o = swabplan(&["serve", SCENE]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn the_same_requests_give_the_same_answers_and_files() {
+    let run = |tag: &str| {
+        let out = temp_dir(&format!("cli-serve-same-{tag}"));
+        let mut s = Serve::start(&out);
+        for line in [
+            r#"{"type":"plan","id":1}"#,
+            r#"{"type":"hold","id":2,"t":1.5}"#,
+            r#"{"type":"resume","id":3}"#,
+            r#"{"type":"confirm","id":4}"#,
+            r#"{"type":"abort","id":5,"t":20.0}"#,
+        ] {
+            s.send(line);
+        }
+        let (status, answers) = s.finish();
+        assert_eq!(status.code(), Some(0));
+        let text: Vec<String> =
+            answers.iter().map(|a| a.to_string().replace(out.to_str().expect("path"), "OUT")).collect();
+        let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(&out)
+            .expect("out")
+            .map(|e| {
+                let p = e.expect("entry").path();
+                (p.file_name().expect("name").to_string_lossy().to_string(), std::fs::read(&p).expect("file"))
+            })
+            .collect();
+        files.sort();
+        (text, files)
+    };
+    let (a, fa) = run("a");
+    let (b, fb) = run("b");
+    assert_eq!(a.len(), 6, "{a:?}");
+    assert!(a.iter().all(|x| !x.contains("\"error\"")), "{a:?}");
+    assert_eq!(a, b);
+    let names: Vec<&str> = fa.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["0001-plan.csv", "0002-hold.csv", "0003-resume.csv", "0004-abort.csv"]);
+    assert!(fa == fb, "the files differ");
+}
+
+#[test]
+fn a_closed_stdout_is_an_io_failure_status_1() {
+    let out = temp_dir("cli-serve-closed");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_swabplan"))
+        .args(["serve", SCENE, "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("serve starts");
+    drop(child.stdout.take());
+    let mut stdin = child.stdin.take().expect("stdin");
+    // The pipe may already be gone when the service fails first: then the write fails too.
+    let _ = stdin.write_all(b"{\"type\":\"confirm\"}\n");
+    drop(stdin);
+    let status = child.wait().expect("exit");
+    assert_eq!(status.code(), Some(1));
+}
