@@ -31,9 +31,14 @@ struct Serve {
 
 impl Serve {
     fn start(out: &Path) -> Self {
+        Self::start_with(out, &[])
+    }
+
+    fn start_with(out: &Path, extra: &[&str]) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_swabplan"))
             .args(["serve", SCENE, "--out"])
             .arg(out)
+            .args(extra)
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
@@ -570,4 +575,47 @@ fn a_closed_stdout_is_an_io_failure_status_1() {
     drop(stdin);
     let status = child.wait().expect("exit");
     assert_eq!(status.code(), Some(1));
+}
+
+#[test]
+fn with_a_measured_head_it_plans_what_run_plans_and_a_bad_head_file_is_status_2() {
+    let out = temp_dir("cli-serve-head");
+    let head = out.join("head.json");
+    // The measured head of tests/cli_head.rs, which plans without moving the platform.
+    std::fs::write(
+        &head,
+        r#"{"pose": {"position": [700, 0, 1200], "rpy_deg": [0, 0, 180]}, "pitch_deg": 10, "mouth": {"height": 45}}"#,
+    )
+    .expect("write");
+    let head = head.to_str().expect("path");
+    let mut s = Serve::start_with(&out, &["--head", head, "--seed", "3"]);
+    s.send(r#"{"type":"plan"}"#);
+    let plan = s.next();
+    assert_eq!(plan["type"], json!("plan"), "{plan}");
+    assert_eq!(plan["service"]["seed"], json!(3));
+    let (status, answers) = s.finish();
+    assert_eq!(status.code(), Some(0));
+    check_answers(&answers);
+    let run_dir = temp_dir("cli-serve-head-run");
+    let run = swabplan(&["run", SCENE, "--head", head, "--seed", "3", "--out", run_dir.to_str().expect("path")]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let served = std::fs::read(plan["out"].as_str().expect("out")).expect("served");
+    assert!(served == std::fs::read(run_dir.join("schedule.csv")).expect("run's"), "the schedules differ");
+
+    // A head the platform must be moved for (`run --place`): no plan, said so, still serving.
+    let mut s = Serve::start_with(&out, &["--head", "scenes/heads/wide_patient_63.yaml"]);
+    s.send(r#"{"type":"plan","id":"w"}"#);
+    let v = s.error("no_solution");
+    assert!(v["error"]["message"].as_str().expect("m").starts_with("line 1: planning the task: "), "{v}");
+    s.send(r#"{"type":"abort","t":0}"#);
+    s.error("invalid_request");
+    let (status, answers) = s.finish();
+    assert_eq!(status.code(), Some(0));
+    check_answers(&answers);
+
+    let bad = out.join("bad.json");
+    std::fs::write(&bad, r#"{"pose": {"position": [700, 0]}}"#).expect("write");
+    let o = swabplan(&["serve", SCENE, "--head", bad.to_str().expect("path"), "--out", out.to_str().expect("path")]);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.json:1:"), "{}", String::from_utf8_lossy(&o.stderr));
 }
