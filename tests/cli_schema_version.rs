@@ -7,7 +7,7 @@
 use std::process::Command;
 
 /// Every command and the test file that checks its JSON objects' `schema_version`.
-const CHECKED: [(&str, &str); 17] = [
+const CHECKED: [(&str, &str); 18] = [
     ("fk", "cli_schema_version"),
     ("cables", "cli_schema_version"),
     ("ik", "cli_schema_version"),
@@ -25,6 +25,7 @@ const CHECKED: [(&str, &str); 17] = [
     ("sweep", "cli_sweep"),
     ("suite", "regression"),
     ("place", "cli_place"),
+    ("serve", "cli_serve"),
 ];
 
 fn swabplan(args: &[&str]) -> std::process::Output {

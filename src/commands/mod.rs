@@ -14,6 +14,7 @@ pub mod replan;
 pub mod run;
 pub mod scene;
 pub mod schema;
+pub mod serve;
 pub mod suite;
 pub mod sweep;
 pub mod validate;

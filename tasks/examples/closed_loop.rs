@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Default::default()
     };
     let stats: Vec<_> = (0..runs).into_par_iter().map(|seed| run(&planner, &procedure, seed, &settings)).collect();
-    let mut n = [0usize; 3];
+    let mut n = [0usize; 4];
     let (mut below_zero, mut below_margin, mut min) = (0, 0, f64::INFINITY);
     let mut decisions = std::collections::BTreeMap::new();
     for s in &stats {
@@ -33,6 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Outcome::Finished => 0,
             Outcome::Aborted => 1,
             Outcome::NoRetreat => 2,
+            Outcome::Unfinished => 3,
         }] += 1;
         below_zero += s.below_zero;
         below_margin += s.below_margin;
@@ -44,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "{}",
         serde_json::json!({
-            "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2],
+            "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2], "unfinished": n[3],
             "ticks_below_zero": below_zero, "ticks_below_margin": below_margin, "min_clearance": min,
             "decisions": decisions,
         })

@@ -41,8 +41,14 @@ fn a_still_head_finishes_with_the_validators_smallest_clearance() {
     assert_eq!(s.outcome, Outcome::Finished, "{s:?}");
     assert_eq!(s.ticks, procedure.schedule.rows.len());
     assert!(s.decisions.keys().all(|d| *d == "continue") && s.decisions["continue"] > 1000, "{:?}", s.decisions);
-    let report = validate_with_plan(planner.scene(), planner.collision(), procedure, &procedure.schedule, &ValidateOptions::default())
-        .expect("validates");
+    let report = validate_with_plan(
+        planner.scene(),
+        planner.collision(),
+        procedure,
+        &procedure.schedule,
+        &ValidateOptions::default(),
+    )
+    .expect("validates");
     let v = report.summary.min_clearance.expect("motions").mm;
     // The validator's minimum is over the motions between rows, the simulation's over the rows.
     assert!(s.min_clearance >= v - 1e-6 && s.min_clearance - v < 0.05, "{} vs {v}", s.min_clearance);

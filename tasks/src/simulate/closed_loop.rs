@@ -47,6 +47,8 @@ pub enum Outcome {
     Aborted,
     /// A report with no proven answer: the controller stopped there (the run ends).
     NoRetreat,
+    /// Still going after three times the plan's duration (retries that keep failing).
+    Unfinished,
 }
 
 /// What one run measured against the true head.
@@ -139,6 +141,10 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
     };
     let mut k = 0usize;
     loop {
+        if k >= motion.offsets.len() {
+            stats.outcome = Outcome::Unfinished;
+            return Ok(stats);
+        }
         let t = k as f64 * period;
         // Reports delivered by now: the head at frame j, delivered at j·frame + frame + answer.
         while (next_frame as f64) * frame + frame + s.answer_s <= t + 1e-9 {
@@ -165,7 +171,8 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
                             };
                         }
                         Some(NewPlan::Retreat(r)) => {
-                            let rules = p.continuation_rules(local, &service.collision().touch_nothing).unwrap_or_default();
+                            let rules =
+                                p.continuation_rules(local, &service.collision().touch_nothing).unwrap_or_default();
                             current = Current { procedure: None, schedule: r.schedule.clone(), rules, start: k };
                         }
                     }
