@@ -3,7 +3,8 @@
 //!
 //! `cargo run --release -p swabplan-tasks --example closed_loop -- [RUNS] [HEAD_SPEED_MM_S]`
 //! (defaults 200 and 30). Reports are the true head one frame late, with no measurement error
-//! (their uncertainty 0): the widening is the head-speed bound times the latency (43 ms).
+//! (their uncertainty 0): the widening is the head-speed bound times the oldest a report is
+//! while its answer is executed (two 30 Hz frames and 10 ms: 76.7 ms).
 
 use planner::scene::PoseUncertainty;
 use rayon::prelude::*;
@@ -19,12 +20,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let planner = Planner::load(scene)?;
     let procedure = planner.plan(&SequenceOptions::default()).map_err(|f| f.error)?;
     let settings = LoopSettings {
-        replan: ReplanSettings { uncertainty: Some(PoseUncertainty::exact()), head_speed: speed, ..Default::default() },
+        replan: ReplanSettings {
+            uncertainty: Some(PoseUncertainty::exact()),
+            head_speed: speed,
+            latency: LoopSettings::latency(30.0, 0.010),
+            ..Default::default()
+        },
         ..Default::default()
     };
     let stats: Vec<_> = (0..runs).into_par_iter().map(|seed| run(&planner, &procedure, seed, &settings)).collect();
     let mut n = [0usize; 4];
-    let (mut below_zero, mut below_margin, mut min) = (0, 0, f64::INFINITY);
+    let (mut below_zero, mut below_margin, mut beyond_allowance, mut min) = (0, 0, 0, f64::INFINITY);
     let mut decisions = std::collections::BTreeMap::new();
     for s in &stats {
         let s = s.as_ref().map_err(|e| e.to_string())?;
@@ -37,6 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }] += 1;
         below_zero += s.below_zero;
         below_margin += s.below_margin;
+        beyond_allowance += s.beyond_allowance;
         min = f64::min(min, s.min_clearance);
         for (d, c) in &s.decisions {
             *decisions.entry(*d).or_insert(0usize) += c;
@@ -46,7 +53,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{}",
         serde_json::json!({
             "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2], "unfinished": n[3],
-            "ticks_below_zero": below_zero, "ticks_below_margin": below_margin, "min_clearance": min,
+            "ticks_below_zero": below_zero, "ticks_below_margin": below_margin, "ticks_beyond_allowance": beyond_allowance, "min_clearance": min,
             "decisions": decisions,
         })
     );

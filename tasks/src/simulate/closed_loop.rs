@@ -16,7 +16,9 @@ use crate::{Planner, PlannerError};
 /// How the controller and the camera run.
 #[derive(Debug, Clone)]
 pub struct LoopSettings {
-    /// The answers' settings; its `latency` should be one camera frame plus `answer_s`.
+    /// The answers' settings. Its `latency` must be the oldest a report is while its answer is
+    /// still executed: one frame to arrive, `answer_s`, and one more frame until the next answer
+    /// replaces it ([`LoopSettings::latency`]).
     pub replan: ReplanSettings,
     pub head: HeadMotionSettings,
     /// Camera rate (Hz): a report is the true head at its frame, delivered one frame later plus
@@ -26,10 +28,17 @@ pub struct LoopSettings {
     pub answer_s: f64,
 }
 
+impl LoopSettings {
+    /// The oldest a report is while its answer is executed (s): two frames and the answer.
+    pub fn latency(camera_hz: f64, answer_s: f64) -> f64 {
+        2.0 / camera_hz + answer_s
+    }
+}
+
 impl Default for LoopSettings {
     fn default() -> Self {
         Self {
-            replan: ReplanSettings::default(),
+            replan: ReplanSettings { latency: Self::latency(30.0, 0.010), ..ReplanSettings::default() },
             head: HeadMotionSettings::default(),
             camera_hz: 30.0,
             answer_s: 0.010,
@@ -60,10 +69,14 @@ pub struct RunStats {
     pub ticks: usize,
     /// Smallest distance of the pairs that must keep the margin, against the true head (mm).
     pub min_clearance: f64,
-    /// Ticks below the margin, and below 0 (a collision, or an allowed contact beyond its
-    /// allowance), against the true head.
+    /// Ticks at which a pair that must keep the margin is below it, and at or below 0 (a
+    /// collision), against the true head.
     pub below_margin: usize,
     pub below_zero: usize,
+    /// Ticks at which an allowed contact (the swab tip on a sampled region) presses beyond its
+    /// allowance into the true head: the head came toward the pressing swab; a force-limited
+    /// controller would stop there (the force is not simulated).
+    pub beyond_allowance: usize,
     /// Answers by decision (`continue`, `replanned`, ...).
     pub decisions: BTreeMap<&'static str, usize>,
     /// Ticks executed past the latest answer's `certified_until` (0: every tick was proven
@@ -118,6 +131,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         min_clearance: f64::INFINITY,
         below_margin: 0,
         below_zero: 0,
+        beyond_allowance: 0,
         decisions: BTreeMap::new(),
         beyond_certified: 0,
         jerks: motion.jerks.iter().map(|j| j.t0).collect(),
@@ -203,7 +217,8 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         let c = model.clearance(&state, held.as_ref(), table);
         stats.min_clearance = stats.min_clearance.min(c.distance);
         stats.below_margin += usize::from(c.distance < margin);
-        stats.below_zero += usize::from(c.collision);
+        stats.below_zero += usize::from(c.distance <= 0.0);
+        stats.beyond_allowance += usize::from(c.allowed_slack < 0.0);
         stats.ticks += 1;
         k += 1;
     }
