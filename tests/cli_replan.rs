@@ -92,7 +92,8 @@ fn a_head_come_nearer_before_the_insertion_is_replanned_from_the_state_at_t() {
 fn a_measured_heads_uncertainty_is_the_reports() {
     let dir = temp_dir("cli-replan-head");
     // The clinic's head, measured with its own uncertainty: the widening is
-    // 0.5 + 98 mm · 0° + 30 mm/s · 0.043 s = 1.79 mm (the corridor's length does not count).
+    // 0.5 + 98 mm · 0° + 30 mm/s · (2/30 + 0.010) s = 2.80 mm (the corridor's length does not
+    // count).
     let head = dir.join("head.yaml");
     std::fs::write(
         &head,
@@ -104,7 +105,7 @@ fn a_measured_heads_uncertainty_is_the_reports() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
     assert_eq!(v["decision"], "continue");
-    assert!((v["widening_mm"].as_f64().expect("widening") - (0.5 + 30.0 * 0.043)).abs() < 1e-9, "{v}");
+    assert!((v["widening_mm"].as_f64().expect("widening") - (0.5 + 30.0 * (2.0 / 30.0 + 0.010))).abs() < 1e-9, "{v}");
     // A mouth closed to 30 mm: not a moved head, refused.
     std::fs::write(
         &head,

@@ -211,7 +211,10 @@ fn check_plan(v: &Value) -> Csv {
     assert_eq!(v["gate"]["open"], json!(false));
     let first_insert = csv.first("insert");
     assert!((csv.t(first_insert - 1) - gate).abs() < 1e-9, "gate {gate} vs row {}", csv.t(first_insert - 1));
-    assert_eq!(v["service"], json!({"seed": 0, "latency_ms": 43.0, "head_speed_mm_s": 30.0}));
+    assert_eq!(
+        v["service"],
+        json!({"seed": 0, "latency_ms": tasks::replan::DEFAULT_LATENCY_S * 1e3, "head_speed_mm_s": 30.0})
+    );
     csv
 }
 

@@ -43,7 +43,8 @@ pub struct Args {
     /// Seed of the planning of the scene's task (as given to `swabplan run`) and of the new plan.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
-    /// From the camera's frame to the answer being used (ms).
+    /// The oldest the report is while the answer is executed (ms): its frame's arrival, the
+    /// answer, and the time until the next answer.
     #[arg(long, default_value_t = tasks::replan::DEFAULT_LATENCY_S * 1e3)]
     latency_ms: f64,
     /// Bound on the head's speed (mm/s).

@@ -41,9 +41,9 @@ pub struct Args {
     /// Seed of the planning of the task and of every free motion.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = crate::input::parse_seed)]
     seed: u64,
-    /// The service's latency (ms): a head report's age when a certification against it is used
-    /// (one 30 Hz camera frame and about 10 ms to answer).
-    #[arg(long, default_value_t = 43.0, value_parser = non_negative)]
+    /// The service's latency (ms): the oldest a head report is while its answer is executed
+    /// (one 30 Hz camera frame to arrive, about 10 ms to answer, one frame until the next).
+    #[arg(long, default_value_t = tasks::replan::DEFAULT_LATENCY_S * 1e3, value_parser = non_negative)]
     latency_ms: f64,
     /// Bound on the head's speed (mm/s), for certifications against a reported head.
     #[arg(long, default_value_t = 30.0, value_parser = non_negative)]

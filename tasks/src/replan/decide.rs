@@ -40,7 +40,8 @@ use crate::{Planner, PlannerError};
 /// How a head update is answered.
 #[derive(Debug, Clone)]
 pub struct ReplanSettings {
-    /// From the camera's frame to the answer being used (s): one 30 Hz frame plus the answer.
+    /// The oldest a report is while its answer is still executed (s): from the camera's frame to
+    /// the answer, plus the time until the next answer replaces it.
     pub latency: f64,
     /// Bound on the speed of every head point (mm/s).
     pub head_speed: f64,
@@ -64,8 +65,10 @@ impl Default for ReplanSettings {
     }
 }
 
-/// One 30 Hz camera frame (33 ms) plus about 10 ms for the answer.
-pub const DEFAULT_LATENCY_S: f64 = 0.043;
+/// The oldest a report is while its answer is still executed: one 30 Hz camera frame to arrive
+/// (33.3 ms), about 10 ms to answer, and one more frame until the next answer replaces it (the
+/// closed-loop simulation shows one frame less is not enough: BENCHMARKS.md).
+pub const DEFAULT_LATENCY_S: f64 = 2.0 / 30.0 + 0.010;
 /// A patient's head at rest sways at a few mm/s; 30 mm/s bounds a slow deliberate motion.
 pub const DEFAULT_HEAD_SPEED_MM_S: f64 = 30.0;
 /// The "next 0.5 s": the time to contact the speed rule near the face keeps.
