@@ -13,7 +13,6 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use tasks::abort::AbortError;
-use tasks::schedule::{ReadOptions, Schedule};
 use tasks::sequencer::SequenceOptions;
 
 use crate::exit::{InvalidInput, NoSolution};
@@ -63,25 +62,10 @@ struct Summary {
 
 pub fn run(args: &Args) -> Result<()> {
     let planner = super::scene::load(&args.scene)?;
-    let scene = planner.scene();
-    let file = Schedule::read_csv(
-        &args.schedule,
-        &scene.robot,
-        ReadOptions { stage: Some(scene.stage.is_some()), period: None },
-    )
-    .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
-    .context("reading the schedule")?;
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     // What is held at T comes from the scene's task planned with the seed, which the schedule
     // must follow row by row.
-    let procedure = planner
-        .plan(&options)
-        .map_err(|f| NoSolution(format!("planning the scene's task to know what is held: {}", f.error)))?;
-    procedure
-        .check_phases(&file, &args.schedule)
-        .and_then(|()| procedure.check_rows(&file, &args.schedule))
-        .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
-        .context("reading the schedule")?;
+    let (procedure, file) = super::scene::planned_schedule(&planner, &args.schedule, &options)?;
     let retreat = match planner.abort(&procedure, &file.schedule, args.at, &options) {
         Ok(r) => r,
         Err(e @ AbortError::Invalid(_)) => return Err(InvalidInput(e.to_string()).into()),

@@ -13,7 +13,6 @@ use anyhow::{Context, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use serde::Serialize;
 use tasks::replan::{Decision, ReplanError, ReplanSettings};
-use tasks::schedule::{ReadOptions, Schedule};
 use tasks::sequencer::SequenceOptions;
 
 use crate::exit::{InvalidInput, NoSolution};
@@ -87,22 +86,8 @@ struct Answer {
 pub fn run(args: &Args) -> Result<()> {
     let mut planner = super::scene::load(&args.scene)?;
     let scene = planner.scene().clone();
-    let file = Schedule::read_csv(
-        &args.schedule,
-        &scene.robot,
-        ReadOptions { stage: Some(scene.stage.is_some()), period: None },
-    )
-    .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
-    .context("reading the schedule")?;
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
-    let procedure = planner
-        .plan(&options)
-        .map_err(|f| NoSolution(format!("planning the scene's task to know what is held: {}", f.error)))?;
-    procedure
-        .check_phases(&file, &args.schedule)
-        .and_then(|()| procedure.check_rows(&file, &args.schedule))
-        .map_err(|e| anyhow::Error::new(InvalidInput(e.to_string())))
-        .context("reading the schedule")?;
+    let (procedure, _) = super::scene::planned_schedule(&planner, &args.schedule, &options)?;
     let (world_from_head, uncertainty) = match (&args.head, args.head_pose) {
         (Some(path), _) => {
             let reported = super::scene::load_with_head(&args.scene, Some(path))?;

@@ -3,6 +3,8 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use tasks::schedule::{ReadOptions, Schedule, ScheduleFile};
+use tasks::sequencer::{Procedure, SequenceOptions};
 use tasks::{Planner, PlannerError};
 
 /// Loads a scene file and builds its planner (the scene and its collision model).
@@ -37,4 +39,27 @@ impl HeadJson {
         let s = &scene.head_source;
         Some(Self { file: s.file()?.display().to_string(), assumed: s.assumed()?.to_vec() })
     }
+}
+
+/// Reads a procedure's schedule file and plans the scene's task with `options` (what is held at
+/// any time comes from that plan), checking that the file is that plan's, phases and rows (else
+/// status 2 at the first row that is not). For `abort` and `replan`.
+pub fn planned_schedule(
+    planner: &Planner,
+    path: &Path,
+    options: &SequenceOptions,
+) -> Result<(Procedure, ScheduleFile)> {
+    let scene = planner.scene();
+    let file = Schedule::read_csv(path, &scene.robot, ReadOptions { stage: Some(scene.stage.is_some()), period: None })
+        .map_err(|e| anyhow::Error::new(crate::exit::InvalidInput(e.to_string())))
+        .context("reading the schedule")?;
+    let procedure = planner
+        .plan(options)
+        .map_err(|f| crate::exit::NoSolution(format!("planning the scene's task to know what is held: {}", f.error)))?;
+    procedure
+        .check_phases(&file, path)
+        .and_then(|()| procedure.check_rows(&file, path))
+        .map_err(|e| anyhow::Error::new(crate::exit::InvalidInput(e.to_string())))
+        .context("reading the schedule")?;
+    Ok((procedure, file))
 }

@@ -5,7 +5,7 @@
 //! numbers are in BENCHMARKS.md, from `cargo run --release -p swabplan-tasks --example
 //! closed_loop`).
 
-use std::sync::OnceLock;
+mod support;
 
 use planner::scene::PoseUncertainty;
 use tasks::replan::ReplanSettings;
@@ -14,15 +14,8 @@ use tasks::simulate::{run, HeadMotionSettings, LoopSettings, Outcome};
 use tasks::validate::{validate_with_plan, ValidateOptions};
 use tasks::Planner;
 
-const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
-
 fn planned() -> &'static (Planner, Procedure) {
-    static P: OnceLock<(Planner, Procedure)> = OnceLock::new();
-    P.get_or_init(|| {
-        let planner = Planner::load(CLINIC).unwrap_or_else(|e| panic!("{e}"));
-        let procedure = planner.plan(&SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
-        (planner, procedure)
-    })
+    support::planned_clinic()
 }
 
 fn settings(head_speed: f64, head: HeadMotionSettings) -> LoopSettings {

@@ -4,7 +4,7 @@
 //! interrupted motion lies on the original rows' polyline, in order, and ends where the motion
 //! ended), then replays the rest of the plan row for row, and validates with its phase rules.
 
-use std::sync::OnceLock;
+mod support;
 
 use tasks::hold::ResumeError;
 use tasks::schedule::Schedule;
@@ -12,15 +12,8 @@ use tasks::sequencer::{Procedure, SequenceOptions};
 use tasks::validate::{validate_with_plan, Continues, ValidateOptions};
 use tasks::Planner;
 
-const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
-
 fn planned() -> &'static (Planner, Procedure) {
-    static P: OnceLock<(Planner, Procedure)> = OnceLock::new();
-    P.get_or_init(|| {
-        let planner = Planner::load(CLINIC).unwrap_or_else(|e| panic!("{e}"));
-        let procedure = planner.plan(&SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
-        (planner, procedure)
-    })
+    support::planned_clinic()
 }
 
 fn config(s: &Schedule, i: usize) -> Vec<f64> {

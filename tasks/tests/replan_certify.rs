@@ -4,7 +4,7 @@
 //! geometry (the grasp happens at the tray, far from the head; 40 mm toward the robot puts the
 //! face where the swab enters).
 
-use std::sync::OnceLock;
+mod support;
 
 use nalgebra::Translation3;
 use planner::collision::FailureReason;
@@ -13,15 +13,8 @@ use tasks::sequencer::{Procedure, SequenceOptions};
 use tasks::validate::{validate_with_plan, ValidateOptions};
 use tasks::Planner;
 
-const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
-
 fn planned() -> &'static (Planner, Procedure) {
-    static P: OnceLock<(Planner, Procedure)> = OnceLock::new();
-    P.get_or_init(|| {
-        let planner = Planner::load(CLINIC).unwrap_or_else(|e| panic!("{e}"));
-        let procedure = planner.plan(&SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
-        (planner, procedure)
-    })
+    support::planned_clinic()
 }
 
 /// The independent validator's smallest clearance of the whole schedule and where.

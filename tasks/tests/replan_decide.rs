@@ -11,7 +11,7 @@
 //! - the same with the scene's default uncertainty (4 mm of widening, more than the plan keeps
 //!   inside the mouth): nothing is proven, not even the retreat, and the answer says why.
 
-use std::sync::OnceLock;
+mod support;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use planner::scene::PoseUncertainty;
@@ -20,15 +20,8 @@ use tasks::sequencer::{Phase, Procedure, SequenceOptions};
 use tasks::validate::{validate_with_plan, Continues, ValidateOptions, ViolationKind};
 use tasks::Planner;
 
-const CLINIC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/clinic.yaml");
-
 fn planned() -> &'static (Planner, Procedure) {
-    static P: OnceLock<(Planner, Procedure)> = OnceLock::new();
-    P.get_or_init(|| {
-        let planner = Planner::load(CLINIC).unwrap_or_else(|e| panic!("{e}"));
-        let procedure = planner.plan(&SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
-        (planner, procedure)
-    })
+    support::planned_clinic()
 }
 
 /// A report known exactly, of a still head: no widening.

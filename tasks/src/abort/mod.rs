@@ -245,9 +245,19 @@ pub(crate) fn plan_way_out(
     at: f64,
     options: &SequenceOptions,
 ) -> Result<WayOut, AbortError> {
+    with_planner(scene, collision, options, |p| p.way_out(procedure, schedule, at))
+}
+
+/// Runs `f` with the abort planner of the scene (its steps' context built once).
+fn with_planner<R>(
+    scene: &Scene,
+    collision: &SceneCollision,
+    options: &SequenceOptions,
+    f: impl FnOnce(&Planner) -> Result<R, AbortError>,
+) -> Result<R, AbortError> {
     let ctx =
         Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
-    Planner { ctx: &ctx, scene, collision, options }.way_out(procedure, schedule, at)
+    f(&Planner { ctx: &ctx, scene, collision, options })
 }
 
 /// The abort's stop alone from the schedule's state at `at` (a re-plan from where it rests): as
@@ -260,10 +270,8 @@ pub(crate) fn plan_stop_at(
     at: f64,
     options: &SequenceOptions,
 ) -> Result<WayOut, AbortError> {
-    let ctx =
-        Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
-    let planner = Planner { ctx: &ctx, scene, collision, options };
-    let (stopped, origin, step, holding, at) = planner.stop_at(procedure, schedule, at)?;
+    let (stopped, origin, step, holding, at) =
+        with_planner(scene, collision, options, |p| p.stop_at(procedure, schedule, at))?;
     Ok(WayOut {
         summary: stopped.summary,
         origin,

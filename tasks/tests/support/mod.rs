@@ -1,5 +1,6 @@
-//! Shared by the `mcap_*` tests: a small hand-made schedule over scenes/clinic.yaml, a unique
-//! temporary directory, and reading an exported file back.
+//! Shared by the tests: a small hand-made schedule over scenes/clinic.yaml, a unique temporary
+//! directory and reading an exported file back (the `mcap_*` tests); the clinic procedure
+//! planned once per test binary ([`planned_clinic`]).
 
 #![allow(dead_code)] // each test file uses a different part
 
@@ -15,6 +16,17 @@ use tasks::sequencer::Phase;
 
 pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The clinic scene's planner and its procedure (default options), planned once per binary.
+pub fn planned_clinic() -> &'static (tasks::Planner, tasks::sequencer::Procedure) {
+    static P: std::sync::OnceLock<(tasks::Planner, tasks::sequencer::Procedure)> = std::sync::OnceLock::new();
+    P.get_or_init(|| {
+        let planner = tasks::Planner::load(repo_root().join("scenes/clinic.yaml")).unwrap_or_else(|e| panic!("{e}"));
+        let procedure =
+            planner.plan(&tasks::sequencer::SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
+        (planner, procedure)
+    })
 }
 
 pub fn clinic() -> Scene {
