@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     for small in [false, true] {
         let settings = ReplanSettings {
-            uncertainty: small.then(|| PoseUncertainty::exact()),
+            uncertainty: small.then(PoseUncertainty::exact),
             head_speed: if small { 0.0 } else { 30.0 },
             ..ReplanSettings::default()
         };

@@ -9,7 +9,7 @@ mod support;
 
 use planner::scene::PoseUncertainty;
 use tasks::replan::ReplanSettings;
-use tasks::sequencer::{Procedure, SequenceOptions};
+use tasks::sequencer::Procedure;
 use tasks::simulate::{run, HeadMotionSettings, LoopSettings, Outcome};
 use tasks::validate::{validate_with_plan, ValidateOptions};
 use tasks::Planner;

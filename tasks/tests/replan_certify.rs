@@ -9,7 +9,7 @@ mod support;
 use nalgebra::Translation3;
 use planner::collision::FailureReason;
 use tasks::replan::CertifyError;
-use tasks::sequencer::{Procedure, SequenceOptions};
+use tasks::sequencer::Procedure;
 use tasks::validate::{validate_with_plan, ValidateOptions};
 use tasks::Planner;
 

@@ -16,7 +16,7 @@ mod support;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use planner::scene::PoseUncertainty;
 use tasks::replan::{Decision, NewPlan, Refusal, ReplanError, ReplanSettings};
-use tasks::sequencer::{Phase, Procedure, SequenceOptions};
+use tasks::sequencer::{Phase, Procedure};
 use tasks::validate::{validate_with_plan, Continues, ValidateOptions, ViolationKind};
 use tasks::Planner;
 
