@@ -1,10 +1,10 @@
 //! Hold and resume: the controller stops the procedure where it is and later carries on.
 //!
-//! - [`plan_hold`]: from a procedure's schedule at `t`, the abort's stop (`crate::abort::stop`):
+//! - [`Planner::hold`](crate::Planner::hold): from a procedure's schedule at `t`, the abort's stop (`crate::abort::stop`):
 //!   braking along the schedule's own path within the sequencer's limits (or the schedule's own
 //!   motion to its end when braking cannot be certified), to rest on the path of the motion that
 //!   contains `t`. Its schedule continues the procedure's at `t`.
-//! - [`plan_resume`]: from where the hold rests, the rest of the interrupted motion along the
+//! - [`Planner::resume`](crate::Planner::resume): from where the hold rests, the rest of the interrupted motion along the
 //!   same path (the schedule's rows from the rest point to the motion's end) time-scaled again
 //!   from rest to rest with the sequencer's limits, every sampled motion certified again with the
 //!   motion's own contacts and what it holds; then the rest of the procedure's motions unchanged.

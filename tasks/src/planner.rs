@@ -158,8 +158,8 @@ impl Planner {
     }
 
     /// Whether `procedure` (this planner's plan, made before the rigs moved) is still proven
-    /// free against the world as it is now, from `at` to `until` (s), with the margin widened by
-    /// `widening` mm (see [`crate::replan`]).
+    /// free against the world as it is now, from `at` to `until` (s), with the head's solids
+    /// grown by `widening` mm (see [`crate::replan`]).
     pub fn certify_remainder(
         &self,
         procedure: &Procedure,
