@@ -10,7 +10,7 @@
 use std::collections::BTreeMap;
 
 use planner::collision::{
-    pair_names, AllowedContacts, CollisionError, FailureReason, MotionChain, MotionOptions, SceneCollision, State, Swab,
+    pair_names, AllowedContacts, CollisionError, FailureReason, MotionChain, MotionOptions, SceneCollision, State,
 };
 use planner::geometry::Rig;
 use thiserror::Error;
@@ -124,13 +124,6 @@ pub fn certify_schedule(
         let r = &rows[k];
         model.state(&r.angles, r.stage.unwrap_or(0.0)).map_err(|source| CertifyError::Row { t: r.t, source })
     };
-    let held = |h: Holding| -> Option<&Swab> {
-        match h {
-            Holding::Nothing => None,
-            Holding::Swab => Some(&collision.swab),
-            Holding::Handle => Some(&collision.handle_part),
-        }
-    };
     // The widened table of each phase met, made once per call when first needed.
     let mut widened: BTreeMap<Phase, (Holding, AllowedContacts)> = BTreeMap::new();
     let mut out = Certified {
@@ -160,7 +153,7 @@ pub fn certify_schedule(
                 slot.insert((*holding, table));
             }
             let (holding, table) = widened.get(&phase).ok_or(CertifyError::NoRules { t: t1 })?;
-            chain = Some((phase, MotionChain::new(model, held(*holding), table, MotionOptions::default())));
+            chain = Some((phase, MotionChain::new(model, holding.part(collision), table, MotionOptions::default())));
         }
         let Some((_, c)) = chain.as_mut() else { return Err(CertifyError::NoRules { t: t1 }) };
         let to = state(k + 1)?;

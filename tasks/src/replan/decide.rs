@@ -253,7 +253,7 @@ impl Planner {
         let here = model
             .state(&row.angles, row.stage.unwrap_or(self.scene().start_stage))
             .map_err(|source| CertifyError::Row { t: at, source })?;
-        let held = held(self.collision(), span.holding);
+        let held = span.holding.part(self.collision());
         let planned_zone = MouthZone::from_landmarks(&self.scene().head.landmarks);
         let points = tool_points(self.scene(), self.collision(), &here, held)?;
         self.set_head_pose(world_from_head)?;
@@ -449,14 +449,6 @@ impl Job<'_> {
             return Err(Refusal::NotCertified { until: self.at + c.certified_until, failure: c.failure });
         }
         Ok((p, c))
-    }
-}
-
-fn held(collision: &SceneCollision, holding: Holding) -> Option<&Swab> {
-    match holding {
-        Holding::Nothing => None,
-        Holding::Swab => Some(&collision.swab),
-        Holding::Handle => Some(&collision.handle_part),
     }
 }
 

@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use planner::collision::{AllowedContacts, Swab};
+use planner::collision::AllowedContacts;
 use serde::Serialize;
 use thiserror::Error;
 
@@ -146,13 +146,6 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
     let mut next_frame = 0usize;
     let mut certified_until = f64::INFINITY; // the plan as made: proven for the still head
     let margin = planner.scene().margin;
-    let model_held = |h: Holding, p: &Planner| -> Option<Swab> {
-        match h {
-            Holding::Nothing => None,
-            Holding::Swab => Some(p.collision().swab.clone()),
-            Holding::Handle => Some(p.collision().handle_part.clone()),
-        }
-    };
     let mut k = 0usize;
     loop {
         if k >= motion.offsets.len() {
@@ -213,8 +206,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         let (holding, table) = current.rules.get(&phase).ok_or(LoopError::Row(k))?;
         let model = &truth.collision().model;
         let state = model.state(&row.angles, row.stage.unwrap_or(0.0)).map_err(|_| LoopError::Row(k))?;
-        let held = model_held(*holding, &truth);
-        let c = model.clearance(&state, held.as_ref(), table);
+        let c = model.clearance(&state, holding.part(truth.collision()), table);
         stats.min_clearance = stats.min_clearance.min(c.distance);
         stats.below_margin += usize::from(c.distance < margin);
         stats.below_zero += usize::from(c.distance <= 0.0);

@@ -55,6 +55,18 @@ pub enum Holding {
     Handle,
 }
 
+impl Holding {
+    /// The body the collision model attaches to the tool for this holding: the swab, the
+    /// handle part, or nothing.
+    pub fn part(self, collision: &SceneCollision) -> Option<&Swab> {
+        match self {
+            Holding::Nothing => None,
+            Holding::Swab => Some(&collision.swab),
+            Holding::Handle => Some(&collision.handle_part),
+        }
+    }
+}
+
 /// One guided, certified motion of a step.
 #[derive(Debug, Clone)]
 pub struct Segment {

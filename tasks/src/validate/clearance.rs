@@ -6,7 +6,7 @@
 //! at it); rows without a step name touch nothing. Consecutive failing motions of the same kind
 //! and pair are merged into one violation spanning them.
 
-use planner::collision::{pair_names, AllowedContacts, FailureReason, MotionFailure, SceneCollision, State, Swab};
+use planner::collision::{pair_names, AllowedContacts, FailureReason, MotionFailure, SceneCollision, State};
 
 use super::report::{MinClearance, Violation, ViolationKind};
 use super::{ValidateError, ValidateOptions};
@@ -26,15 +26,6 @@ struct StepRules {
     step: Option<Phase>,
     allowed: AllowedContacts,
     holding: Holding,
-}
-
-/// The body the collision model attaches to the tool for `holding`.
-pub(crate) fn held(collision: &SceneCollision, holding: Holding) -> Option<&Swab> {
-    match holding {
-        Holding::Nothing => None,
-        Holding::Swab => Some(&collision.swab),
-        Holding::Handle => Some(&collision.handle_part),
-    }
 }
 
 /// The model state of every row; `None` (and an unchecked violation) for rows outside the
@@ -88,7 +79,7 @@ pub(crate) fn check_clearance(
             rules = Some(step_rules(collision, step, options)?);
         }
         let Some(r) = rules.as_ref() else { continue };
-        let check = model.check_motion(from, to, held(collision, r.holding), &r.allowed, &options.motion);
+        let check = model.check_motion(from, to, r.holding.part(collision), &r.allowed, &options.motion);
         stats.motions += 1;
         stats.checks += check.checks;
         let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
@@ -123,7 +114,7 @@ pub(crate) fn check_clearance(
         if let Some(k) = k {
             let step = schedule.rows[k + 1].step.filter(|_| schedule.has_step);
             let r = step_rules(collision, step, options)?;
-            let held = held(collision, r.holding);
+            let held = r.holding.part(collision);
             let ends = [&states[k], &states[k + 1]];
             let nearest = ends
                 .into_iter()

@@ -19,7 +19,6 @@ use planner::collision::{PartId, SceneCollision, State};
 use planner::pipeline::MouthZone;
 use planner::scene::Scene;
 
-use super::clearance::held;
 use super::rates::RELATIVE_TOLERANCE;
 use super::report::{keep_peak, Peak, Violation, ViolationKind};
 use super::{ValidateError, ValidateOptions};
@@ -55,7 +54,7 @@ pub(crate) fn check_speeds(
     let tip_from_tool = *model.envelope().tip_from_tool();
     let mut peaks = SpeedPeaks { mouth: None, face: None };
     let pose = |state: &State, holding: Holding| -> Result<Posed, ValidateError> {
-        let swab = held(collision, holding);
+        let swab = holding.part(collision);
         let base_from_tip = kinematics::forward::base_from_tip(model.robot(), state.angles())?;
         let world_from_tip = model.world_from_base_at(state.stage()) * base_from_tip;
         let capsules = model
@@ -115,7 +114,7 @@ pub(crate) fn check_speeds(
             if speed <= rule.floor {
                 break 'interval;
             }
-            let swab = held(collision, holding);
+            let swab = holding.part(collision);
             let d = rule.distance(model, from, swab).min(rule.distance(model, to, swab));
             let Some(cap) = rule.cap(d) else { break 'interval };
             keep_peak(&mut peaks.face, "tool and swab", speed, cap, t0);
