@@ -206,8 +206,8 @@ pub(crate) fn plan_resume(
         let trajectory = Trajectory::new(times, configs).map_err(ResumeError::Dwell)?;
         Some(Piece { label: label.clone(), trajectory, ..original.clone() })
     } else {
-        let path =
-            remaining_path(&procedure.schedule, period, hold, k1).ok_or(ResumeError::NotOnPath { at: hold.at })?;
+        let path = remaining_path(&procedure.schedule, period, (hold.tick, &hold.rest), k1)
+            .ok_or(ResumeError::NotOnPath { at: hold.at })?;
         let piece = timing
             .timed_path(&path, original.holding, (&label, original.phase, &original.allowed), original.event_at_end)
             .map_err(|source| ResumeError::Timing { label: original.label.clone(), source })?;
@@ -231,12 +231,16 @@ pub(crate) fn plan_resume(
     join_steps(scene, collision, options.period, hold.rest.clone(), steps).map_err(|f| ResumeError::Join(f.error))
 }
 
-/// The schedule's path from the hold's rest point to the motion's end tick `k1`: the rest
-/// point, then the rows after it (the path the stop braked along is the rows from the hold's
-/// tick on, and the stop ends on it). `None` when the rest point is on none of its segments.
-fn remaining_path(schedule: &Schedule, period: ControlPeriod, hold: &Hold, k1: Tick) -> Option<Vec<Config>> {
-    let rows: Vec<Config> = (hold.tick..=k1).map(|k| config_at(schedule, period.seconds(k))).collect::<Option<_>>()?;
-    let rest = &hold.rest;
+/// The schedule's path from a stop's rest point to the motion's end tick `k1`: the rest point,
+/// then the rows after it (the path the stop braked along is the rows from its `tick` on, and
+/// the stop ends on it). `None` when the rest point is on none of its segments.
+pub(crate) fn remaining_path(
+    schedule: &Schedule,
+    period: ControlPeriod,
+    (tick, rest): (Tick, &Config),
+    k1: Tick,
+) -> Option<Vec<Config>> {
+    let rows: Vec<Config> = (tick..=k1).map(|k| config_at(schedule, period.seconds(k))).collect::<Option<_>>()?;
     // The first segment the rest point lies on (the stop only moves forward along the path).
     let on = (0..rows.len().saturating_sub(1)).find(|&i| distance_to_segment(rest, &rows[i], &rows[i + 1]) < 1e-6)?;
     let mut path = vec![rest.clone()];

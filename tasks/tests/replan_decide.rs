@@ -5,16 +5,22 @@
 //! - the head 60 mm toward the robot while the swab, outside the mouth, speeds toward it on the
 //!   free motion before the insertion: within 0.5 s it would come within the margin of the
 //!   face, so the remainder is planned again (`replanned`), from a stop along the path;
-//! - the head turned 5° while the swab presses the posterior wall: the wall turns away under
-//!   it, the plan is no longer proven and the swab is in the mouth, so it backs out along the
-//!   moved corridor and tries again (`retreat_and_retry`);
+//! - the head turned 2° (and 5°, the most followed) while the swab presses the posterior wall:
+//!   the wall turns away under it, the plan is no longer proven and the swab is in the mouth,
+//!   so the rest of the sampling is moved with the head (`reanchored`); checked by the
+//!   validator and by forward kinematics: the moved strokes, seen from the moved head, lie on
+//!   the planned ones seen from the planned head;
+//! - the head 6 mm farther and turned 6°, more than re-anchoring follows: it backs out along
+//!   the moved corridor and tries again (`retreat_and_retry`);
 //! - the same with the scene's default uncertainty (4 mm of widening, more than the plan keeps
 //!   inside the mouth): nothing is proven, not even the retreat, and the answer says why.
 
 mod support;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use kinematics::forward::base_from_tip;
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use planner::scene::PoseUncertainty;
+use planner::scene::StepKind;
 use tasks::replan::{Decision, NewPlan, Refusal, ReplanError, ReplanSettings};
 use tasks::sequencer::{Phase, Procedure};
 use tasks::validate::{validate_with_plan, Continues, ValidateOptions, ViolationKind};
@@ -102,16 +108,84 @@ fn a_head_come_nearer_before_the_insertion_replans_the_remainder() {
     assert!(all.holds(), "{:?}", all.failure);
 }
 
+/// The swab tip's position in the head's frame at each row of `plan` in `sample`, from `from`
+/// (s) on, by forward kinematics.
+fn tips_in_head(planner: &Planner, plan: &Procedure, from: f64) -> (Vec<Point3<f64>>, Vec<Point3<f64>>) {
+    let scene = planner.scene();
+    let model = &planner.collision().model;
+    let swab = &planner.collision().swab;
+    let tip_from_tool = scene.robot.tip_from_tool().copied().unwrap_or_else(Isometry3::identity);
+    let head_from_world = planner.head_pose().inverse();
+    let (mut in_head, mut in_world) = (Vec::new(), Vec::new());
+    for s in plan.spans.iter().filter(|s| s.kind == StepKind::Sample && s.t1 > from) {
+        for row in &plan.schedule.rows[s.ticks.0 as usize..=s.ticks.1 as usize] {
+            if row.t < from {
+                continue;
+            }
+            let stage = row.stage.unwrap_or(scene.start_stage);
+            let world_from_tool = model.world_from_base_at(stage)
+                * base_from_tip(&scene.robot, &row.angles).expect("angles")
+                * tip_from_tool;
+            let tip = world_from_tool * swab.tool_from_swab() * Point3::new(0.0, 0.0, swab.length());
+            in_world.push(tip);
+            in_head.push(head_from_world * tip);
+        }
+    }
+    (in_head, in_world)
+}
+
+fn distance_to_polyline(p: &Point3<f64>, line: &[Point3<f64>]) -> f64 {
+    line.windows(2)
+        .map(|w| {
+            let d = w[1] - w[0];
+            let s = if d.norm_squared() > 0.0 { ((p - w[0]).dot(&d) / d.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+            (p - (w[0] + d * s)).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_slightly_turned_head_while_sampling_is_followed() {
+    let (planner, procedure) = planned();
+    let at = 16.0;
+    let (old_in_head, old_in_world) = tips_in_head(planner, procedure, at);
+    for yaw in [2.0, 5.0] {
+        let mut p = planner.clone();
+        let r = p.replan(procedure, at, moved(planner, [0.0; 3], yaw), &exact()).expect("answer");
+        assert_eq!(r.decision, Decision::Reanchored, "{yaw}°: {}", r.reason());
+        let refused: Vec<Decision> = r.refused.iter().map(|(d, _)| *d).collect();
+        assert_eq!(refused, [Decision::Continue, Decision::Replanned]);
+        assert!(matches!(r.refused[1].1, Refusal::InMouth));
+        let Some(NewPlan::Procedure(plan)) = &r.plan else { panic!("a procedure") };
+        check_new_plan(&p, procedure, at, plan);
+        // After the stop and the move over to the moved path (the first two motions), every
+        // sampling row's swab tip, seen from the moved head, is on the planned strokes seen
+        // from the planned head (within the guided paths' 0.05 mm tolerance and the rows'
+        // spacing), while in the world it moved with the head.
+        let (new_in_head, new_in_world) = tips_in_head(&p, plan, plan.spans[2].t0);
+        assert!(new_in_head.len() > 500, "{} rows", new_in_head.len());
+        let off_path = new_in_head.iter().map(|q| distance_to_polyline(q, &old_in_head)).fold(0.0, f64::max);
+        assert!(off_path < 0.1, "{yaw}°: {off_path} mm off the planned strokes in the head's frame");
+        let moved_by = new_in_world.iter().map(|q| distance_to_polyline(q, &old_in_world)).fold(0.0, f64::max);
+        assert!(moved_by > 1.0, "{yaw}°: the strokes moved only {moved_by} mm in the world");
+        // The rest of the sampling keeps its strokes' timing: it takes as long as planned.
+        let planned = procedure.step_interval(3).expect("sample").1 - at;
+        let took = plan.step_interval(3).expect("sample").1;
+        assert!(took >= planned && took < planned + 1.5, "{yaw}°: {took} s for {planned} s");
+    }
+}
+
 #[test]
 fn a_turned_head_while_sampling_backs_out_and_tries_again() {
     let (planner, procedure) = planned();
     let at = 16.0;
     let mut p = planner.clone();
-    let r = p.replan(procedure, at, moved(planner, [0.0; 3], 5.0), &exact()).expect("answer");
+    let r = p.replan(procedure, at, moved(planner, [-6.0, 0.0, 0.0], 6.0), &exact()).expect("answer");
     assert_eq!(r.decision, Decision::RetreatAndRetry, "{}", r.reason());
     let refused: Vec<Decision> = r.refused.iter().map(|(d, _)| *d).collect();
     assert_eq!(refused, [Decision::Continue, Decision::Replanned, Decision::Reanchored]);
     assert!(matches!(r.refused[1].1, Refusal::InMouth));
+    assert!(matches!(r.refused[2].1, Refusal::TooFar { turn_deg, .. } if (turn_deg - 6.0).abs() < 1e-6));
     let Some(NewPlan::Procedure(plan)) = &r.plan else { panic!("a procedure") };
     check_new_plan(&p, procedure, at, plan);
     // The way out of the mouth, then the task again from `insert` (step 2).

@@ -1,6 +1,6 @@
 //! The answer to a head update: [`answer_head`], the one place the re-planning decisions for a
 //! moved head are made, by `Planner::replan` (`tasks::replan`): `continue`, `replanned`,
-//! `retreat_and_retry` or `abort` (`reanchored` is not built: the ladder refuses it).
+//! `reanchored`, `retreat_and_retry` or `abort`.
 //!
 //! Only a running plan is re-planned. Idle, held or retreating, a head update is an error (kind
 //! `not_built`) and nothing changes: the service does not decide for a robot at rest at a hold

@@ -6,7 +6,8 @@
 //!    path (the abort's), then the task's remainder planned again against the reported head
 //!    from where it rests, starting with the step under way (only when that step has not yet
 //!    changed what is held: a grasp that gripped, a break that broke, is not restarted);
-//! 3. `reanchored`: not built (see the module root); always refused with that reason;
+//! 3. `reanchored`, the swab in the mouth zone during a head-frame step and the head moved
+//!    little: the rest of those steps moved with the head ([`crate::replan`]'s `reanchor`);
 //! 4. `retreat_and_retry`, the swab in the mouth zone: the abort's stop and way out of the mouth
 //!    along the reported head's corridor, then the task again from its `insert` step;
 //! 5. `abort`: the certified retreat to park, planned against the reported head.
@@ -30,7 +31,10 @@ use planner::pipeline::MouthZone;
 use planner::scene::task::Step;
 use planner::scene::{PoseUncertainty, Scene};
 
+use planner::timing::Tick;
+
 use super::certify::{certify_remainder, certify_schedule, Certified, CertifyError, CertifyFailure};
+use super::reanchor::{reanchor, HeadMotion};
 use crate::abort::{plan_stop_at, plan_way_out, AbortError, Retreat};
 use crate::schedule::Schedule;
 use crate::sequencer::{plan_remainder, Procedure, SequenceOptions, SequenceStart};
@@ -116,8 +120,14 @@ pub enum Refusal {
     NotRestartable { step: usize },
     /// The task has no `insert` step up to the one under way.
     NoInsert,
-    /// Re-anchoring the mouth segments in the head's frame is not built.
-    NotBuilt,
+    /// The head moved (at the mouth's centre) or turned more than re-anchoring follows.
+    TooFar { shift_mm: f64, turn_deg: f64 },
+    /// The motion under way is not in a head-frame step holding the swab.
+    NotHeadFrame,
+    /// A moved pose is out of reach: the local solve ends this far from it (mm).
+    Unreachable { position_error_mm: f64 },
+    /// The motion back to the plan after the head-frame steps is not proven free.
+    BackNotFree,
     /// Planning the new plan failed (the planner's message).
     Planning(String),
 }
@@ -140,7 +150,17 @@ impl fmt::Display for Refusal {
             Refusal::OutsideMouth => f.write_str("the swab is outside the mouth zone"),
             Refusal::NotRestartable { step } => write!(f, "step {step} already changed what is held"),
             Refusal::NoInsert => f.write_str("the task has no insert step to retry"),
-            Refusal::NotBuilt => f.write_str("re-anchoring in the head's frame is not built"),
+            Refusal::TooFar { shift_mm, turn_deg } => write!(
+                f,
+                "the head moved {shift_mm:.1} mm and turned {turn_deg:.1}° (re-anchoring follows up to {} mm and {}°)",
+                super::reanchor::MAX_SHIFT_MM,
+                super::reanchor::MAX_TURN_DEG
+            ),
+            Refusal::NotHeadFrame => f.write_str("the motion under way is not in a head-frame step holding the swab"),
+            Refusal::Unreachable { position_error_mm } => {
+                write!(f, "a moved pose is out of reach (the solve ends {position_error_mm:.2} mm from it)")
+            }
+            Refusal::BackNotFree => f.write_str("the motion back to the plan is not proven free"),
             Refusal::Planning(m) => write!(f, "planning: {m}"),
         }
     }
@@ -256,6 +276,11 @@ impl Planner {
         let held = span.holding.part(self.collision());
         let planned_zone = MouthZone::from_landmarks(&self.scene().head.landmarks);
         let points = tool_points(self.scene(), self.collision(), &here, held)?;
+        let motion = HeadMotion::new(
+            &self.scene().head.world_from_head,
+            &world_from_head,
+            self.scene().head.landmarks.mouth_centre,
+        );
         self.set_head_pose(world_from_head)?;
         let scene = self.scene();
         let reported_zone = MouthZone::from_landmarks(&scene.head.landmarks);
@@ -287,7 +312,8 @@ impl Planner {
         // room for more, the plan keeps 0.28 mm beyond the margin there) keep the margin and
         // are certified like the rest, as far as the horizon.
         self.set_head_growth(Some(widening))?;
-        let ladder = Ladder { at, end, need, widening, in_mouth, span_step: span.step, holding: span.holding };
+        let ladder =
+            Ladder { at, tick, end, need, widening, in_mouth, motion, span_step: span.step, holding: span.holding };
         let answer = self.ladder(current, &ladder, settings, refused);
         self.set_head_growth(None)?;
         answer
@@ -309,13 +335,13 @@ impl Planner {
         settings: &ReplanSettings,
         mut refused: Vec<(Decision, Refusal)>,
     ) -> Result<Replan, ReplanError> {
-        let Ladder { at, end, need, widening, in_mouth, span_step, holding } = *l;
+        let Ladder { at, tick, end, need, widening, in_mouth, motion, span_step, holding } = *l;
         let scene = self.scene();
         let period = current.period;
         let tries: [(Decision, Attempt); 3] = if in_mouth {
             [
                 (Decision::Replanned, Attempt::Refuse(Refusal::InMouth)),
-                (Decision::Reanchored, Attempt::Refuse(Refusal::NotBuilt)),
+                (Decision::Reanchored, Attempt::Reanchor),
                 (Decision::RetreatAndRetry, Attempt::Retry),
             ]
         } else {
@@ -331,6 +357,7 @@ impl Planner {
                 Attempt::Refuse(r) => Err(r),
                 Attempt::Restart => job.restart(&settings.options),
                 Attempt::Retry => job.retry(&settings.options),
+                Attempt::Reanchor => reanchor(scene, job.collision, current, tick, &motion, &settings.options),
             };
             match planned.and_then(|p| job.proven(p, need, widening)) {
                 Ok((p, c)) => {
@@ -386,10 +413,12 @@ impl Planner {
 #[derive(Clone, Copy)]
 struct Ladder {
     at: f64,
+    tick: Tick,
     end: f64,
     need: f64,
     widening: f64,
     in_mouth: bool,
+    motion: HeadMotion,
     span_step: usize,
     holding: Holding,
 }
@@ -400,6 +429,8 @@ enum Attempt {
     Restart,
     /// Out of the mouth, then the task again from its insert.
     Retry,
+    /// The rest of the head-frame steps moved with the head.
+    Reanchor,
 }
 
 /// What every attempt shares.

@@ -8,19 +8,22 @@
 //!   head (its reported pose's error, its motion during the latency), up to where the first one
 //!   is not;
 //! - `decide`: the decision for a head update ([`Planner::replan`](crate::Planner::replan),
-//!   [`Decision`], [`Replan`]): `continue`, `replanned`, `retreat_and_retry` or `abort`, the
-//!   cheapest whose plan is proven for the horizon.
+//!   [`Decision`], [`Replan`]): `continue`, `replanned`, `reanchored`, `retreat_and_retry` or
+//!   `abort`, the cheapest whose plan is proven for the horizon;
+//! - `reanchor`: the rest of the head-frame steps under way (insert, sample, retract) moved
+//!   with the head after a stop along the current path, and joined back to the plan by a
+//!   certified motion ([`MAX_SHIFT_MM`], [`MAX_TURN_DEG`]).
 //!
-//! Not built: `reanchored` (the remaining mouth segments moved with the head in its frame,
-//! joined by a certified transition): the ladder refuses it with that reason and goes on to the
-//! retreat and retry. A head update that changes the mouth's opening is not taken either (the
-//! world's solids would change shape, not only pose).
+//! Not taken: a head update that changes the mouth's opening (the world's solids would change
+//! shape, not only pose).
 
 mod certify;
 mod decide;
+mod reanchor;
 
 pub use certify::{certify_remainder, certify_schedule, Certified, CertifyError, CertifyFailure};
 pub use decide::{
     Decision, NewPlan, Refusal, Replan, ReplanError, ReplanSettings, DEFAULT_HEAD_SPEED_MM_S, DEFAULT_HORIZON_S,
     DEFAULT_LATENCY_S,
 };
+pub use reanchor::{in_head_frame, MAX_SHIFT_MM, MAX_TURN_DEG};

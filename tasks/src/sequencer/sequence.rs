@@ -25,7 +25,7 @@ use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
     stop_along, time_scale, ControlPeriod, DriveLimit, StageLimits, TimingError, TimingLimits, TimingSettings,
-    TipSpeedLimit, Trajectory, DEFAULT_MOUTH_TIP_SPEED,
+    TipSpeedLimit, Trajectory, TrajectoryReport, DEFAULT_MOUTH_TIP_SPEED,
 };
 use planner::validity::CollisionValidity;
 
@@ -688,6 +688,23 @@ impl<'a> SegmentTiming<'a> {
             return Ok(None);
         }
         Ok(Some(self.piece_of(timed.trajectory, holding, (label, phase, allowed))?))
+    }
+
+    /// How a trajectory from rest to rest uses the limits [`Self::timed`] scales to, at their
+    /// full value (like [`Self::stop`]): a path changed under an existing timing (a re-anchored
+    /// one) keeps that timing only when its worst ratio is at most 1.
+    pub(crate) fn evaluate(
+        &self,
+        trajectory: &Trajectory,
+        holding: Holding,
+    ) -> Result<TrajectoryReport, SegmentTimingError> {
+        let world = self.world(holding);
+        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
+        let cap = self.options.tip_speed_cap;
+        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+        let near_face = self.near_face(&world);
+        let limits = self.limits(holding, &zone_cap, near_face.as_ref())?;
+        planner::timing::evaluate(trajectory, &limits).map_err(SegmentTimingError::TimeScaling)
     }
 
     /// A timed trajectory as a piece, measured (metric length, tip travel, peak cable speed).

@@ -1,0 +1,281 @@
+//! Re-anchoring: the rest of the steps under way that live in the head's frame (`insert`,
+//! `sample`, `retract`: the corridor and the strokes are placed from the head's landmarks)
+//! carried along with the head's motion, instead of planned again.
+//!
+//! First the robot stops along the current path from its motion (the abort's stop, as a
+//! hold does). Then every configuration the plan had left in those steps is moved: the swab
+//! tip's point and axis (the guided paths' controlled point) go where the head's motion takes
+//! them, and the configuration is solved again there by the guided paths' local solve
+//! ([`crate::guided::Guide::refine`]) warm-started from the previous one's correction. The
+//! rest of the interrupted motion, from the stop's rest point over to its moved image and on
+//! along the moved path, is time-scaled again from rest to rest; every later motion keeps its
+//! timing when the moved path stays within the limits with it, else is time-scaled again.
+//! After the last head-frame step, a motion back to where the plan went on (rest to rest,
+//! time-scaled and certified like any path) joins the rest of the plan unchanged.
+//!
+//! Refused (the ladder goes on to retreat and retry) when the head moved more than
+//! [`MAX_SHIFT_MM`] at the mouth's centre or turned more than [`MAX_TURN_DEG`], when a moved
+//! pose is out of reach, or when no stop or timing is found. The caller certifies the result
+//! against the reported head with the widening, like every new plan.
+
+use nalgebra::{Isometry3, Point3};
+
+use planner::collision::SceneCollision;
+use planner::scene::task::StepKind;
+use planner::scene::Scene;
+use planner::space::Config;
+use planner::timing::{Tick, Trajectory};
+
+use super::decide::Refusal;
+use crate::abort::stop::{certify, plan_stop};
+use crate::guided::{Handle, Waypoint};
+use crate::hold::remaining_path;
+use crate::sequencer::sequence::SegmentTiming;
+use crate::sequencer::{join_steps, Piece, Procedure, SequenceOptions};
+use crate::steps::{Context, Holding};
+
+/// Largest head motion re-anchored, at the mouth's centre (mm): beyond it the strokes' start
+/// poses may need another branch of the solution, which a warm start does not find.
+pub const MAX_SHIFT_MM: f64 = 5.0;
+/// Largest head turn re-anchored (degrees).
+pub const MAX_TURN_DEG: f64 = 5.0;
+/// Whether a step's motion is placed in the head's frame.
+pub fn in_head_frame(kind: StepKind) -> bool {
+    matches!(kind, StepKind::Insert | StepKind::Sample | StepKind::Retract)
+}
+
+/// The head's motion as the world sees it: `world_from_head_now · head_from_world_before`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct HeadMotion {
+    pub moved: Isometry3<f64>,
+    /// The mouth's centre before the motion (world).
+    pub mouth_centre: Point3<f64>,
+}
+
+impl HeadMotion {
+    pub fn new(
+        world_from_head_before: &Isometry3<f64>,
+        world_from_head_now: &Isometry3<f64>,
+        mouth_centre: Point3<f64>,
+    ) -> Self {
+        Self { moved: world_from_head_now * world_from_head_before.inverse(), mouth_centre }
+    }
+
+    /// How far the mouth's centre moved (mm).
+    pub fn shift_mm(&self) -> f64 {
+        (self.moved * self.mouth_centre - self.mouth_centre).norm()
+    }
+
+    /// How far the head turned (degrees).
+    pub fn turn_deg(&self) -> f64 {
+        self.moved.rotation.angle().to_degrees()
+    }
+}
+
+/// The current plan from `at_tick` with its head-frame steps re-anchored (see the module
+/// documentation): a procedure whose first row is the plan's state at `at_tick` and whose time
+/// 0 is that tick. `scene` and `collision` hold the reported head.
+pub(crate) fn reanchor(
+    scene: &Scene,
+    collision: &SceneCollision,
+    current: &Procedure,
+    at_tick: Tick,
+    motion: &HeadMotion,
+    options: &SequenceOptions,
+) -> Result<Procedure, Refusal> {
+    let (shift_mm, turn_deg) = (motion.shift_mm(), motion.turn_deg());
+    if !(shift_mm <= MAX_SHIFT_MM && turn_deg <= MAX_TURN_DEG) {
+        return Err(Refusal::TooFar { shift_mm, turn_deg });
+    }
+    let period = current.period;
+    let (index, span) =
+        current.spans.iter().enumerate().find(|(_, s)| at_tick <= s.ticks.1).ok_or(Refusal::NotHeadFrame)?;
+    if !in_head_frame(span.kind) || span.holding != Holding::Swab {
+        return Err(Refusal::NotHeadFrame);
+    }
+    let (m, j) = piece_place(current, index).ok_or(Refusal::NotHeadFrame)?;
+    let last = m + current.steps[m..].iter().take_while(|s| in_head_frame(s.plan.step.kind())).count() - 1;
+    let internal = |what: &str, e: &dyn std::fmt::Display| Refusal::Planning(format!("re-anchoring: {what}: {e}"));
+    let ctx = Context::new(scene, collision, options.guide).map_err(|e| internal("the guide", &e))?;
+    let timing = SegmentTiming { ctx: &ctx, scene, collision, options };
+    let row = current.schedule.rows.get(at_tick as usize).ok_or(Refusal::NotHeadFrame)?;
+    let first: Config = config_of(scene, &row.angles, row.stage);
+    let origin = collision.model.state(&row.angles, row.stage.unwrap_or(scene.start_stage));
+    let origin = origin.map_err(|e| internal("the state", &e))?;
+
+    // 1. The stop along the current path.
+    let stop = plan_stop(&timing, (scene, collision), (current, &current.schedule), (at_tick, period), index, &origin)
+        .map_err(|e| internal("the stop", &e))?;
+    let rest = timing.config(&stop.end);
+    let interrupted = &current.steps[m].pieces[j];
+    let old_rest = remaining_path(&current.schedule, period, (at_tick, &rest), span.ticks.1)
+        .ok_or_else(|| internal("the stop", &"its rest point is not on the path"))?;
+
+    // 2. Every configuration left in the head-frame steps, moved with the head: the rest of
+    // the interrupted motion, then each later motion (each one's first sample is the previous
+    // one's last, solved once).
+    let mut mover = Mover::new(&ctx, scene, motion);
+    let moved_rest: Vec<Config> = old_rest.iter().map(|q| mover.moved(q)).collect::<Result<_, _>>()?;
+    let mut path = vec![rest.clone()];
+    for q in moved_rest {
+        if path.last().is_none_or(|p| distance(p, &q) > 1e-9) {
+            path.push(q);
+        }
+    }
+    let holding = Holding::Swab;
+    let dwell_left = (interrupted.displacement_bound_mm == 0.0).then(|| period.seconds(span.ticks.1 - at_tick));
+    let label = format!("re-anchored {}", interrupted.label);
+    let mut pieces: Vec<(usize, Piece)> = Vec::new();
+    let first_piece = timing
+        .timed_path(
+            &path,
+            holding,
+            (&label, interrupted.phase, &interrupted.allowed),
+            dwell_left.map_or(interrupted.event_at_end, |_| None),
+        )
+        .map_err(|e| internal("timing the moved rest of the motion", &e))?;
+    pieces.extend(first_piece.map(|p| (m, p)));
+    if let (Some(left), Some(end)) = (dwell_left.filter(|&d| d > 0.0), path.last()) {
+        // An interrupted dwell keeps its remaining time, at its moved place.
+        let trajectory = Trajectory::new(vec![0.0, left], vec![end.clone(), end.clone()])
+            .map_err(|e| internal("the rest of the dwell", &e))?;
+        pieces.push((m, Piece { trajectory, label: label.clone(), ..interrupted.clone() }));
+    }
+    for (k, step) in current.steps.iter().enumerate().take(last + 1).skip(m) {
+        let from = if k == m { j + 1 } else { 0 };
+        for piece in step.pieces.iter().skip(from) {
+            if piece.holding != holding {
+                return Err(Refusal::NotHeadFrame);
+            }
+            let configs: Vec<Config> =
+                piece.trajectory.configs.iter().map(|q| mover.moved(q)).collect::<Result<_, _>>()?;
+            let kept = Trajectory::new(piece.trajectory.times.clone(), configs.clone())
+                .map_err(|e| internal("a moved motion", &e))?;
+            let report = timing.evaluate(&kept, holding).map_err(|e| internal("its limits", &e))?;
+            if piece.displacement_bound_mm == 0.0 || report.worst_ratio() <= 1.0 {
+                pieces.push((k, Piece { trajectory: kept, ..piece.clone() }));
+                continue;
+            }
+            let mut path: Vec<Config> = Vec::with_capacity(configs.len());
+            for q in configs {
+                if path.last().is_none_or(|p| distance(p, &q) > 1e-9) {
+                    path.push(q);
+                }
+            }
+            let timed = timing
+                .timed_path(&path, holding, (&piece.label, piece.phase, &piece.allowed), piece.event_at_end)
+                .map_err(|e| internal("timing a moved motion", &e))?;
+            pieces.extend(timed.map(|p| (k, p)));
+        }
+    }
+
+    // 3. Back to where the plan goes on, then the rest unchanged.
+    let (_, end_piece) = pieces.last().ok_or(Refusal::NotHeadFrame)?;
+    let moved_end = end_piece.trajectory.configs.last().cloned().unwrap_or_else(|| rest.clone());
+    let planned_end = current.steps[last].pieces.last().and_then(|p| p.trajectory.configs.last()).cloned();
+    let planned_end = planned_end.ok_or(Refusal::NotHeadFrame)?;
+    let back = timing
+        .timed_path(
+            &[moved_end, planned_end],
+            end_piece.holding,
+            ("back to the plan", end_piece.phase, &end_piece.allowed),
+            None,
+        )
+        .map_err(|e| internal("the way back to the plan", &e))?;
+    if let Some(b) = &back {
+        if !certify(scene, collision, &timing, b) {
+            return Err(Refusal::BackNotFree);
+        }
+    }
+
+    let mut steps = Vec::with_capacity(current.steps.len() - m);
+    for k in m..=last {
+        let mut s = current.steps[k].clone();
+        s.pieces = Vec::new();
+        if k == m {
+            s.pieces.extend(stop.piece.clone());
+        }
+        s.pieces.extend(pieces.iter().filter(|(i, _)| *i == k).map(|(_, p)| p.clone()));
+        if k == last {
+            s.pieces.extend(back.clone());
+        }
+        if !s.pieces.is_empty() {
+            steps.push(s);
+        }
+    }
+    steps.extend(current.steps[last + 1..].iter().cloned());
+    join_steps(scene, collision, period.as_seconds(), first, steps).map_err(|f| internal("joining", &f.error))
+}
+
+/// Solves configurations moved with the head, each warm-started from the previous one's
+/// correction.
+struct Mover<'a> {
+    ctx: &'a Context<'a>,
+    scene: &'a Scene,
+    motion: &'a HeadMotion,
+    handle: Handle,
+    correction: Vec<f64>,
+    /// The last configuration moved and its image: a piece's first sample is the previous
+    /// one's last, and must be the same image.
+    last: Option<(Config, Config)>,
+}
+
+impl<'a> Mover<'a> {
+    fn new(ctx: &'a Context<'a>, scene: &'a Scene, motion: &'a HeadMotion) -> Self {
+        Self { ctx, scene, motion, handle: ctx.swab_tip(), correction: Vec::new(), last: None }
+    }
+
+    fn moved(&mut self, q: &Config) -> Result<Config, Refusal> {
+        if let Some((from, to)) = &self.last {
+            if from == q {
+                return Ok(to.clone());
+            }
+        }
+        let (scene, guide) = (self.scene, &self.ctx.guide);
+        let dof = scene.robot.dof();
+        let stage_of = |c: &[f64]| if c.len() > dof { c[dof] } else { scene.start_stage };
+        let (point, axis) = guide.pose_of(&self.handle, &q[..dof], stage_of(q));
+        let wp = Waypoint { point: self.motion.moved * point, axis: self.motion.moved.rotation * axis };
+        let seed: Vec<f64> = if self.correction.is_empty() {
+            q.clone()
+        } else {
+            q.iter().zip(&self.correction).map(|(a, d)| a + d).collect()
+        };
+        let fit = guide
+            .refine(&self.handle, &wp, &seed[..dof], stage_of(&seed))
+            .map_err(|e| Refusal::Planning(format!("re-anchoring: the local solve: {e}")))?;
+        let options = &guide.options;
+        if !(fit.position_error <= options.position_tolerance && fit.axis_error <= options.axis_tolerance) {
+            return Err(Refusal::Unreachable { position_error_mm: fit.position_error });
+        }
+        let solved = config_of(scene, &fit.angles, Some(fit.stage));
+        self.correction = solved.iter().zip(q).map(|(a, b)| a - b).collect();
+        self.last = Some((q.clone(), solved.clone()));
+        Ok(solved)
+    }
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+/// The planning configuration: the angles, then the stage when the scene has one.
+fn config_of(scene: &Scene, angles: &[f64], stage: Option<f64>) -> Config {
+    let mut q = angles.to_vec();
+    if scene.stage.is_some() {
+        q.push(stage.unwrap_or(scene.start_stage));
+    }
+    q
+}
+
+/// The step and piece (within the step) of the procedure's `index`-th motion.
+fn piece_place(p: &Procedure, index: usize) -> Option<(usize, usize)> {
+    let mut before = 0;
+    for (m, motion) in p.steps.iter().enumerate() {
+        if index < before + motion.pieces.len() {
+            return Some((m, index - before));
+        }
+        before += motion.pieces.len();
+    }
+    None
+}
