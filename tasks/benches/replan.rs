@@ -6,7 +6,10 @@
 //!   moved 1 mm, the default uncertainty), re-pose included;
 //! - `replan/replanned_remainder`: a whole answer re-planning the remainder (the head 60 mm
 //!   nearer at 4.89 s, before the insertion; target ≤ 100 ms);
-//! - `replan/retreat_and_retry`: the head turned 5° while sampling, a report known exactly.
+//! - `replan/reanchored_2deg`, `replan/reanchored_5deg`: the head turned 2° (5°: the most
+//!   re-anchoring follows) while sampling, a report known exactly: the rest of the mouth
+//!   motions moved with the head (target ≤ 20 ms);
+//! - `replan/retreat_and_retry`: the head 6 mm farther and turned 6° while sampling.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -38,11 +41,12 @@ fn bench(c: &mut Criterion) {
     });
     let home = *planner.head_pose();
     let exact = ReplanSettings { uncertainty: Some(PoseUncertainty::exact()), head_speed: 0.0, ..Default::default() };
-    let turned = home
-        * Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, 5f64.to_radians()),
-        );
+    let turned = |d: [f64; 3], yaw_deg: f64| {
+        home * Isometry3::from_parts(
+            Translation3::new(d[0], d[1], d[2]),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_deg.to_radians()),
+        )
+    };
     let cases = [
         (
             "replan/continue_head_update",
@@ -58,7 +62,9 @@ fn bench(c: &mut Criterion) {
             ReplanSettings::default(),
             Decision::Replanned,
         ),
-        ("replan/retreat_and_retry", 16.0, turned, exact, Decision::RetreatAndRetry),
+        ("replan/reanchored_2deg", 16.0, turned([0.0; 3], 2.0), exact.clone(), Decision::Reanchored),
+        ("replan/reanchored_5deg", 16.0, turned([0.0; 3], 5.0), exact.clone(), Decision::Reanchored),
+        ("replan/retreat_and_retry", 16.0, turned([-6.0, 0.0, 0.0], 6.0), exact, Decision::RetreatAndRetry),
     ];
     let mut group = c.benchmark_group("replan");
     group.sample_size(10);

@@ -228,7 +228,11 @@ pub(crate) fn plan_resume(
     if steps.is_empty() {
         return Err(ResumeError::NothingLeft);
     }
-    join_steps(scene, collision, options.period, hold.rest.clone(), steps).map_err(|f| ResumeError::Join(f.error))
+    let mut resumed = join_steps(scene, collision, options.period, hold.rest.clone(), steps)
+        .map_err(|f| ResumeError::Join(f.error))?;
+    // The same motions, placed for the same head.
+    resumed.world_from_head = procedure.world_from_head;
+    Ok(resumed)
 }
 
 /// The schedule's path from a stop's rest point to the motion's end tick `k1`: the rest point,

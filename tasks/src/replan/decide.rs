@@ -128,6 +128,8 @@ pub enum Refusal {
     Unreachable { position_error_mm: f64 },
     /// The motion back to the plan after the head-frame steps is not proven free.
     BackNotFree,
+    /// The re-anchored rows use `ratio` times the limit of `name` at `t` (s after the update).
+    Limits { name: String, ratio: f64, t: f64 },
     /// Planning the new plan failed (the planner's message).
     Planning(String),
 }
@@ -161,6 +163,9 @@ impl fmt::Display for Refusal {
                 write!(f, "a moved pose is out of reach (the solve ends {position_error_mm:.2} mm from it)")
             }
             Refusal::BackNotFree => f.write_str("the motion back to the plan is not proven free"),
+            Refusal::Limits { name, ratio, t } => {
+                write!(f, "the re-anchored rows use {ratio:.2} × the limit of {name} {t:.2} s after the update")
+            }
             Refusal::Planning(m) => write!(f, "planning: {m}"),
         }
     }
@@ -276,11 +281,11 @@ impl Planner {
         let held = span.holding.part(self.collision());
         let planned_zone = MouthZone::from_landmarks(&self.scene().head.landmarks);
         let points = tool_points(self.scene(), self.collision(), &here, held)?;
-        let motion = HeadMotion::new(
-            &self.scene().head.world_from_head,
-            &world_from_head,
-            self.scene().head.landmarks.mouth_centre,
-        );
+        // From where the current plan's mouth motions were placed, not where the planner's head
+        // was last reported: a plan that continued through reports is still placed for its own.
+        let head = &self.scene().head;
+        let mouth_centre = current.world_from_head * (head.world_from_head.inverse() * head.landmarks.mouth_centre);
+        let motion = HeadMotion::new(&current.world_from_head, &world_from_head, mouth_centre);
         self.set_head_pose(world_from_head)?;
         let scene = self.scene();
         let reported_zone = MouthZone::from_landmarks(&scene.head.landmarks);

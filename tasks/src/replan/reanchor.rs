@@ -9,7 +9,8 @@
 //! ([`crate::guided::Guide::refine`]) warm-started from the previous one's correction. The
 //! rest of the interrupted motion, from the stop's rest point over to its moved image and on
 //! along the moved path, is time-scaled again from rest to rest; every later motion keeps its
-//! timing when the moved path stays within the limits with it, else is time-scaled again.
+//! timing when the moved path stays within the limits with it, else runs uniformly slower by
+//! what its worst limit asks (whole control periods), else is time-scaled again.
 //! After the last head-frame step, a motion back to where the plan went on (rest to rest,
 //! time-scaled and certified like any path) joins the rest of the plan unchanged.
 //!
@@ -24,7 +25,7 @@ use planner::collision::SceneCollision;
 use planner::scene::task::StepKind;
 use planner::scene::Scene;
 use planner::space::Config;
-use planner::timing::{Tick, Trajectory};
+use planner::timing::{ControlPeriod, Tick, TimingError, Trajectory};
 
 use super::decide::Refusal;
 use crate::abort::stop::{certify, plan_stop};
@@ -151,10 +152,20 @@ pub(crate) fn reanchor(
                 piece.trajectory.configs.iter().map(|q| mover.moved(q)).collect::<Result<_, _>>()?;
             let kept = Trajectory::new(piece.trajectory.times.clone(), configs.clone())
                 .map_err(|e| internal("a moved motion", &e))?;
-            let report = timing.evaluate(&kept, holding).map_err(|e| internal("its limits", &e))?;
+            let evaluate = |t: &Trajectory| timing.evaluate(t, holding, None).map_err(|e| internal("its limits", &e));
+            let report = evaluate(&kept)?;
             if piece.displacement_bound_mm == 0.0 || report.worst_ratio() <= 1.0 {
                 pieces.push((k, Piece { trajectory: kept, ..piece.clone() }));
                 continue;
+            }
+            // Slowed down as a whole first (microseconds), time-scaled again only when that is
+            // not enough.
+            if let Some(slow) = dilated(&kept, &report, period) {
+                let report = evaluate(&slow)?;
+                if report.worst_ratio() <= 1.0 {
+                    pieces.push((k, Piece { trajectory: slow, ..piece.clone() }));
+                    continue;
+                }
             }
             let mut path: Vec<Config> = Vec::with_capacity(configs.len());
             for q in configs {
@@ -188,6 +199,26 @@ pub(crate) fn reanchor(
         }
     }
 
+    pieces.extend(back.map(|b| (last, b)));
+
+    // Where two motions join, the rows go straight from one's last interval to the next's
+    // first: where that asks more than a limit, the robot rests one control period between
+    // them (each motion's own timing starts and ends at rest). And it rests one at the end,
+    // before the plan goes on unchanged.
+    let mut before = stop.piece.as_ref().and_then(|p| p.trajectory.configs.iter().rev().nth(1)).cloned();
+    for (_, piece) in pieces.iter_mut() {
+        if let Some(b) = &before {
+            let report = timing.evaluate(&piece.trajectory, holding, Some(b)).map_err(|e| internal("a join", &e))?;
+            if report.worst_ratio() > 1.0 {
+                piece.trajectory = rest_first(&piece.trajectory, period).map_err(|e| internal("a join", &e))?;
+            }
+        }
+        before = piece.trajectory.configs.iter().rev().nth(1).cloned();
+    }
+    if let Some((_, piece)) = pieces.last_mut() {
+        piece.trajectory = rest_last(&piece.trajectory, period).map_err(|e| internal("the end", &e))?;
+    }
+
     let mut steps = Vec::with_capacity(current.steps.len() - m);
     for k in m..=last {
         let mut s = current.steps[k].clone();
@@ -196,15 +227,42 @@ pub(crate) fn reanchor(
             s.pieces.extend(stop.piece.clone());
         }
         s.pieces.extend(pieces.iter().filter(|(i, _)| *i == k).map(|(_, p)| p.clone()));
-        if k == last {
-            s.pieces.extend(back.clone());
-        }
         if !s.pieces.is_empty() {
             steps.push(s);
         }
     }
     steps.extend(current.steps[last + 1..].iter().cloned());
-    join_steps(scene, collision, period.as_seconds(), first, steps).map_err(|f| internal("joining", &f.error))
+    let stops = stop.piece.iter().count();
+    let moved = pieces.len();
+    let joined =
+        join_steps(scene, collision, period.as_seconds(), first, steps).map_err(|f| internal("joining", &f.error))?;
+
+    // 4. The rows as a controller steps through them, from the stop's end to the motion back:
+    // every limit, measured across the joins of the motions.
+    let (Some(a), Some(b)) = (joined.spans.get(stops), joined.spans.get(stops + moved - 1)) else {
+        return Err(internal("joining", &"the moved motions are missing"));
+    };
+    let (k0, k1) = (a.ticks.0 as usize, b.ticks.1 as usize);
+    let rows = &joined.schedule.rows;
+    let configs: Vec<Config> = rows[k0..=k1].iter().map(|r| config_of(scene, &r.angles, r.stage)).collect();
+    let times: Vec<f64> = rows[k0..=k1].iter().map(|r| r.t - rows[k0].t).collect();
+    let whole = Trajectory::new(times, configs).map_err(|e| internal("the moved rows", &e))?;
+    let before = k0.checked_sub(1).map(|k| config_of(scene, &rows[k].angles, rows[k].stage));
+    let report = timing.evaluate(&whole, holding, before.as_ref()).map_err(|e| internal("the moved rows", &e))?;
+    if report.worst_ratio() > 1.0 + 1e-9 {
+        let peaks = [
+            &report.peak_cable_speed,
+            &report.peak_cable_accel,
+            &report.peak_stage_speed,
+            &report.peak_stage_accel,
+            &report.peak_tip_speed_in_zones,
+            &report.peak_body_speed,
+        ];
+        let worst = peaks.into_iter().flatten().max_by(|x, y| x.ratio().total_cmp(&y.ratio()));
+        let (name, ratio, t) = worst.map_or((String::new(), f64::NAN, 0.0), |p| (p.name.clone(), p.ratio(), p.time));
+        return Err(Refusal::Limits { name, ratio, t: rows[k0].t + t });
+    }
+    Ok(joined)
 }
 
 /// Solves configurations moved with the head, each warm-started from the previous one's
@@ -255,6 +313,67 @@ impl<'a> Mover<'a> {
     }
 }
 
+/// `trajectory` (from rest to rest, samples a control period apart) run slower by the factor
+/// its worst use of a limit asks for: speeds scale with `1/c`, accelerations with `1/c²`, so
+/// `c = max(speed ratio, √accel ratio)`, rounded up to whole control periods; resampled at
+/// the periods, linear between the samples (the straight motions the rows already are), so
+/// its path and its ends are the same. `None` when it has no motion or no overused limit.
+fn dilated(
+    trajectory: &Trajectory,
+    report: &planner::timing::TrajectoryReport,
+    period: ControlPeriod,
+) -> Option<Trajectory> {
+    let ratio = |p: &Option<planner::timing::Peak>| p.as_ref().map_or(0.0, |p| p.ratio());
+    let speed =
+        [&report.peak_cable_speed, &report.peak_stage_speed, &report.peak_tip_speed_in_zones, &report.peak_body_speed]
+            .into_iter()
+            .map(ratio)
+            .fold(0.0, f64::max);
+    let accel = ratio(&report.peak_cable_accel).max(ratio(&report.peak_stage_accel));
+    let c = speed.max(accel.sqrt()) * 1.01;
+    let duration = trajectory.duration();
+    if !(c > 1.0 && c.is_finite() && duration > 0.0) {
+        return None;
+    }
+    let ticks = period.ceil(duration * c)?;
+    let scale = duration / period.seconds(ticks);
+    let (times, configs) = (&trajectory.times, &trajectory.configs);
+    let mut out_t = Vec::with_capacity(ticks as usize + 1);
+    let mut out_q = Vec::with_capacity(ticks as usize + 1);
+    let mut j = 0;
+    for k in 0..=ticks {
+        let t = period.seconds(k);
+        let u = if k == ticks { duration } else { t * scale };
+        while j + 1 < times.len() - 1 && times[j + 1] <= u {
+            j += 1;
+        }
+        let (t0, t1) = (times[j], times[(j + 1).min(times.len() - 1)]);
+        let s = if t1 > t0 { ((u - t0) / (t1 - t0)).clamp(0.0, 1.0) } else { 0.0 };
+        let (a, b) = (&configs[j], &configs[(j + 1).min(configs.len() - 1)]);
+        out_t.push(t);
+        out_q.push(a.iter().zip(b).map(|(x, y)| x + (y - x) * s).collect());
+    }
+    Trajectory::new(out_t, out_q).ok()
+}
+
+/// `trajectory` with one control period at rest before it.
+fn rest_first(trajectory: &Trajectory, period: ControlPeriod) -> Result<Trajectory, TimingError> {
+    let h = period.as_seconds();
+    let mut times = vec![0.0];
+    times.extend(trajectory.times.iter().map(|t| t + h));
+    let mut configs = vec![trajectory.configs[0].clone()];
+    configs.extend(trajectory.configs.iter().cloned());
+    Trajectory::new(times, configs)
+}
+
+/// `trajectory` with one control period at rest after it.
+fn rest_last(trajectory: &Trajectory, period: ControlPeriod) -> Result<Trajectory, TimingError> {
+    let (mut times, mut configs) = (trajectory.times.clone(), trajectory.configs.clone());
+    times.push(trajectory.duration() + period.as_seconds());
+    configs.extend(configs.last().cloned());
+    Trajectory::new(times, configs)
+}
+
 fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
@@ -278,4 +397,57 @@ fn piece_place(p: &Procedure, index: usize) -> Option<(usize, usize)> {
         before += motion.pieces.len();
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use planner::timing::{Peak, TrajectoryReport};
+
+    fn peak(value: f64, limit: f64) -> Option<Peak> {
+        Some(Peak { value, limit, name: "c1".into(), time: 0.0 })
+    }
+
+    /// Worked by hand: 10 mm in 0.1 s (ten periods of 10 ms, 100 mm/s) against a 50 mm/s limit
+    /// asks for c = 2 (× 1.01): ceil(0.1 · 2.02 / 0.01) = 21 periods, 10 mm / 0.21 s = 47.6 mm/s;
+    /// the same ends, every sample on the straight path. An acceleration 4 times its limit asks
+    /// for √4 = 2 as well.
+    #[test]
+    fn dilation_slows_by_the_worst_ratio_in_whole_periods() {
+        let period = ControlPeriod::from_seconds(0.01).expect("period");
+        let times: Vec<f64> = (0..=10).map(|k| period.seconds(k)).collect();
+        let configs: Vec<Config> = (0..=10).map(|k| vec![f64::from(k), 0.0]).collect();
+        let tr = Trajectory::new(times, configs).expect("trajectory");
+        for (speed, accel) in [(peak(100.0, 50.0), None), (None, peak(400.0, 100.0))] {
+            let report = TrajectoryReport {
+                duration: 0.1,
+                samples: 11,
+                peak_cable_speed: speed,
+                peak_cable_accel: accel,
+                peak_stage_speed: None,
+                peak_stage_accel: None,
+                peak_tip_speed_in_zones: None,
+                peak_body_speed: None,
+            };
+            let slow = dilated(&tr, &report, period).expect("slower");
+            assert_eq!(slow.times.len(), 22);
+            assert!((slow.duration() - 0.21).abs() < 1e-12, "{}", slow.duration());
+            assert_eq!(slow.configs.first(), tr.configs.first());
+            assert_eq!(slow.configs.last(), tr.configs.last());
+            let fastest = slow.configs.windows(2).map(|w| (w[1][0] - w[0][0]) / 0.01).fold(0.0, f64::max);
+            assert!((fastest - 10.0 / 0.21).abs() < 1e-9, "{fastest}");
+            assert!(slow.configs.iter().all(|q| q[1] == 0.0));
+        }
+        let within = TrajectoryReport {
+            duration: 0.1,
+            samples: 11,
+            peak_cable_speed: peak(40.0, 50.0),
+            peak_cable_accel: None,
+            peak_stage_speed: None,
+            peak_stage_accel: None,
+            peak_tip_speed_in_zones: None,
+            peak_body_speed: None,
+        };
+        assert!(dilated(&tr, &within, period).is_none());
+    }
 }

@@ -6,6 +6,8 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use nalgebra::Isometry3;
+
 use planner::collision::{AllowedContact, AllowedContacts, PartId, SceneCollision, State};
 use planner::scene::task::StepKind;
 use planner::scene::Scene;
@@ -53,6 +55,10 @@ pub struct Procedure {
     pub phases: BTreeMap<Phase, (Holding, AllowedContacts)>,
     /// The control period every time of the procedure is a whole number of.
     pub period: ControlPeriod,
+    /// The head pose its head-frame motions (the corridor, the strokes) were placed for: what a
+    /// re-anchoring moves them from. A plan that only continues (`continue`) keeps it while
+    /// the planner's head follows the reports.
+    pub world_from_head: Isometry3<f64>,
 }
 
 impl Procedure {
@@ -293,6 +299,7 @@ pub(crate) fn join_steps(
         spans,
         phases: resolved,
         period,
+        world_from_head: scene.head.world_from_head,
     })
 }
 

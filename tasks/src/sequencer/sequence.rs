@@ -690,13 +690,16 @@ impl<'a> SegmentTiming<'a> {
         Ok(Some(self.piece_of(timed.trajectory, holding, (label, phase, allowed))?))
     }
 
-    /// How a trajectory from rest to rest uses the limits [`Self::timed`] scales to, at their
-    /// full value (like [`Self::stop`]): a path changed under an existing timing (a re-anchored
-    /// one) keeps that timing only when its worst ratio is at most 1.
+    /// How a trajectory (samples a control period apart, ending at rest) uses the limits
+    /// [`Self::timed`] scales to, at their full value (like [`Self::stop`]): from rest, or
+    /// continuing the motion through `before`, one period before its first sample. A path
+    /// changed under an existing timing (a re-anchored one) keeps that timing only when its
+    /// worst ratio is at most 1.
     pub(crate) fn evaluate(
         &self,
         trajectory: &Trajectory,
         holding: Holding,
+        before: Option<&Config>,
     ) -> Result<TrajectoryReport, SegmentTimingError> {
         let world = self.world(holding);
         let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
@@ -704,7 +707,11 @@ impl<'a> SegmentTiming<'a> {
         let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
         let near_face = self.near_face(&world);
         let limits = self.limits(holding, &zone_cap, near_face.as_ref())?;
-        planner::timing::evaluate(trajectory, &limits).map_err(SegmentTimingError::TimeScaling)
+        match before {
+            Some(b) => planner::timing::evaluate_continuing(trajectory, &limits, b, self.options.period),
+            None => planner::timing::evaluate(trajectory, &limits),
+        }
+        .map_err(SegmentTimingError::TimeScaling)
     }
 
     /// A timed trajectory as a piece, measured (metric length, tip travel, peak cable speed).
