@@ -31,6 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let stats: Vec<_> = (0..runs).into_par_iter().map(|seed| run(&planner, &procedure, seed, &settings)).collect();
     let mut n = [0usize; 4];
     let (mut below_zero, mut below_margin, mut beyond_allowance, mut min) = (0, 0, 0, f64::INFINITY);
+    let mut within_bound = 0;
     let mut decisions = std::collections::BTreeMap::new();
     for s in &stats {
         let s = s.as_ref().map_err(|e| e.to_string())?;
@@ -42,6 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Outcome::Unfinished => 3,
         }] += 1;
         below_zero += s.below_zero;
+        within_bound += s.below_zero_within_bound;
         below_margin += s.below_margin;
         beyond_allowance += s.beyond_allowance;
         min = f64::min(min, s.min_clearance);
@@ -53,7 +55,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{}",
         serde_json::json!({
             "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2], "unfinished": n[3],
-            "ticks_below_zero": below_zero, "ticks_below_margin": below_margin, "ticks_beyond_allowance": beyond_allowance, "min_clearance": min,
+            "ticks_below_zero": below_zero, "ticks_below_zero_within_bound": within_bound, "ticks_below_margin": below_margin, "ticks_beyond_allowance": beyond_allowance, "min_clearance": min,
             "decisions": decisions,
         })
     );

@@ -73,6 +73,11 @@ pub struct RunStats {
     /// collision), against the true head.
     pub below_margin: usize,
     pub below_zero: usize,
+    /// Of `below_zero`, the ticks at which the true head had moved since the report answered
+    /// last by no more than the widening (its mouth centre's shift plus the corridor's length
+    /// times its turn): the certification's premise held, so each would be a collision the
+    /// planner missed (0 expected). The others are the head outrunning the speed bound.
+    pub below_zero_within_bound: usize,
     /// Ticks at which an allowed contact (the swab tip on a sampled region) presses beyond its
     /// allowance into the true head: the head came toward the pressing swab; a force-limited
     /// controller would stop there (the force is not simulated).
@@ -131,6 +136,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         min_clearance: f64::INFINITY,
         below_margin: 0,
         below_zero: 0,
+        below_zero_within_bound: 0,
         beyond_allowance: 0,
         decisions: BTreeMap::new(),
         beyond_certified: 0,
@@ -146,6 +152,13 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
     let mut next_frame = 0usize;
     let mut certified_until = f64::INFINITY; // the plan as made: proven for the still head
     let margin = planner.scene().margin;
+    let head = &planner.scene().head;
+    let uncertainty = s.replan.uncertainty.unwrap_or(head.params.uncertainty);
+    let lever = head.landmarks.corridor_length;
+    let widening = uncertainty.widening(lever, s.replan.head_speed, s.replan.latency);
+    let mouth_in_head = planned_head.inverse() * head.landmarks.mouth_centre;
+    // When the report answered last was captured (s).
+    let mut answered: Option<f64> = None;
     let mut k = 0usize;
     loop {
         if k >= motion.offsets.len() {
@@ -165,6 +178,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
             let reported = planned_head * motion.at(captured);
             match service.replan(p, local, reported, &s.replan) {
                 Ok(a) => {
+                    answered = Some(captured);
                     *stats.decisions.entry(a.decision.name()).or_default() += 1;
                     certified_until = t + (a.certified_until - local);
                     match a.plan {
@@ -210,6 +224,16 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         stats.min_clearance = stats.min_clearance.min(c.distance);
         stats.below_margin += usize::from(c.distance < margin);
         stats.below_zero += usize::from(c.distance <= 0.0);
+        if c.distance <= 0.0 {
+            // How far the head moved since the report: a bound on every point within the
+            // corridor's length of the mouth, the widening's own terms.
+            let then = planned_head * motion.at(answered.unwrap_or(0.0));
+            let now = planned_head * motion.at(t);
+            let moved = now * then.inverse();
+            let mouth = then * mouth_in_head;
+            let d = (moved * mouth - mouth).norm() + lever * moved.rotation.angle();
+            stats.below_zero_within_bound += usize::from(d <= widening);
+        }
         stats.beyond_allowance += usize::from(c.allowed_slack < 0.0);
         stats.ticks += 1;
         k += 1;
