@@ -1,7 +1,8 @@
 //! The closed-loop simulation (`tasks::simulate`): its measure against the true head agrees with
 //! the independent validator when the head stands still (the plan finishes with the validator's
-//! smallest clearance, every answer `continue`), a run repeats exactly from its seed, and no
-//! tick is executed past what the last answer proved. The 200-run sweep is `--ignored` (its
+//! smallest clearance, every answer `continue`), a run repeats exactly from its seed, no tick
+//! is executed past what the last answer proved, and in five runs nothing touches the true head
+//! unless the head outran the speed bound. The 200-run sweep is `--ignored` (its
 //! numbers are in BENCHMARKS.md, from `cargo run --release -p swabplan-tasks --example
 //! closed_loop`).
 
@@ -66,6 +67,21 @@ fn a_moving_head_repeats_from_its_seed_and_never_runs_past_what_was_proven() {
     }
 }
 
+/// Five seeded runs (the CI share of the 200): with a bound that covers the head's
+/// jerks (120 mm/s), no tick comes within 0 of the true head; with the default 30 mm/s, none
+/// does while the head moved within the widening since its last report (a tick below 0 there
+/// would be a collision the planner missed; the others are the head outrunning the bound).
+#[test]
+fn five_runs_touch_the_true_head_only_when_it_outruns_the_bound() {
+    let (planner, procedure) = planned();
+    for seed in 0..5 {
+        let covered = run(planner, procedure, seed, &settings(120.0, HeadMotionSettings::default())).expect("runs");
+        assert_eq!((covered.below_zero, covered.beyond_certified), (0, 0), "{covered:?}");
+        let default = run(planner, procedure, seed, &settings(30.0, HeadMotionSettings::default())).expect("runs");
+        assert_eq!((default.below_zero_within_bound, default.beyond_certified), (0, 0), "{default:?}");
+    }
+}
+
 /// 200 runs with the default bound (30 mm/s): every run repeats from its seed and no tick runs
 /// past what was proven; the outcomes and the ticks against the true head are printed (and
 /// recorded in BENCHMARKS.md): they are measurements, not asserted.
@@ -76,7 +92,7 @@ fn two_hundred_runs() {
     let s = settings(30.0, HeadMotionSettings::default());
     for seed in 0..200 {
         let r = run(planner, procedure, seed, &s).expect("runs");
-        assert_eq!(r.beyond_certified, 0);
+        assert_eq!((r.beyond_certified, r.below_zero_within_bound), (0, 0));
         println!("{}", serde_json::to_string(&r).expect("json"));
     }
 }

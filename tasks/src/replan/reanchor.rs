@@ -29,11 +29,12 @@ use planner::timing::{ControlPeriod, Tick, TimingError, Trajectory};
 
 use super::decide::Refusal;
 use crate::abort::stop::{certify, plan_stop};
-use crate::guided::{Handle, Waypoint};
+use crate::guided::{GuideOptions, Handle, Waypoint};
 use crate::hold::remaining_path;
 use crate::sequencer::sequence::SegmentTiming;
 use crate::sequencer::{join_steps, Piece, Procedure, SequenceOptions};
 use crate::steps::{Context, Holding};
+use kinematics::inverse::RefineOptions;
 
 /// Largest head motion re-anchored, at the mouth's centre (mm): beyond it the strokes' start
 /// poses may need another branch of the solution, which a warm start does not find.
@@ -97,7 +98,11 @@ pub(crate) fn reanchor(
     let (m, j) = piece_place(current, index).ok_or(Refusal::NotHeadFrame)?;
     let last = m + current.steps[m..].iter().take_while(|s| in_head_frame(s.plan.step.kind())).count() - 1;
     let internal = |what: &str, e: &dyn std::fmt::Display| Refusal::Planning(format!("re-anchoring: {what}: {e}"));
-    let ctx = Context::new(scene, collision, options.guide).map_err(|e| internal("the guide", &e))?;
+    // The local solve stops well inside the guided paths' acceptance (0.05 mm, 0.2°) instead of
+    // at rounding: from the previous configuration's correction it is there in a step or two.
+    let refine = RefineOptions { position_tolerance: 1e-4, axis_tolerance: 1e-6, ..options.guide.refine };
+    let guide = GuideOptions { refine, ..options.guide };
+    let ctx = Context::new(scene, collision, guide).map_err(|e| internal("the guide", &e))?;
     let timing = SegmentTiming { ctx: &ctx, scene, collision, options };
     let row = current.schedule.rows.get(at_tick as usize).ok_or(Refusal::NotHeadFrame)?;
     let first: Config = config_of(scene, &row.angles, row.stage);
