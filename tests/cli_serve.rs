@@ -669,3 +669,48 @@ fn a_head_come_nearer_is_replanned_and_the_new_plan_runs() {
     assert_eq!(status.code(), Some(0));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The head turned 2° about its own vertical while the swab presses the posterior wall (16 s),
+/// reported exactly and with no speed bound: the service moves the rest of the sampling with the
+/// head (`reanchored`), writes and runs it; the same report again, on the new plan's clock, then
+/// continues (the new plan is placed for that head).
+#[test]
+fn a_slightly_turned_head_in_the_mouth_is_reanchored_and_then_continues() {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+    let out = temp_dir("cli-serve-reanchor");
+    let mut s = Serve::start_with(&out, &["--head-speed-mm-s", "0"]);
+    s.send(r#"{"type":"plan","id":"p"}"#);
+    s.next();
+    s.send(r#"{"type":"confirm","id":"c"}"#);
+    s.next();
+    let head = Isometry3::from_parts(
+        Translation3::new(700.0, 0.0, 1200.0),
+        UnitQuaternion::from_euler_angles(0.0, -10f64.to_radians(), std::f64::consts::PI),
+    ) * UnitQuaternion::from_euler_angles(0.0, 0.0, 2f64.to_radians());
+    let (r, p, y) = head.rotation.euler_angles();
+    let v = head.translation.vector;
+    let update = |t: f64| {
+        format!(
+            r#"{{"type":"head","t":{t},"pose":[{},{},{},{},{},{}],"uncertainty":{{"position_mm":0,"angle_deg":0}}}}"#,
+            v.x,
+            v.y,
+            v.z,
+            r.to_degrees(),
+            p.to_degrees(),
+            y.to_degrees()
+        )
+    };
+    s.send(&update(16.0));
+    let h = s.next();
+    assert_eq!(h["decision"], json!("reanchored"), "{h}");
+    assert!(h["certified_until"].as_f64().is_some_and(|c| c >= 16.5 - 1e-9), "{h}");
+    let csv = h["out"].as_str().expect("out");
+    assert!(csv.ends_with("0002-replan.csv") && std::path::Path::new(csv).exists(), "{csv}");
+    s.send(&update(0.5));
+    let again = s.next();
+    assert_eq!(again["decision"], json!("continue"), "{again}");
+    let (status, answers) = s.finish();
+    assert_eq!(status.code(), Some(0));
+    check_answers(&answers);
+    let _ = std::fs::remove_dir_all(&out);
+}
