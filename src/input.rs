@@ -19,6 +19,24 @@ pub fn parse_seed(text: &str) -> std::result::Result<u64, SeedError> {
     text.trim().parse().map_err(|source| SeedError { text: text.to_string(), source })
 }
 
+/// Parses `--start-time`: `now` (the wall clock when the command starts) or an RFC 3339 date
+/// and time; the log time (ns since 1970-01-01T00:00:00Z) of the recording's `t = 0`.
+pub fn parse_start_time(text: &str) -> std::result::Result<u64, tasks::mcap_export::StartTimeError> {
+    if text.trim() != "now" {
+        return tasks::mcap_export::parse_rfc3339(text.trim());
+    }
+    let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_err(|_| {
+        tasks::mcap_export::StartTimeError { text: text.into(), what: "the clock is before 1970".into() }
+    })?;
+    let ns = u64::try_from(now.as_nanos()).unwrap_or(u64::MAX);
+    // Through the parser's range check (u32 seconds).
+    let seconds = ns / 1_000_000_000;
+    if seconds >= 1 << 32 {
+        return Err(tasks::mcap_export::StartTimeError { text: text.into(), what: "the clock is past 2106".into() });
+    }
+    Ok(ns)
+}
+
 /// Parses `a,b,c` into numbers; `what` names the option in the error.
 pub fn numbers(text: &str, what: &str) -> Result<Vec<f64>> {
     text.split(',')

@@ -45,6 +45,67 @@ fn run_writes_every_file_and_the_same_seed_gives_the_same_bytes() {
     let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
 }
 
+/// `--start-time RFC3339` sets the log time of t = 0: the first message is logged at it. Worked
+/// by hand: 2026-12-17T10:30:00.25+01:00 is 09:30:00.25 UTC; 1970-01-01 to 2026-01-01 is 56
+/// years of 365 days and 14 leap days (1972 to 2024) = 20454 days, Jan to Nov 2026 are 334 days,
+/// plus 16: 20804 days = 1 797 465 600 s, plus 9.5 h (34 200 s) = 1 797 499 800 s, and 0.25 s.
+/// The recording's metadata record names the scene as given, its SHA-256, seed, version, task.
+#[test]
+fn run_start_time_sets_the_first_log_time_and_the_metadata_says_where_it_comes_from() {
+    let dir = temp_dir("cli-run-start");
+    let out = swabplan(&[
+        "run",
+        "scenes/clinic.yaml",
+        "--out",
+        dir.to_str().expect("path"),
+        "--start-time",
+        "2026-12-17T10:30:00.25+01:00",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let bytes = std::fs::read(dir.join("procedure.mcap")).expect("the recording");
+    let first = mcap::MessageStream::new(&bytes).expect("MCAP").next().expect("a message").expect("readable");
+    assert_eq!(first.log_time, 1_797_499_800_250_000_000);
+    let ts: serde_json::Value = serde_json::from_slice(&first.data).expect("JSON");
+    let stamp = ts.get("timestamp").or_else(|| ts.pointer("/transforms/0/timestamp")).expect("a timestamp");
+    assert_eq!(*stamp, serde_json::json!({"sec": 1_797_499_800u64, "nsec": 250_000_000u64}));
+    let summary = mcap::Summary::read(&bytes).expect("readable").expect("a summary");
+    assert_eq!(summary.metadata_indexes.len(), 1);
+    let record = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).expect("metadata");
+    assert_eq!(record.name, "swabplan");
+    let scene = std::fs::read(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/clinic.yaml")).expect("scene");
+    let m = &record.metadata;
+    assert_eq!(m.get("scene").map(String::as_str), Some("scenes/clinic.yaml"));
+    assert_eq!(m.get("scene_sha256"), Some(&tasks::mcap_export::sha256_hex(&scene)));
+    assert_eq!(m.get("seed").map(String::as_str), Some("0"));
+    assert_eq!(m.get("version").map(String::as_str), Some(env!("CARGO_PKG_VERSION")));
+    assert_eq!(m.get("task").map(String::as_str), Some("grasp,insert,sample,retract,tube,break,release,park"));
+    assert_eq!(m.len(), 5, "{m:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A start time that is not `now` nor RFC 3339 is invalid input (status 2), said in one line
+/// with what is expected, before anything is planned or written.
+#[test]
+fn a_bad_start_time_is_status_2_and_writes_nothing() {
+    let dir = temp_dir("cli-run-bad-start");
+    let out_dir = dir.join("out");
+    for (bad, why) in [
+        ("yesterday", "the year is not 4 digits"),
+        ("2026-02-30T00:00:00Z", "no such day"),
+        ("2026-12-17T09:30:00", "expected `Z` or an offset"),
+        ("1969-12-31T23:59:59Z", "before 1970"),
+    ] {
+        let out =
+            swabplan(&["run", "scenes/clinic.yaml", "--out", out_dir.to_str().expect("path"), "--start-time", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(why) && stderr.contains("RFC 3339") && stderr.contains("--start-time"), "{stderr}");
+        assert!(!stderr.contains("planning"), "refused before planning: {stderr}");
+        assert!(!out_dir.exists(), "nothing written");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_tube_out_of_reach_fails_at_the_tube_step_with_status_3_and_no_files() {
     let clinic = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/clinic.yaml");

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use files::TempFile;
 use serde::Serialize;
-use tasks::mcap_export::{write_mcap_into, McapOptions};
+use tasks::mcap_export::{sha256_hex, write_recording_into, McapOptions, Recording, RecordingInfo};
 use tasks::schedule::WriteOptions;
 use tasks::sequencer::{step_reports, Procedure, SequenceOptions, StepReport};
 
@@ -29,6 +29,11 @@ pub struct Args {
     /// Place the platform for the patient first (as `swabplan place`), then plan there.
     #[arg(long)]
     place: bool,
+    /// Log time of the recording's t = 0: `now` or an RFC 3339 date and time
+    /// (2026-12-17T09:30:00Z, 2026-12-17T10:30:00+01:00). Default 1970-01-01T00:00:00Z, so the
+    /// same inputs give the same bytes.
+    #[arg(long, value_name = "now|RFC3339", value_parser = crate::input::parse_start_time)]
+    start_time: Option<u64>,
 }
 
 /// The output files, in the order they are written.
@@ -165,7 +170,7 @@ pub fn run(args: &Args) -> Result<()> {
         })
         .collect::<Result<Vec<_>>>()?;
     let contacts = tasks::contacts::contacts_of(scene, &procedure.schedule).context("the planned contacts")?;
-    let mcap_messages = write_all(args, scene, &procedure, &reports, placement.as_ref(), &contacts, &mut outputs)?;
+    let mcap_messages = write_all(args, &planner, &procedure, &reports, placement.as_ref(), &contacts, &mut outputs)?;
     crate::deadline::test_pause_before_rename();
     // All six renames under one lock of the registry: a stop sees all of them or none.
     files::commit_all(outputs).with_context(|| format!("writing the files of {}", args.out.display()))?;
@@ -190,19 +195,25 @@ pub fn run(args: &Args) -> Result<()> {
 /// the MCAP message count.
 fn write_all(
     args: &Args,
-    scene: &planner::scene::Scene,
+    planner: &tasks::Planner,
     p: &Procedure,
     reports: &[StepReport],
     placement: Option<&super::place::PlacedJson>,
     contacts: &[tasks::contacts::ContactRow],
     outputs: &mut [TempFile],
 ) -> Result<u64> {
+    let (scene, collision) = (planner.scene(), planner.collision());
     let [mcap, csv, json, report_file, svg, contacts_csv] = outputs else {
         anyhow::bail!("internal error: {} output files for {} names", outputs.len(), FILES.len());
     };
     let context = |f: &TempFile| format!("writing {}", f.target().display());
-    let summary =
-        write_mcap_into(mcap, scene, &p.schedule, &p.events, &McapOptions::default()).with_context(|| context(mcap))?;
+    let recording = Recording { scene, schedule: &p.schedule, events: &p.events, rules: Some((collision, &p.phases)) };
+    let options = McapOptions {
+        epoch_ns: args.start_time.unwrap_or(0),
+        info: Some(recording_info(args, scene)?),
+        ..McapOptions::default()
+    };
+    let summary = write_recording_into(mcap, &recording, &options).with_context(|| context(mcap))?;
     csv.write_all(p.schedule.to_csv(&WriteOptions::default())?.as_bytes()).with_context(|| context(csv))?;
     json.write_all(p.schedule.to_json_text(&WriteOptions::default())?.as_bytes()).with_context(|| context(json))?;
     let report = ReportFile {
@@ -224,4 +235,18 @@ fn write_all(
         .with_context(|| context(svg))?;
     contacts_csv.write_all(tasks::contacts::to_csv(contacts).as_bytes()).with_context(|| context(contacts_csv))?;
     Ok(summary.message_count)
+}
+
+/// The recording's metadata record: the scene file as given and its SHA-256, the head file,
+/// the seed, this program's version and the task's steps.
+fn recording_info(args: &Args, scene: &planner::scene::Scene) -> Result<RecordingInfo> {
+    let bytes = std::fs::read(&args.scene).with_context(|| format!("reading {}", args.scene.display()))?;
+    Ok(RecordingInfo {
+        scene: args.scene.display().to_string(),
+        scene_sha256: sha256_hex(&bytes),
+        head: args.head.as_ref().map(|h| h.display().to_string()),
+        seed: args.seed,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        task: scene.task.iter().map(|s| s.kind().name()).collect::<Vec<_>>().join(","),
+    })
 }

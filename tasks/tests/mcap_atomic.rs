@@ -94,6 +94,10 @@ fn bad_inputs_are_typed_errors() {
 
     let period = McapOptions { static_period: Some(0.0), ..McapOptions::default() };
     assert!(matches!(write_mcap(&path, &scene, &good, &[], &period), Err(McapError::BadOption { .. })));
+    for rate in [0.0, -30.0, f64::NAN, f64::INFINITY] {
+        let options = McapOptions { display_rate: Some(rate), ..McapOptions::default() };
+        assert!(matches!(write_mcap(&path, &scene, &good, &[], &options), Err(McapError::BadOption { .. })), "{rate}");
+    }
 
     assert!(entries(&dir).is_empty());
 }

@@ -4,7 +4,6 @@
 mod support;
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 
 use kinematics::forward;
 use serde_json::Value;
@@ -23,13 +22,22 @@ fn export(tag: &str, options: &McapOptions) -> (Vec<u8>, tasks::mcap_export::Mca
     (bytes, summary)
 }
 
-const EXPECTED: [(&str, &str); 6] = [
+const EXPECTED: [(&str, &str); 7] = [
     ("/tf", "foxglove.FrameTransforms"),
     ("/scene", "foxglove.SceneUpdate"),
     ("/tool", "foxglove.PoseInFrame"),
     ("/robot/angles", "swabplan.Angles"),
     ("/robot/cables", "swabplan.Cables"),
     ("/events", "swabplan.Event"),
+    ("/phase", "swabplan.Phase"),
+];
+
+/// Registered whatever the schedule, without messages here: this one touches nothing, and
+/// without the plan's rules clearance and speed are not measured.
+const EMPTY: [(&str, &str); 3] = [
+    ("/swab/contact", "swabplan.Contact"),
+    ("/clearance", "swabplan.Clearance"),
+    ("/swab/tip_speed", "swabplan.TipSpeed"),
 ];
 
 #[test]
@@ -45,10 +53,9 @@ fn channels_have_their_schemas_and_json_encodings() {
         })
         .collect();
     channels.sort();
-    // `/swab/contact` is registered whatever the schedule (this one touches nothing: no message).
     let mut expected: Vec<_> = EXPECTED
         .iter()
-        .chain(&[("/swab/contact", "swabplan.Contact")])
+        .chain(&EMPTY)
         .map(|(t, s)| (t.to_string(), s.to_string(), "jsonschema".to_string(), "json".to_string()))
         .collect();
     expected.sort();
@@ -67,6 +74,9 @@ fn message_counts_per_channel() {
         ("/robot/angles", rows),
         ("/robot/cables", rows),
         ("/events", 3),
+        // At the change to grasp (row 0) and insert (row 2), and with the static scene at
+        // 0, 1 and 2 s (rows 0, 2, 4): rows 0, 2 and 4.
+        ("/phase", 3),
     ]
     .into_iter()
     .map(|(t, n)| (t.to_string(), n))
@@ -76,11 +86,13 @@ fn message_counts_per_channel() {
         *got.entry(m.topic.clone()).or_insert(0u64) += 1;
     }
     assert_eq!(got, expected);
-    // The summary counts every channel, `/swab/contact` too (this schedule touches nothing).
+    // The summary counts every channel, the empty ones too.
     let mut every = expected.clone();
-    every.insert("/swab/contact".to_string(), 0);
+    for (topic, _) in EMPTY {
+        every.insert(topic.to_string(), 0);
+    }
     assert_eq!(summary.messages, every);
-    assert_eq!(summary.message_count, 5 * rows + 3);
+    assert_eq!(summary.message_count, 5 * rows + 3 + 3);
     // Sequence numbers count per channel from 0.
     for (topic, _) in EXPECTED {
         let seq: Vec<u32> = on(&messages, topic).iter().map(|m| m.sequence).collect();
@@ -134,9 +146,9 @@ fn summary_has_statistics_and_indexes() {
     let (bytes, _) = export("summary", &McapOptions::default());
     let summary = mcap::Summary::read(&bytes).expect("readable").expect("a summary section");
     let stats = summary.stats.clone().expect("statistics");
-    assert_eq!(stats.message_count, 5 * TIMES.len() as u64 + 3);
-    assert_eq!(stats.channel_count, 7);
-    assert_eq!(stats.schema_count, 7);
+    assert_eq!(stats.message_count, 5 * TIMES.len() as u64 + 3 + 3);
+    assert_eq!(stats.channel_count, 10);
+    assert_eq!(stats.schema_count, 10);
     assert_eq!(stats.message_start_time, 0);
     assert_eq!(stats.message_end_time, 2_500_000_000);
     assert!(stats.chunk_count >= 1);
@@ -151,60 +163,22 @@ fn summary_has_statistics_and_indexes() {
     assert_eq!(indexed as u64, stats.message_count);
 }
 
-fn reference_dir() -> PathBuf {
-    let dir = repo_root().join("../shared/reference/foxglove-jsonschema");
-    // Fail, not skip: without the reference schemas the export is not checked at all.
-    assert!(
-        dir.join("SceneUpdate.json").is_file(),
-        "Foxglove's reference JSON schemas are missing at {}",
-        dir.display()
-    );
-    dir
-}
-
 /// Every message validates: foxglove ones against Foxglove's reference schemas (not the
 /// crate's copies), swabplan ones against the schema stored in the file.
 #[test]
 fn every_message_validates_against_its_schema() {
-    let reference = reference_dir();
     let (bytes, _) = export("validate", &McapOptions::default());
     let messages = read_messages(&bytes);
-    let mut compiler = boon::Compiler::new();
-    compiler.set_default_draft(boon::Draft::V2020_12);
-    let mut schemas = boon::Schemas::new();
-    let mut compiled = BTreeMap::new();
-    for (topic, name) in EXPECTED {
-        let m = on(&messages, topic)[0];
-        let index = match name.strip_prefix("foxglove.") {
-            Some(short) => {
-                let file = reference.join(format!("{short}.json"));
-                let text = std::fs::read(&file).expect("reference schema");
-                // The crate's copy is verbatim, so Foxglove reads what its readers expect.
-                assert_eq!(m.schema, text, "{name}: the schema in the file differs from {}", file.display());
-                compiler.compile(file.to_str().expect("utf-8 path"), &mut schemas).expect("compiles")
-            }
-            None => {
-                let url = format!("urn:swabplan:{name}");
-                let doc: Value = serde_json::from_slice(&m.schema).expect("schema is JSON");
-                compiler.add_resource(&url, doc).expect("resource");
-                compiler.compile(&url, &mut schemas).expect("compiles")
-            }
-        };
-        compiled.insert(topic.to_string(), index);
-    }
-    for m in &messages {
-        let index = compiled[&m.topic];
-        if let Err(e) = schemas.validate(&m.json, index) {
-            panic!("{} message at {} ns does not validate: {e:#}", m.topic, m.log_time);
-        }
-    }
+    let mut schemas = MessageSchemas::new();
+    schemas.validate_all(&messages);
     // The validator does reject: a SceneEntity without its required `cylinders` array.
-    let mut broken = on(&messages, "/scene")[0].json.clone();
+    let first = on(&messages, "/scene")[0];
+    let mut broken = first.json.clone();
     broken["entities"][0].as_object_mut().unwrap().remove("cylinders");
-    assert!(schemas.validate(&broken, compiled["/scene"]).is_err());
+    assert!(schemas.check(first, &broken).is_err());
     // Every primitive kind the export draws appears somewhere, so the validation covered it.
     let scene = on(&messages, "/scene");
-    for kind in ["cubes", "spheres", "cylinders", "triangles"] {
+    for kind in ["cubes", "cylinders", "lines", "triangles"] {
         assert!(
             scene.iter().any(|m| m.json["entities"]
                 .as_array()
@@ -230,13 +204,16 @@ fn positions_are_in_metres() {
         let p = &t.json["pose"]["position"];
         let got = [p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap(), p["z"].as_f64().unwrap()];
         for k in 0..3 {
-            assert!((got[k] - expected[k]).abs() < 1e-12, "row {i}: {got:?} vs {expected:?} m");
+            // Rounded to the nearest µm, so at most half a µm off, and a whole number of µm.
+            assert!((got[k] - expected[k]).abs() <= 0.5e-6 + 1e-12, "row {i}: {got:?} vs {expected:?} m");
+            let um = got[k] * 1e6;
+            assert!((um - um.round()).abs() < 1e-6, "row {i}: {} m is not whole µm", got[k]);
         }
         assert_eq!(t.json["frame_id"], "world");
         // world → base is the platform in metres (about 1.3 m up), base → tip 0.248 m straight.
         let w = &f.json["transforms"][0];
         assert_eq!((w["parent_frame_id"].as_str(), w["child_frame_id"].as_str()), (Some("world"), Some("base")));
-        assert!((w["translation"]["z"].as_f64().unwrap() - world_from_base.translation.z / 1000.0).abs() < 1e-12);
+        assert!((w["translation"]["z"].as_f64().unwrap() - world_from_base.translation.z / 1000.0).abs() <= 0.5e-6);
     }
     let straight_tip =
         tf[0].json["transforms"].as_array().unwrap().iter().find(|t| t["child_frame_id"] == "tip").expect("base → tip")
@@ -347,12 +324,13 @@ fn swab_follows_the_suction_and_break_events() {
     let axis = rot * nalgebra::Vector3::z();
     for (k, c) in ["x", "y", "z"].iter().enumerate() {
         let expected = tool["position"][c].as_f64().unwrap() + axis[k] * dz / 1000.0;
-        assert!((held[c].as_f64().unwrap() - expected).abs() < 1e-9, "{c}");
+        // Both positions rounded to 1 µm, the orientation to 1e-6.
+        assert!((held[c].as_f64().unwrap() - expected).abs() < 1.2e-6, "{c}");
     }
     // In the holder: at the holder's swab frame.
     let waiting = entity(&scene_msgs[0].json, "swab").unwrap()["cylinders"][0]["pose"]["position"].clone();
     let expected = scene.holder.world_from_swab * nalgebra::Point3::new(0.0, 0.0, (sw.length - sw.tip_length) / 2.0);
-    assert!((waiting["z"].as_f64().unwrap() - expected.z / 1000.0).abs() < 1e-9);
+    assert!((waiting["z"].as_f64().unwrap() - expected.z / 1000.0).abs() <= 0.5e-6);
     // Released: it stays where the tool let it go (the suction_off row, 2.0 s).
     assert_eq!(
         entity(&scene_msgs[4].json, "swab").unwrap()["cylinders"],
@@ -392,4 +370,77 @@ fn same_input_gives_identical_bytes() {
         let (b, _) = export("det-b", &options);
         assert!(a == b, "two exports differ (compress = {})", options.compress);
     }
+}
+
+/// The robot is drawn as thick lines along its backbone: the body strip starts at the base and
+/// passes through every section's end (the forward kinematics, not the collision envelope that
+/// drew it), as thick as the body (its radius plus at most the envelope's 0.25 mm chord
+/// excess); the tool strip ends at the tool. Nothing else: no spheres or cylinders per row.
+#[test]
+fn the_robot_is_thick_lines_through_the_section_ends() {
+    let scene = clinic();
+    let robot = &scene.robot;
+    let (bytes, _) = export("robot-lines", &McapOptions::default());
+    let messages = read_messages(&bytes);
+    let body_radius = robot.sections()[0].body_radius;
+    assert!(robot.sections().iter().all(|s| s.body_radius == body_radius));
+    let point = |v: &Value| {
+        nalgebra::Point3::new(v["x"].as_f64().unwrap(), v["y"].as_f64().unwrap(), v["z"].as_f64().unwrap()) * 1000.0
+    };
+    for (i, m) in on(&messages, "/scene").iter().enumerate() {
+        let e = entity(&m.json, "robot").expect("the robot");
+        for kind in ["spheres", "cylinders", "cubes", "triangles"] {
+            assert!(e[kind].as_array().unwrap().is_empty(), "row {i}: {kind}");
+        }
+        let lines = e["lines"].as_array().unwrap();
+        // Body, tool, and the connectors over the body.
+        assert_eq!(lines.len(), 3, "row {i}");
+        let body: Vec<_> = lines[0]["points"].as_array().unwrap().iter().map(point).collect();
+        assert_eq!(lines[0]["type"], 0, "a line strip");
+        assert_eq!(lines[0]["scale_invariant"], false, "thickness in metres");
+        let thickness = lines[0]["thickness"].as_f64().unwrap() * 1000.0;
+        assert!(thickness >= 2.0 * body_radius && thickness <= 2.0 * (body_radius + 0.25) + 1e-3, "{thickness} mm");
+        let world_from_base = scene.world_from_base_at(0.0);
+        let near = |p: nalgebra::Point3<f64>| body.iter().any(|q| (q - p).norm() < 1e-3);
+        assert!((body[0] - nalgebra::Point3::from(world_from_base.translation.vector)).norm() < 1e-3);
+        for (k, f) in forward::section_frames(robot, &angles(i)).expect("frames").iter().enumerate() {
+            let end = world_from_base * f.base_from_end * nalgebra::Point3::origin();
+            assert!(near(end), "row {i}: section {} ends at {end}, not on the strip", k + 1);
+        }
+        let tool = lines[1]["points"].as_array().unwrap();
+        let world_from_tool = world_from_base * forward::base_from_tool(robot, &angles(i)).expect("a tool");
+        let tool_end = point(tool.last().unwrap());
+        assert!((tool_end - nalgebra::Point3::from(world_from_tool.translation.vector)).norm() < 1e-3);
+        assert_eq!(lines[2]["type"], 2, "the connectors as separate segments");
+        assert_eq!(lines[2]["points"].as_array().unwrap().len(), 2 * robot.sections().len());
+    }
+}
+
+/// Without a display rate, the 3D topics are written at every row; with one, a dense schedule
+/// is thinned to one frame per slot while the data topics keep every row.
+#[test]
+fn the_display_rate_thins_only_the_3d_topics() {
+    let scene = clinic();
+    let mut dense = schedule(&scene);
+    // 26 rows 10 ms apart (0 to 0.25 s): 8 slots of 1/30 s.
+    let base = dense.rows[0].clone();
+    dense.rows = (0..26).map(|k| tasks::schedule::ScheduleRow { t: k as f64 * 0.01, ..base.clone() }).collect();
+    let dir = temp_dir("display");
+    let path = dir.join("run.mcap");
+    let count = |options: &McapOptions| {
+        write_mcap(&path, &scene, &dense, &[], options).expect("export");
+        let messages = read_messages(&std::fs::read(&path).expect("file"));
+        let times = |t: &str| on(&messages, t).iter().map(|m| m.log_time / 10_000_000).collect::<Vec<_>>();
+        (times("/scene"), times("/tf"), on(&messages, "/robot/angles").len())
+    };
+    let every = count(&McapOptions { display_rate: None, ..McapOptions::default() });
+    assert_eq!(every.0, (0..26).collect::<Vec<_>>());
+    assert_eq!(every.2, 26);
+    let thinned = count(&McapOptions::default());
+    // Slots start at 0, 33.3, 66.7, 100, 133.3, 166.7, 200, 233.3 ms: the first row in each
+    // (0, 40, 70, 100, 140, 170, 200, 240 ms), and the last row (250 ms).
+    assert_eq!(thinned.0, vec![0, 4, 7, 10, 14, 17, 20, 24, 25]);
+    assert_eq!(thinned.1, thinned.0);
+    assert_eq!(thinned.2, 26);
+    let _ = std::fs::remove_dir_all(&dir);
 }

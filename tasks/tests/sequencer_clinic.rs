@@ -123,12 +123,19 @@ fn mcap_reads_back_with_every_channel_in_time_order() {
         *counts.entry(m.channel.topic.clone()).or_default() += 1;
     }
     let rows = p.procedure.schedule.rows.len() as u64;
-    for topic in ["/tf", "/tool", "/robot/angles", "/robot/cables"] {
+    for topic in ["/tool", "/robot/angles", "/robot/cables"] {
         assert_eq!(counts.get(topic), Some(&rows), "{topic}: {counts:?}");
     }
     assert_eq!(counts.get("/events"), Some(&3));
-    assert!(counts.get("/scene").is_some_and(|n| *n >= 1));
-    assert_eq!(counts, summary.messages);
+    // The 3D topics at the display rate (tasks/tests/mcap_clinic.rs checks the rate).
+    assert!(counts.get("/scene").is_some_and(|n| *n >= 1 && *n < rows));
+    assert_eq!(counts.get("/tf"), counts.get("/scene"));
+    // The summary counts every channel, those without messages too (no rules given here:
+    // no `/clearance`, no `/swab/tip_speed`).
+    let written: std::collections::BTreeMap<String, u64> =
+        summary.messages.iter().filter(|(_, n)| **n > 0).map(|(t, n)| (t.clone(), *n)).collect();
+    assert_eq!(counts, written);
+    assert_eq!((summary.messages.get("/clearance"), summary.messages.get("/swab/tip_speed")), (Some(&0), Some(&0)));
     // One `/swab/contact` per contact tick, each the contacts.csv row of its tick, and each valid
     // against the schema stored in the file.
     let contacts = tasks::contacts::contacts_of(&p.scene, &p.procedure.schedule).expect("contacts");

@@ -30,6 +30,9 @@ pub enum McapError {
     /// The planned contacts could not be computed (`crate::contacts`).
     #[error("the planned contacts: {0}")]
     Contacts(#[from] crate::contacts::ContactsError),
+    /// The clearance and speed trace of the rules could not be measured.
+    #[error("measuring the clearance and the swab's speed: {0}")]
+    Trace(#[from] crate::validate::ValidateError),
     #[error("solid `{name}` cannot be drawn: {what}")]
     BadSolid { name: String, what: String },
     #[error("cannot encode a message as JSON: {0}")]

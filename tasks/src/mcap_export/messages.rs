@@ -2,13 +2,27 @@
 //! Foxglove's JSON schemas, every field they mark required present) and swabplan's own.
 //!
 //! Geometry is in metres here: the conversions from the planner's millimetres live in
-//! [`Vector3::from_mm`] and [`Pose::from_mm`], nowhere else.
+//! [`Vector3::from_mm`] and [`Pose::from_mm`], nowhere else. They round to [`GEOMETRY_STEP`]
+//! (1 µm, quaternion components to 1e-6): far below what a display shows, and 6 decimals
+//! instead of 17 digits per number make the file about three times smaller once compressed.
 
 use nalgebra::{Isometry3, Point3, UnitQuaternion};
 use serde::Serialize;
 
 /// Millimetres to metres.
 pub const M_PER_MM: f64 = 1e-3;
+
+/// The resolution of geometry in the file: 1 µm for lengths (m); quaternion components are
+/// rounded to the same step (a rotation error below 1e-6 rad, under 1 µm at the robot's 0.3 m).
+pub const GEOMETRY_STEP: f64 = 1.0 / GEOMETRY_PER_M;
+const GEOMETRY_PER_M: f64 = 1e6;
+
+/// `v` rounded to [`GEOMETRY_STEP`] (a negative zero made positive, so it prints `0`).
+pub fn round_geometry(v: f64) -> f64 {
+    // Divided by the step's inverse (an exact 1e6), so that the result is the double nearest
+    // k µm and prints with at most 6 decimals.
+    (v * GEOMETRY_PER_M).round() / GEOMETRY_PER_M + 0.0
+}
 
 /// foxglove `time`: seconds and nanoseconds since the export's epoch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -44,8 +58,9 @@ pub struct Vector3 {
 }
 
 impl Vector3 {
+    /// Metres, rounded to [`GEOMETRY_STEP`].
     pub fn new(x: f64, y: f64, z: f64) -> Self {
-        Self { x, y, z }
+        Self { x: round_geometry(x), y: round_geometry(y), z: round_geometry(z) }
     }
 
     /// A position or length in millimetres, as metres.
@@ -69,7 +84,8 @@ pub struct Quaternion {
 impl Quaternion {
     pub fn from_unit(q: &UnitQuaternion<f64>) -> Self {
         let c = q.coords; // nalgebra stores [i, j, k, w]
-        Self { x: c.x, y: c.y, z: c.z, w: c.w }
+        let r = round_geometry;
+        Self { x: r(c.x), y: r(c.y), z: r(c.z), w: r(c.w) }
     }
 }
 
@@ -293,4 +309,39 @@ pub struct EventMessage {
     pub timestamp: Time,
     pub name: String,
     pub detail: String,
+}
+
+/// swabplan.Phase (`/phase`): the phase the schedule's rows are in, at each change and with
+/// each sending of the static scene.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseMessage {
+    pub timestamp: Time,
+    /// The row's phase as in schedule.csv's `step` column (`grasp_lift`, `break_handle`...).
+    pub phase: String,
+    /// The task step it belongs to (`grasp`...; "" for an abort's legs and `start`).
+    pub step: String,
+    /// Since when (s from the start) the rows are in this phase.
+    pub since_s: f64,
+}
+
+/// swabplan.Clearance (`/clearance`): the smallest certified clearance over the motion that
+/// ends at a row, as `swabplan validate` measures it, and the margin that motion must keep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClearanceMessage {
+    pub timestamp: Time,
+    pub step: String,
+    pub clearance_mm: f64,
+    pub margin_mm: f64,
+}
+
+/// swabplan.TipSpeed (`/swab/tip_speed`): the speed of the held part's far end (the tool's
+/// origin when nothing is held) over the motion ending at a row, and whether the mouth zone's
+/// cap applies to it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TipSpeedMessage {
+    pub timestamp: Time,
+    pub step: String,
+    pub speed_mm_s: f64,
+    pub in_mouth_zone: bool,
+    pub cap_mm_s: f64,
 }

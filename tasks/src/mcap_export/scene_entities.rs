@@ -4,8 +4,8 @@
 //! - static: one entity per solid group (`scene/<group>`: a head region, `holder`, `tube`,
 //!   `rack`, `table`, `discard_bin` or an obstacle), coloured by group, so that a panel can
 //!   toggle a region;
-//! - `robot`: the collision envelope's capsules (cylinder and two end spheres each), which is
-//!   what the planner checks, not a cosmetic model;
+//! - `robot`: the collision envelope's capsule chains as thick lines (the backbone, the tool),
+//!   which is what the planner checks, not a cosmetic model, at a few points a frame;
 //! - `swab` (whole, or the handle once broken) and `swab_piece` (what broke off).
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3 as NVector3};
@@ -14,8 +14,8 @@ use planner::geometry::{Shape, Solid};
 use planner::scene::{Region, SwabGeometry, HEAD_MESH_GROUP, HEAD_REGIONS};
 
 use super::messages::{
-    Color, CubePrimitive, CylinderPrimitive, Pose, SceneEntity, SceneEntityDeletion, SpherePrimitive, Time,
-    TriangleListPrimitive, Vector3, M_PER_MM,
+    round_geometry, Color, CubePrimitive, CylinderPrimitive, LinePrimitive, Pose, SceneEntity, SceneEntityDeletion,
+    SpherePrimitive, Time, TriangleListPrimitive, Vector3, M_PER_MM,
 };
 use super::swab_timeline::SwabPhase;
 use super::transforms::WORLD;
@@ -180,21 +180,70 @@ fn add_ball(e: &mut SceneEntity, p: &Point3<f64>, radius: f64, color: Color) {
     e.spheres.push(sphere(Pose::from_mm(&Isometry3::translation(p.x, p.y, p.z)), radius, color));
 }
 
-/// The robot body from its envelope capsules (world frame, mm). The chord capsules of a sheet
-/// share their end points, so a sphere already drawn there with the same radius is not drawn
-/// again (about a third less to send per row).
+/// How a run of capsules is drawn as one thick line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Strip {
+    /// The sections' sheets and the connectors: the backbone.
+    Body,
+    Tool,
+    Swab(PartId),
+}
+
+/// Foxglove's `LinePrimitive.type` of a strip and of a list of separate segments.
+const LINE_STRIP: u8 = 0;
+const LINE_LIST: u8 = 2;
+
+/// How much thicker the connectors are drawn than the body, so that the sections' ends show.
+const CONNECTOR_WIDENING: f64 = 1.15;
+
+fn thick_line(kind: u8, points: &[Point3<f64>], radius: f64, color: Color) -> LinePrimitive {
+    LinePrimitive {
+        kind,
+        pose: Pose::from_mm(&Isometry3::identity()),
+        thickness: round_geometry(2.0 * radius * M_PER_MM),
+        scale_invariant: false,
+        points: points.iter().map(Vector3::point_from_mm).collect(),
+        color,
+        colors: Vec::new(),
+        indices: Vec::new(),
+    }
+}
+
+/// The robot body from its envelope capsules (world frame, mm), drawn cheaply: one thick line
+/// along each chain of capsules of one kind (the backbone through every section and connector,
+/// the tool), as thick as the chain's largest capsule, so the drawing is the envelope the
+/// planner checks up to the rounded caps; the connectors again over it, a little thicker and
+/// darker. About 40 points a frame instead of 75 spheres and cylinders.
 pub fn robot_entity(capsules: &[BodyCapsule], time: Time) -> SceneEntity {
     let mut e = SceneEntity::new(time, WORLD, ROBOT_ID);
-    let mut last_end: Option<(Point3<f64>, f64)> = None;
+    let mut strips: Vec<(Strip, f64, Vec<Point3<f64>>)> = Vec::new();
     for c in capsules {
-        let color = part_color(c.part);
-        add_cylinder_between(&mut e, &c.a, &c.b, c.radius, color);
-        let shared = last_end.is_some_and(|(p, r)| (p - c.a).norm() < 1e-9 && (r - c.radius).abs() < 1e-12);
-        if !shared {
-            add_ball(&mut e, &c.a, c.radius, color);
+        let kind = match c.part {
+            PartId::Section(_) | PartId::Connector(_) => Strip::Body,
+            PartId::Tool => Strip::Tool,
+            part => Strip::Swab(part),
+        };
+        match strips.last_mut() {
+            Some((k, r, points)) if *k == kind && points.last().is_some_and(|p| (p - c.a).norm() < 1e-9) => {
+                *r = r.max(c.radius);
+                points.push(c.b);
+            }
+            _ => strips.push((kind, c.radius, vec![c.a, c.b])),
         }
-        add_ball(&mut e, &c.b, c.radius, color);
-        last_end = Some((c.b, c.radius));
+    }
+    for (kind, radius, points) in &strips {
+        let color = match kind {
+            Strip::Body => part_color(PartId::Section(1)),
+            Strip::Tool => part_color(PartId::Tool),
+            Strip::Swab(part) => part_color(*part),
+        };
+        e.lines.push(thick_line(LINE_STRIP, points, *radius, color));
+    }
+    let connectors: Vec<&BodyCapsule> = capsules.iter().filter(|c| matches!(c.part, PartId::Connector(_))).collect();
+    if let Some(radius) = connectors.iter().map(|c| c.radius).reduce(f64::max) {
+        let points: Vec<Point3<f64>> = connectors.iter().flat_map(|c| [c.a, c.b]).collect();
+        let color = part_color(PartId::Connector(1));
+        e.lines.push(thick_line(LINE_LIST, &points, radius * CONNECTOR_WIDENING, color));
     }
     e
 }

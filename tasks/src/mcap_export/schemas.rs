@@ -55,5 +55,20 @@ pub const CONTACT: ChannelSpec = ChannelSpec {
     schema: include_str!("schemas/swabplan.Contact.json"),
 };
 
+pub const PHASE: ChannelSpec =
+    ChannelSpec { topic: "/phase", schema_name: "swabplan.Phase", schema: include_str!("schemas/swabplan.Phase.json") };
+
+pub const CLEARANCE: ChannelSpec = ChannelSpec {
+    topic: "/clearance",
+    schema_name: "swabplan.Clearance",
+    schema: include_str!("schemas/swabplan.Clearance.json"),
+};
+
+pub const TIP_SPEED: ChannelSpec = ChannelSpec {
+    topic: "/swab/tip_speed",
+    schema_name: "swabplan.TipSpeed",
+    schema: include_str!("schemas/swabplan.TipSpeed.json"),
+};
+
 /// Every channel, in the order they are registered (so channel and schema ids are fixed).
-pub const CHANNELS: [ChannelSpec; 7] = [TF, SCENE, TOOL, ANGLES, CABLES, EVENTS, CONTACT];
+pub const CHANNELS: [ChannelSpec; 10] = [TF, SCENE, TOOL, ANGLES, CABLES, EVENTS, CONTACT, PHASE, CLEARANCE, TIP_SPEED];

@@ -1,15 +1,24 @@
-//! Where the swab is at each schedule row, from the suction and break events.
+//! Where the swab is at each schedule row, from the suction and break events and the rows'
+//! phases.
 //!
 //! Before the first `suction_on` it stands in the holder; from `suction_on` to `suction_off`
-//! it hangs from the tool (the attached interval); a `break` while attached leaves the piece
-//! beyond the break point where it was (in the tube) and the handle on the tool; after
-//! `suction_off` the handle stays at the release point. An event takes effect at the first
-//! row at or after its time, and the pose it freezes is the one of the last row at or before
-//! its time (rows are a control period apart, and the robot is still at these events).
+//! it hangs from the tool (the attached interval); after `suction_off` the handle stays at the
+//! release point. An event takes effect at the first row at or after its time, and the pose it
+//! freezes is the one of the last row at or before its time (rows are a control period apart,
+//! and the robot is still at these events).
+//!
+//! The break is drawn as the planner models it (`steps::break_off`): the lean on the rim moves
+//! the whole swab; the bend that follows holds only the handle part ([`Phase::Handle`], the
+//! phase of every motion with the handle part attached), the tip part staying where the lean
+//! left it, in the tube. So the piece is left at the row where the first handle-only motion
+//! starts (the last row before the first `*_handle` row), and from then on only the handle is
+//! on the tool; the `break` event, stamped where the bend ends, changes nothing more. A
+//! schedule without phases (no `*_handle` rows) can only be drawn from the event: the piece
+//! is left at the event's row.
 
 use nalgebra::Isometry3;
 
-use crate::sequencer::{Event, EventKind};
+use crate::sequencer::{Event, EventKind, Phase};
 
 /// The swab's state at one row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,22 +52,32 @@ pub struct SwabTimeline {
 }
 
 impl SwabTimeline {
-    /// `row_times` non-decreasing; `world_from_held_swab[i]` is where the swab frame is at row
-    /// `i` when on the tool; `events` in time order. Events that do not fit the
-    /// phase are ignored (a `break` while not
-    /// attached, a second `suction_off`).
-    pub fn new(row_times: &[f64], world_from_held_swab: &[Isometry3<f64>], events: &[Event]) -> Self {
-        let pose_at = |t: f64| {
-            let i = row_times.partition_point(|&r| r <= t).saturating_sub(1);
-            world_from_held_swab.get(i).copied().unwrap_or_else(Isometry3::identity)
-        };
+    /// `row_times` non-decreasing; `row_phases[i]` the phase of row `i` (the motion ending at
+    /// it), `None` when the schedule has none; `world_from_held_swab[i]` is where the swab frame
+    /// is at row `i` when on the tool; `events` in time order. Events that do not fit the
+    /// phase are ignored (a `break` while not attached or already broken, a second
+    /// `suction_off`).
+    pub fn new(
+        row_times: &[f64],
+        row_phases: &[Option<Phase>],
+        world_from_held_swab: &[Isometry3<f64>],
+        events: &[Event],
+    ) -> Self {
+        let pose_of = |i: usize| world_from_held_swab.get(i).copied().unwrap_or_else(Isometry3::identity);
+        let pose_at = |t: f64| pose_of(row_times.partition_point(|&r| r <= t).saturating_sub(1));
         let mut phase = SwabPhase::InHolder;
         let mut next = 0;
         let mut phases = Vec::with_capacity(row_times.len());
-        for &t in row_times {
+        for (i, &t) in row_times.iter().enumerate() {
             while let Some(e) = events.get(next).filter(|e| e.t <= t) {
                 phase = apply(phase, e, pose_at(e.t));
                 next += 1;
+            }
+            // The first motion holding only the handle starts at the previous row: the tip part
+            // stays there.
+            let handle_only = matches!(row_phases.get(i), Some(Some(Phase::Handle(_))));
+            if let (true, SwabPhase::Held { broken: None }) = (handle_only, phase) {
+                phase = SwabPhase::Held { broken: Some(pose_of(i.saturating_sub(1))) };
             }
             phases.push(phase);
         }

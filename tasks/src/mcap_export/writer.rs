@@ -1,11 +1,16 @@
-//! [`write_mcap`]: checks the inputs, then streams every message in log-time order into a
+//! [`write_recording`]: checks the inputs, then streams every message in log-time order into a
 //! temporary file beside the target and renames it over the target once the summary is
 //! written, so the target is either the whole file or untouched.
 //!
-//! Per schedule row, at the row's time: one `/tf`, one `/scene` (robot and swab; the static
-//! scene too on the first row and then every [`McapOptions::static_period`]), one `/tool`, one
-//! `/robot/angles`, one `/robot/cables`, and at a contact tick one `/swab/contact` (the row of
-//! contacts.csv, [`crate::contacts::contacts_of`]). One `/events` message per event at its time. The
+//! First the metadata record `swabplan` (with [`McapOptions::info`]). Per schedule row, at the
+//! row's time: at a display row ([`McapOptions::display_rate`]) one `/tf` and one `/scene`
+//! (robot and swab; the static scene too on the first row and then at the first display row
+//! [`McapOptions::static_period`] after the previous sending); at every row one `/tool`, one
+//! `/robot/angles`, one `/robot/cables`, at a change of phase and with each static scene one
+//! `/phase`, at a contact tick one `/swab/contact` (the row of contacts.csv,
+//! [`crate::contacts::contacts_of`]), and with the plan's rules one `/clearance` and one
+//! `/swab/tip_speed` for the motion ending at the row (from the second row on,
+//! [`crate::validate::trace_with_rules`]). One `/events` message per event at its time. The
 //! mcap crate's writer adds message indexes, chunk indexes, statistics and summary offsets
 //! (its defaults, kept); zstd runs single-threaded, whose output does not depend on the
 //! machine's core count.
@@ -16,21 +21,29 @@ use std::path::Path;
 
 use files::TempFile;
 
-use mcap::records::MessageHeader;
+use std::borrow::Cow;
+
+use mcap::records::{MessageHeader, Metadata};
 use nalgebra::Isometry3;
 use planner::collision::{SceneCollision, State};
 use planner::scene::Scene;
 use serde::Serialize;
 
-use super::messages::{Angles, Cables, ContactMessage, EventMessage, Pose, PoseInFrame, SceneUpdate, Time};
+use super::messages::{
+    Angles, Cables, ClearanceMessage, ContactMessage, EventMessage, PhaseMessage, Pose, PoseInFrame, SceneUpdate, Time,
+    TipSpeedMessage,
+};
 use super::scene_entities::{robot_entity, static_entities, swab_entities};
 use super::schemas::{ChannelSpec, CHANNELS, MESSAGE_ENCODING, SCHEMA_ENCODING};
 use super::swab_timeline::SwabTimeline;
 use super::transforms::{base_from_tool, row_transforms, WORLD};
-use super::{Event, McapError, McapOptions, McapSummary};
+use super::{Event, McapError, McapOptions, McapSummary, Recording, METADATA_NAME};
 use crate::schedule::Schedule;
+use crate::sequencer::Phase;
+use crate::validate::{ClearanceSample, EndSpeedSample, ValidateOptions};
 
-/// Writes the MCAP file of `schedule` played in `scene`, with `events`.
+/// Writes the MCAP file of `schedule` played in `scene`, with `events` (no rules: `/clearance`
+/// and `/swab/tip_speed` stay empty; [`write_recording`] with them).
 pub fn write_mcap(
     path: &Path,
     scene: &Scene,
@@ -38,7 +51,7 @@ pub fn write_mcap(
     events: &[Event],
     options: &McapOptions,
 ) -> Result<McapSummary, McapError> {
-    write_atomic(path, |out| write_mcap_into(out, scene, schedule, events, options))
+    write_recording(path, &Recording { scene, schedule, events, rules: None }, options)
 }
 
 /// [`write_mcap`] into `out`, which the caller commits (several files that must appear
@@ -50,21 +63,41 @@ pub fn write_mcap_into<W: Write + std::io::Seek>(
     events: &[Event],
     options: &McapOptions,
 ) -> Result<McapSummary, McapError> {
+    write_recording_into(out, &Recording { scene, schedule, events, rules: None }, options)
+}
+
+/// Writes the MCAP file of `recording`.
+pub fn write_recording(path: &Path, recording: &Recording, options: &McapOptions) -> Result<McapSummary, McapError> {
+    write_atomic(path, |out| write_recording_into(out, recording, options))
+}
+
+/// [`write_recording`] into `out`, which the caller commits; the summary's `bytes` is left 0.
+pub fn write_recording_into<W: Write + std::io::Seek>(
+    out: &mut W,
+    recording: &Recording,
+    options: &McapOptions,
+) -> Result<McapSummary, McapError> {
     check_options(options)?;
-    let rows = check_schedule(scene, schedule, options.epoch_ns)?;
-    let events = check_events(events, options.epoch_ns)?;
-    let plan = Plan::new(scene, schedule, &rows, &events)?;
+    let rows = check_schedule(recording.scene, recording.schedule, options.epoch_ns)?;
+    let events = check_events(recording.events, options.epoch_ns)?;
+    let plan = Plan::new(recording, &rows, &events, options)?;
     plan.write(out, options)
 }
 
 fn check_options(o: &McapOptions) -> Result<(), McapError> {
-    match o.static_period {
-        Some(p) if !(p.is_finite() && p > 0.0) => Err(McapError::BadOption {
+    if let Some(p) = o.static_period.filter(|p| !(p.is_finite() && *p > 0.0)) {
+        return Err(McapError::BadOption {
             option: "static_period",
             what: format!("expected a positive number of seconds, got {p}"),
-        }),
-        _ => Ok(()),
+        });
     }
+    if let Some(r) = o.display_rate.filter(|r| !(r.is_finite() && *r > 0.0)) {
+        return Err(McapError::BadOption {
+            option: "display_rate",
+            what: format!("expected a positive rate (Hz), got {r}"),
+        });
+    }
+    Ok(())
 }
 
 /// Seconds from the start to a log time (ns from 0); `None` when negative, not finite or past
@@ -150,7 +183,8 @@ struct Plan<'a> {
     schedule: &'a Schedule,
     times: &'a [u64],
     events: &'a [TimedEvent<'a>],
-    model: SceneCollision,
+    /// The rules' collision world when given, else the scene's, built here.
+    model: Cow<'a, SceneCollision>,
     /// The collision model's state of each row (checked against limits and travel).
     states: Vec<State>,
     world_from_base: Vec<Isometry3<f64>>,
@@ -159,16 +193,26 @@ struct Plan<'a> {
     timeline: SwabTimeline,
     /// Per row, its contact tick, if it is one.
     contacts: Vec<Option<crate::contacts::ContactRow>>,
+    /// Per row, whether the 3D topics are written at it.
+    display: Vec<bool>,
+    /// Per row, the motion ending at it as the validator measures it (with the rules only).
+    clearance: Vec<Option<ClearanceSample>>,
+    end_speed: Vec<Option<EndSpeedSample>>,
+    mouth_tip_speed: f64,
 }
 
 impl<'a> Plan<'a> {
     fn new(
-        scene: &'a Scene,
-        schedule: &'a Schedule,
+        recording: &Recording<'a>,
         times: &'a [u64],
         events: &'a [TimedEvent<'a>],
+        options: &McapOptions,
     ) -> Result<Self, McapError> {
-        let model = SceneCollision::new(scene)?;
+        let (scene, schedule) = (recording.scene, recording.schedule);
+        let model = match recording.rules {
+            Some((collision, _)) => Cow::Borrowed(collision),
+            None => Cow::Owned(SceneCollision::new(scene)?),
+        };
         let mut states = Vec::with_capacity(times.len());
         let mut world_from_base = Vec::with_capacity(times.len());
         let mut world_from_tool = Vec::with_capacity(times.len());
@@ -187,8 +231,25 @@ impl<'a> Plan<'a> {
             world_from_held_swab.push(tool * scene.swab.tool_from_swab);
         }
         let row_times: Vec<f64> = schedule.rows.iter().map(|r| r.t).collect();
+        let row_phases: Vec<Option<Phase>> =
+            schedule.rows.iter().map(|r| r.step.filter(|_| schedule.has_step)).collect();
         let sorted: Vec<Event> = events.iter().map(|e| e.event.clone()).collect();
-        let timeline = SwabTimeline::new(&row_times, &world_from_held_swab, &sorted);
+        let timeline = SwabTimeline::new(&row_times, &row_phases, &world_from_held_swab, &sorted);
+        let display = display_rows(times, options.display_rate, &timeline);
+        let n = schedule.rows.len();
+        let (mut clearance, mut end_speed) = (vec![None; n], vec![None; n]);
+        let mut mouth_tip_speed = 0.0;
+        if let Some((collision, rules)) = recording.rules {
+            let trace =
+                crate::validate::trace_with_rules(scene, collision, schedule, rules, &ValidateOptions::default())?;
+            for c in trace.clearance {
+                clearance[c.row] = Some(c);
+            }
+            for v in trace.end_speed {
+                end_speed[v.row] = Some(v);
+            }
+            mouth_tip_speed = trace.mouth_tip_speed;
+        }
         let mut contacts = vec![None; schedule.rows.len()];
         let mut rows = crate::contacts::contacts_of(scene, schedule)?.into_iter().peekable();
         for (slot, r) in contacts.iter_mut().zip(&schedule.rows) {
@@ -208,6 +269,10 @@ impl<'a> Plan<'a> {
             world_from_held_swab,
             timeline,
             contacts,
+            display,
+            clearance,
+            end_speed,
+            mouth_tip_speed,
         })
     }
 
@@ -216,6 +281,8 @@ impl<'a> Plan<'a> {
         let static_period_ns = options.static_period.map(|p| (p * 1e9).round() as u64);
         let mut static_sent: Option<u64> = None;
         let mut next_event = 0;
+        // The phase of the previous row and since when (ns) it lasts.
+        let mut current: Option<(Phase, u64)> = None;
         for (i, row) in self.schedule.rows.iter().enumerate() {
             let ns = self.times[i];
             while let Some(e) = self.events.get(next_event).filter(|e| e.ns < ns) {
@@ -223,38 +290,41 @@ impl<'a> Plan<'a> {
                 next_event += 1;
             }
             let time = stamp(ns);
-            out.write(TF, ns, &row_transforms(&self.scene.robot, &self.world_from_base[i], &row.angles, time))?;
-
-            let resend = match (static_sent, static_period_ns) {
-                (None, _) => true,
-                (Some(last), Some(period)) => ns >= last.saturating_add(period),
-                (Some(_), None) => false,
-            };
-            let mut update = SceneUpdate { deletions: Vec::new(), entities: Vec::new() };
-            if resend {
-                update.entities.extend(static_entities(&self.scene.solids, time)?);
-                static_sent = Some(ns);
+            let mut resent = false;
+            if self.display[i] {
+                out.write(TF, ns, &row_transforms(&self.scene.robot, &self.world_from_base[i], &row.angles, time))?;
+                resent = match (static_sent, static_period_ns) {
+                    (None, _) => true,
+                    (Some(last), Some(period)) => ns >= last.saturating_add(period),
+                    (Some(_), None) => false,
+                };
+                out.write(SCENE, ns, &self.scene_update(i, resent, time, options)?)?;
+                if resent {
+                    static_sent = Some(ns);
+                }
             }
-            update.entities.push(robot_entity(&self.model.model.capsules(&self.states[i], None), time));
-            if let Some(phase) = self.timeline.phase(i) {
-                let (entities, deletions) = swab_entities(
-                    &self.scene.swab,
-                    phase,
-                    &self.world_from_held_swab[i],
-                    &self.scene.holder.world_from_swab,
-                    options.hide_released_swab,
-                    time,
-                );
-                update.entities.extend(entities);
-                update.deletions.extend(deletions);
+            let phase = row.step.filter(|_| self.schedule.has_step);
+            if let Some(p) = phase {
+                let changed = current.is_none_or(|(c, _)| c != p);
+                if changed {
+                    current = Some((p, ns));
+                }
+                if let (true, Some((_, since))) = (changed || resent, current) {
+                    let m = PhaseMessage {
+                        timestamp: time,
+                        phase: p.to_string(),
+                        step: p.kind().map(|k| k.name().to_string()).unwrap_or_default(),
+                        since_s: since.saturating_sub(options.epoch_ns) as f64 * 1e-9,
+                    };
+                    out.write(PHASE, ns, &m)?;
+                }
             }
-            out.write(SCENE, ns, &update)?;
 
             let tool =
                 PoseInFrame { timestamp: time, frame_id: WORLD.into(), pose: Pose::from_mm(&self.world_from_tool[i]) };
             out.write(TOOL, ns, &tool)?;
 
-            let step = row.step.map(|p| p.to_string()).unwrap_or_default();
+            let step = phase.map(|p| p.to_string()).unwrap_or_default();
             let angles = Angles {
                 timestamp: time,
                 step: step.clone(),
@@ -266,7 +336,7 @@ impl<'a> Plan<'a> {
             out.write(ANGLES, ns, &angles)?;
             let cables = Cables {
                 timestamp: time,
-                step,
+                step: step.clone(),
                 names: self.schedule.cable_names.clone(),
                 lengths_mm: row.cables.clone(),
             };
@@ -282,12 +352,79 @@ impl<'a> Plan<'a> {
                 };
                 out.write(CONTACT, ns, &contact)?;
             }
+            if let Some(c) = &self.clearance[i] {
+                let m =
+                    ClearanceMessage { timestamp: time, step: step.clone(), clearance_mm: c.mm, margin_mm: c.margin };
+                out.write(CLEARANCE, ns, &m)?;
+            }
+            if let Some(v) = &self.end_speed[i] {
+                let m = TipSpeedMessage {
+                    timestamp: time,
+                    step,
+                    speed_mm_s: v.speed,
+                    in_mouth_zone: v.in_mouth_zone,
+                    cap_mm_s: self.mouth_tip_speed,
+                };
+                out.write(TIP_SPEED, ns, &m)?;
+            }
         }
         for e in &self.events[next_event..] {
             out.event(e)?;
         }
         out.finish()
     }
+
+    /// The `/scene` update of display row `i`: the static scene when `with_static`, the robot
+    /// and the swab.
+    fn scene_update(
+        &self,
+        i: usize,
+        with_static: bool,
+        time: Time,
+        options: &McapOptions,
+    ) -> Result<SceneUpdate, McapError> {
+        let mut update = SceneUpdate { deletions: Vec::new(), entities: Vec::new() };
+        if with_static {
+            update.entities.extend(static_entities(&self.scene.solids, time)?);
+        }
+        update.entities.push(robot_entity(&self.model.model.capsules(&self.states[i], None), time));
+        if let Some(phase) = self.timeline.phase(i) {
+            let (entities, deletions) = swab_entities(
+                &self.scene.swab,
+                phase,
+                &self.world_from_held_swab[i],
+                &self.scene.holder.world_from_swab,
+                options.hide_released_swab,
+                time,
+            );
+            update.entities.extend(entities);
+            update.deletions.extend(deletions);
+        }
+        Ok(update)
+    }
+}
+
+/// Per row, whether the 3D topics are written at it: the first row of every 1/`rate` slot
+/// from the first row's time, the last row, and every row where the swab's phase changes
+/// (picked, broken, let go), so that these are drawn where they happen. All rows without a
+/// rate.
+fn display_rows(times: &[u64], rate: Option<f64>, timeline: &SwabTimeline) -> Vec<bool> {
+    let n = times.len();
+    let Some(rate) = rate else { return vec![true; n] };
+    let period_ns = 1e9 / rate;
+    let t0 = times.first().copied().unwrap_or(0);
+    let mut last_slot = None;
+    (0..n)
+        .map(|i| {
+            let slot = ((times[i] - t0) as f64 / period_ns).floor() as u64;
+            let swab_changes = i > 0 && timeline.phase(i) != timeline.phase(i - 1);
+            let show = last_slot != Some(slot) || i + 1 == n || swab_changes;
+            if show {
+                last_slot = Some(slot);
+            }
+            show
+        })
+        .collect()
 }
 
 // Indexes into `CHANNELS`.
@@ -298,6 +435,9 @@ const ANGLES: usize = 3;
 const CABLES: usize = 4;
 const EVENTS: usize = 5;
 const CONTACT: usize = 6;
+const PHASE: usize = 7;
+const CLEARANCE: usize = 8;
+const TIP_SPEED: usize = 9;
 
 /// The message `timestamp` of a log time that `log_time` accepted.
 fn stamp(ns: u64) -> Time {
@@ -321,6 +461,9 @@ impl<W: Write + std::io::Seek> Output<W> {
         for ChannelSpec { topic, schema_name, schema } in CHANNELS {
             let schema_id = writer.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
             channel_ids.push(writer.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?);
+        }
+        if let Some(info) = &options.info {
+            writer.write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata: info.to_map() })?;
         }
         let n = CHANNELS.len();
         Ok(Self { writer, channel_ids, sequences: vec![0; n], counts: vec![0; n], bounds: None })

@@ -21,6 +21,15 @@ pub(crate) struct ClearanceStats {
     pub min: Option<MinClearance>,
 }
 
+/// The smallest certified clearance of the motion ending at row `row` (mm) and the margin its
+/// step's table asks (mm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClearanceSample {
+    pub row: usize,
+    pub mm: f64,
+    pub margin: f64,
+}
+
 /// The allowed contacts and attachment of one step, asked of the hooks once per run of rows.
 struct StepRules {
     step: Option<Phase>,
@@ -58,12 +67,15 @@ pub(crate) fn row_states(
         .collect()
 }
 
+/// Checks every motion between consecutive rows; `trace`, when given, gets each checked
+/// motion's smallest clearance and margin ([`super::trace`]).
 pub(crate) fn check_clearance(
     collision: &SceneCollision,
     schedule: &Schedule,
     states: &[Option<State>],
     options: &ValidateOptions,
     out: &mut Vec<Violation>,
+    mut trace: Option<&mut Vec<ClearanceSample>>,
 ) -> Result<ClearanceStats, ValidateError> {
     let model = &collision.model;
     let mut stats = ClearanceStats { motions: 0, checks: 0, min: None };
@@ -82,6 +94,9 @@ pub(crate) fn check_clearance(
         let check = model.check_motion(from, to, r.holding.part(collision), &r.allowed, &options.motion);
         stats.motions += 1;
         stats.checks += check.checks;
+        if let Some(trace) = trace.as_deref_mut() {
+            trace.push(ClearanceSample { row: k + 1, mm: check.min_clearance, margin: r.allowed.margin() });
+        }
         let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
         if stats.min.as_ref().is_none_or(|m| check.min_clearance < m.mm) {
             stats.min = Some(MinClearance { mm: check.min_clearance, t: t0, t_end: t1, pair: None });

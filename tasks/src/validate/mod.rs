@@ -27,7 +27,9 @@
 //!   hook.
 //!
 //! Where to look: [`report`] for the output, `rows`, `rates`, `speeds`, `clearance`,
-//! `continues`, `contacts` for the checks.
+//! `continues`, `contacts` for the checks; `trace` for what the clearance and mouth-speed checks
+//! measure over every motion, as time series (the MCAP recording's `/clearance` and
+//! `/swab/tip_speed`).
 
 mod clearance;
 mod contacts;
@@ -36,6 +38,7 @@ mod rates;
 pub mod report;
 mod rows;
 mod speeds;
+mod trace;
 
 use std::collections::BTreeMap;
 
@@ -44,8 +47,11 @@ use planner::pipeline::NearFace;
 use planner::scene::Scene;
 use thiserror::Error;
 
+pub use clearance::ClearanceSample;
 pub use continues::{Continues, ContinuesError};
 pub use report::{MinClearance, Peak, Summary, ValidationReport, Violation, ViolationKind};
+pub use speeds::EndSpeedSample;
+pub use trace::{trace_with_rules, Trace};
 
 use crate::contacts::ContactsFile;
 use crate::schedule::{MotorSteps, Schedule, ScheduleError};
@@ -215,11 +221,11 @@ pub fn validate_with(
     }
 
     let states = clearance::row_states(collision, schedule, &row_ok, &mut violations);
-    let speed = speeds::check_speeds(scene, collision, schedule, &states, options, &mut violations)?;
+    let speed = speeds::check_speeds(scene, collision, schedule, &states, options, &mut violations, None)?;
     if options.near_face.is_none() {
         unchecked.push("the speed rule near the face was not checked (no rule given)".into());
     }
-    let stats = clearance::check_clearance(collision, schedule, &states, options, &mut violations)?;
+    let stats = clearance::check_clearance(collision, schedule, &states, options, &mut violations, None)?;
     let contact = match options.contacts {
         Some(file) => Some(contacts::check_contacts(scene, schedule, file, &options.tolerances, &mut violations)?),
         None => None,

@@ -40,6 +40,17 @@ struct Posed {
     point: Point3<f64>,
 }
 
+/// The speed of the held part's far end (the tool's origin when nothing is held) over the
+/// motion ending at row `row` (mm/s), and whether the mouth zone's cap applies to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndSpeedSample {
+    pub row: usize,
+    pub speed: f64,
+    pub in_mouth_zone: bool,
+}
+
+/// Checks both rules; `trace`, when given, gets the far end's speed over every interval
+/// ([`super::trace`]).
 pub(crate) fn check_speeds(
     scene: &Scene,
     collision: &SceneCollision,
@@ -47,6 +58,7 @@ pub(crate) fn check_speeds(
     states: &[Option<State>],
     options: &ValidateOptions,
     out: &mut Vec<Violation>,
+    mut trace: Option<&mut Vec<EndSpeedSample>>,
 ) -> Result<SpeedPeaks, ValidateError> {
     let model = &collision.model;
     let zone = MouthZone::from_landmarks(&scene.head.landmarks);
@@ -86,7 +98,12 @@ pub(crate) fn check_speeds(
         'interval: {
             let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
             let h = t1 - t0;
-            if zone.contains(&a.point) || zone.contains(&b.point) {
+            let in_zone = zone.contains(&a.point) || zone.contains(&b.point);
+            if let Some(trace) = trace.as_deref_mut() {
+                let speed = (b.point - a.point).norm() / h;
+                trace.push(EndSpeedSample { row: k + 1, speed, in_mouth_zone: in_zone });
+            }
+            if in_zone {
                 let speed = (b.point - a.point).norm() / h;
                 let cap = options.mouth_tip_speed;
                 keep_peak(&mut peaks.mouth, "swab end", speed, cap, t0);

@@ -128,3 +128,70 @@ pub fn read_messages(bytes: &[u8]) -> Vec<Read> {
 pub fn on<'a>(messages: &'a [Read], topic: &str) -> Vec<&'a Read> {
     messages.iter().filter(|m| m.topic == topic).collect()
 }
+
+/// Foxglove's reference JSON schemas (`../shared/reference/foxglove-jsonschema`); fails, not
+/// skips, without them: the export would not be checked at all.
+pub fn reference_schema_dir() -> PathBuf {
+    let dir = repo_root().join("../shared/reference/foxglove-jsonschema");
+    assert!(
+        dir.join("SceneUpdate.json").is_file(),
+        "Foxglove's reference JSON schemas are missing at {}",
+        dir.display()
+    );
+    dir
+}
+
+/// The schemas of a recording's messages, compiled once per schema name: `foxglove.*` from
+/// Foxglove's reference files (not the crate's copies, which must equal them byte for byte),
+/// `swabplan.*` from the schema stored in the file.
+pub struct MessageSchemas {
+    schemas: boon::Schemas,
+    compiler: boon::Compiler,
+    index: std::collections::BTreeMap<String, boon::SchemaIndex>,
+}
+
+impl MessageSchemas {
+    pub fn new() -> Self {
+        let mut compiler = boon::Compiler::new();
+        compiler.set_default_draft(boon::Draft::V2020_12);
+        Self { schemas: boon::Schemas::new(), compiler, index: Default::default() }
+    }
+
+    /// The compiled schema of `m`'s channel.
+    pub fn of(&mut self, m: &Read) -> boon::SchemaIndex {
+        if let Some(i) = self.index.get(&m.schema_name) {
+            return *i;
+        }
+        let index = match m.schema_name.strip_prefix("foxglove.") {
+            Some(short) => {
+                let file = reference_schema_dir().join(format!("{short}.json"));
+                let text = std::fs::read(&file).expect("reference schema");
+                assert_eq!(m.schema, text, "{}: the schema in the file differs from {}", m.schema_name, file.display());
+                self.compiler.compile(file.to_str().expect("utf-8 path"), &mut self.schemas).expect("compiles")
+            }
+            None => {
+                let url = format!("urn:swabplan:{}", m.schema_name);
+                let doc: serde_json::Value = serde_json::from_slice(&m.schema).expect("schema is JSON");
+                self.compiler.add_resource(&url, doc).expect("resource");
+                self.compiler.compile(&url, &mut self.schemas).expect("compiles")
+            }
+        };
+        self.index.insert(m.schema_name.clone(), index);
+        index
+    }
+
+    /// Whether `json` validates against the schema of `m`'s channel.
+    pub fn check(&mut self, m: &Read, json: &serde_json::Value) -> Result<(), String> {
+        let index = self.of(m);
+        self.schemas.validate(json, index).map_err(|e| format!("{e:#}"))
+    }
+
+    /// Panics at the first message of `messages` that does not validate.
+    pub fn validate_all(&mut self, messages: &[Read]) {
+        for m in messages {
+            if let Err(e) = self.check(m, &m.json) {
+                panic!("{} message at {} ns does not validate: {e}", m.topic, m.log_time);
+            }
+        }
+    }
+}
