@@ -281,8 +281,9 @@ impl<'a> Plan<'a> {
         let static_period_ns = options.static_period.map(|p| (p * 1e9).round() as u64);
         let mut static_sent: Option<u64> = None;
         let mut next_event = 0;
-        // The phase of the previous row and since when (ns) it lasts.
-        let mut current: Option<(Phase, u64)> = None;
+        // The phase of the previous row and since when (the schedule's t, which prints as its
+        // tick's decimal) it lasts.
+        let mut current: Option<(Phase, f64)> = None;
         for (i, row) in self.schedule.rows.iter().enumerate() {
             let ns = self.times[i];
             while let Some(e) = self.events.get(next_event).filter(|e| e.ns < ns) {
@@ -307,14 +308,14 @@ impl<'a> Plan<'a> {
             if let Some(p) = phase {
                 let changed = current.is_none_or(|(c, _)| c != p);
                 if changed {
-                    current = Some((p, ns));
+                    current = Some((p, row.t));
                 }
                 if let (true, Some((_, since))) = (changed || resent, current) {
                     let m = PhaseMessage {
                         timestamp: time,
                         phase: p.to_string(),
                         step: p.kind().map(|k| k.name().to_string()).unwrap_or_default(),
-                        since_s: since.saturating_sub(options.epoch_ns) as f64 * 1e-9,
+                        since_s: since,
                     };
                     out.write(PHASE, ns, &m)?;
                 }
