@@ -93,7 +93,7 @@ impl Default for McapOptions {
 /// resolved against, from which `/clearance` and `/swab/tip_speed` are measured
 /// ([`crate::validate::trace_with_rules`]). Without the rules, those channels stay empty:
 /// what is held is not guessed.
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 pub struct Recording<'a> {
     pub scene: &'a Scene,
     pub schedule: &'a Schedule,
