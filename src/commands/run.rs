@@ -165,7 +165,7 @@ pub fn run(args: &Args) -> Result<()> {
         })
         .collect::<Result<Vec<_>>>()?;
     let contacts = tasks::contacts::contacts_of(scene, &procedure.schedule).context("the planned contacts")?;
-    let mcap_messages = write_all(args, scene, &procedure, &reports, placement.as_ref(), &contacts, &mut outputs)?;
+    let mcap_messages = write_all(args, &planner, &procedure, &reports, placement.as_ref(), &contacts, &mut outputs)?;
     crate::deadline::test_pause_before_rename();
     // All six renames under one lock of the registry: a stop sees all of them or none.
     files::commit_all(outputs).with_context(|| format!("writing the files of {}", args.out.display()))?;
@@ -190,13 +190,14 @@ pub fn run(args: &Args) -> Result<()> {
 /// the MCAP message count.
 fn write_all(
     args: &Args,
-    scene: &planner::scene::Scene,
+    planner: &tasks::Planner,
     p: &Procedure,
     reports: &[StepReport],
     placement: Option<&super::place::PlacedJson>,
     contacts: &[tasks::contacts::ContactRow],
     outputs: &mut [TempFile],
 ) -> Result<u64> {
+    let scene = planner.scene();
     let [mcap, csv, json, report_file, svg, contacts_csv] = outputs else {
         anyhow::bail!("internal error: {} output files for {} names", outputs.len(), FILES.len());
     };
@@ -215,13 +216,27 @@ fn write_all(
         placement,
     };
     report_file.write_all(serde_json::to_string_pretty(&report)?.as_bytes()).with_context(|| context(report_file))?;
-    let starts: Vec<(f64, String)> = p
+    let steps: Vec<(f64, f64, String)> = p
         .steps
         .iter()
-        .filter_map(|m| Some((p.step_interval(m.plan.index)?.0, m.plan.step.kind().to_string())))
+        .filter_map(|m| {
+            let (t0, t1) = p.step_interval(m.plan.index)?;
+            Some((t0, t1, m.plan.step.kind().to_string()))
+        })
         .collect();
-    svg.write_all(tasks::plot::render_schedule_svg(&p.schedule, &starts, &p.events).as_bytes())
-        .with_context(|| context(svg))?;
+    // The clearance panel, measured as `validate --procedure` measures it.
+    let profile = tasks::validate::profile_with_plan(scene, planner.collision(), p, &p.schedule, &Default::default())
+        .context("the clearance over time, for schedule.svg")?;
+    let plot = tasks::plot::PlotInput {
+        scene: &args.scene.display().to_string(),
+        seed: args.seed,
+        schedule: &p.schedule,
+        steps: &steps,
+        events: &p.events,
+        stage_travel: scene.stage.as_ref().map(|s| s.travel),
+        profile: Some(&profile),
+    };
+    svg.write_all(tasks::plot::render_schedule_svg(&plot).as_bytes()).with_context(|| context(svg))?;
     contacts_csv.write_all(tasks::contacts::to_csv(contacts).as_bytes()).with_context(|| context(contacts_csv))?;
     Ok(summary.message_count)
 }

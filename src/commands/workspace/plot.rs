@@ -7,6 +7,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use kinematics::{WorkspaceBounds, WorkspacePoint};
+use tasks::plot::axes::{tick_label, tick_step};
 
 /// Side of each projection's square plot area (px).
 const PLOT: f64 = 300.0;
@@ -76,21 +77,6 @@ fn view_range(points: &[WorkspacePoint], bounds: &WorkspaceBounds, axis: usize) 
     }
     let pad = (0.05 * (hi - lo)).max(1.0);
     [lo - pad, hi + pad]
-}
-
-/// A tick step of 1, 2 or 5 × 10^k giving about `target` intervals over `span`.
-fn tick_step(span: f64, target: f64) -> f64 {
-    let raw = span / target;
-    let magnitude = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * magnitude).find(|s| *s >= raw);
-    step.unwrap_or(10.0 * magnitude)
-}
-
-fn tick_label(value: f64, step: f64) -> String {
-    let decimals = (-step.log10().floor()).max(0.0) as usize;
-    // Avoid printing "-0".
-    let value = if value.abs() < 1e-9 * step { 0.0 } else { value };
-    format!("{value:.decimals$}")
 }
 
 fn render_panel(
@@ -252,14 +238,5 @@ mod tests {
         assert!(err.to_string().contains("w.svg"), "{err:#}");
         assert!(names_in(&dir).is_empty());
         let _ = std::fs::remove_dir_all(&dir);
-    }
-
-    #[test]
-    fn tick_steps_are_one_two_five() {
-        assert_eq!(tick_step(100.0, 5.0), 20.0);
-        assert_eq!(tick_step(240.0, 6.0), 50.0);
-        assert_eq!(tick_step(7.0, 6.0), 2.0);
-        assert_eq!(tick_label(-0.0, 20.0), "0");
-        assert_eq!(tick_label(2.5, 0.5), "2.5");
     }
 }

@@ -19,6 +19,9 @@ pub(crate) struct ClearanceStats {
     pub motions: usize,
     pub checks: usize,
     pub min: Option<MinClearance>,
+    /// Per checked motion: its start row's index and its smallest clearance (mm), in order
+    /// (what `validate::profile` plots).
+    pub per_motion: Vec<(usize, f64)>,
 }
 
 /// The allowed contacts and attachment of one step, asked of the hooks once per run of rows.
@@ -66,7 +69,7 @@ pub(crate) fn check_clearance(
     out: &mut Vec<Violation>,
 ) -> Result<ClearanceStats, ValidateError> {
     let model = &collision.model;
-    let mut stats = ClearanceStats { motions: 0, checks: 0, min: None };
+    let mut stats = ClearanceStats { motions: 0, checks: 0, min: None, per_motion: Vec::new() };
     let mut rules: Option<StepRules> = None;
     let mut open: Option<Violation> = None;
     for k in 0..schedule.rows.len().saturating_sub(1) {
@@ -82,6 +85,7 @@ pub(crate) fn check_clearance(
         let check = model.check_motion(from, to, r.holding.part(collision), &r.allowed, &options.motion);
         stats.motions += 1;
         stats.checks += check.checks;
+        stats.per_motion.push((k, check.min_clearance));
         let (t0, t1) = (schedule.rows[k].t, schedule.rows[k + 1].t);
         if stats.min.as_ref().is_none_or(|m| check.min_clearance < m.mm) {
             stats.min = Some(MinClearance { mm: check.min_clearance, t: t0, t_end: t1, pair: None });

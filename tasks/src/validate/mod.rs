@@ -27,11 +27,13 @@
 //!   hook.
 //!
 //! Where to look: [`report`] for the output, `rows`, `rates`, `speeds`, `clearance`,
-//! `continues`, `contacts` for the checks.
+//! `continues`, `contacts` for the checks; [`profile`] for the clearance and mouth zone over
+//! time that the schedule's plot draws, measured by the same checks.
 
 mod clearance;
 mod contacts;
 mod continues;
+pub mod profile;
 mod rates;
 pub mod report;
 mod rows;
@@ -45,6 +47,7 @@ use planner::scene::Scene;
 use thiserror::Error;
 
 pub use continues::{Continues, ContinuesError};
+pub use profile::{profile_with_plan, profile_with_rules, MotionClearance, Profile};
 pub use report::{MinClearance, Peak, Summary, ValidationReport, Violation, ViolationKind};
 
 use crate::contacts::ContactsFile;

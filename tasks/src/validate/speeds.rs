@@ -15,7 +15,7 @@
 //! The holding and the step of an interval are its second row's, as for clearance.
 
 use nalgebra::{Isometry3, Point3};
-use planner::collision::{PartId, SceneCollision, State};
+use planner::collision::{PartId, SceneCollision, State, Swab};
 use planner::pipeline::MouthZone;
 use planner::scene::Scene;
 
@@ -38,6 +38,15 @@ struct Posed {
     capsules: Vec<(Point3<f64>, Point3<f64>, f64)>,
     /// The held part's far end, or the tool's origin.
     point: Point3<f64>,
+}
+
+/// The point the mouth zone's rule measures: the held part's far end, or the tool's origin
+/// when nothing is held.
+pub(crate) fn zone_point(world_from_tool: &Isometry3<f64>, swab: Option<&Swab>) -> Point3<f64> {
+    match swab {
+        Some(s) => world_from_tool * s.tool_from_swab() * Point3::new(0.0, 0.0, s.length()),
+        None => world_from_tool * Point3::origin(),
+    }
 }
 
 pub(crate) fn check_speeds(
@@ -63,11 +72,7 @@ pub(crate) fn check_speeds(
             .filter(|c| matches!(c.part, PartId::Tool | PartId::SwabShaft | PartId::SwabTip))
             .map(|c| (c.a, c.b, c.radius))
             .collect();
-        let world_from_tool = world_from_tip * tip_from_tool;
-        let point = match swab {
-            Some(s) => world_from_tool * s.tool_from_swab() * Point3::new(0.0, 0.0, s.length()),
-            None => world_from_tool * Point3::origin(),
-        };
+        let point = zone_point(&(world_from_tip * tip_from_tool), swab);
         Ok(Posed { world_from_tip, capsules, point })
     };
     let over = |v: f64, limit: f64| v > limit * (1.0 + RELATIVE_TOLERANCE);
