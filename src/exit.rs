@@ -56,15 +56,19 @@ pub fn report(error: &anyhow::Error) -> ExitCode {
     ExitCode::from(status(error))
 }
 
-/// A usage error from the argument parser: help and version go to stdout with status 0.
+/// A usage error from the argument parser: help and version asked for go to stdout with
+/// status 0; no command at all is status 2, the help on stderr.
 pub fn usage(e: clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
-    if matches!(
-        e.kind(),
-        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-    ) {
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
         let _ = crate::output::print_line(e.to_string().trim_end());
         return ExitCode::SUCCESS;
+    }
+    // No command (bare `swabplan`) or a command missing its subcommand: a usage error, the
+    // help on stderr.
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        eprintln!("{}", e.to_string().trim_end());
+        return ExitCode::from(INVALID);
     }
     // clap's message spans several lines before its usage block; keep it on one line.
     let text = e.to_string();

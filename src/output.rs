@@ -1,4 +1,7 @@
-//! JSON output: one object per line, each with `schema_version` first.
+//! JSON output: one object per line, each with `schema_version` first; [`location`]: where
+//! output files go, checked before any work.
+
+pub mod location;
 
 use serde::Serialize;
 

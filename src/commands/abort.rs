@@ -62,6 +62,9 @@ struct Summary {
 
 pub fn run(args: &Args) -> Result<()> {
     let planner = super::scene::load(&args.scene)?;
+    if let Some(out) = &args.out {
+        crate::output::location::output_file("--out", out)?;
+    }
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     // What is held at T comes from the scene's task planned with the seed, which the schedule
     // must follow row by row.

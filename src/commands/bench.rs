@@ -60,7 +60,17 @@ pub fn run(args: &Args) -> Result<()> {
     if args.queries == 0 || args.seeds == 0 || args.iterations == 0 {
         return Err(InvalidInput("--queries, --seeds and --iterations must be at least 1".into()).into());
     }
-    let queries: Vec<_> = bench_queries(scene).into_iter().take(args.queries).collect();
+    let all = bench_queries(scene);
+    if args.queries > all.len() {
+        return Err(InvalidInput(format!(
+            "--queries {}: the fixed set has {} queries ({})",
+            args.queries,
+            all.len(),
+            all.iter().map(|q| q.name).collect::<Vec<_>>().join(", ")
+        ))
+        .into());
+    }
+    let queries: Vec<_> = all.into_iter().take(args.queries).collect();
     let planners = [PlannerChoice::RrtConnect, PlannerChoice::RrtStar, PlannerChoice::Prm { roadmap: None }];
     let mut rows = Vec::new();
     for planner in &planners {

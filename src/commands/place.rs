@@ -145,6 +145,9 @@ pub fn place(planner: &mut Planner, seed: u64) -> Result<Placed> {
 
 pub fn run(args: &Args) -> Result<()> {
     let mut planner = super::scene::load_with_head(&args.scene, args.head.as_deref())?;
+    if let Some(out) = &args.out {
+        crate::output::location::output_file("--out", out)?;
+    }
     let placed = place(&mut planner, args.seed)?;
     if let Some(out) = &args.out {
         write_placed(&args.scene, args.head.as_deref(), out, &placed.placement)?;

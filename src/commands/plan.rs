@@ -202,6 +202,9 @@ pub fn run(args: &Args) -> Result<()> {
     let planner = super::scene::load(&args.scene)?;
     let (scene, collision) = (planner.scene(), planner.collision());
     let request = request(args, scene.robot.dof())?;
+    if let Some(out) = &args.out {
+        crate::output::location::output_file("--out", out)?;
+    }
     match plan_motion(scene, collision, &request) {
         Ok(plan) => success(scene, &plan, args),
         Err(PlanFailure::InvalidRequest(what)) => Err(InvalidInput(what.to_string()).into()),

@@ -85,6 +85,9 @@ struct Answer {
 
 pub fn run(args: &Args) -> Result<()> {
     let mut planner = super::scene::load(&args.scene)?;
+    if let Some(out) = &args.out {
+        crate::output::location::output_file("--out", out)?;
+    }
     let scene = planner.scene().clone();
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     let (procedure, _) = super::scene::planned_schedule(&planner, &args.schedule, &options)?;

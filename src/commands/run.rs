@@ -17,9 +17,13 @@ use crate::output::print_json;
 pub struct Args {
     /// Scene file (YAML).
     scene: PathBuf,
-    /// Output directory (created when missing).
+    /// Output directory (created with its parents when missing); it may hold only run's own
+    /// files, which are replaced, unless `--force`.
     #[arg(long)]
     out: PathBuf,
+    /// Write into `--out` even when it holds other files (they are left alone).
+    #[arg(long)]
+    force: bool,
     /// A measured head file (YAML or JSON; `swabplan schema head`) replacing the scene's head.
     #[arg(long, value_name = "FILE")]
     head: Option<PathBuf>,
@@ -128,6 +132,8 @@ pub fn plan(
 
 pub fn run(args: &Args) -> Result<()> {
     let mut planner = super::scene::load_with_head(&args.scene, args.head.as_deref())?;
+    // Before any planning: a bad output directory is reported at once.
+    crate::output::location::output_dir("--out", &args.out, &FILES, args.force)?;
     let (procedure, placement) = if args.place {
         let placed = super::place::place(&mut planner, args.seed)?;
         let json = super::place::placed_json(&placed);

@@ -10,9 +10,9 @@
 pub mod plot;
 pub mod points;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use kinematics::workspace;
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -46,15 +46,19 @@ struct WorkspaceJson {
 pub fn run(args: &Args) -> Result<()> {
     let robot = super::load_robot(&args.robot)?;
     let bounds = workspace::tip_bounds(&robot);
+    if let Some(path) = &args.points {
+        crate::output::location::output_file("--points", path)?;
+    }
+    if let Some(path) = &args.plot {
+        crate::output::location::output_file("--plot", path)?;
+    }
     if args.points.is_some() || args.plot.is_some() {
         let per_axis = args.per_axis.unwrap_or_else(|| default_per_axis(robot.dof()));
         let points = workspace::sample_points(&robot, per_axis)?;
         if let Some(path) = &args.points {
-            make_parent(path)?;
             points::write_points_csv(path, &points)?;
         }
         if let Some(path) = &args.plot {
-            make_parent(path)?;
             plot::write_svg(path, &points, &bounds)?;
         }
     }
@@ -66,15 +70,6 @@ pub fn run(args: &Args) -> Result<()> {
 fn default_per_axis(dof: usize) -> usize {
     let per = 20_000f64.powf(1.0 / dof.max(1) as f64).round() as usize;
     per.clamp(3, 201)
-}
-
-fn make_parent(path: &Path) -> Result<()> {
-    match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => {
-            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))
-        }
-        _ => Ok(()),
-    }
 }
 
 #[cfg(test)]
