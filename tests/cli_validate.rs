@@ -179,7 +179,9 @@ fn a_run_schedule_validates_with_the_procedure_rules_and_not_with_the_wrong_ones
     assert_eq!(validate(csv, &["--attached"]).status.code(), Some(3));
     // Without `--procedure` the phases are read but not used, and a warning says so.
     let plain = validate(csv, &[]);
-    assert!(String::from_utf8_lossy(&plain.stderr).contains("without --procedure its phases are not used"));
+    let warning = String::from_utf8_lossy(&plain.stderr);
+    assert!(warning.contains("without --procedure its phases are not used"), "{warning}");
+    assert!(warning.contains("--procedure is probably meant"), "{warning}");
     // Rules need the step column.
     let no_step = schedule_csv("procedure-no-step", 1.0);
     assert_eq!(validate(&no_step, &["--procedure"]).status.code(), Some(2));
@@ -230,4 +232,89 @@ fn a_schedule_with_crlf_line_ends_reads() {
     let o = validate(&crlf, &["--procedure"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(json(&o)["valid"], true);
+}
+
+/// The schedule's data lines edited by `edit(row index, cells)`; the header kept.
+fn edited(name: &str, from: &std::path::Path, edit: &dyn Fn(usize, &mut Vec<String>) -> bool) -> PathBuf {
+    let text = std::fs::read_to_string(from).unwrap();
+    let mut lines = text.lines();
+    let mut out = format!("{}\n", lines.next().unwrap());
+    for (i, line) in lines.enumerate() {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        if edit(i, &mut cells) {
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+    }
+    let file = dir().join(name);
+    write_whole(&file, out.as_bytes());
+    file
+}
+
+fn violations(o: &Output) -> Vec<serde_json::Value> {
+    json(o)["violations"].as_array().cloned().unwrap_or_default()
+}
+
+#[test]
+fn a_row_missing_from_the_middle_is_a_gap() {
+    let scene = free_scene();
+    let csv = schedule_csv("gap-whole.csv", 2.0);
+    // Row 100 is t = 1.00 s: without it, 0.99 s is followed by 1.01 s.
+    let gap = edited("gap.csv", &csv, &|i, _| i != 100);
+    let o = swabplan(&["validate", scene.to_str().unwrap(), gap.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stdout));
+    let v = violations(&o);
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert_eq!((v[0]["kind"].as_str(), v[0]["what"].as_str()), (Some("gap"), Some("t")));
+    assert_eq!(
+        (v[0]["t"].as_f64(), v[0]["t_end"].as_f64(), v[0]["limit"].as_f64()),
+        (Some(0.99), Some(1.01), Some(0.01))
+    );
+    assert!((v[0]["value"].as_f64().unwrap() - 0.02).abs() < 1e-12);
+    // The whole schedule has none.
+    let o = swabplan(&["validate", scene.to_str().unwrap(), csv.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(0));
+}
+
+#[test]
+fn repeated_cable_length_violations_are_one_per_run_and_the_tolerance_is_settable() {
+    let scene = free_scene();
+    let csv = schedule_csv("runs-whole.csv", 4.0);
+    // c1 (column 5) 2e-6 mm long on rows 100..=199 and 300..=349, c2 on row 250 alone: three
+    // runs, 151 rows (ungrouped, 151 violations).
+    let bump = |cells: &mut Vec<String>, c: usize| {
+        let x: f64 = cells[c].parse().unwrap();
+        cells[c] = format!("{}", x + 2e-6);
+    };
+    let runs = edited("runs.csv", &csv, &|i, cells| {
+        if (100..200).contains(&i) || (300..350).contains(&i) {
+            bump(cells, 5);
+        }
+        if i == 250 {
+            bump(cells, 6);
+        }
+        true
+    });
+    let s = scene.to_str().unwrap();
+    let o = swabplan(&["validate", s, runs.to_str().unwrap(), "--json"]);
+    assert_eq!(o.status.code(), Some(3));
+    let got: Vec<(String, f64, Option<f64>)> = violations(&o)
+        .iter()
+        .map(|v| {
+            assert_eq!(v["kind"], "cable_length", "{v}");
+            let value = v["value"].as_f64().unwrap();
+            assert!(value > 1e-6 && value < 3e-6 && v["limit"] == 1e-6, "{v}");
+            (v["what"].as_str().unwrap().to_string(), v["t"].as_f64().unwrap(), v["t_end"].as_f64())
+        })
+        .collect();
+    assert_eq!(
+        got,
+        [("c1".to_string(), 1.0, Some(1.99)), ("c2".to_string(), 2.5, None), ("c1".to_string(), 3.0, Some(3.49))]
+    );
+    // With a tolerance above the bump the file is valid; a negative one is invalid input.
+    let o = swabplan(&["validate", s, runs.to_str().unwrap(), "--json", "--tolerance", "5e-6"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stdout));
+    let o = swabplan(&["validate", s, runs.to_str().unwrap(), "--tolerance", "-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--tolerance"));
 }

@@ -1,5 +1,5 @@
 //! `swabplan validate SCENE SCHEDULE.csv [--attached | --procedure | --continues PROCEDURE.csv
-//! --at T] [--seed N] [--json]`: checks
+//! --at T] [--seed N] [--tolerance MM] [--json]`: checks
 //! a cable-length schedule (written by `swabplan plan`, `run` or by hand) against the scene and
 //! the robot's limits, with the validator of `tasks::validate`, which shares no code with the
 //! planner's time scaling. With `--procedure` the rules of each phase (what is held, which
@@ -43,10 +43,13 @@
 //!
 //! `kind` is one of `angle_limit`, `stage_travel`, `cable_speed`, `cable_accel`, `not_at_rest`,
 //! `not_continuous`, `jump`,
-//! `stage_speed`, `stage_accel`, `cable_length`, `motor_steps`, `collision`, `margin`,
+//! `stage_speed`, `stage_accel`, `cable_length`, `motor_steps`, `gap`, `collision`, `margin`,
 //! `allowance`, `unproven_clearance`, `clearance_unchecked`, `mouth_speed`, `face_speed`, and the contact kinds above (units and meaning of `value` and
 //! `limit` per kind in `tasks::validate::report::ViolationKind`). `t_end` is there for interval
-//! checks (speeds: the interval; clearance: the end of the last failing motion of a merged run).
+//! checks (speeds: the interval; clearance: the end of the last failing motion of a merged run)
+//! and for a row check failing on consecutive rows (one violation for the run: its last row,
+//! the worst value). `gap`: two rows more than one control period (10 ms) apart.
+//! `--tolerance MM` sets the cable-length tolerance (default 1e-6 mm).
 //! Without `--json`, the same as text: one line per violation, then a summary line.
 //!
 //! Exit status: 0 valid; 3 the schedule violates something (the report is still printed);
@@ -96,6 +99,9 @@ pub struct Args {
     /// contact tick recomputed from the schedule and the scene and compared with it.
     #[arg(long, value_name = "CONTACTS.csv")]
     contacts: Option<PathBuf>,
+    /// Largest |listed − computed| cable length (mm) that counts as the same.
+    #[arg(long, value_name = "MM", default_value_t = tasks::validate::DEFAULT_CABLE_LENGTH_TOLERANCE, allow_negative_numbers = true)]
+    tolerance: f64,
     /// Print the report as one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -116,6 +122,9 @@ struct ReportJson<'a> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
+        return Err(InvalidInput(format!("--tolerance must be a number ≥ 0 mm, got {}", args.tolerance)).into());
+    }
     let planner = super::scene::load(&args.scene)?;
     let (scene, collision) = (planner.scene(), planner.collision());
     let options = ReadOptions { stage: Some(scene.stage.is_some()), period: None };
@@ -165,7 +174,8 @@ pub fn run(args: &Args) -> Result<()> {
         if file.schedule.has_step {
             eprintln!(
                 "swabplan: validate: warning: {} has a `step` column, but without --procedure its phases are not \
-                 used: every row is checked with {} held and nothing touched",
+                 used: every row is checked with {} held and nothing touched; --procedure is probably meant (the \
+                 schedule of `swabplan run`: each step's rules from the planned task)",
                 args.schedule.display(),
                 if args.attached { "the swab" } else { "nothing" }
             );
@@ -177,6 +187,12 @@ pub fn run(args: &Args) -> Result<()> {
         motor_steps: file.motor_steps.as_deref(),
         continues: join.as_ref(),
         contacts: contacts.as_ref(),
+        tolerances: tasks::validate::Tolerances {
+            cable_length: args.tolerance,
+            ..tasks::validate::Tolerances::default()
+        },
+        // The reader put every row on a tick of this period: a row missing is a gap.
+        period: Some(tasks::schedule::DEFAULT_CONTROL_PERIOD.as_seconds()),
         ..ValidateOptions::default()
     };
     let report = match &phases {

@@ -179,6 +179,34 @@ fn a_wrong_cable_length_is_reported() {
 }
 
 #[test]
+fn wrong_lengths_on_consecutive_rows_are_one_violation_per_run_and_a_missing_row_a_gap() {
+    let scene = scene("free", "");
+    let mut s = smooth_move(0.0, 0.2, 5.0);
+    // c3 wrong on rows 100..=102 (the worst on 101), and on row 104 alone: two runs.
+    for (k, e) in [(100, 1e-4), (101, 3e-4), (102, 2e-4), (104, 1e-4)] {
+        s.rows[k].cables[2] += e;
+    }
+    let report = validate(&scene, &s, &ValidateOptions::default()).unwrap();
+    let runs: Vec<_> = report.violations.iter().map(|v| (v.kind, v.what.as_str(), v.t, v.t_end)).collect();
+    assert_eq!(
+        runs,
+        [(ViolationKind::CableLength, "c3", 1.0, Some(1.02)), (ViolationKind::CableLength, "c3", 1.04, None)]
+    );
+    assert!((report.violations[0].value.unwrap() - 3e-4).abs() < 1e-9);
+    // Row 200 (2.0 s) taken out: the interval 1.99 .. 2.01 s is two periods.
+    let mut s = smooth_move(0.0, 0.2, 5.0);
+    s.rows.remove(200);
+    let report = validate(&scene, &s, &ValidateOptions::default()).unwrap();
+    assert!(report.valid, "without a period the intervals are free: {:?}", report.violations);
+    let options = ValidateOptions { period: Some(0.01), ..ValidateOptions::default() };
+    let report = validate(&scene, &s, &options).unwrap();
+    // (The rows' times are k · 0.01 in floating point: 201 · 0.01 is 2.0100000000000002.)
+    let gaps: Vec<_> = report.violations.iter().map(|v| (v.kind, v.t, v.t_end)).collect();
+    assert_eq!(gaps, [(ViolationKind::Gap, 199.0 * 0.01, Some(201.0 * 0.01))], "{:?}", report.violations);
+    assert!((report.violations[0].value.unwrap() - 0.02).abs() < 1e-12);
+}
+
+#[test]
 fn angles_beyond_the_limit_are_reported_per_section() {
     let scene = scene("free", "");
     let rows = vec![row(0.0, [0.0; 4]), row(100.0, [0.0, 1.6, 0.0, -1.7])];
@@ -273,11 +301,13 @@ fn stage_travel_and_speed_are_checked() {
     s.has_stage = true;
     let report = validate_with(&scene, &collision, &s, &ValidateOptions::default()).unwrap();
     let kinds = |k: ViolationKind| report.violations.iter().filter(|v| v.kind == k).count();
-    assert_eq!(kinds(ViolationKind::StageTravel), 2, "{:?}", report.violations);
+    // Rows 0.9 s (108 mm) and 1.0 s (120 mm) are past the travel: one violation for the run,
+    // the worst value.
+    assert_eq!(kinds(ViolationKind::StageTravel), 1, "{:?}", report.violations);
     assert_eq!(kinds(ViolationKind::StageSpeed), 10);
     assert!(report.violations.iter().any(|v| v.kind == ViolationKind::NotAtRest && v.what == "stage"));
     let travel = report.violations.iter().find(|v| v.kind == ViolationKind::StageTravel).unwrap();
-    assert_eq!((travel.t, travel.value, travel.limit), (0.9, Some(108.0), Some(100.0)));
+    assert_eq!((travel.t, travel.t_end, travel.value, travel.limit), (0.9, Some(1.0), Some(120.0), Some(100.0)));
     assert_eq!(report.summary.peak_stage_speed.as_ref().unwrap().limit, 20.0);
     // A schedule without the stage column does not fit this scene.
     s.has_stage = false;

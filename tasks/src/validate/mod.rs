@@ -3,8 +3,11 @@
 //! the scene (stage travel and limits, margin) and the collision model's certified motion check;
 //! never the planner's time scaling or smoothing, so a bug there cannot hide itself here.
 //!
-//! Checks, each reported for every row or interval where it fails ([`Violation`]):
+//! Checks, each reported for every row or interval where it fails ([`Violation`]; a row check
+//! failing the same way on consecutive rows once for the run):
 //! - angle limits at every row ([`kinematics::Robot::check_angles`]);
+//! - with [`ValidateOptions::period`], every interval between rows one control period (a gap:
+//!   a row missing);
 //! - stage travel at every row;
 //! - cable lengths against the cable map at the row's angles, within
 //!   [`Tolerances::cable_length`] (default 1e-6 mm); listed motor steps against the lengths;
@@ -109,6 +112,9 @@ pub struct ValidateOptions<'a> {
     /// The speed rule near the face; default [`NearFace::default`], the planner's. `None`
     /// leaves it unchecked (and says so in `unchecked`).
     pub near_face: Option<NearFace>,
+    /// The control period (s) every interval between rows must be ([`ViolationKind::Gap`]: a
+    /// row missing); `None` (the default) leaves the intervals free.
+    pub period: Option<f64>,
 }
 
 impl Default for ValidateOptions<'_> {
@@ -124,6 +130,7 @@ impl Default for ValidateOptions<'_> {
             contacts: None,
             mouth_tip_speed: planner::timing::DEFAULT_MOUTH_TIP_SPEED,
             near_face: Some(NearFace::default()),
+            period: None,
         }
     }
 }
@@ -179,6 +186,11 @@ pub fn validate_with(
     if let Some(listed) = options.motor_steps {
         let motor = MotorSteps::from_robot(robot)?;
         rows::check_steps(&motor, schedule, listed, &mut violations);
+    }
+    // A row check failing on consecutive rows is one violation per run.
+    violations = rows::group_runs(violations, schedule);
+    if let Some(period) = options.period {
+        rows::check_period(schedule, period, &mut violations);
     }
 
     let times: Vec<f64> = schedule.rows.iter().map(|r| r.t).collect();

@@ -9,7 +9,7 @@
 use serde::Serialize;
 
 /// The kind of a violation: the check that failed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ViolationKind {
     /// `what` = `alphaK`; value = |α| (rad), limit = the section's limit (rad).
@@ -82,6 +82,9 @@ pub enum ViolationKind {
     /// `what` = the region; value = the listed abort force (N), limit = the task's
     /// `abort_force_n` for the region (N).
     AbortForceLimit,
+    /// `what` = `t`: two consecutive rows are not one control period apart (a row is missing);
+    /// value = the interval `[t, t_end]` (s), limit = the period (s).
+    Gap,
 }
 
 impl ViolationKind {
@@ -113,6 +116,7 @@ impl ViolationKind {
             Self::ContactForce => "contact_force",
             Self::AboveAbortForce => "above_abort_force",
             Self::AbortForceLimit => "abort_force_limit",
+            Self::Gap => "gap",
         }
     }
 }
@@ -122,7 +126,9 @@ impl ViolationKind {
 pub struct Violation {
     /// Time (s): the row, or the start of the interval.
     pub t: f64,
-    /// End of the interval (s) for interval checks (speeds, clearance), absent for row checks.
+    /// End of the interval (s) for interval checks (speeds, clearance); for row checks, the last
+    /// row of a run of consecutive rows failing the same way (one violation for the run, its
+    /// value the worst), absent for a single row.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub t_end: Option<f64>,
     pub kind: ViolationKind,

@@ -85,6 +85,63 @@ pub(crate) fn check_lengths(
     Ok(worst)
 }
 
+/// Every interval between consecutive rows is `period` (s), to 1e-9 s.
+pub(crate) fn check_period(schedule: &Schedule, period: f64, out: &mut Vec<Violation>) {
+    for w in schedule.rows.windows(2) {
+        let h = w[1].t - w[0].t;
+        if (h - period).abs() > 1e-9 {
+            out.push(Violation {
+                t: w[0].t,
+                t_end: Some(w[1].t),
+                kind: ViolationKind::Gap,
+                what: "t".into(),
+                value: Some(h),
+                limit: Some(period),
+                pair: None,
+            });
+        }
+    }
+}
+
+/// Row violations (no `t_end`, in row order) of the same kind and column on consecutive rows
+/// merged into one per run: `t` its first row, `t_end` its last, the value the one farthest
+/// from the limit.
+pub(crate) fn group_runs(violations: Vec<Violation>, schedule: &Schedule) -> Vec<Violation> {
+    let index = |t: f64| schedule.rows.binary_search_by(|r| r.t.total_cmp(&t)).ok();
+    let beyond = |v: &Violation| match (v.value, v.limit) {
+        (Some(a), Some(b)) if !(a - b).is_nan() => (a - b).abs(),
+        _ => f64::INFINITY,
+    };
+    let mut out: Vec<Violation> = Vec::with_capacity(violations.len());
+    // Per (kind, column): the index in `out` of its open run and that run's last row.
+    let mut open: std::collections::HashMap<(ViolationKind, String), (usize, usize)> = Default::default();
+    for v in violations {
+        let row = index(v.t);
+        let key = (v.kind, v.what.clone());
+        let extends = match (open.get(&key), row) {
+            (Some(&(i, last)), Some(k)) if v.t_end.is_none() && k == last + 1 => Some(i),
+            _ => None,
+        };
+        match extends {
+            Some(i) => {
+                let run = &mut out[i];
+                run.t_end = Some(v.t);
+                if beyond(&v) > beyond(run) {
+                    (run.value, run.limit) = (v.value, v.limit);
+                }
+                open.insert(key, (i, row.unwrap_or_default()));
+            }
+            None => {
+                if let (Some(k), None) = (row, v.t_end) {
+                    open.insert(key, (out.len(), k));
+                }
+                out.push(v);
+            }
+        }
+    }
+    out
+}
+
 /// Listed motor steps against those the listed cable lengths give.
 pub(crate) fn check_steps(motor: &MotorSteps, schedule: &Schedule, listed: &[Vec<i64>], out: &mut Vec<Violation>) {
     for (r, counts) in schedule.rows.iter().zip(listed) {
