@@ -17,9 +17,13 @@ use crate::output::print_json;
 pub struct Args {
     /// Scene file (YAML).
     scene: PathBuf,
-    /// Output directory (created when missing).
+    /// Output directory (created with its parents when missing); it may hold only run's own
+    /// files, which are replaced, unless `--force`.
     #[arg(long)]
     out: PathBuf,
+    /// Write into `--out` even when it holds other files (they are left alone).
+    #[arg(long)]
+    force: bool,
     /// A measured head file (YAML or JSON; `swabplan schema head`) replacing the scene's head.
     #[arg(long, value_name = "FILE")]
     head: Option<PathBuf>,
@@ -133,6 +137,8 @@ pub fn plan(
 
 pub fn run(args: &Args) -> Result<()> {
     let mut planner = super::scene::load_with_head(&args.scene, args.head.as_deref())?;
+    // Before any planning: a bad output directory is reported at once.
+    crate::output::location::output_dir("--out", &args.out, &FILES, args.force)?;
     let (procedure, placement) = if args.place {
         let placed = super::place::place(&mut planner, args.seed)?;
         let json = super::place::placed_json(&placed);
@@ -226,13 +232,27 @@ fn write_all(
         placement,
     };
     report_file.write_all(serde_json::to_string_pretty(&report)?.as_bytes()).with_context(|| context(report_file))?;
-    let starts: Vec<(f64, String)> = p
+    let steps: Vec<(f64, f64, String)> = p
         .steps
         .iter()
-        .filter_map(|m| Some((p.step_interval(m.plan.index)?.0, m.plan.step.kind().to_string())))
+        .filter_map(|m| {
+            let (t0, t1) = p.step_interval(m.plan.index)?;
+            Some((t0, t1, m.plan.step.kind().to_string()))
+        })
         .collect();
-    svg.write_all(tasks::plot::render_schedule_svg(&p.schedule, &starts, &p.events).as_bytes())
-        .with_context(|| context(svg))?;
+    // The clearance panel, measured as `validate --procedure` measures it.
+    let profile = tasks::validate::profile_with_plan(scene, planner.collision(), p, &p.schedule, &Default::default())
+        .context("the clearance over time, for schedule.svg")?;
+    let plot = tasks::plot::PlotInput {
+        scene: &args.scene.display().to_string(),
+        seed: args.seed,
+        schedule: &p.schedule,
+        steps: &steps,
+        events: &p.events,
+        stage_travel: scene.stage.as_ref().map(|s| s.travel),
+        profile: Some(&profile),
+    };
+    svg.write_all(tasks::plot::render_schedule_svg(&plot).as_bytes()).with_context(|| context(svg))?;
     contacts_csv.write_all(tasks::contacts::to_csv(contacts).as_bytes()).with_context(|| context(contacts_csv))?;
     Ok(summary.message_count)
 }
