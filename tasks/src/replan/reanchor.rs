@@ -129,7 +129,9 @@ pub(crate) fn reanchor(
         }
     }
     let holding = Holding::Swab;
-    let dwell_left = (interrupted.displacement_bound_mm == 0.0).then(|| period.seconds(span.ticks.1 - at_tick));
+    // An interrupted dwell (still, pressing say) keeps its remaining time, and its event.
+    let dwell_left = (interrupted.displacement_bound_mm == 0.0 && at_tick < span.ticks.1)
+        .then(|| period.seconds(span.ticks.1 - at_tick));
     let label = format!("re-anchored {}", interrupted.label);
     let mut pieces: Vec<(usize, Piece)> = Vec::new();
     let first_piece = timing
@@ -141,8 +143,7 @@ pub(crate) fn reanchor(
         )
         .map_err(|e| internal("timing the moved rest of the motion", &e))?;
     pieces.extend(first_piece.map(|p| (m, p)));
-    if let (Some(left), Some(end)) = (dwell_left.filter(|&d| d > 0.0), path.last()) {
-        // An interrupted dwell keeps its remaining time, at its moved place.
+    if let (Some(left), Some(end)) = (dwell_left, path.last()) {
         let trajectory = Trajectory::new(vec![0.0, left], vec![end.clone(), end.clone()])
             .map_err(|e| internal("the rest of the dwell", &e))?;
         pieces.push((m, Piece { trajectory, label: label.clone(), ..interrupted.clone() }));
