@@ -28,7 +28,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         ..Default::default()
     };
-    let stats: Vec<_> = (0..runs).into_par_iter().map(|seed| run(&planner, &procedure, seed, &settings)).collect();
+    // Each run's outcome on stderr as it ends (with its wall time, which stdout never carries),
+    // so that a long sweep shows where it is.
+    let stats: Vec<_> = (0..runs)
+        .into_par_iter()
+        .map(|seed| {
+            let t0 = std::time::Instant::now();
+            let r = run(&planner, &procedure, seed, &settings);
+            let outcome = r.as_ref().map(|s| format!("{:?} after {} ticks", s.outcome, s.ticks));
+            eprintln!("seed {seed}: {} in {:.1} s", outcome.unwrap_or_else(|e| e.to_string()), t0.elapsed().as_secs_f64());
+            r
+        })
+        .collect();
     let mut n = [0usize; 4];
     let (mut below_zero, mut below_margin, mut beyond_allowance, mut min) = (0, 0, 0, f64::INFINITY);
     let mut within_bound = 0;
