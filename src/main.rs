@@ -66,6 +66,8 @@ enum Command {
     Replan(commands::replan::Args),
     /// Run the procedure over sampled patients (anatomy and head pose) for several margins.
     Sweep(commands::sweep::Args),
+    /// Put the shards of `sweep --shard K/N` back together: the single run's output.
+    SweepMerge(commands::sweep_merge::Args),
     /// Run a directory of regression scenes and compare each with its stated expectation.
     Suite(commands::suite::Args),
     /// The planning service: the planner loaded once, one JSON request per line on stdin, one
@@ -93,6 +95,7 @@ impl Command {
             Command::Abort(_) => "abort",
             Command::Replan(_) => "replan",
             Command::Sweep(_) => "sweep",
+            Command::SweepMerge(_) => "sweep-merge",
             Command::Suite(_) => "suite",
             Command::Serve(_) => "serve",
         }
@@ -113,6 +116,7 @@ impl Command {
             | Command::Abort(_)
             | Command::Replan(_)
             | Command::Sweep(_)
+            | Command::SweepMerge(_)
             | Command::Suite(_)
             | Command::Fk(_)
             | Command::Clearance(_) => deadline::LONG_DEFAULT_S,
@@ -149,6 +153,7 @@ fn main() -> ExitCode {
         Command::Abort(args) => commands::abort::run(&args),
         Command::Replan(args) => commands::replan::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
+        Command::SweepMerge(args) => commands::sweep_merge::run(&args),
         Command::Suite(args) => commands::suite::run(&args),
         Command::Serve(args) => commands::serve::run(&args),
     };

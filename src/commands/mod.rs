@@ -17,6 +17,7 @@ pub mod schema;
 pub mod serve;
 pub mod suite;
 pub mod sweep;
+pub mod sweep_merge;
 pub mod validate;
 pub mod workspace;
 

@@ -7,19 +7,26 @@
 //!
 //! The JSON output depends only on the scene, the seed, the number of variants and the margins,
 //! not on the number of threads: the wall time goes to stderr.
+//!
+//! With `--shard K/N` it runs only shard K's patients and prints JSON lines for
+//! `swabplan sweep-merge` (`tasks::sweep::shard`) instead of the summary.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
-use tasks::sweep::{run_sweep, summarise, Outcome, Spread, Summary, SweepError, SweepSettings};
+use tasks::mcap_export::sha256_hex;
+use tasks::sweep::shard::{patient_lines, HeaderTag, LoaderRefusal};
+use tasks::sweep::{
+    run_sweep_of, summarise, Outcome, Shard, ShardError, ShardHeader, Spread, Summary, SweepError, SweepSettings,
+};
 
 use crate::exit::InvalidInput;
-use crate::output::{print_json, print_line};
+use crate::output::{print_json, print_line, SCHEMA_VERSION};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -42,6 +49,11 @@ pub struct Args {
     /// file's layout.
     #[arg(long)]
     place: bool,
+    /// Run shard K of N (1 ≤ K ≤ N) only: the patients i with i mod N = K − 1 of the single
+    /// run's, written as JSON lines (a header, then one line per patient) for
+    /// `swabplan sweep-merge`, whatever --json says.
+    #[arg(long, value_parser = parse_shard)]
+    shard: Option<Shard>,
     /// The head-pose population: `clinic` (pitch ±15°, yaw ±20°, position ±10 mm) or `wide`
     /// (pitch ±20°, yaw ±30°, position ±50 mm), changes from the scene's head pose.
     #[arg(long, value_enum, default_value_t = SpreadArg::Clinic)]
@@ -84,6 +96,10 @@ fn parse_margin(text: &str) -> Result<f64, MarginError> {
         return Err(MarginError::OutOfRange { text: t.to_string() });
     }
     Ok(m + 0.0) // -0 is 0
+}
+
+fn parse_shard(text: &str) -> Result<Shard, ShardError> {
+    Shard::parse(text)
 }
 
 #[derive(Serialize)]
@@ -152,17 +168,22 @@ pub fn run(args: &Args) -> Result<()> {
         place: args.place,
     };
     let margins = tasks::sweep::margins(scene.margin, &settings.margins).map_err(invalid)?;
-    let runs = settings.variants.saturating_mul(margins.len());
+    let of: Vec<usize> = match args.shard {
+        Some(shard) => shard.variants(settings.variants),
+        None => (0..settings.variants).collect(),
+    };
+    let runs = of.len().saturating_mul(margins.len());
     let progress = Progress::new(runs);
+    let share = args.shard.map_or(String::new(), |s| format!("shard {s}: {} of ", of.len()));
     eprintln!(
-        "swabplan: sweep: {} patients x {} margins ({} mm) = {runs} runs on {} threads",
+        "swabplan: sweep: {share}{} patients x {} margins ({} mm) = {runs} runs on {} threads",
         settings.variants,
         margins.len(),
         margins.iter().map(f64::to_string).collect::<Vec<_>>().join(", "),
         tasks::sweep::run::threads()
     );
     let began = Instant::now();
-    let outcomes = run_sweep(scene, &settings, &|o| progress.finished(o));
+    let outcomes = run_sweep_of(scene, &settings, &of, &|o| progress.finished(o));
     progress.finish();
     let outcomes = outcomes.map_err(invalid)?;
     eprintln!("swabplan: sweep: {runs} runs in {:.1} s", began.elapsed().as_secs_f64());
@@ -177,16 +198,44 @@ pub fn run(args: &Args) -> Result<()> {
         q(1.0)
     );
     let refusals = tasks::sweep::run::loader_refusals(scene, &margins);
-    let summary = summarise(&outcomes, settings.variants, settings.seed, scene.margin, &refusals);
-    if args.json {
-        return print_json(&SweepJson {
-            scene: args.scene.display().to_string(),
+    let scene_name = args.scene.display().to_string();
+    if let Some(shard) = args.shard {
+        let bytes = std::fs::read(&args.scene).with_context(|| format!("{scene_name}: reading it again"))?;
+        let header = ShardHeader {
+            schema_version: SCHEMA_VERSION,
+            record: HeaderTag::Header,
+            scene: scene_name,
+            scene_sha256: sha256_hex(&bytes),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            seed: settings.seed,
+            variants: settings.variants,
+            margins,
+            scene_margin: scene.margin,
             spread: settings.spread,
             place: settings.place,
-            summary: &summary,
-        });
+            loader_refusals: refusals.into_iter().map(|(margin, reason)| LoaderRefusal { margin, reason }).collect(),
+            shard: shard.index,
+            shards: shard.count,
+            patients: of.len(),
+        };
+        // Every line built before the first is printed: an error leaves no partial output.
+        let mut lines = vec![serde_json::to_string(&header)?];
+        for p in patient_lines(SCHEMA_VERSION, &outcomes) {
+            lines.push(serde_json::to_string(&p)?);
+        }
+        return print_line(&lines.join("\n"));
     }
-    table(&args.scene.display().to_string(), &summary)
+    let summary = summarise(&outcomes, settings.variants, settings.seed, scene.margin, &refusals);
+    print_summary(&scene_name, settings.spread, settings.place, &summary, args.json)
+}
+
+/// Prints a sweep's summary as `sweep` does: one JSON object with `json`, else the table.
+/// `sweep-merge` prints the merged shards' with it, so the bytes are the single run's.
+pub fn print_summary(scene: &str, spread: Spread, place: bool, summary: &Summary, json: bool) -> Result<()> {
+    if json {
+        return print_json(&SweepJson { scene: scene.to_string(), spread, place, summary });
+    }
+    table(scene, summary)
 }
 
 /// A sweep error is invalid input (exit status 2).

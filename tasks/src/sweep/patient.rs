@@ -46,7 +46,7 @@
 
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Normal draws are clipped to the mean ± this many standard deviations.
 pub const CLIP_SD: f64 = 2.0;
@@ -59,7 +59,7 @@ pub const YAW_RANGE_DEG: f64 = 20.0;
 pub const POSITION_RANGE: f64 = 10.0;
 
 /// The head-pose population: how far the patients' heads scatter around the scene's.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Spread {
     /// ±[`PITCH_RANGE_DEG`], ±[`YAW_RANGE_DEG`], ±[`POSITION_RANGE`] mm.
@@ -146,7 +146,7 @@ pub const WOMEN: Anatomy = Anatomy {
     oral_depth: Normal { mean: 84.5, sd: 3.4 },
 };
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Sex {
     Man,

@@ -21,7 +21,7 @@ use planner::scene::Scene;
 use planner::geometry::Adjustment;
 use planner::scene::Placement;
 
-use super::patient::{patients_in, Patient, Sex, Spread};
+use super::patient::{Patient, Sex, Spread};
 use super::variant;
 use crate::placement::{self, PlacementError};
 use crate::planner::{Planner, PlannerError};
@@ -145,6 +145,19 @@ pub fn run_sweep(
     settings: &SweepSettings,
     on_done: &(dyn Fn(&Outcome) + Sync),
 ) -> Result<Vec<Outcome>, SweepError> {
+    let all: Vec<usize> = (0..settings.variants).collect();
+    run_sweep_of(scene, settings, &all, on_done)
+}
+
+/// [`run_sweep`] on some of its patients only: the variants `of` (indices below
+/// `settings.variants`, ascending; a shard's, see [`super::shard`]), each the same patient and
+/// the same runs as in the whole sweep. Returns their outcomes in (variant, margin) order.
+pub fn run_sweep_of(
+    scene: &Scene,
+    settings: &SweepSettings,
+    of: &[usize],
+    on_done: &(dyn Fn(&Outcome) + Sync),
+) -> Result<Vec<Outcome>, SweepError> {
     if settings.variants == 0 {
         return Err(SweepError::NoVariants);
     }
@@ -153,7 +166,8 @@ pub fn run_sweep(
     }
     let margins = margins(scene.margin, &settings.margins)?;
     let scenes: Vec<Scene> = margins.iter().map(|&m| variant::at_margin(scene, m)).collect();
-    let people = patients_in(settings.seed, settings.variants, settings.spread);
+    // Patient i depends on (seed, i, spread) only: the whole sweep's patient i.
+    let people: Vec<Patient> = of.iter().map(|&i| Patient::sample_in(settings.seed, i, settings.spread)).collect();
     let options = SequenceOptions { seed: settings.seed, ..SequenceOptions::default() };
     let jobs: Vec<(&Patient, usize)> = people.iter().flat_map(|p| (0..margins.len()).map(move |k| (p, k))).collect();
     let outcomes = jobs
