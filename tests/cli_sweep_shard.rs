@@ -81,6 +81,13 @@ fn three_shards_merge_to_the_single_runs_bytes_and_bad_shards_are_refused() {
     assert!(merged.status.success(), "{}", stderr(&merged));
     assert_eq!(String::from_utf8_lossy(&merged.stdout), String::from_utf8_lossy(&single.stdout));
 
+    // Without --json: the single run's table.
+    let table = swabplan(&["sweep", SCENE, "--variants", "3", "--seed", "1"]);
+    assert!(table.status.success(), "{}", stderr(&table));
+    let merged = merge(&[&files[1], &files[2], &files[0]], false);
+    assert!(merged.status.success(), "{}", stderr(&merged));
+    assert_eq!(String::from_utf8_lossy(&merged.stdout), String::from_utf8_lossy(&table.stdout));
+
     // A shard of another seed: refused, naming the file and the field.
     let other = shard(&dir, "s2-seed2.jsonl", 2, "2");
     refused(&merge(&[&files[0], &other, &files[2]], true), &[&other, "`seed` is 2", &files[0]]);

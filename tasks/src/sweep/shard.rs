@@ -558,4 +558,106 @@ mod tests {
         assert_eq!(parts, vec![vec![0, 3, 6, 9], vec![1, 4, 7], vec![2, 5, 8]]);
         assert_eq!(Shard { index: 5, count: 5 }.variants(3), Vec::<usize>::new());
     }
+
+    fn header(k: usize, n: usize, variants: usize, margins: &[f64]) -> ShardHeader {
+        ShardHeader {
+            schema_version: 2,
+            record: HeaderTag::Header,
+            scene: "s.yaml".into(),
+            scene_sha256: "ab".into(),
+            version: "0".into(),
+            seed: 3,
+            variants,
+            margins: margins.to_vec(),
+            scene_margin: 2.0,
+            spread: Spread::Wide,
+            place: true,
+            loader_refusals: vec![LoaderRefusal { margin: 3.0, reason: "holder.hole_radius: x".into() }],
+            shard: k,
+            shards: n,
+            patients: Shard { index: k, count: n }.variants(variants).len(),
+        }
+    }
+
+    /// Outcomes with awkward floats, a failure, a placement and a refused search.
+    fn outcome(variant: usize, margin: f64) -> Outcome {
+        let placed = PlacementRun {
+            placement: Some(Placement { x: 0.1 + 0.2, y: -1e-17, height: 12.5, yaw: 0.3_f64.to_radians(), tilt: 0.0 }),
+            limits: vec![(Adjustment::Height, true), (Adjustment::Tilt, false)],
+            tried: 7,
+            refused: 2,
+            best_kind: None,
+        };
+        let (result, placement) = if variant % 2 == 0 {
+            let s = Success {
+                min_clearance: Some(std::f64::consts::PI / 1.3),
+                closest: Some(["swab_tip".into(), "tongue".into()]),
+                duration_s: 54.830_000_000_000_01,
+            };
+            (Ok(s), Some(placed))
+        } else {
+            let f = Failure {
+                index: 3,
+                step: "insert".into(),
+                kind: "no_placement",
+                reason: "best candidate (x): 1.87 mm".into(),
+            };
+            (Err(f), Some(PlacementRun { placement: None, best_kind: Some(BEST_REFUSED), ..placed }))
+        };
+        Outcome { variant, sex: Sex::of_variant(variant), margin, result, placement, elapsed_s: 0.0 }
+    }
+
+    fn shard_text(k: usize, n: usize, variants: usize, margins: &[f64]) -> String {
+        let h = header(k, n, variants, margins);
+        let outcomes: Vec<Outcome> = Shard { index: k, count: n }
+            .variants(variants)
+            .into_iter()
+            .flat_map(|v| margins.iter().map(move |&m| outcome(v, m)))
+            .collect();
+        let mut lines = vec![serde_json::to_string(&h).unwrap()];
+        lines.extend(patient_lines(2, &outcomes).iter().map(|p| serde_json::to_string(p).unwrap()));
+        lines.join("\n") + "\n"
+    }
+
+    #[test]
+    fn shards_written_and_read_back_are_the_outcomes_bit_for_bit() {
+        let margins = [1.0, 2.0, 3.0];
+        let files: Vec<ShardFile> = [3, 1, 2]
+            .into_iter()
+            .map(|k| parse_shard(&format!("s{k}"), &shard_text(k, 3, 5, &margins), 2).unwrap())
+            .collect();
+        let merged = merge(&files).unwrap();
+        let expected: Vec<Outcome> = (0..5).flat_map(|v| margins.iter().map(move |&m| outcome(v, m))).collect();
+        assert_eq!(merged.outcomes, expected);
+        assert_eq!(merged.refusals, vec![(3.0, "holder.hole_radius: x".to_string())]);
+    }
+
+    #[test]
+    fn shards_that_do_not_fit_are_refused_by_name() {
+        let m = [2.0];
+        let parse = |name: &str, text: &str| parse_shard(name, text, 2).unwrap();
+        let good = |k| parse(&format!("s{k}"), &shard_text(k, 2, 3, &m));
+        let err = |files: &[ShardFile]| merge(files).unwrap_err().to_string();
+        let mut other = header(2, 2, 3, &m);
+        other.spread = Spread::Clinic;
+        let mut text = serde_json::to_string(&other).unwrap();
+        text.push('\n');
+        text.push_str(shard_text(2, 2, 3, &m).lines().nth(1).unwrap());
+        assert_eq!(
+            err(&[good(1), parse("odd", &text)]),
+            "odd: `spread` is \"clinic\", but s1's is \"wide\": the shards are not of one sweep"
+        );
+        assert_eq!(err(&[good(1)]), "shard 2/2 is missing (given: s1 1/2)");
+        assert_eq!(err(&[good(2), good(2), good(1)]), "s2 and s2 are both shard 2/2");
+        // Shard 1 of 2 over 3 variants is 0 and 2: variant 1's line is not its.
+        let swapped = shard_text(1, 2, 3, &m).replace("\"variant\":2", "\"variant\":1");
+        assert_eq!(
+            err(&[parse("sw", &swapped), good(2)]),
+            "sw:3: variant: expected 2, found 1: not shard 1/2's (of 3 variants)"
+        );
+        let e = parse_shard("bad", "{\"schema_version\": 2, \"record\": \"patient\"}", 2).unwrap_err().to_string();
+        assert!(e.starts_with("bad:1:") && e.contains("unknown variant `patient`"), "{e}");
+        let e = parse_shard("old", &shard_text(1, 1, 1, &m), 3).unwrap_err().to_string();
+        assert_eq!(e, "old:1:1: schema_version: expected 3, found 2");
+    }
 }
