@@ -7,7 +7,7 @@
 use std::process::Command;
 
 /// Every command and the test file that checks its JSON objects' `schema_version`.
-const CHECKED: [(&str, &str); 18] = [
+const CHECKED: [(&str, &str); 19] = [
     ("fk", "cli_schema_version"),
     ("cables", "cli_schema_version"),
     ("ik", "cli_schema_version"),
@@ -23,6 +23,7 @@ const CHECKED: [(&str, &str); 18] = [
     ("abort", "cli_abort"),
     ("replan", "cli_replan"),
     ("sweep", "cli_sweep"),
+    ("sweep-merge", "cli_sweep_shard"),
     ("suite", "regression"),
     ("place", "cli_place"),
     ("serve", "cli_serve"),

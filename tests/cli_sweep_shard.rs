@@ -80,6 +80,7 @@ fn three_shards_merge_to_the_single_runs_bytes_and_bad_shards_are_refused() {
     let merged = merge(&[&files[2], &files[0], &files[1]], true);
     assert!(merged.status.success(), "{}", stderr(&merged));
     assert_eq!(String::from_utf8_lossy(&merged.stdout), String::from_utf8_lossy(&single.stdout));
+    assert_eq!(support::json(&merged)["schema_version"], tasks::SCHEMA_VERSION);
 
     // Without --json: the single run's table.
     let table = swabplan(&["sweep", SCENE, "--variants", "3", "--seed", "1"]);
