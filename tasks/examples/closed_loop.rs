@@ -36,7 +36,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let t0 = std::time::Instant::now();
             let r = run(&planner, &procedure, seed, &settings);
             let outcome = r.as_ref().map(|s| format!("{:?} after {} ticks", s.outcome, s.ticks));
-            eprintln!("seed {seed}: {} in {:.1} s", outcome.unwrap_or_else(|e| e.to_string()), t0.elapsed().as_secs_f64());
+            eprintln!(
+                "seed {seed}: {} in {:.1} s",
+                outcome.unwrap_or_else(|e| e.to_string()),
+                t0.elapsed().as_secs_f64()
+            );
             r
         })
         .collect();
