@@ -7,10 +7,11 @@
 //! tip's point and axis (the guided paths' controlled point) go where the head's motion takes
 //! them, and the configuration is solved again there by the guided paths' local solve
 //! ([`crate::guided::Guide::refine`]) warm-started from the previous one's correction. The
-//! rest of the interrupted motion, from the stop's rest point over to its moved image and on
-//! along the moved path, is time-scaled again from rest to rest; every later motion keeps its
-//! timing when the moved path stays within the limits with it, else runs uniformly slower by
-//! what its worst limit asks (whole control periods), else is time-scaled again.
+//! stop's rest point is joined to its moved image by a motion of its own, then the rest of the
+//! interrupted motion along the moved path is time-scaled again from rest to rest; every later
+//! motion keeps its timing when the moved path stays within the limits with it, else runs
+//! uniformly slower by what its worst limit asks (whole control periods), else is time-scaled
+//! again.
 //! After the last head-frame step, a motion back to where the plan went on (rest to rest,
 //! time-scaled and certified like any path) joins the rest of the plan unchanged.
 //!
@@ -122,7 +123,12 @@ pub(crate) fn reanchor(
     // one's last, solved once).
     let mut mover = Mover::new(&ctx, scene, motion);
     let moved_rest: Vec<Config> = old_rest.iter().map(|q| mover.moved(q)).collect::<Result<_, _>>()?;
-    let mut path = vec![rest.clone()];
+    // Over to the moved path, then along it: two motions from rest to rest, so that the corner
+    // between them is a rest point (one time scaling through it would have to brake to a
+    // near stop there anyway, and near a very short first segment may not converge).
+    let mut over = vec![rest.clone()];
+    over.extend(moved_rest.first().cloned().filter(|q| distance(&rest, q) > 1e-9));
+    let mut path: Vec<Config> = Vec::with_capacity(moved_rest.len());
     for q in moved_rest {
         if path.last().is_none_or(|p| distance(p, &q) > 1e-9) {
             path.push(q);
@@ -134,6 +140,10 @@ pub(crate) fn reanchor(
         .then(|| period.seconds(span.ticks.1 - at_tick));
     let label = format!("re-anchored {}", interrupted.label);
     let mut pieces: Vec<(usize, Piece)> = Vec::new();
+    let over_piece = timing
+        .timed_path(&over, holding, (&label, interrupted.phase, &interrupted.allowed), None)
+        .map_err(|e| internal("timing the move over to the moved path", &e))?;
+    pieces.extend(over_piece.map(|p| (m, p)));
     let first_piece = timing
         .timed_path(
             &path,
