@@ -630,33 +630,43 @@ fn with_a_measured_head_it_plans_what_run_plans_and_a_bad_head_file_is_status_2(
     assert!(String::from_utf8_lossy(&o.stderr).contains("bad.json:1:"), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
-/// A head come 60 mm nearer (along its own x, out of the mouth) while the swab speeds toward it
-/// before the insertion: the service re-plans the remainder from a stop along the path, writes
-/// the new schedule and runs it (an abort on it then works, from its own clock).
-#[test]
-fn a_head_come_nearer_is_replanned_and_the_new_plan_runs() {
+/// The clinic scene's `world_from_head` (`head.pose`: at (700, 0, 1200), rpy (0, −10°, 180°)).
+fn scene_head() -> nalgebra::Isometry3<f64> {
     use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-    let out = temp_dir("cli-serve-replan");
-    let mut s = Serve::start(&out);
-    s.send(r#"{"type":"plan","id":"p"}"#);
-    s.next();
-    s.send(r#"{"type":"confirm","id":"c"}"#);
-    s.next();
-    let head = Isometry3::from_parts(
+    Isometry3::from_parts(
         Translation3::new(700.0, 0.0, 1200.0),
         UnitQuaternion::from_euler_angles(0.0, -10f64.to_radians(), std::f64::consts::PI),
-    ) * Translation3::new(60.0, 0.0, 0.0);
-    let (r, p, y) = head.rotation.euler_angles();
-    let v = head.translation.vector;
-    s.send(&format!(
-        r#"{{"type":"head","id":"h","t":4.89,"pose":[{},{},{},{},{},{}]}}"#,
+    )
+}
+
+/// A `head` request at `t` reporting `world_from_head`, with `extra` fields (`,"key":value`).
+fn head_request(t: f64, world_from_head: &nalgebra::Isometry3<f64>, extra: &str) -> String {
+    let (r, p, y) = world_from_head.rotation.euler_angles();
+    let v = world_from_head.translation.vector;
+    format!(
+        r#"{{"type":"head","t":{t},"pose":[{},{},{},{},{},{}]{extra}}}"#,
         v.x,
         v.y,
         v.z,
         r.to_degrees(),
         p.to_degrees(),
         y.to_degrees()
-    ));
+    )
+}
+
+/// A head come 60 mm nearer (along its own x, out of the mouth) while the swab speeds toward it
+/// before the insertion: the service re-plans the remainder from a stop along the path, writes
+/// the new schedule and runs it (an abort on it then works, from its own clock).
+#[test]
+fn a_head_come_nearer_is_replanned_and_the_new_plan_runs() {
+    use nalgebra::Translation3;
+    let out = temp_dir("cli-serve-replan");
+    let mut s = Serve::start(&out);
+    s.send(r#"{"type":"plan","id":"p"}"#);
+    s.next();
+    s.send(r#"{"type":"confirm","id":"c"}"#);
+    s.next();
+    s.send(&head_request(4.89, &(scene_head() * Translation3::new(60.0, 0.0, 0.0)), ""));
     let h = s.next();
     assert_eq!(h["decision"], json!("replanned"), "{h}");
     assert!(h["certified_until"].as_f64().is_some_and(|c| c >= 4.89 + 0.5 - 1e-9), "{h}");
@@ -676,30 +686,15 @@ fn a_head_come_nearer_is_replanned_and_the_new_plan_runs() {
 /// continues (the new plan is placed for that head).
 #[test]
 fn a_slightly_turned_head_in_the_mouth_is_reanchored_and_then_continues() {
-    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+    use nalgebra::UnitQuaternion;
     let out = temp_dir("cli-serve-reanchor");
     let mut s = Serve::start_with(&out, &["--head-speed-mm-s", "0"]);
     s.send(r#"{"type":"plan","id":"p"}"#);
     s.next();
     s.send(r#"{"type":"confirm","id":"c"}"#);
     s.next();
-    let head = Isometry3::from_parts(
-        Translation3::new(700.0, 0.0, 1200.0),
-        UnitQuaternion::from_euler_angles(0.0, -10f64.to_radians(), std::f64::consts::PI),
-    ) * UnitQuaternion::from_euler_angles(0.0, 0.0, 2f64.to_radians());
-    let (r, p, y) = head.rotation.euler_angles();
-    let v = head.translation.vector;
-    let update = |t: f64| {
-        format!(
-            r#"{{"type":"head","t":{t},"pose":[{},{},{},{},{},{}],"uncertainty":{{"position_mm":0,"angle_deg":0}}}}"#,
-            v.x,
-            v.y,
-            v.z,
-            r.to_degrees(),
-            p.to_degrees(),
-            y.to_degrees()
-        )
-    };
+    let head = scene_head() * UnitQuaternion::from_euler_angles(0.0, 0.0, 2f64.to_radians());
+    let update = |t: f64| head_request(t, &head, r#","uncertainty":{"position_mm":0,"angle_deg":0}"#);
     s.send(&update(16.0));
     let h = s.next();
     assert_eq!(h["decision"], json!("reanchored"), "{h}");

@@ -181,16 +181,7 @@ pub(crate) fn plan_resume(
     let Some(index) = hold.span else { return Err(ResumeError::NothingLeft) };
     let Some(span) = procedure.spans.get(index) else { return Err(ResumeError::NothingLeft) };
     // The interrupted motion's step and its place among the step's pieces.
-    let mut before = 0;
-    let mut found = None;
-    for (m, motion) in procedure.steps.iter().enumerate() {
-        if index < before + motion.pieces.len() {
-            found = Some((m, index - before));
-            break;
-        }
-        before += motion.pieces.len();
-    }
-    let Some((m, j)) = found else { return Err(ResumeError::NothingLeft) };
+    let Some((m, j)) = procedure.motion_place(index) else { return Err(ResumeError::NothingLeft) };
     let original = &procedure.steps[m].pieces[j];
     let ctx = Context::new(scene, collision, options.guide).map_err(ResumeError::Context)?;
     let timing = SegmentTiming { ctx: &ctx, scene, collision, options };
@@ -256,7 +247,8 @@ pub(crate) fn remaining_path(
     Some(path)
 }
 
-fn euclid(a: &[f64], b: &[f64]) -> f64 {
+/// Euclidean distance of two configurations.
+pub(crate) fn euclid(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
 

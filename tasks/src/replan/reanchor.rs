@@ -31,7 +31,7 @@ use planner::timing::{ControlPeriod, Tick, TimingError, Trajectory};
 use super::decide::Refusal;
 use crate::abort::stop::{certify, plan_stop};
 use crate::guided::{GuideOptions, Handle, Waypoint};
-use crate::hold::remaining_path;
+use crate::hold::{euclid, remaining_path};
 use crate::sequencer::sequence::SegmentTiming;
 use crate::sequencer::{join_steps, Piece, Procedure, SequenceOptions};
 use crate::steps::{Context, Holding};
@@ -96,7 +96,7 @@ pub(crate) fn reanchor(
     if !in_head_frame(span.kind) || span.holding != Holding::Swab {
         return Err(Refusal::NotHeadFrame);
     }
-    let (m, j) = piece_place(current, index).ok_or(Refusal::NotHeadFrame)?;
+    let (m, j) = current.motion_place(index).ok_or(Refusal::NotHeadFrame)?;
     let last = m + current.steps[m..].iter().take_while(|s| in_head_frame(s.plan.step.kind())).count() - 1;
     let internal = |what: &str, e: &dyn std::fmt::Display| Refusal::Planning(format!("re-anchoring: {what}: {e}"));
     // The local solve stops well inside the guided paths' acceptance (0.05 mm, 0.2°) instead of
@@ -127,13 +127,8 @@ pub(crate) fn reanchor(
     // between them is a rest point (one time scaling through it would have to brake to a
     // near stop there anyway, and near a very short first segment may not converge).
     let mut over = vec![rest.clone()];
-    over.extend(moved_rest.first().cloned().filter(|q| distance(&rest, q) > 1e-9));
-    let mut path: Vec<Config> = Vec::with_capacity(moved_rest.len());
-    for q in moved_rest {
-        if path.last().is_none_or(|p| distance(p, &q) > 1e-9) {
-            path.push(q);
-        }
-    }
+    over.extend(moved_rest.first().cloned().filter(|q| euclid(&rest, q) > 1e-9));
+    let path = distinct(moved_rest);
     let holding = Holding::Swab;
     // An interrupted dwell (still, pressing say) keeps its remaining time, and its event.
     let dwell_left = (interrupted.displacement_bound_mm == 0.0 && at_tick < span.ticks.1)
@@ -183,12 +178,7 @@ pub(crate) fn reanchor(
                     continue;
                 }
             }
-            let mut path: Vec<Config> = Vec::with_capacity(configs.len());
-            for q in configs {
-                if path.last().is_none_or(|p| distance(p, &q) > 1e-9) {
-                    path.push(q);
-                }
-            }
+            let path = distinct(configs);
             let timed = timing
                 .timed_path(&path, holding, (&piece.label, piece.phase, &piece.allowed), piece.event_at_end)
                 .map_err(|e| internal("timing a moved motion", &e))?;
@@ -390,8 +380,15 @@ fn rest_last(trajectory: &Trajectory, period: ControlPeriod) -> Result<Trajector
     Trajectory::new(times, configs)
 }
 
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+/// `configs` without consecutive repeats: the time scaling needs distinct neighbours.
+fn distinct(configs: Vec<Config>) -> Vec<Config> {
+    let mut path: Vec<Config> = Vec::with_capacity(configs.len());
+    for q in configs {
+        if path.last().is_none_or(|p| euclid(p, &q) > 1e-9) {
+            path.push(q);
+        }
+    }
+    path
 }
 
 /// The planning configuration: the angles, then the stage when the scene has one.
@@ -401,18 +398,6 @@ fn config_of(scene: &Scene, angles: &[f64], stage: Option<f64>) -> Config {
         q.push(stage.unwrap_or(scene.start_stage));
     }
     q
-}
-
-/// The step and piece (within the step) of the procedure's `index`-th motion.
-fn piece_place(p: &Procedure, index: usize) -> Option<(usize, usize)> {
-    let mut before = 0;
-    for (m, motion) in p.steps.iter().enumerate() {
-        if index < before + motion.pieces.len() {
-            return Some((m, index - before));
-        }
-        before += motion.pieces.len();
-    }
-    None
 }
 
 #[cfg(test)]

@@ -73,6 +73,19 @@ impl Procedure {
         Some((mine.first()?.ticks.0, mine.last()?.ticks.1))
     }
 
+    /// The step (index into `steps`) and the piece within it of the procedure's `index`-th
+    /// motion (`spans[index]`).
+    pub fn motion_place(&self, index: usize) -> Option<(usize, usize)> {
+        let mut before = 0;
+        for (m, motion) in self.steps.iter().enumerate() {
+            if index < before + motion.pieces.len() {
+                return Some((m, index - before));
+            }
+            before += motion.pieces.len();
+        }
+        None
+    }
+
     /// The motion a schedule row at `t` belongs to (the rule that names the rows: the first
     /// motion ending at or after `t`'s tick, the nearest one); `None` without motions or past
     /// the end.
