@@ -3,7 +3,8 @@
 //! with `--out`), the head 60 mm nearer before the insertion (`replanned`, the new plan's first
 //! row the schedule's at T), a measured head file's own uncertainty in the widening (worked by
 //! hand), the default uncertainty inside the mouth (status 3, every refusal), and bad input
-//! (status 2: a time outside the schedule, a pose that is not six numbers, a changed mouth).
+//! (status 2: a time outside the schedule, a pose that is not six numbers, another anatomy); a
+//! changed mouth opening is taken.
 
 mod support;
 
@@ -106,15 +107,38 @@ fn a_measured_heads_uncertainty_is_the_reports() {
     let v = json(&o);
     assert_eq!(v["decision"], "continue");
     assert!((v["widening_mm"].as_f64().expect("widening") - (0.5 + 30.0 * (2.0 / 30.0 + 0.010))).abs() < 1e-9, "{v}");
-    // A mouth closed to 30 mm: not a moved head, refused.
+    // A mouth closed to 30 mm at 8 s (the swab in the corridor): the report changes the
+    // opening, which is taken: the plan is still proven (the closed mouth keeps its margin
+    // there), and not re-anchored whatever the decision.
     std::fs::write(
         &head,
-        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 30 }\n",
+        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 30 }\n\
+         uncertainty: { position_mm: 0, angle_deg: 0 }\n",
+    )
+    .expect("head file");
+    let o = replan("8", &["--head", head.to_str().expect("utf-8"), "--head-speed-mm-s", "0"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(json(&o)["decision"], "continue");
+    // Closed to 10 mm: the tongue is where the swab is, nothing is proven (status 3).
+    std::fs::write(
+        &head,
+        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 10 }\n\
+         uncertainty: { position_mm: 0, angle_deg: 0 }\n",
+    )
+    .expect("head file");
+    let o = replan("16", &["--head", head.to_str().expect("utf-8"), "--head-speed-mm-s", "0"]);
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(json(&o)["kind"], "no_retreat");
+    // Another oral depth: not what a report can change, refused.
+    std::fs::write(
+        &head,
+        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 30 }\n\
+         oral_depth: 84\n",
     )
     .expect("head file");
     let o = replan("8", &["--head", head.to_str().expect("utf-8")]);
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("anatomy"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("more than the mouth's opening"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

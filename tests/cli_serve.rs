@@ -709,3 +709,31 @@ fn a_slightly_turned_head_in_the_mouth_is_reanchored_and_then_continues() {
     check_answers(&answers);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The same 2° turn while sampling, with the mouth reported closed from 45 to 40 mm: the shape
+/// changed, so the service does not move the strokes rigidly (`retreat_and_retry`, the refusal
+/// says why); a later update without an opening keeps the 40 mm mouth (it does not re-anchor
+/// either: the new plan was made for it and continues).
+#[test]
+fn a_closing_mouth_in_the_mouth_is_not_reanchored_and_is_kept() {
+    use nalgebra::UnitQuaternion;
+    let out = temp_dir("cli-serve-mouth");
+    let mut s = Serve::start_with(&out, &["--head-speed-mm-s", "0"]);
+    s.send(r#"{"type":"plan","id":"p"}"#);
+    s.next();
+    s.send(r#"{"type":"confirm","id":"c"}"#);
+    s.next();
+    let head = scene_head() * UnitQuaternion::from_euler_angles(0.0, 0.0, 2f64.to_radians());
+    let exact = r#","uncertainty":{"position_mm":0,"angle_deg":0}"#;
+    s.send(&head_request(16.0, &head, &format!(r#"{exact},"mouth_opening_mm":40"#)));
+    let h = s.next();
+    assert_eq!(h["decision"], json!("retreat_and_retry"), "{h}");
+    assert!(h["reason"].as_str().is_some_and(|r| r.contains("opening changed from 45.0 to 40.0 mm")), "{h}");
+    s.send(&head_request(0.5, &head, exact));
+    let again = s.next();
+    assert_eq!(again["decision"], json!("continue"), "{again}");
+    let (status, answers) = s.finish();
+    assert_eq!(status.code(), Some(0));
+    check_answers(&answers);
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -1,7 +1,7 @@
 //! `swabplan replan SCENE SCHEDULE.csv --at T (--head FILE | --head-pose X,Y,Z,ROLL,PITCH,YAW)
 //! [--out FILE.csv] [--seed N] [--latency-ms MS] [--head-speed-mm-s V] [--horizon-s S]`: what to
-//! do now that the head is where the report says (see `tasks::replan`): `continue`, `replanned`,
-//! `retreat_and_retry` or `abort`. The schedule must be the scene's procedure as planned with
+//! do now that the head is where the report says, its mouth opened as the head file says (see
+//! `tasks::replan`): `continue`, `replanned`, `reanchored`, `retreat_and_retry` or `abort`. The schedule must be the scene's procedure as planned with
 //! `--seed` (as for `abort`). Prints `{"schema_version", "decision", "t", "certified_until",
 //! "reason", "out", "widening_mm", "refused": [{"decision", "reason"}], "rows"}`; a new plan's
 //! CSV (with `--out`) starts at the state at T, its time 0 being T. Exit 0 for every decision,
@@ -11,8 +11,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use planner::scene::HeadModel;
 use serde::Serialize;
-use tasks::replan::{Decision, ReplanError, ReplanSettings};
+use tasks::replan::{Decision, HeadReport, ReplanError, ReplanSettings};
 use tasks::sequencer::SequenceOptions;
 
 use crate::exit::{InvalidInput, NoSolution};
@@ -28,7 +29,8 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     at: f64,
     /// The reported head: a measured head file (`swabplan schema head`) with the scene head's
-    /// anatomy (its pose and `uncertainty` are what it reports).
+    /// anatomy but for the mouth's opening (its pose, `mouth.height` and `uncertainty` are
+    /// what it reports).
     #[arg(long, value_name = "FILE", conflicts_with = "head_pose", required_unless_present = "head_pose")]
     head: Option<PathBuf>,
     /// The reported head as `world_from_head`: position (mm) and roll, pitch, yaw (degrees) as
@@ -91,29 +93,40 @@ pub fn run(args: &Args) -> Result<()> {
     let scene = planner.scene().clone();
     let options = SequenceOptions { seed: args.seed, ..SequenceOptions::default() };
     let (procedure, _) = super::scene::planned_schedule(&planner, &args.schedule, &options)?;
-    let (world_from_head, uncertainty) = match (&args.head, args.head_pose) {
+    let (report, uncertainty) = match (&args.head, args.head_pose) {
         (Some(path), _) => {
-            let reported = super::scene::load_with_head(&args.scene, Some(path))?;
-            let same = |s: &planner::scene::Scene| -> Vec<_> {
-                s.solids
-                    .iter()
+            // A report, not a scene's head: a mouth the swab no longer fits is what it may say
+            // (the answer is then not to go in), so the corridor's checks are not applied here.
+            let measured = planner::scene::load_head_file(path)?;
+            let (reported, solids) = HeadModel::build(&measured.head, f64::NEG_INFINITY)
+                .map_err(|e| measured.error(&format!("head.{}", e.field()), e.to_string()))?;
+            let opening = measured.head.mouth.height.0;
+            // Its anatomy must be the scene head's but for the mouth's opening, which a report
+            // may change: the scene's head with that opening must have the file's solids.
+            let mut probe = planner.clone();
+            if (opening - scene.head.params.mouth.height.0).abs() > tasks::replan::MOUTH_OPENING_TOLERANCE_MM {
+                probe.set_mouth_opening(opening).map_err(|e| InvalidInput(format!("{}: {e}", path.display())))?;
+            }
+            let shapes = |s: &[planner::geometry::Solid]| -> Vec<_> {
+                s.iter()
                     .filter(|x| x.rig == planner::geometry::Rig::Head)
                     .map(|x| (x.name.clone(), x.rig_from_shape, x.shape.clone()))
                     .collect()
             };
-            if same(reported.scene()) != same(&scene) {
+            if shapes(&solids) != shapes(&probe.layout().solids) {
                 return Err(InvalidInput(format!(
-                    "{}: the head's anatomy (its mouth opening, say) differs from the scene's head: re-planning for a \
-                     changed mouth is not built, only a moved head",
+                    "{}: the head's anatomy differs from the scene's head in more than the mouth's opening: a \
+                     report moves the head and may change its opening, nothing else",
                     path.display()
                 ))
                 .into());
             }
-            (*reported.head_pose(), Some(reported.scene().head.params.uncertainty))
+            let report = HeadReport { world_from_head: reported.world_from_head, mouth_opening: Some(opening) };
+            (report, Some(measured.head.uncertainty))
         }
         (None, Some([x, y, z, roll, pitch, yaw])) => {
             let r = UnitQuaternion::from_euler_angles(roll.to_radians(), pitch.to_radians(), yaw.to_radians());
-            (Isometry3::from_parts(Translation3::new(x, y, z), r), None)
+            (HeadReport::from(Isometry3::from_parts(Translation3::new(x, y, z), r)), None)
         }
         (None, None) => return Err(InvalidInput("give --head FILE or --head-pose".into()).into()),
     };
@@ -124,15 +137,14 @@ pub fn run(args: &Args) -> Result<()> {
         uncertainty,
         options,
     };
-    let answer = match planner.replan(&procedure, args.at, world_from_head, &settings) {
+    let answer = match planner.replan(&procedure, args.at, report, &settings) {
         Ok(a) => a,
         Err(e @ (ReplanError::OutsideSchedule { .. } | ReplanError::Settings(_) | ReplanError::Pose(_))) => {
             return Err(InvalidInput(e.to_string()).into())
         }
-        Err(e @ ReplanError::NoRetreat { .. }) => {
-            print_json(
-                &serde_json::json!({ "success": false, "kind": "no_retreat", "t": args.at, "reason": e.to_string() }),
-            )?;
+        Err(e @ (ReplanError::NoRetreat { .. } | ReplanError::MouthClosed { .. })) => {
+            let kind = if matches!(e, ReplanError::NoRetreat { .. }) { "no_retreat" } else { "mouth_closed" };
+            print_json(&serde_json::json!({ "success": false, "kind": kind, "t": args.at, "reason": e.to_string() }))?;
             return Err(NoSolution(e.to_string()).into());
         }
         Err(e) => return Err(anyhow::anyhow!("{e}")),

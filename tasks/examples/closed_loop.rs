@@ -48,6 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut below_zero, mut below_margin, mut beyond_allowance, mut min) = (0, 0, 0, f64::INFINITY);
     let mut within_bound = 0;
     let mut decisions = std::collections::BTreeMap::new();
+    let mut closing = std::collections::BTreeMap::new();
     for s in &stats {
         let s = s.as_ref().map_err(|e| e.to_string())?;
         println!("{}", serde_json::to_string(s)?);
@@ -62,6 +63,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         below_margin += s.below_margin;
         beyond_allowance += s.beyond_allowance;
         min = f64::min(min, s.min_clearance);
+        if s.mouth_closes_mm > 0.0 {
+            *closing.entry(format!("{:?}", s.outcome)).or_insert(0usize) += 1;
+        }
         for (d, c) in &s.decisions {
             *decisions.entry(*d).or_insert(0usize) += c;
         }
@@ -71,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         serde_json::json!({
             "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2], "unfinished": n[3],
             "ticks_below_zero": below_zero, "ticks_below_zero_within_bound": within_bound, "ticks_below_margin": below_margin, "ticks_beyond_allowance": beyond_allowance, "min_clearance": min,
-            "decisions": decisions,
+            "decisions": decisions, "mouth_closing_runs_by_outcome": closing,
         })
     );
     Ok(())

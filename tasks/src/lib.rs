@@ -48,7 +48,7 @@ pub mod validate;
 /// README.md). 2: `path_length` became `displacement_bound_mm`.
 pub const SCHEMA_VERSION: u32 = 2;
 
-pub use self::planner::{Planner, PlannerError, StepProgress};
+pub use self::planner::{MouthFit, Planner, PlannerError, StepProgress};
 pub use abort::{AbortError, Retreat};
 pub use schedule::{Schedule, ScheduleRow};
 pub use sequencer::{Procedure, ProcedureFailure, SequenceError, SequenceOptions};

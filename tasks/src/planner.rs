@@ -20,13 +20,14 @@ use thiserror::Error;
 use files::FileError;
 use planner::collision::{CollisionError, RidingContact, SceneCollision};
 use planner::geometry::{Adjustment, Rides, Rig, RigPoses};
-use planner::scene::{load_scene, load_scene_with_head, Placement, Scene};
+use planner::scene::{load_scene, load_scene_with_head, HeadError, Placement, Scene};
 
 use crate::abort::{plan_abort, AbortError, Retreat};
 use crate::hold::{plan_hold, plan_resume, Hold, HoldError, ResumeError};
 use crate::replan::{certify_remainder, Certified, CertifyError};
 use crate::schedule::Schedule;
 use crate::sequencer::{plan_procedure, Procedure, ProcedureFailure, SequenceOptions};
+use crate::sweep::variant::{with_head_clearance, VariantError};
 
 /// Why a planner could not be built or re-posed.
 #[derive(Debug, Error)]
@@ -47,6 +48,25 @@ pub enum PlannerError {
         #[source]
         source: CollisionError,
     },
+    /// A mouth opening that is not a finite length > 0 (mm).
+    #[error("the mouth opening {0} mm is not a finite length > 0")]
+    MouthOpening(f64),
+    /// The head cannot be rebuilt with another mouth opening (a mesh head, or the model's
+    /// refusal even without the swab's clearance).
+    #[error("changing the mouth opening: {0}")]
+    Mouth(#[source] VariantError),
+}
+
+/// Whether the swab with the margin still passes the mouth after
+/// [`Planner::set_mouth_opening`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum MouthFit {
+    /// The head model's corridor checks pass as the loader makes them.
+    Fits,
+    /// They refuse the opening (the gap under the uvula is narrower than the swab tip with the
+    /// margin, or closed): the solids are those of the closed mouth (the corridor's checks
+    /// left out), for certifying a retreat, but no insertion is planned into it.
+    TooSmall(HeadError),
 }
 
 /// Where the procedure has got to: step `index` (1-based) of `count`, of kind `kind`.
@@ -210,6 +230,39 @@ impl Planner {
         let mut rigs = self.scene.rigs;
         rigs.world_from_head = world_from_head;
         self.set_rig_poses(rigs, Rig::Head)
+    }
+
+    /// Rebuilds the head with its mouth opened `opening` mm (`head.mouth.height`; the patient
+    /// closing or opening the mouth), at the pose it has now, and the collision model with it.
+    /// The landmarks (corridor, targets) are the new head's. A head given as a mesh has no
+    /// opening to change. On an error nothing changes.
+    pub fn set_mouth_opening(&mut self, opening: f64) -> Result<MouthFit, PlannerError> {
+        if !(opening.is_finite() && opening > 0.0) {
+            return Err(PlannerError::MouthOpening(opening));
+        }
+        let layout = &self.layout;
+        if layout.head.params.mesh.is_some() {
+            return Err(PlannerError::Mouth(VariantError::MeshHead));
+        }
+        let mut params = layout.head.params.clone();
+        params.mouth.height = files::values::Positive(opening);
+        let (fit, layout) = match with_head_clearance(layout, &params, layout.swab.tip_radius + layout.margin) {
+            Ok(l) => (MouthFit::Fits, l),
+            Err(VariantError::Head(e @ HeadError::UvulaGap { .. })) => {
+                // Without the corridor checks: the uvula may then overlap the tongue (a closed
+                // mouth), which changes no distance from the robot to the head.
+                let closed = with_head_clearance(layout, &params, f64::NEG_INFINITY).map_err(PlannerError::Mouth)?;
+                (MouthFit::TooSmall(e), closed)
+            }
+            Err(e) => return Err(PlannerError::Mouth(e)),
+        };
+        // The same solids with new shapes: the world keeps its identity, so the tables of
+        // plans made before (a running procedure's phases) stay valid against it.
+        let scene = layout.posed(&self.scene.rigs);
+        self.collision.reshape_head(&scene).map_err(PlannerError::Collision)?;
+        self.scene = scene;
+        self.layout = layout;
+        Ok(fit)
     }
 
     /// Moves the platform's main rig, the robot's base and every solid riding all five

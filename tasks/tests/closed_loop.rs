@@ -11,7 +11,7 @@ mod support;
 use planner::scene::PoseUncertainty;
 use tasks::replan::ReplanSettings;
 use tasks::sequencer::Procedure;
-use tasks::simulate::{run, HeadMotionSettings, LoopSettings, Outcome};
+use tasks::simulate::{run, HeadMotion, HeadMotionSettings, LoopSettings, Outcome};
 use tasks::validate::{validate_with_plan, ValidateOptions};
 use tasks::Planner;
 
@@ -95,4 +95,59 @@ fn two_hundred_runs() {
         assert_eq!((r.beyond_certified, r.below_zero_within_bound), (0, 0));
         println!("{}", serde_json::to_string(&r).expect("json"));
     }
+}
+
+/// The mouth closing: drawn in one run of ten (seeds 9, 19, ...), by at most 10 mm at 10 to
+/// 20 mm/s, closing linearly.
+#[test]
+fn one_run_in_ten_closes_its_mouth_within_the_settings() {
+    let s = HeadMotionSettings::default();
+    for seed in 0..40u64 {
+        let m = HeadMotion::draw(seed, 10, 0.01, 50.0, &s);
+        assert_eq!(m.closing.is_some(), seed % 10 == 9, "{seed}");
+        if let Some(c) = &m.closing {
+            assert!(c.mm > 0.0 && c.mm <= 10.0 && (1.0..=49.0).contains(&c.t0), "{c:?}");
+            let speed = c.mm / c.duration;
+            assert!((10.0 - 1e-9..=20.0 + 1e-9).contains(&speed), "{speed} mm/s");
+            assert_eq!(m.closed_by(c.t0), 0.0);
+            assert!((m.closed_by(c.t0 + 0.5 * c.duration) - 0.5 * c.mm).abs() < 1e-9);
+            assert!((m.closed_by(c.t0 + c.duration + 1.0) - c.mm).abs() < 1e-12);
+        }
+    }
+}
+
+/// A still head whose mouth closes from 45 to 27 mm or less before the insertion (the settings'
+/// most raised to 20 mm), reported with the pose, a bound of 10 mm/s covering each jaw's half
+/// of the closing: the gap under the uvula no longer takes the swab with the margin, so the
+/// run does not go in: it aborts and follows the retreat to park, where the same run with the
+/// mouth left open goes on into the mouth. No tick touches the true head (rebuilt as it
+/// closes) or runs past what was proven.
+#[test]
+fn a_mouth_closing_before_the_insertion_is_not_entered() {
+    let (planner, procedure) = planned();
+    let insert = procedure.step_interval(2).expect("insert").0;
+    let still = HeadMotionSettings {
+        sway_mm: 0.0,
+        sway_deg: 0.0,
+        jerks: (0, 0),
+        mouth_closing_every: 1,
+        mouth_closing_mm: 20.0,
+        ..Default::default()
+    };
+    let period = procedure.period.as_seconds();
+    let duration = procedure.schedule.duration();
+    let seed = (0..5000u64)
+        .find(|&s| {
+            let c = HeadMotion::draw(s, 1, period, duration, &still).closing.expect("every run closes");
+            c.mm >= 18.0 && c.t0 + c.duration < insert - 0.5
+        })
+        .expect("a seed closing early");
+    let closing = run(planner, procedure, seed, &settings(10.0, still.clone())).expect("runs");
+    assert!(closing.mouth_closes_mm >= 18.0);
+    assert_eq!(closing.outcome, Outcome::Aborted, "{closing:?}");
+    assert_eq!((closing.below_zero, closing.beyond_certified), (0, 0), "{closing:?}");
+    let open = HeadMotionSettings { mouth_closing_every: 0, ..still };
+    let open = run(planner, procedure, seed, &settings(10.0, open)).expect("runs");
+    assert_eq!(open.mouth_closes_mm, 0.0);
+    assert!(open.outcome != Outcome::Aborted && open.decisions.contains_key("reanchored"), "{open:?}");
 }

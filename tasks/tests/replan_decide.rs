@@ -21,9 +21,9 @@ use kinematics::forward::base_from_tip;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use planner::scene::PoseUncertainty;
 use planner::scene::StepKind;
-use tasks::replan::{Decision, NewPlan, Refusal, ReplanError, ReplanSettings};
+use tasks::replan::{Decision, HeadReport, NewPlan, Refusal, ReplanError, ReplanSettings};
 use tasks::sequencer::{Phase, Procedure};
-use tasks::validate::{validate_with_plan, Continues, ValidateOptions, ViolationKind};
+use tasks::validate::{validate_with_plan, validate_with_rules, Continues, ValidateOptions, ViolationKind};
 use tasks::Planner;
 
 fn planned() -> &'static (Planner, Procedure) {
@@ -223,4 +223,194 @@ fn bad_updates_are_errors_and_leave_the_plan_alone() {
     assert!(matches!(p.replan(procedure, 1.0, home, &bad), Err(ReplanError::Settings(_))));
     let bad = ReplanSettings { horizon: 0.0, ..exact() };
     assert!(matches!(p.replan(procedure, 1.0, home, &bad), Err(ReplanError::Settings(_))));
+}
+
+/// The clinic scene loaded from its file with `head.mouth.height` set to `opening`: the
+/// loader's own head at that opening (its error when it refuses it).
+fn loaded_with_opening(opening: f64) -> Result<Planner, String> {
+    let path = support::repo_root().join("scenes/clinic.yaml");
+    let text = std::fs::read_to_string(&path).expect("clinic.yaml");
+    let mut doc: serde_yaml::Value = serde_yaml::from_str(&text).expect("yaml");
+    let head = doc.get_mut("head").and_then(|h| h.as_mapping_mut()).expect("head block");
+    let mut mouth = serde_yaml::Mapping::new();
+    mouth.insert("height".into(), opening.into());
+    head.insert("mouth".into(), mouth.into());
+    let text = serde_yaml::to_string(&doc).expect("yaml");
+    let scene = planner::scene::parse_scene(&text, &path).map_err(|e| e.to_string())?;
+    Planner::from_scene(scene).map_err(|e| e.to_string())
+}
+
+fn head_solids(p: &Planner) -> Vec<(String, Isometry3<f64>, planner::geometry::Shape)> {
+    p.scene()
+        .solids
+        .iter()
+        .filter(|s| s.rig == planner::geometry::Rig::Head)
+        .map(|s| (s.name.clone(), s.world_from_shape, s.shape.clone()))
+        .collect()
+}
+
+#[test]
+fn a_mouth_opened_otherwise_is_the_loaders_head_at_that_opening() {
+    let (planner, procedure) = planned();
+    let (mut fits, mut small) = (0, 0);
+    for opening in [40.0, 33.0, 30.0, 28.0, 25.0] {
+        let mut p = planner.clone();
+        let fit = p.set_mouth_opening(opening).expect("rebuilt");
+        assert_eq!(p.scene().head.params.mouth.height.0, opening);
+        match loaded_with_opening(opening) {
+            Ok(loaded) => {
+                fits += 1;
+                assert_eq!(fit, tasks::MouthFit::Fits, "{opening} mm: the loader takes it");
+                assert_eq!(head_solids(&p), head_solids(&loaded), "{opening} mm");
+                let (a, b) = (&p.scene().head.landmarks, &loaded.scene().head.landmarks);
+                assert!((a.tonsil_left.point - b.tonsil_left.point).norm() < 1e-9);
+                assert!((a.posterior_wall.point - b.posterior_wall.point).norm() < 1e-9);
+                // The reshaped world answers as the loader's: the clearance of the plan's rows
+                // with each phase's rules (the running plan's tables still fit the world).
+                let rows = &procedure.schedule.rows;
+                for row in rows.iter().step_by(97) {
+                    let phase = procedure.phase_at(row.t).expect("phase");
+                    let (holding, table) = &procedure.phases[&phase];
+                    assert!(table.belongs_to(p.collision().model.world()), "the plan's table fits the world");
+                    let state = p.collision().model.state(&row.angles, row.stage.unwrap_or(0.0)).expect("state");
+                    let mine = p.collision().model.clearance(&state, holding.part(p.collision()), table).distance;
+                    let theirs = loaded.collision().model.allowed_contacts(2.0, table.entries().to_vec()).expect("t");
+                    let other = loaded.collision().model.clearance(&state, holding.part(loaded.collision()), &theirs);
+                    assert!(
+                        (mine - other.distance).abs() < 1e-4,
+                        "{opening} mm at {} s: {mine} vs {}",
+                        row.t,
+                        other.distance
+                    );
+                }
+            }
+            Err(e) => {
+                small += 1;
+                assert!(e.contains("mouth.height") && e.contains("uvula"), "{e}");
+                assert!(matches!(fit, tasks::MouthFit::TooSmall(_)), "{opening} mm: the loader refuses it: {e}");
+            }
+        }
+    }
+    assert!(fits >= 2 && small >= 1, "both cases are exercised: {fits} fit, {small} too small");
+}
+
+#[test]
+fn a_turned_head_closing_its_mouth_while_sampling_is_not_reanchored() {
+    // The same 2° as `a_slightly_turned_head_while_sampling_is_followed`, which re-anchors;
+    // with the mouth closed from 45 to 40 mm the strokes' shape changed: out and in again.
+    let (planner, procedure) = planned();
+    let at = 16.0;
+    let mut p = planner.clone();
+    let report = HeadReport { world_from_head: moved(planner, [0.0; 3], 2.0), mouth_opening: Some(40.0) };
+    let r = p.replan(procedure, at, report, &exact()).expect("answer");
+    assert_eq!(r.decision, Decision::RetreatAndRetry, "{}", r.reason());
+    assert!(
+        matches!(r.refused[2], (Decision::Reanchored, Refusal::MouthChanged { from_mm, to_mm }) if from_mm == 45.0 && to_mm == 40.0),
+        "{:?}",
+        r.refused
+    );
+    assert_eq!(p.scene().head.params.mouth.height.0, 40.0, "the planner keeps the reported mouth");
+    let Some(NewPlan::Procedure(plan)) = &r.plan else { panic!("a procedure") };
+    // Checked against the 40 mm head, by a loader-built world (a second model of it).
+    check_new_plan(&p, procedure, at, plan);
+    let mut loaded = loaded_with_opening(40.0).expect("40 mm loads");
+    loaded.set_head_pose(*p.head_pose()).expect("pose");
+    let report = validate_with_rules(
+        loaded.scene(),
+        loaded.collision(),
+        &plan.schedule,
+        &resolved(&plan.phases, loaded.collision()),
+        &ValidateOptions {
+            continues: Some(&Continues::from_schedule(&procedure.schedule, at, procedure.period).expect("join")),
+            ..ValidateOptions::default()
+        },
+    )
+    .expect("validates");
+    assert!(
+        report.violations.iter().all(|v| v.kind == ViolationKind::FaceSpeed),
+        "{:?}",
+        report.violations.iter().map(|v| v.kind).collect::<Vec<_>>()
+    );
+    assert_eq!(plan.steps.first().map(|m| m.plan.index), Some(2), "the task again from insert");
+}
+
+/// `rules` resolved again against another world (the tables' entries, the same margin).
+fn resolved(
+    rules: &tasks::validate::PhaseRules,
+    c: &planner::collision::SceneCollision,
+) -> tasks::validate::PhaseRules {
+    rules
+        .iter()
+        .map(|(phase, (h, t))| {
+            (*phase, (*h, c.model.allowed_contacts(t.margin(), t.entries().to_vec()).expect("table")))
+        })
+        .collect()
+}
+
+#[test]
+fn a_mouth_too_small_before_the_insertion_aborts() {
+    // The head come 60 mm nearer as in
+    // `a_head_come_nearer_before_the_insertion_replans_the_remainder`, a little later (the swab
+    // nearer the face: the plan is no longer proven), and the mouth closed to 25 mm: the gap
+    // under the uvula (2.5 mm) no longer takes the swab tip with the margin (7 mm), so nothing
+    // is planned into it: the retreat to park.
+    let (planner, procedure) = planned();
+    let at = 5.2;
+    let mut p = planner.clone();
+    let report = HeadReport { world_from_head: moved(planner, [60.0, 0.0, 0.0], 0.0), mouth_opening: Some(25.0) };
+    let r = p.replan(procedure, at, report, &ReplanSettings::default()).expect("answer");
+    assert_eq!(r.decision, Decision::Abort, "{}", r.reason());
+    assert!(
+        matches!(&r.refused[1], (Decision::Replanned, Refusal::MouthTooSmall { opening_mm, .. }) if *opening_mm == 25.0),
+        "{:?}",
+        r.refused
+    );
+    let Some(NewPlan::Retreat(retreat)) = &r.plan else { panic!("the retreat") };
+    // The retreat checked against the closed mouth by the validator.
+    let rules = procedure.continuation_rules(at, &p.collision().touch_nothing).expect("rules");
+    let join = Continues::from_schedule(&procedure.schedule, at, procedure.period).expect("join");
+    let options = ValidateOptions { continues: Some(&join), ..ValidateOptions::default() };
+    let report = validate_with_rules(p.scene(), p.collision(), &retreat.schedule, &rules, &options).expect("validates");
+    assert!(
+        report.violations.iter().all(|v| v.kind == ViolationKind::FaceSpeed),
+        "{:?}",
+        report.violations.iter().map(|v| v.kind).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn a_mouth_closed_far_from_the_swab_continues_and_onto_it_leaves_nothing_proven() {
+    let (planner, procedure) = planned();
+    let home = *planner.head_pose();
+    let closed = HeadReport { world_from_head: home, mouth_opening: Some(10.0) };
+    // At the holder (1 s) and at the tube (33 s) a closed mouth changes nothing near the robot.
+    for at in [1.0, 33.0] {
+        let mut p = planner.clone();
+        let r = p.replan(procedure, at, closed, &exact()).expect("answer");
+        assert_eq!(r.decision, Decision::Continue, "{at}: {}", r.reason());
+    }
+    // Sampling (16 s), the tongue rises 17.5 mm onto the swab: no motion is proven.
+    let mut p = planner.clone();
+    let e = p.replan(procedure, 16.0, closed, &exact()).expect_err("nothing proven");
+    let ReplanError::NoRetreat { refused } = e else { panic!("{e}") };
+    assert!(
+        matches!(&refused[0], (Decision::Continue, Refusal::NotCertified { failure: Some(f), .. }) if f.pair.as_ref().is_some_and(|[_, b]| b.contains("tongue"))),
+        "{:?}",
+        refused[0]
+    );
+    assert!(matches!(refused[3].1, Refusal::MouthTooSmall { .. }), "{:?}", refused[3]);
+}
+
+#[test]
+fn a_bad_mouth_opening_changes_nothing() {
+    let (planner, procedure) = planned();
+    let mut p = planner.clone();
+    let moved_head = moved(planner, [1.0, 0.0, 0.0], 0.0);
+    for bad in [f64::NAN, 0.0, -3.0, f64::INFINITY] {
+        let report = HeadReport { world_from_head: moved_head, mouth_opening: Some(bad) };
+        let e = p.replan(procedure, 1.0, report, &exact()).expect_err("refused");
+        assert!(matches!(e, ReplanError::Pose(tasks::PlannerError::MouthOpening(_))), "{bad}: {e}");
+        assert_eq!(p.head_pose(), planner.head_pose(), "{bad}: the pose is not taken");
+        assert_eq!(p.scene().head.params.mouth.height.0, 45.0);
+    }
 }

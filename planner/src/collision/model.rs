@@ -240,6 +240,11 @@ impl CollisionModel {
         Ok(())
     }
 
+    /// Gives the solids of `rig` new shapes (see [`World::reshape_rig`]).
+    pub fn reshape_rig(&mut self, rig: Rig, solids: &[crate::geometry::Solid]) -> Result<(), CollisionError> {
+        self.world.reshape_rig(rig, solids)
+    }
+
     pub fn robot(&self) -> &Robot {
         &self.robot
     }

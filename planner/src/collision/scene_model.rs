@@ -43,6 +43,15 @@ impl SceneCollision {
         self.model.set_rig_poses(rigs)
     }
 
+    /// Gives the head's solids the shapes `scene` has for them (the same head rebuilt with
+    /// another mouth opening, posed where the head is): the world keeps its identity, so the
+    /// tables resolved against it (a plan's phases, `touch_nothing`) stay valid
+    /// ([`World::reshape_rig`]).
+    pub fn reshape_head(&mut self, scene: &Scene) -> Result<(), CollisionError> {
+        let head: Vec<_> = scene.solids.iter().filter(|s| s.rig == crate::geometry::Rig::Head).cloned().collect();
+        self.model.reshape_rig(crate::geometry::Rig::Head, &head)
+    }
+
     /// Grows the solids of a rig (the head's, by its report's uncertainty) in `touch_nothing`,
     /// the rule of every free motion ([`AllowedContacts::grown`]); `None` takes it back. Guided
     /// segments, with their own tables, keep the margin.

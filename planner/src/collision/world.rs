@@ -206,6 +206,42 @@ impl World {
         Ok(())
     }
 
+    /// Gives the solids of `rig` new shapes (a head rebuilt with another mouth opening):
+    /// `solids` must hold exactly that rig's solids, with the same names and groups in the same
+    /// order, placed at the world's current rig poses (`world_from_shape` =
+    /// `rigs.get(rig) · rig_from_shape`, as [`Scene::posed`](crate::scene::Scene::posed) places
+    /// them). The world keeps its identity, so allowed-contact tables resolved against it stay
+    /// valid (they index solids and groups, which are the same); its revision changes, so
+    /// nothing cached of the old shapes is reused. On an error nothing changes.
+    pub fn reshape_rig(&mut self, rig: Rig, solids: &[Solid]) -> Result<(), CollisionError> {
+        let mine: Vec<usize> = (0..self.solids.len()).filter(|&i| self.solids[i].rig == rig).collect();
+        let differs = |what: String| CollisionError::BadParameter(format!("reshaping the {rig}: {what}"));
+        if mine.len() != solids.len() {
+            return Err(differs(format!("{} solids given for {}", solids.len(), mine.len())));
+        }
+        let mut built = Vec::with_capacity(solids.len());
+        for (&i, s) in mine.iter().zip(solids) {
+            let e = &self.solids[i];
+            if s.rig != rig || *e.name != *s.name || *self.groups[e.group] != *s.group {
+                return Err(differs(format!("`{}` given where `{}` was", s.name, e.name)));
+            }
+            let at = self.rigs.get(rig) * s.rig_from_shape;
+            let off = (at.translation.vector - s.world_from_shape.translation.vector).norm();
+            if !(off <= 1e-9 && at.rotation.angle_to(&s.world_from_shape.rotation) <= 1e-9) {
+                return Err(differs(format!("`{}` is not placed at the rig's pose", s.name)));
+            }
+            built.push(convert(s)?);
+        }
+        for ((&i, s), (core, aabb)) in mine.iter().zip(solids).zip(built) {
+            let e = &mut self.solids[i];
+            e.rig_from_shape = s.rig_from_shape;
+            e.core = core;
+            e.aabb = aabb;
+        }
+        self.revision += 1;
+        Ok(())
+    }
+
     /// Where the rigs are.
     pub fn rig_poses(&self) -> &RigPoses {
         &self.rigs

@@ -4,11 +4,12 @@
 //!
 //! Only a running plan is re-planned. Idle, held or retreating, a head update is an error (kind
 //! `not_built`) and nothing changes: the service does not decide for a robot at rest at a hold
-//! or on its way to park. A `mouth_opening_mm` other than the scene head's is refused the same
-//! way (a changed mouth changes the head's solids, not only their pose).
+//! or on its way to park. A `mouth_opening_mm` rebuilds the head with that opening (the
+//! planner keeps it for later updates): a changed mouth is never `reanchored`, and one too
+//! small for the swab with the margin gets no new insertion.
 
 use planner::scene::PoseUncertainty;
-use tasks::replan::{Decision as ReplanDecision, NewPlan, ReplanError, ReplanSettings};
+use tasks::replan::{Decision as ReplanDecision, HeadReport, NewPlan, ReplanError, ReplanSettings};
 use tasks::sequencer::Procedure;
 use tasks::{Planner, SCHEMA_VERSION};
 
@@ -67,18 +68,6 @@ pub fn answer_head(ctx: HeadContext<'_>, update: &HeadRequest) -> HeadOutcome {
             )
         }
     };
-    if let Some(m) = update.mouth_opening_mm {
-        let now = ctx.planner.scene().head.params.mouth.height.0;
-        if (m.0 - now).abs() > 1e-9 {
-            return error(
-                ErrorKind::NotBuilt,
-                format!(
-                    "mouth_opening_mm: {} mm, the head's is {now} mm: re-planning for a changed mouth is not built",
-                    m.0
-                ),
-            );
-        }
-    }
     let uncertainty = match update.uncertainty {
         Some(u) => match PoseUncertainty::new(u.position_mm.0, u.angle_deg.0) {
             Some(u) => Some(u),
@@ -93,12 +82,18 @@ pub fn answer_head(ctx: HeadContext<'_>, update: &HeadRequest) -> HeadOutcome {
         options: ctx.settings.options.clone(),
         ..ReplanSettings::default()
     };
-    let answer = match ctx.planner.replan(current, update.t.0, update.pose.world_from_head(), &settings) {
+    let report = HeadReport {
+        world_from_head: update.pose.world_from_head(),
+        mouth_opening: update.mouth_opening_mm.map(|m| m.0),
+    };
+    let answer = match ctx.planner.replan(current, update.t.0, report, &settings) {
         Ok(a) => a,
         Err(e @ (ReplanError::OutsideSchedule { .. } | ReplanError::Settings(_) | ReplanError::Pose(_))) => {
             return error(ErrorKind::InvalidRequest, format!("head: {e}"))
         }
-        Err(e @ ReplanError::NoRetreat { .. }) => return error(ErrorKind::NoSolution, format!("head: {e}")),
+        Err(e @ (ReplanError::NoRetreat { .. } | ReplanError::MouthClosed { .. })) => {
+            return error(ErrorKind::NoSolution, format!("head: {e}"))
+        }
         Err(e) => return error(ErrorKind::Internal, format!("head: {e}")),
     };
     let decision = match answer.decision {

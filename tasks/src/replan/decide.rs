@@ -29,7 +29,7 @@ use kinematics::KinematicsError;
 use planner::collision::{SceneCollision, State, Swab};
 use planner::pipeline::MouthZone;
 use planner::scene::task::Step;
-use planner::scene::{PoseUncertainty, Scene};
+use planner::scene::{HeadError, PoseUncertainty, Scene};
 
 use planner::timing::Tick;
 
@@ -39,7 +39,8 @@ use crate::abort::{plan_stop_at, plan_way_out, AbortError, Retreat};
 use crate::schedule::Schedule;
 use crate::sequencer::{plan_remainder, Procedure, SequenceOptions, SequenceStart};
 use crate::steps::Holding;
-use crate::{Planner, PlannerError};
+use crate::sweep::variant::VariantError;
+use crate::{MouthFit, Planner, PlannerError};
 
 /// How a head update is answered.
 #[derive(Debug, Clone)]
@@ -68,6 +69,28 @@ impl Default for ReplanSettings {
         }
     }
 }
+
+/// A head update: where the camera sees the head and, when it measures it, the mouth's
+/// opening. A bare pose (`Isometry3`) is a report that says nothing about the mouth: the
+/// opening stays what the planner has.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadReport {
+    /// `world_from_head`, absolute (as the loader computes it from the file's `head.pose`).
+    pub world_from_head: Isometry3<f64>,
+    /// The mouth opening (mm, `head.mouth.height`); `None`: unchanged.
+    pub mouth_opening: Option<f64>,
+}
+
+impl From<Isometry3<f64>> for HeadReport {
+    fn from(world_from_head: Isometry3<f64>) -> Self {
+        Self { world_from_head, mouth_opening: None }
+    }
+}
+
+/// A reported opening within this of the planner's (mm) is the same mouth: a camera's
+/// measurement of the opening jitters by far more than this, and rebuilding the head for it
+/// would change nothing the certification can see.
+pub const MOUTH_OPENING_TOLERANCE_MM: f64 = 1e-6;
 
 /// The oldest a report is while its answer is still executed: one 30 Hz camera frame to arrive
 /// (33.3 ms), about 10 ms to answer, and one more frame until the next answer replaces it (the
@@ -130,6 +153,12 @@ pub enum Refusal {
     BackNotFree,
     /// The re-anchored rows use `ratio` times the limit of `name` at `t` (s after the update).
     Limits { name: String, ratio: f64, t: f64 },
+    /// The report changed the mouth's opening (mm): the strokes were placed in the old
+    /// mouth's shape, and moving them rigidly with the head does not follow a changed shape.
+    MouthChanged { from_mm: f64, to_mm: f64 },
+    /// The reported mouth is too small for the swab with the margin (the head model's reason):
+    /// nothing is planned into it.
+    MouthTooSmall { opening_mm: f64, why: HeadError },
     /// Planning the new plan failed (the planner's message).
     Planning(String),
 }
@@ -165,6 +194,12 @@ impl fmt::Display for Refusal {
             Refusal::BackNotFree => f.write_str("the motion back to the plan is not proven free"),
             Refusal::Limits { name, ratio, t } => {
                 write!(f, "the re-anchored rows use {ratio:.2} × the limit of {name} {t:.2} s after the update")
+            }
+            Refusal::MouthChanged { from_mm, to_mm } => {
+                write!(f, "the mouth's opening changed from {from_mm:.1} to {to_mm:.1} mm")
+            }
+            Refusal::MouthTooSmall { opening_mm, why } => {
+                write!(f, "a mouth opened {opening_mm:.1} mm is too small for the swab: {why}")
             }
             Refusal::Planning(m) => write!(f, "planning: {m}"),
         }
@@ -239,6 +274,10 @@ pub enum ReplanError {
     /// Where the tool is at `at` (a broken invariant: the plan's own row).
     #[error("the tool's pose at the update's time: {0}")]
     Kinematics(#[from] KinematicsError),
+    /// The head model cannot be built with the reported opening, not even without the swab's
+    /// clearance (the uvula would rest on the tongue): no solids to prove anything against.
+    #[error("the head model cannot be built with the mouth opened {opening_mm} mm ({why}): nothing is proven")]
+    MouthClosed { opening_mm: f64, why: HeadError },
     /// Not even the retreat is proven against the reported head for the horizon.
     #[error("no retreat is proven against the reported head: {}", .refused.iter().map(|(d, r)| format!("not {d}: {r}")).collect::<Vec<_>>().join("; "))]
     NoRetreat { refused: Vec<(Decision, Refusal)> },
@@ -246,15 +285,19 @@ pub enum ReplanError {
 
 impl Planner {
     /// Answers a head update at `at` (s) on `current` (this planner's plan, made with the head
-    /// where the planner has it now): the head is re-posed to `world_from_head` (the planner
-    /// stays there), then the decisions are tried cheapest first (see [`crate::replan`]).
+    /// where the planner has it now): the head is re-posed to the report's `world_from_head`
+    /// and, when the report changes it, rebuilt with its mouth opening (the planner stays so),
+    /// then the decisions are tried cheapest first (see [`crate::replan`]). A changed mouth is
+    /// never re-anchored; a mouth too small for the swab gets no new insertion (`continue`
+    /// while the plan is still proven, else `abort`).
     pub fn replan(
         &mut self,
         current: &Procedure,
         at: f64,
-        world_from_head: Isometry3<f64>,
+        report: impl Into<HeadReport>,
         settings: &ReplanSettings,
     ) -> Result<Replan, ReplanError> {
+        let HeadReport { world_from_head, mouth_opening } = report.into();
         if !(settings.latency.is_finite() && settings.latency >= 0.0) {
             return Err(ReplanError::Settings("the latency must be a finite time ≥ 0 s"));
         }
@@ -286,7 +329,28 @@ impl Planner {
         let head = &self.scene().head;
         let mouth_centre = current.world_from_head * (head.world_from_head.inverse() * head.landmarks.mouth_centre);
         let motion = HeadMotion::new(&current.world_from_head, &world_from_head, mouth_centre);
+        let opened = head.params.mouth.height.0;
+        let before = *self.head_pose();
         self.set_head_pose(world_from_head)?;
+        let mouth = match mouth_opening {
+            Some(m) if !(m.is_finite() && (m - opened).abs() <= MOUTH_OPENING_TOLERANCE_MM) => {
+                match self.set_mouth_opening(m) {
+                    Ok(MouthFit::Fits) => MouthChange::Changed { from_mm: opened, to_mm: m },
+                    Ok(MouthFit::TooSmall(why)) => MouthChange::TooSmall { from_mm: opened, to_mm: m, why },
+                    Err(e) => {
+                        // A bad report changes nothing.
+                        self.set_head_pose(before)?;
+                        return Err(match e {
+                            PlannerError::Mouth(VariantError::Head(why)) => {
+                                ReplanError::MouthClosed { opening_mm: m, why }
+                            }
+                            e => ReplanError::Pose(e),
+                        });
+                    }
+                }
+            }
+            _ => MouthChange::Same,
+        };
         let scene = self.scene();
         let reported_zone = MouthZone::from_landmarks(&scene.head.landmarks);
         let in_mouth = points.iter().any(|p| planned_zone.contains(p) || reported_zone.contains(p));
@@ -317,8 +381,18 @@ impl Planner {
         // room for more, the plan keeps 0.28 mm beyond the margin there) keep the margin and
         // are certified like the rest, as far as the horizon.
         self.set_head_growth(Some(widening))?;
-        let ladder =
-            Ladder { at, tick, end, need, widening, in_mouth, motion, span_step: span.step, holding: span.holding };
+        let ladder = Ladder {
+            at,
+            tick,
+            end,
+            need,
+            widening,
+            in_mouth,
+            motion,
+            span_step: span.step,
+            holding: span.holding,
+            mouth,
+        };
         let answer = self.ladder(current, &ladder, settings, refused);
         self.set_head_growth(None)?;
         answer
@@ -340,18 +414,32 @@ impl Planner {
         settings: &ReplanSettings,
         mut refused: Vec<(Decision, Refusal)>,
     ) -> Result<Replan, ReplanError> {
-        let Ladder { at, tick, end, need, widening, in_mouth, motion, span_step, holding } = *l;
+        let Ladder { at, tick, end, need, widening, in_mouth, motion, span_step, holding, .. } = *l;
+        let mouth = &l.mouth;
         let scene = self.scene();
         let period = current.period;
+        // A mouth too small gets nothing planned into it; a changed one is not moved rigidly.
+        let into_mouth = |a: Attempt| match mouth {
+            MouthChange::TooSmall { to_mm, why, .. } => {
+                Attempt::Refuse(Refusal::MouthTooSmall { opening_mm: *to_mm, why: why.clone() })
+            }
+            _ => a,
+        };
+        let follow = match mouth {
+            MouthChange::Same => Attempt::Reanchor,
+            MouthChange::Changed { from_mm, to_mm } | MouthChange::TooSmall { from_mm, to_mm, .. } => {
+                Attempt::Refuse(Refusal::MouthChanged { from_mm: *from_mm, to_mm: *to_mm })
+            }
+        };
         let tries: [(Decision, Attempt); 3] = if in_mouth {
             [
                 (Decision::Replanned, Attempt::Refuse(Refusal::InMouth)),
-                (Decision::Reanchored, Attempt::Reanchor),
-                (Decision::RetreatAndRetry, Attempt::Retry),
+                (Decision::Reanchored, follow),
+                (Decision::RetreatAndRetry, into_mouth(Attempt::Retry)),
             ]
         } else {
             [
-                (Decision::Replanned, Attempt::Restart),
+                (Decision::Replanned, into_mouth(Attempt::Restart)),
                 (Decision::Reanchored, Attempt::Refuse(Refusal::OutsideMouth)),
                 (Decision::RetreatAndRetry, Attempt::Refuse(Refusal::OutsideMouth)),
             ]
@@ -414,8 +502,16 @@ impl Planner {
     }
 }
 
+/// What a report did to the mouth.
+#[derive(Clone)]
+enum MouthChange {
+    Same,
+    Changed { from_mm: f64, to_mm: f64 },
+    TooSmall { from_mm: f64, to_mm: f64, why: HeadError },
+}
+
 /// What the ladder needs of the update.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct Ladder {
     at: f64,
     tick: Tick,
@@ -426,6 +522,7 @@ struct Ladder {
     motion: HeadMotion,
     span_step: usize,
     holding: Holding,
+    mouth: MouthChange,
 }
 
 enum Attempt {

@@ -14,8 +14,10 @@
 //!   with the head after a stop along the current path, and joined back to the plan by a
 //!   certified motion ([`MAX_SHIFT_MM`], [`MAX_TURN_DEG`]).
 //!
-//! Not taken: a head update that changes the mouth's opening (the world's solids would change
-//! shape, not only pose).
+//! A report may change the mouth's opening ([`HeadReport`]): the head is rebuilt with it
+//! (`Planner::set_mouth_opening`), every decision is certified against the new solids, a
+//! changed mouth is never re-anchored, and a mouth too small for the swab with the margin gets
+//! no new insertion: the plan continues while it is proven, else the retreat.
 
 mod certify;
 mod decide;
@@ -23,7 +25,7 @@ mod reanchor;
 
 pub use certify::{certify_remainder, certify_schedule, Certified, CertifyError, CertifyFailure};
 pub use decide::{
-    Decision, NewPlan, Refusal, Replan, ReplanError, ReplanSettings, DEFAULT_HEAD_SPEED_MM_S, DEFAULT_HORIZON_S,
-    DEFAULT_LATENCY_S,
+    Decision, HeadReport, NewPlan, Refusal, Replan, ReplanError, ReplanSettings, DEFAULT_HEAD_SPEED_MM_S,
+    DEFAULT_HORIZON_S, DEFAULT_LATENCY_S, MOUTH_OPENING_TOLERANCE_MM,
 };
 pub use reanchor::{in_head_frame, MAX_SHIFT_MM, MAX_TURN_DEG};

@@ -7,7 +7,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 use super::head_motion::{HeadMotion, HeadMotionSettings};
-use crate::replan::{NewPlan, ReplanError, ReplanSettings};
+use crate::replan::{HeadReport, NewPlan, ReplanError, ReplanSettings, MOUTH_OPENING_TOLERANCE_MM};
 use crate::schedule::Schedule;
 use crate::sequencer::{Phase, Procedure};
 use crate::steps::Holding;
@@ -89,6 +89,8 @@ pub struct RunStats {
     pub beyond_certified: usize,
     /// The jerks' start times (s).
     pub jerks: Vec<f64>,
+    /// How far this run's mouth closes (mm; 0: it does not).
+    pub mouth_closes_mm: f64,
 }
 
 #[derive(Debug, Error)]
@@ -141,6 +143,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         decisions: BTreeMap::new(),
         beyond_certified: 0,
         jerks: motion.jerks.iter().map(|j| j.t0).collect(),
+        mouth_closes_mm: motion.closing.as_ref().map_or(0.0, |c| c.mm),
     };
     let mut current = Current {
         procedure: Some(procedure.clone()),
@@ -157,6 +160,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
     let lever = head.landmarks.corridor_length;
     let widening = uncertainty.widening(lever, s.replan.head_speed, s.replan.latency);
     let mouth_in_head = planned_head.inverse() * head.landmarks.mouth_centre;
+    let opening = head.params.mouth.height.0;
     // When the report answered last was captured (s).
     let mut answered: Option<f64> = None;
     let mut k = 0usize;
@@ -175,7 +179,10 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
             if local > p.schedule.duration() {
                 continue;
             }
-            let reported = planned_head * motion.at(captured);
+            let reported = HeadReport {
+                world_from_head: planned_head * motion.at(captured),
+                mouth_opening: Some(opening - motion.closed_by(captured)),
+            };
             match service.replan(p, local, reported, &s.replan) {
                 Ok(a) => {
                     answered = Some(captured);
@@ -198,7 +205,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
                         }
                     }
                 }
-                Err(ReplanError::NoRetreat { .. }) => {
+                Err(ReplanError::NoRetreat { .. } | ReplanError::MouthClosed { .. }) => {
                     *stats.decisions.entry("no_retreat").or_default() += 1;
                     stats.outcome = Outcome::NoRetreat;
                     return Ok(stats);
@@ -216,6 +223,10 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         }
         // Against the true head, with the rules of the tick's phase.
         truth.set_head_pose(planned_head * motion.at(t))?;
+        let open_now = opening - motion.closed_by(t);
+        if (open_now - truth.scene().head.params.mouth.height.0).abs() > MOUTH_OPENING_TOLERANCE_MM {
+            truth.set_mouth_opening(open_now)?;
+        }
         let phase = current.phase(local).ok_or(LoopError::Row(k))?;
         let (holding, table) = current.rules.get(&phase).ok_or(LoopError::Row(k))?;
         let model = &truth.collision().model;
@@ -231,7 +242,9 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
             let now = planned_head * motion.at(t);
             let moved = now * then.inverse();
             let mouth = then * mouth_in_head;
-            let d = (moved * mouth - mouth).norm() + lever * moved.rotation.angle();
+            // Each jaw moves by half the opening's change (the model opens it symmetrically).
+            let jaw = 0.5 * (motion.closed_by(t) - motion.closed_by(answered.unwrap_or(0.0))).abs();
+            let d = (moved * mouth - mouth).norm() + lever * moved.rotation.angle() + jaw;
             stats.below_zero_within_bound += usize::from(d <= widening);
         }
         stats.beyond_allowance += usize::from(c.allowed_slack < 0.0);

@@ -6,7 +6,14 @@
 //! - A few jerks: a displacement of 10–20 mm in a uniformly random direction, at 50–100 mm/s,
 //!   lasting at least 0.15 s (a linear ramp), after which the head stays where it went.
 //!
-//! Randomness: one ChaCha8 stream per run seed, floats built from the raw 64-bit words (as the
+//! - In one run of every `mouth_closing_every` (those whose seed is one less than a multiple of
+//!   it), the mouth closing: by up to `mouth_closing_mm`
+//!   (uniform), at 10–20 mm/s (the incisal edges' approach), once, starting between 1 s and the
+//!   procedure's end less 1 s; each jaw moves by half of it (the head model opens the mouth
+//!   symmetrically about the head frame).
+//!
+//! Randomness: one ChaCha8 stream per run seed (the closing from its own stream of that seed,
+//! so that the walk and the jerks are those of the runs drawn before it was simulated), floats built from the raw 64-bit words (as the
 //! sweep's patients are), normal draws by Box–Muller, so a run depends on its seed only.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -24,6 +31,11 @@ pub struct HeadMotionSettings {
     pub jerk_mm: (f64, f64),
     pub jerk_speed_mm_s: (f64, f64),
     pub jerk_min_s: f64,
+    /// One run in this many closes its mouth (0: none).
+    pub mouth_closing_every: u64,
+    /// The most it closes (mm).
+    pub mouth_closing_mm: f64,
+    pub mouth_closing_speed_mm_s: (f64, f64),
 }
 
 impl Default for HeadMotionSettings {
@@ -36,6 +48,9 @@ impl Default for HeadMotionSettings {
             jerk_mm: (10.0, 20.0),
             jerk_speed_mm_s: (50.0, 100.0),
             jerk_min_s: 0.15,
+            mouth_closing_every: 10,
+            mouth_closing_mm: 10.0,
+            mouth_closing_speed_mm_s: (10.0, 20.0),
         }
     }
 }
@@ -48,12 +63,22 @@ pub struct Jerk {
     pub displacement: Vector3<f64>,
 }
 
-/// The head's true offset at every tick: `planned_head_from_true_head`.
+/// The mouth closing: from `t0` for `duration` s, by `mm` (linearly).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MouthClosing {
+    pub t0: f64,
+    pub duration: f64,
+    pub mm: f64,
+}
+
+/// The head's true offset at every tick: `planned_head_from_true_head`; and how far the mouth
+/// has closed.
 #[derive(Debug, Clone)]
 pub struct HeadMotion {
     pub period: f64,
     pub offsets: Vec<Isometry3<f64>>,
     pub jerks: Vec<Jerk>,
+    pub closing: Option<MouthClosing>,
 }
 
 impl HeadMotion {
@@ -99,7 +124,23 @@ impl HeadMotion {
             let r = UnitQuaternion::from_euler_angles(walk[3].to_radians(), walk[4].to_radians(), walk[5].to_radians());
             offsets.push(Isometry3::from_parts(Translation3::from(p), r));
         }
-        Self { period, offsets, jerks }
+        let closing =
+            (s.mouth_closing_every > 0 && seed % s.mouth_closing_every == s.mouth_closing_every - 1).then(|| {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                rng.set_stream(1);
+                let mut uniform = move || (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+                let t0 = 1.0 + uniform() * (duration - 2.0).max(0.0);
+                let mm = s.mouth_closing_mm * (1.0 - uniform()); // (0, max]
+                let speed = s.mouth_closing_speed_mm_s.0
+                    + uniform() * (s.mouth_closing_speed_mm_s.1 - s.mouth_closing_speed_mm_s.0);
+                MouthClosing { t0, duration: mm / speed, mm }
+            });
+        Self { period, offsets, jerks, closing }
+    }
+
+    /// How far the mouth has closed at `t` (mm, ≥ 0).
+    pub fn closed_by(&self, t: f64) -> f64 {
+        self.closing.as_ref().map_or(0.0, |c| c.mm * ((t - c.t0) / c.duration).clamp(0.0, 1.0))
     }
 
     /// The offset at time `t` (s), the last one past the end.

@@ -9,8 +9,9 @@
 //! - `closed_loop`: one run ([`run`], [`RunStats`], [`Outcome`]).
 //!
 //! The controller calls the library, not `swabplan serve` through a pipe: the decisions are the
-//! same, the pipe's time is not in them (answers are modelled to take `answer_s`). A mouth that
-//! closes is not simulated (the planner does not take a changed mouth). When a report has no
+//! same, the pipe's time is not in them (answers are modelled to take `answer_s`). In one run
+//! of ten the mouth closes (by up to 10 mm); the camera reports the opening with the pose, and
+//! the true head is rebuilt with it at every tick it changes. When a report has no
 //! proven answer, the run ends there ([`Outcome::NoRetreat`]): what a real controller does then
 //! (stop along the path, unproven) is not simulated.
 
@@ -18,4 +19,4 @@ mod closed_loop;
 mod head_motion;
 
 pub use closed_loop::{run, LoopError, LoopSettings, Outcome, RunStats};
-pub use head_motion::{HeadMotion, HeadMotionSettings, Jerk};
+pub use head_motion::{HeadMotion, HeadMotionSettings, Jerk, MouthClosing};

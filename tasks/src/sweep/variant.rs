@@ -72,8 +72,15 @@ pub enum VariantError {
 /// apply), its solids in place of the scene's head solids (first, as the loader puts them).
 /// `Err` is the head model's refusal.
 pub fn with_head(scene: &Scene, params: &HeadFile) -> Result<Scene, VariantError> {
-    let (head, head_solids) =
-        HeadModel::build(params, scene.swab.tip_radius + scene.margin).map_err(VariantError::Head)?;
+    with_head_clearance(scene, params, scene.swab.tip_radius + scene.margin)
+}
+
+/// As [`with_head`], with the head model's corridor checks at `clearance` (mm) instead of the
+/// loader's: `f64::NEG_INFINITY` leaves them out, building the solids of a mouth the swab with
+/// the margin no longer fits (even a closed one), so that a retreat can still be certified
+/// against them.
+pub fn with_head_clearance(scene: &Scene, params: &HeadFile, clearance: f64) -> Result<Scene, VariantError> {
+    let (head, head_solids) = HeadModel::build(params, clearance).map_err(VariantError::Head)?;
     if head.landmarks.targets().iter().any(|t| !t.point.iter().all(|c| c.is_finite())) {
         return Err(VariantError::NotFinite);
     }
