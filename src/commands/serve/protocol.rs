@@ -353,8 +353,7 @@ pub enum ErrorKind {
     NoSolution,
     /// Something that should not fail did (a file could not be written...).
     Internal,
-    /// The answer is not built: a head update while idle, held or retreating, or one that
-    /// changes the mouth.
+    /// The answer is not built: a head update while idle, held or retreating.
     NotBuilt,
 }
 
