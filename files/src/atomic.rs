@@ -96,6 +96,19 @@ impl TempFile {
         Ok(())
     }
 
+    /// As [`TempFile::commit`] without syncing to disk: every reader on this machine sees the
+    /// whole file or none (the rename is atomic), but a power loss may lose it. For files read
+    /// at once and then worthless, such as the planning service's plans (the sync costs
+    /// milliseconds an answer does not have).
+    pub fn commit_unsynced(mut self) -> io::Result<()> {
+        if let Some(out) = self.out.take() {
+            out.into_inner().map_err(io::IntoInnerError::into_error)?;
+        }
+        temp_files::rename(&self.temp, &self.target)?;
+        self.settled = true;
+        Ok(())
+    }
+
     fn out(&mut self) -> io::Result<&mut BufWriter<File>> {
         self.out.as_mut().ok_or_else(|| io::Error::other("the temporary file is already closed"))
     }
@@ -135,6 +148,13 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> io::Result<()> {
     let mut file = TempFile::create(path)?;
     file.write_all(contents)?;
     file.commit()
+}
+
+/// As [`write_atomic`], not synced to disk ([`TempFile::commit_unsynced`]).
+pub fn write_atomic_unsynced(path: &Path, contents: &[u8]) -> io::Result<()> {
+    let mut file = TempFile::create(path)?;
+    file.write_all(contents)?;
+    file.commit_unsynced()
 }
 
 /// Syncs every file, then renames them all under one lock of the registry, so a program
@@ -202,6 +222,21 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "new\n");
         assert_eq!(names(&dir), ["out.csv"]);
         assert!(temp_files::with_lock(|r| !r.paths().contains(&temp)), "unregistered after the rename");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_unsynced_commit_replaces_its_target_whole_and_leaves_no_temporary() {
+        let _shared = crate::TEST_REGISTRY.read().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let dir = scratch("unsynced");
+        let target = dir.join("0001-replan.csv");
+        std::fs::write(&target, "old").expect("old");
+        // Larger than the write buffer, so that the commit must flush what is buffered.
+        let text: String = (0..20_000).map(|i| format!("{i}\n")).collect();
+        write_atomic_unsynced(&target, text.as_bytes()).expect("written");
+        assert_eq!(std::fs::read_to_string(&target).expect("read"), text);
+        assert_eq!(names(&dir), ["0001-replan.csv"]);
+        assert!(temp_files::with_lock(|r| r.paths().is_empty() || !r.paths().iter().any(|p| p.starts_with(&dir))));
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -23,7 +23,7 @@ pub mod temp_files;
 pub mod values;
 mod yaml_locate;
 
-pub use atomic::{commit_all, write_atomic, TempFile};
+pub use atomic::{commit_all, write_atomic, write_atomic_unsynced, TempFile};
 pub use error::{load_yaml, parse_yaml, read_text, FileError};
 pub use pose::{PoseError, PoseFile};
 pub use values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive, Vec3};

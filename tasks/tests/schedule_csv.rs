@@ -226,7 +226,7 @@ fn motor_steps_by_hand() {
         rows: vec![row(&robot, 0.0, None, [0.0; 4], None), row(&robot, 1.0, None, [alpha, 0.0, 0.0, 0.0], None)],
     };
     let motor = MotorSteps::from_robot(&robot).unwrap();
-    let options = WriteOptions { motor_steps: Some(motor.clone()) };
+    let options = WriteOptions { motor_steps: Some(motor.clone()), ..WriteOptions::default() };
     let text = s.to_csv(&options).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[0].ends_with(",c8,c1_steps,c2_steps,c3_steps,c4_steps,c5_steps,c6_steps,c7_steps,c8_steps"));

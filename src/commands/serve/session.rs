@@ -18,7 +18,7 @@ use std::path::PathBuf;
 
 use planner::scene::task::StepKind;
 use tasks::hold::{Hold, HoldError, ResumeError};
-use tasks::schedule::Schedule;
+use tasks::schedule::{Schedule, WriteOptions};
 use tasks::sequencer::{Procedure, SequenceOptions};
 use tasks::{AbortError, Planner, Retreat, SCHEMA_VERSION};
 
@@ -66,7 +66,10 @@ impl Outputs {
     /// file of that name from an earlier session is replaced).
     pub fn write(&mut self, kind: &str, schedule: &Schedule) -> Result<PathBuf, String> {
         let path = self.dir.join(format!("{:04}-{kind}.csv", self.written + 1));
-        schedule.write_csv(&path).map_err(|e| format!("writing {}: {e}", path.display()))?;
+        // Unsynced: the controller reads it at once, and a plan is worthless after a power
+        // loss; the sync would cost the answer milliseconds (README, "Planning service").
+        let options = WriteOptions { unsynced: true, ..WriteOptions::default() };
+        schedule.write_csv_with(&path, &options).map_err(|e| format!("writing {}: {e}", path.display()))?;
         self.written += 1;
         Ok(path)
     }

@@ -17,6 +17,9 @@ use super::{MotorSteps, Schedule, ScheduleError};
 pub struct WriteOptions {
     /// Adds a `<cable>_steps` column per cable (see [`MotorSteps`]).
     pub motor_steps: Option<MotorSteps>,
+    /// Leaves the file unsynced to disk ([`files::write_atomic_unsynced`]): still whole or
+    /// absent for every reader, but not kept through a power loss.
+    pub unsynced: bool,
 }
 
 impl Schedule {
@@ -51,7 +54,7 @@ impl Schedule {
     /// Writes the CSV with `options` to `path`, whole or not at all.
     pub fn write_csv_with(&self, path: &Path, options: &WriteOptions) -> Result<(), ScheduleError> {
         let text = self.to_csv(options)?;
-        files::write_atomic(path, text.as_bytes())
-            .map_err(|source| ScheduleError::Io { path: path.to_path_buf(), source })
+        let write = if options.unsynced { files::write_atomic_unsynced } else { files::write_atomic };
+        write(path, text.as_bytes()).map_err(|source| ScheduleError::Io { path: path.to_path_buf(), source })
     }
 }
