@@ -195,7 +195,8 @@ impl Planner {
         &self.scene
     }
 
-    /// The scene as loaded (the platform in the file's layout, the head where the file put it).
+    /// The scene as loaded (the platform in the file's layout, the head where the file put it,
+    /// its mouth as [`Planner::set_mouth_opening`] last opened it).
     pub fn layout(&self) -> &Scene {
         &self.layout
     }
