@@ -10,6 +10,11 @@
 //! completely written before the stop are whole and stay.
 //!
 //! Exactly one of the main thread ([`finish`]) and the watchdog decides how the process ends.
+//!
+//! The commands that run many independent jobs and write no file (`sweep`, `suite`) start it
+//! with [`OnSignal::Finish`] instead: the first signal only sets [`interrupted`], which their
+//! loop checks between jobs, so they print what finished (marked as interrupted) and exit 1;
+//! a second signal, or the time limit, still stops the process at once as above.
 
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -24,6 +29,18 @@ pub const SHORT_DEFAULT_S: f64 = 60.0;
 static DECIDED: AtomicBool = AtomicBool::new(false);
 /// The signal that arrived (0: none), stored by the signal handler.
 static SIGNAL: AtomicUsize = AtomicUsize::new(0);
+/// Set by the watchdog on the first signal of an [`OnSignal::Finish`] command.
+static INTERRUPTED: AtomicUsize = AtomicUsize::new(0);
+
+/// What the first SIGINT/SIGTERM does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnSignal {
+    /// Remove the temporary files and end the process (status 1).
+    Exit,
+    /// Set [`interrupted`] and let the command finish the jobs under way and report what
+    /// finished; a second signal ends the process as [`OnSignal::Exit`] does.
+    Finish,
+}
 
 /// Why the watchdog stops the program.
 #[derive(Clone, Copy, Debug)]
@@ -57,14 +74,37 @@ pub fn parse_seconds(text: &str) -> Result<f64, SecondsError> {
 
 /// Starts the watchdog of `command` (its name, for the message) with a limit of `seconds`.
 /// A limit too large for the clock is no limit (signals are still handled).
-pub fn start(command: &'static str, seconds: f64) -> std::io::Result<()> {
+pub fn start(command: &'static str, seconds: f64, on_signal: OnSignal) -> std::io::Result<()> {
     let deadline = Duration::try_from_secs_f64(seconds).ok().and_then(|d| Instant::now().checked_add(d));
-    let wait = Waiter::new()?;
-    std::thread::Builder::new().name("watchdog".into()).spawn(move || {
+    let mut wait = Waiter::new()?;
+    std::thread::Builder::new().name("watchdog".into()).spawn(move || loop {
         let why = wait.until(deadline);
+        if let (Stop::Signal(s), OnSignal::Finish) = (why, on_signal) {
+            if INTERRUPTED.load(Ordering::SeqCst) == 0 && !DECIDED.load(Ordering::SeqCst) {
+                // The first signal: the command's loop takes it from here. Cleared, so that a
+                // second one is seen as new.
+                INTERRUPTED.store(s, Ordering::SeqCst);
+                SIGNAL.store(0, Ordering::SeqCst);
+                eprintln!(
+                    "swabplan: {command}: {}: finishing the runs under way, then printing what finished \
+                     (again to stop at once)",
+                    signal_name(s)
+                );
+                continue;
+            }
+        }
         stop(command, seconds, why);
+        return;
     })?;
     Ok(())
+}
+
+/// The signal that interrupted an [`OnSignal::Finish`] command (`SIGINT`...), once it came.
+pub fn interrupted() -> Option<String> {
+    match INTERRUPTED.load(Ordering::SeqCst) {
+        0 => None,
+        s => Some(signal_name(s)),
+    }
 }
 
 /// Called by the main thread when the command has returned, before it reports anything: from
@@ -136,7 +176,7 @@ impl Waiter {
         Ok(Self {})
     }
 
-    fn until(mut self, deadline: Option<Instant>) -> Stop {
+    fn until(&mut self, deadline: Option<Instant>) -> Stop {
         loop {
             if let Some(s) = signal() {
                 return Stop::Signal(s);

@@ -15,6 +15,12 @@ pub struct InvalidInput(pub String);
 #[error("{0}")]
 pub struct NoSolution(pub String);
 
+/// Marks a command stopped early by a signal after printing what finished (exit status 1,
+/// [`INTERRUPTED`]; `crate::deadline::OnSignal::Finish`).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Interrupted(pub String);
+
 pub const INVALID: u8 = 2;
 pub const NO_SOLUTION: u8 = 3;
 /// Stopped by SIGINT or SIGTERM (`crate::deadline`): "anything else".
@@ -28,6 +34,9 @@ pub fn status(error: &anyhow::Error) -> u8 {
         }
         if cause.is::<NoSolution>() {
             return NO_SOLUTION;
+        }
+        if cause.is::<Interrupted>() {
+            return INTERRUPTED;
         }
         if let Some(k) = cause.downcast_ref::<KinematicsError>() {
             return match k {

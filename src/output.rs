@@ -1,7 +1,8 @@
 //! JSON output: one object per line, each with `schema_version` first; [`location`]: where
-//! output files go, checked before any work.
+//! output files go, checked before any work; [`table`]: text tables whose columns line up.
 
 pub mod location;
+pub mod table;
 
 use serde::Serialize;
 

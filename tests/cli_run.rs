@@ -180,7 +180,7 @@ fn dry_run_succeeds_on_every_head_variant_the_steps_support() {
     assert_eq!(text.lines().count(), 11, "{text}");
     let steps: Vec<&str> = text.lines().skip(1).filter(|l| !l.starts_with("      ")).take(8).collect();
     assert!(steps.iter().all(|l| l.trim_end().ends_with("ok")), "{text}");
-    let duration: f64 = steps.iter().filter_map(|l| l.split_whitespace().nth(2)?.parse::<f64>().ok()).sum();
+    let duration: f64 = steps.iter().filter_map(|l| l.split(" | ").nth(2)?.trim().parse::<f64>().ok()).sum();
     let samples = (duration * 10.0 + 1e-6).floor() as u64 + 1;
     // The clinic's 1 mm press at the default 0.68 N/mm (scenes/README.md): 0.68 N, abort 1.4 N.
     let contact = "      contact (press, expected force): posterior_wall 1 mm 0.68 N, tonsil_left 1 mm 0.68 N, \

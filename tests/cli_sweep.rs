@@ -78,7 +78,7 @@ fn the_same_arguments_give_the_same_bytes_whatever_the_threads() {
     for o in [&one, &two, &again] {
         assert!(o.status.success(), "{}", stderr(o));
     }
-    assert!(stderr(&one).contains("on 1 threads") && stderr(&two).contains("on 2 threads"));
+    assert!(stderr(&one).contains("on 1 thread\n") && stderr(&two).contains("on 2 threads"));
     assert_eq!(String::from_utf8_lossy(&two.stdout), String::from_utf8_lossy(&again.stdout), "same arguments twice");
     assert_eq!(String::from_utf8_lossy(&one.stdout), String::from_utf8_lossy(&two.stdout), "1 thread vs 2");
     // Not a progress bar when stderr is not a terminal: plain lines, no cursor control.
@@ -90,7 +90,7 @@ fn the_table_names_the_margins_and_the_failures() {
     let out = sweep(&["scenes/clinic.yaml", "--variants", "1", "--margins", "0.5"], None);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.starts_with("sweep of scenes/clinic.yaml: 1 patients (1 men, 0 women), seed 0"), "{text}");
+    assert!(text.starts_with("sweep of scenes/clinic.yaml: 1 patient (1 man, 0 women), seed 0"), "{text}");
     assert!(text.contains("margin") && text.contains("  0.5 ") && text.contains("  2* "), "{text}");
 }
 

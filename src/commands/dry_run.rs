@@ -131,11 +131,32 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "-".into(), |x| format!("{x:.digits$}"))
 }
 
+/// The worst retreat of a step inside the mouth: `8.33`, with `(1 of 5 failed)` when some of
+/// its times had none; `-` for the other steps.
+fn retreat(r: &StepReport) -> String {
+    let Some(t) = &r.retreat else { return "-".into() };
+    let worst = t.worst_s.map_or_else(|| "none".to_string(), time);
+    match t.failures {
+        0 => worst,
+        n => format!("{worst} ({n} of {} failed)", t.samples),
+    }
+}
+
 fn table(reports: &[StepReport]) -> Result<()> {
-    print_line(&format!(
-        "{:>2}  {:<8} {:>8} {:>9} {:>9} {:>9}  {:<28} {:>14}  {:<32} result",
-        "#", "step", "time s", "tip mm", "bound mm", "clear mm", "closest", "cable mm/s", "contacts (mm)"
-    ))?;
+    use crate::output::table::{Align::*, Table};
+    let mut t = Table::new(&[
+        ("#", Right),
+        ("step", Left),
+        ("time s", Right),
+        ("tip mm", Right),
+        ("bound mm", Right),
+        ("clear mm", Right),
+        ("closest", Left),
+        ("cable mm/s", Right),
+        ("contacts (mm)", Left),
+        ("retreat s", Right),
+        ("result", Left),
+    ]);
     for r in reports {
         let closest = r.closest.as_ref().map_or_else(|| "-".into(), |[a, b]| format!("{a}/{b}"));
         let cable = match (r.peak_cable_speed, r.cable_speed_limit) {
@@ -151,18 +172,24 @@ fn table(reports: &[StepReport]) -> Result<()> {
             Some(why) => format!("{}: {why}", r.result),
             None => r.result.to_string(),
         };
-        print_line(&format!(
-            "{:>2}  {:<8} {:>8} {:>9.1} {:>9.1} {:>9}  {:<28} {:>14}  {:<32} {result}",
-            r.index,
-            r.step,
+        t.push(vec![
+            r.index.to_string(),
+            r.step.clone(),
             time(r.duration_s),
-            r.tip_travel_mm,
-            r.displacement_bound_mm,
+            format!("{:.1}", r.tip_travel_mm),
+            format!("{:.1}", r.displacement_bound_mm),
             opt(r.min_clearance, 2),
             closest,
             cable,
-            contacts
-        ))?;
+            contacts,
+            retreat(r),
+            result,
+        ]);
+    }
+    let (header, rows) = t.lines();
+    print_line(&header)?;
+    for (r, row) in reports.iter().zip(rows) {
+        print_line(&row)?;
         // The planned press and its expected force per region (stiffness × press), one line.
         if let Some(abort) = r.strokes.iter().map(|k| k.abort_force_n).reduce(f64::min) {
             let each: Vec<String> = r

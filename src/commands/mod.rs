@@ -5,6 +5,7 @@ pub mod bench;
 pub mod cables;
 pub mod check;
 pub mod clearance;
+pub mod completions;
 pub mod dry_run;
 pub mod fk;
 pub mod ik;

@@ -10,6 +10,10 @@
 //! Exit status: 0 when every scene meets its expectation (and golden file), 1 when one does
 //! not, 2 when a scene or its expectation is invalid input (the loader refuses a scene that
 //! does not expect it, a missing or malformed `expect:` block, no scene in DIR).
+//!
+//! On SIGINT/SIGTERM (`crate::deadline::OnSignal::Finish`) the scene under way finishes, no
+//! other starts, and the finished scenes are printed as above, marked as interrupted (the
+//! summary's `interrupted` and `finished`); exit status 1.
 
 use std::path::{Path, PathBuf};
 
@@ -17,7 +21,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 use tasks::regression::{compare_golden, golden_path, golden_text, run_scene, scene_files, SceneRun};
 
-use crate::exit::InvalidInput;
+use crate::exit::{Interrupted, InvalidInput};
 use crate::output::{print_json, print_line};
 
 #[derive(clap::Args)]
@@ -69,6 +73,13 @@ struct SummaryJson {
     failed: usize,
     invalid: usize,
     success: bool,
+    /// Only when stopped by a signal: `scenes` etc. count the finished scenes, of `of`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    interrupted: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    finished: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    of: Option<usize>,
 }
 
 pub fn run(args: &Args) -> Result<()> {
@@ -82,6 +93,9 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let mut rows = Vec::with_capacity(files.len());
     for file in &files {
+        if crate::deadline::interrupted().is_some() {
+            break;
+        }
         eprintln!("swabplan: [{}/{}] {}", rows.len() + 1, files.len(), file.display());
         rows.push(match run_scene(file) {
             Ok(run) => judged(args, file, &run)?,
@@ -97,18 +111,33 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let invalid = rows.iter().filter(|r| r.invalid).count();
     let failed = rows.iter().filter(|r| !r.pass && !r.invalid).count();
+    let signal = crate::deadline::interrupted().filter(|_| rows.len() < files.len());
     let summary = SummaryJson {
         dir: args.dir.display().to_string(),
         scenes: rows.len(),
         passed: rows.len() - failed - invalid,
         failed,
         invalid,
-        success: failed == 0 && invalid == 0,
+        success: failed == 0 && invalid == 0 && signal.is_none(),
+        interrupted: signal.as_ref().map(|_| true),
+        finished: signal.as_ref().map(|_| rows.len()),
+        of: signal.as_ref().map(|_| files.len()),
     };
     if args.json {
         print_json(&summary)?;
     } else {
         print_line(&format!("{} of {} scenes pass", summary.passed, summary.scenes))?;
+    }
+    if let Some(signal) = signal {
+        if !args.json {
+            print_line(&format!("interrupted after {} of {} scenes", rows.len(), files.len()))?;
+        }
+        return Err(Interrupted(format!(
+            "suite: interrupted by {signal} after {} of {} scenes",
+            rows.len(),
+            files.len()
+        ))
+        .into());
     }
     if invalid > 0 {
         return Err(InvalidInput(format!("{invalid} of {} scenes are invalid input", rows.len())).into());

@@ -10,6 +10,11 @@
 //!
 //! With `--shard K/N` it runs only shard K's patients and prints JSON lines for
 //! `swabplan sweep-merge` (`tasks::sweep::shard`) instead of the summary.
+//!
+//! On SIGINT/SIGTERM (`crate::deadline::OnSignal::Finish`) the runs under way finish, no new
+//! one starts, and the summary of the patients whose every run finished is printed, marked as
+//! interrupted (the JSON's `interrupted` and `finished`); exit status 1. A shard prints
+//! nothing then: its lines are whole or not at all.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -22,10 +27,11 @@ use serde::Serialize;
 use tasks::mcap_export::sha256_hex;
 use tasks::sweep::shard::{patient_lines, HeaderTag, LoaderRefusal};
 use tasks::sweep::{
-    run_sweep_of, summarise, Outcome, Shard, ShardError, ShardHeader, Spread, Summary, SweepError, SweepSettings,
+    run_sweep_of_until, summarise, Outcome, Sex, Shard, ShardError, ShardHeader, Spread, Summary, SweepError,
+    SweepSettings,
 };
 
-use crate::exit::InvalidInput;
+use crate::exit::{Interrupted, InvalidInput};
 use crate::output::{print_json, print_line, SCHEMA_VERSION};
 
 #[derive(clap::Args)]
@@ -107,8 +113,31 @@ struct SweepJson<'a> {
     scene: String,
     spread: Spread,
     place: bool,
+    /// Only when stopped by a signal (absent otherwise: a whole sweep's bytes are unchanged).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    interrupted: Option<bool>,
+    /// The patients summed up when interrupted: those whose every run finished.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    finished: Option<usize>,
     #[serde(flatten)]
     summary: &'a Summary,
+}
+
+/// A sweep stopped by a signal: how many of the patients asked for finished.
+#[derive(Clone, Copy, Debug)]
+pub struct Stopped {
+    pub finished: usize,
+    pub of: usize,
+}
+
+/// `n` and `noun`, plural unless `n` is 1 ("1 margin", "3 margins").
+fn count(n: usize, noun: &str) -> String {
+    match (n, noun) {
+        (1, _) => format!("1 {noun}"),
+        (_, "man") => format!("{n} men"),
+        (_, "woman") => format!("{n} women"),
+        _ => format!("{n} {noun}s"),
+    }
 }
 
 /// The progress display: a bar on a terminal, otherwise a plain line at every quarter.
@@ -176,17 +205,23 @@ pub fn run(args: &Args) -> Result<()> {
     let progress = Progress::new(runs);
     let share = args.shard.map_or(String::new(), |s| format!("shard {s}: {} of ", of.len()));
     eprintln!(
-        "swabplan: sweep: {share}{} patients x {} margins ({} mm) = {runs} runs on {} threads",
-        settings.variants,
-        margins.len(),
+        "swabplan: sweep: {share}{} x {} ({} mm) = {} on {}",
+        count(settings.variants, "patient"),
+        count(margins.len(), "margin"),
         margins.iter().map(f64::to_string).collect::<Vec<_>>().join(", "),
-        tasks::sweep::run::threads()
+        count(runs, "run"),
+        count(tasks::sweep::run::threads(), "thread")
     );
     let began = Instant::now();
-    let outcomes = run_sweep_of(scene, &settings, &of, &|o| progress.finished(o));
+    let stop = || crate::deadline::interrupted().is_some();
+    let outcomes = run_sweep_of_until(scene, &settings, &of, &|o| progress.finished(o), &stop);
     progress.finish();
-    let outcomes = outcomes.map_err(invalid)?;
-    eprintln!("swabplan: sweep: {runs} runs in {:.1} s", began.elapsed().as_secs_f64());
+    let mut outcomes = outcomes.map_err(invalid)?;
+    eprintln!("swabplan: sweep: {} in {:.1} s", count(outcomes.len(), "run"), began.elapsed().as_secs_f64());
+    let stopped = crate::deadline::interrupted().map(|signal| {
+        let finished = keep_finished_patients(&mut outcomes, margins.len());
+        (signal, Stopped { finished, of: of.len() })
+    });
     let mut times: Vec<f64> = outcomes.iter().map(|o| o.elapsed_s * 1e3).collect();
     times.sort_by(f64::total_cmp);
     let q = |p| tasks::sweep::summary::quantile(&times, p).unwrap_or(f64::NAN);
@@ -199,6 +234,14 @@ pub fn run(args: &Args) -> Result<()> {
     );
     let refusals = tasks::sweep::run::loader_refusals(scene, &margins);
     let scene_name = args.scene.display().to_string();
+    if let (Some((signal, s)), Some(_)) = (&stopped, args.shard) {
+        return Err(Interrupted(format!(
+            "sweep: interrupted by {signal} after {} of {} patients; a shard's lines are printed whole or not \
+             at all: run the shard again",
+            s.finished, s.of
+        ))
+        .into());
+    }
     if let Some(shard) = args.shard {
         let bytes = std::fs::read(&args.scene).with_context(|| format!("{scene_name}: reading it again"))?;
         let header = ShardHeader {
@@ -225,17 +268,52 @@ pub fn run(args: &Args) -> Result<()> {
         }
         return print_line(&lines.join("\n"));
     }
-    let summary = summarise(&outcomes, settings.variants, settings.seed, scene.margin, &refusals);
-    print_summary(&scene_name, settings.spread, settings.place, &summary, args.json)
+    let mut summary = summarise(&outcomes, settings.variants, settings.seed, scene.margin, &refusals);
+    let Some((signal, stopped)) = stopped else {
+        return print_summary(&scene_name, settings.spread, settings.place, &summary, args.json, None);
+    };
+    // The patients summed up are the finished ones: their sexes, not the whole sweep's.
+    let patients = || outcomes.iter().filter(|o| o.margin == scene.margin);
+    summary.men = patients().filter(|o| o.sex == Sex::Man).count();
+    summary.women = patients().filter(|o| o.sex == Sex::Woman).count();
+    print_summary(&scene_name, settings.spread, settings.place, &summary, args.json, Some(stopped))?;
+    Err(Interrupted(format!("sweep: interrupted by {signal} after {} of {} patients", stopped.finished, stopped.of))
+        .into())
 }
 
-/// Prints a sweep's summary as `sweep` does: one JSON object with `json`, else the table.
-/// `sweep-merge` prints the merged shards' with it, so the bytes are the single run's.
-pub fn print_summary(scene: &str, spread: Spread, place: bool, summary: &Summary, json: bool) -> Result<()> {
-    if json {
-        return print_json(&SweepJson { scene: scene.to_string(), spread, place, summary });
+/// Keeps the outcomes of the patients whose every one of `margins` runs finished (an
+/// interrupted sweep's); returns how many patients that is.
+fn keep_finished_patients(outcomes: &mut Vec<Outcome>, margins: usize) -> usize {
+    let mut runs: std::collections::BTreeMap<usize, usize> = std::collections::BTreeMap::new();
+    for o in outcomes.iter() {
+        *runs.entry(o.variant).or_insert(0) += 1;
     }
-    table(scene, summary)
+    outcomes.retain(|o| runs.get(&o.variant) == Some(&margins));
+    runs.values().filter(|&&n| n == margins).count()
+}
+
+/// Prints a sweep's summary as `sweep` does: one JSON object with `json`, else the table;
+/// `stopped` marks an interrupted sweep's. `sweep-merge` prints the merged shards' with it, so
+/// the bytes are the single run's.
+pub fn print_summary(
+    scene: &str,
+    spread: Spread,
+    place: bool,
+    summary: &Summary,
+    json: bool,
+    stopped: Option<Stopped>,
+) -> Result<()> {
+    if json {
+        return print_json(&SweepJson {
+            scene: scene.to_string(),
+            spread,
+            place,
+            interrupted: stopped.map(|_| true),
+            finished: stopped.map(|s| s.finished),
+            summary,
+        });
+    }
+    table(scene, summary, stopped)
 }
 
 /// A sweep error is invalid input (exit status 2).
@@ -247,10 +325,17 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "-".into(), |x| format!("{x:.digits$}"))
 }
 
-fn table(scene: &str, s: &Summary) -> Result<()> {
+fn table(scene: &str, s: &Summary, stopped: Option<Stopped>) -> Result<()> {
+    let patients = match stopped {
+        None => count(s.variants, "patient"),
+        Some(x) => format!("interrupted after {} of {}, the summary is theirs:", x.finished, count(x.of, "patient")),
+    };
     print_line(&format!(
-        "sweep of {scene}: {} patients ({} men, {} women), seed {}; the scene's margin {} mm",
-        s.variants, s.men, s.women, s.seed, s.margin
+        "sweep of {scene}: {patients} ({}, {}), seed {}; the scene's margin {} mm",
+        count(s.men, "man"),
+        count(s.women, "woman"),
+        s.seed,
+        s.margin
     ))?;
     print_line(&format!(
         "{:>7} {:>6} {:>6} {:>8}   {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}",
@@ -325,9 +410,19 @@ fn table(scene: &str, s: &Summary) -> Result<()> {
     if s.failures.is_empty() {
         return print_line("failures: none");
     }
-    print_line("failures (margin, step, count: reason with its numbers as #):")?;
+    print_line("failures (margin, step, kind, runs: reason with its numbers as #; then one patient's own):")?;
+    let kind_width = s.failures.iter().map(|f| f.kind.len()).max().unwrap_or(0);
     for f in &s.failures {
-        print_line(&format!("{:>7} {:>2} {:<8} {:>6}: {}", f.margin, f.index, f.step, f.count, f.reason))?;
+        print_line(&format!(
+            "{:>7} {:>2} {:<8} {:<kind_width$} {:>8}: {}",
+            f.margin,
+            f.index,
+            f.step,
+            f.kind,
+            count(f.count, "run"),
+            f.reason
+        ))?;
+        print_line(&format!("{:>7} e.g. patient {}: {}", "", f.example_variant, f.example))?;
     }
     Ok(())
 }

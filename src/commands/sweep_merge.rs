@@ -38,7 +38,7 @@ pub fn run(args: &Args) -> Result<()> {
         merged.outcomes.len()
     );
     let summary = summarise(&merged.outcomes, h.variants, h.seed, h.scene_margin, &merged.refusals);
-    super::sweep::print_summary(&h.scene, h.spread, h.place, &summary, args.json)
+    super::sweep::print_summary(&h.scene, h.spread, h.place, &summary, args.json, None)
 }
 
 /// Shards that do not merge are invalid input (exit status 2).

@@ -19,6 +19,9 @@ pub mod summary;
 pub mod variant;
 
 pub use patient::{patients, patients_in, Patient, Sex, Spread};
-pub use run::{margins, run_sweep, run_sweep_of, Failure, Outcome, PlacementRun, Success, SweepError, SweepSettings};
+pub use run::{
+    margins, run_sweep, run_sweep_of, run_sweep_of_until, Failure, Outcome, PlacementRun, Success, SweepError,
+    SweepSettings,
+};
 pub use shard::{merge, parse_shard, MergeError, Merged, Shard, ShardError, ShardFile, ShardHeader};
 pub use summary::{normalise_reason, summarise, AdjustmentUse, KindCount, PlacementSummary, Summary};

@@ -158,6 +158,19 @@ pub fn run_sweep_of(
     of: &[usize],
     on_done: &(dyn Fn(&Outcome) + Sync),
 ) -> Result<Vec<Outcome>, SweepError> {
+    run_sweep_of_until(scene, settings, of, on_done, &|| false)
+}
+
+/// [`run_sweep_of`] that can be stopped early (an interrupt): once `stop` returns true, the
+/// runs not yet begun are skipped and those under way finish. Returns the outcomes of the runs
+/// that ran, in (variant, margin) order; a patient may then have only some of its margins.
+pub fn run_sweep_of_until(
+    scene: &Scene,
+    settings: &SweepSettings,
+    of: &[usize],
+    on_done: &(dyn Fn(&Outcome) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<Outcome>, SweepError> {
     if settings.variants == 0 {
         return Err(SweepError::NoVariants);
     }
@@ -172,7 +185,10 @@ pub fn run_sweep_of(
     let jobs: Vec<(&Patient, usize)> = people.iter().flat_map(|p| (0..margins.len()).map(move |k| (p, k))).collect();
     let outcomes = jobs
         .par_iter()
-        .map(|&(patient, k)| {
+        .filter_map(|&(patient, k)| {
+            if stop() {
+                return None;
+            }
             let began = std::time::Instant::now();
             let (result, placement) = catch_unwind(AssertUnwindSafe(|| {
                 if settings.place {
@@ -204,7 +220,7 @@ pub fn run_sweep_of(
                 elapsed_s: began.elapsed().as_secs_f64(),
             };
             on_done(&outcome);
-            outcome
+            Some(outcome)
         })
         .collect();
     Ok(outcomes)
