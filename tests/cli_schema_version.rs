@@ -2,7 +2,7 @@
 //! (`tasks::SCHEMA_VERSION`): the quick commands, `bench --json` and `dry-run --json` (success
 //! and failure) here; the commands that need planned files first are checked against the same
 //! constant in their own tests ([`CHECKED`] says where). A command the program lists in its help
-//! but [`CHECKED`] does not fails [`every_command_has_its_schema_version_checked`].
+//! but neither [`CHECKED`] nor [`NO_JSON`] does fails [`every_command_has_its_schema_version_checked`].
 
 use std::process::Command;
 
@@ -28,6 +28,10 @@ const CHECKED: [(&str, &str); 19] = [
     ("place", "cli_place"),
     ("serve", "cli_serve"),
 ];
+
+/// The commands that print no JSON object at all (`completions`: a shell script), and the
+/// arguments that show it.
+const NO_JSON: [(&str, &[&str]); 1] = [("completions", &["completions", "bash"])];
 
 fn swabplan(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_swabplan"))
@@ -111,8 +115,14 @@ fn every_command_has_its_schema_version_checked() {
         .collect();
     let mut listed: Vec<&str> = commands.clone();
     listed.sort_unstable();
-    let mut checked: Vec<&str> = CHECKED.iter().map(|(c, _)| *c).collect();
+    let mut checked: Vec<&str> = CHECKED.iter().map(|(c, _)| *c).chain(NO_JSON.iter().map(|(c, _)| *c)).collect();
     checked.sort_unstable();
+    for (command, args) in NO_JSON {
+        let out = swabplan(args);
+        assert!(out.status.success(), "{command}");
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(!text.is_empty() && !text.lines().any(|l| l.starts_with('{')), "{command} prints JSON: {text}");
+    }
     assert_eq!(listed, checked, "every command of `swabplan --help` needs its schema_version check");
     // Each named test file exists and compares with the constant.
     for (command, file) in CHECKED {

@@ -111,6 +111,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let invalid = rows.iter().filter(|r| r.invalid).count();
     let failed = rows.iter().filter(|r| !r.pass && !r.invalid).count();
+    // A signal during the last scene interrupted nothing: the suite is whole.
     let signal = crate::deadline::interrupted().filter(|_| rows.len() < files.len());
     let summary = SummaryJson {
         dir: args.dir.display().to_string(),

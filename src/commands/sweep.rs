@@ -218,7 +218,8 @@ pub fn run(args: &Args) -> Result<()> {
     progress.finish();
     let mut outcomes = outcomes.map_err(invalid)?;
     eprintln!("swabplan: sweep: {} in {:.1} s", count(outcomes.len(), "run"), began.elapsed().as_secs_f64());
-    let stopped = crate::deadline::interrupted().map(|signal| {
+    // A signal after the last run began interrupted nothing: the sweep is whole.
+    let stopped = crate::deadline::interrupted().filter(|_| outcomes.len() < runs).map(|signal| {
         let finished = keep_finished_patients(&mut outcomes, margins.len());
         (signal, Stopped { finished, of: of.len() })
     });
