@@ -307,6 +307,8 @@ fn repeated_cable_length_violations_are_one_per_run_and_the_tolerance_is_settabl
             (v["what"].as_str().unwrap().to_string(), v["t"].as_f64().unwrap(), v["t_end"].as_f64())
         })
         .collect();
+    let rows: Vec<Option<u64>> = violations(&o).iter().map(|v| v["rows"].as_u64()).collect();
+    assert_eq!(rows, [Some(100), None, Some(50)]);
     assert_eq!(
         got,
         [("c1".to_string(), 1.0, Some(1.99)), ("c2".to_string(), 2.5, None), ("c1".to_string(), 3.0, Some(3.49))]

@@ -179,18 +179,23 @@ fn a_wrong_cable_length_is_reported() {
 }
 
 #[test]
-fn wrong_lengths_on_consecutive_rows_are_one_violation_per_run_and_a_missing_row_a_gap() {
+fn wrong_lengths_on_nearby_rows_are_one_violation_per_run_and_a_missing_row_a_gap() {
     let scene = scene("free", "");
     let mut s = smooth_move(0.0, 0.2, 5.0);
-    // c3 wrong on rows 100..=102 (the worst on 101), and on row 104 alone: two runs.
-    for (k, e) in [(100, 1e-4), (101, 3e-4), (102, 2e-4), (104, 1e-4)] {
+    // c3 wrong on rows 100..=102 (the worst on 101) and 104 (one passing row between, a
+    // flicker: the same run, 4 failing rows), and on row 115 alone (10 passing rows after 104,
+    // still the run) and on row 127 (11 after 115: a run of its own).
+    for (k, e) in [(100, 1e-4), (101, 3e-4), (102, 2e-4), (104, 1e-4), (115, 1e-4), (127, 1e-4)] {
         s.rows[k].cables[2] += e;
     }
     let report = validate(&scene, &s, &ValidateOptions::default()).unwrap();
-    let runs: Vec<_> = report.violations.iter().map(|v| (v.kind, v.what.as_str(), v.t, v.t_end)).collect();
+    let runs: Vec<_> = report.violations.iter().map(|v| (v.kind, v.what.as_str(), v.t, v.t_end, v.rows)).collect();
     assert_eq!(
         runs,
-        [(ViolationKind::CableLength, "c3", 1.0, Some(1.02)), (ViolationKind::CableLength, "c3", 1.04, None)]
+        [
+            (ViolationKind::CableLength, "c3", 1.0, Some(1.15), Some(5)),
+            (ViolationKind::CableLength, "c3", 1.27, None, None)
+        ]
     );
     assert!((report.violations[0].value.unwrap() - 3e-4).abs() < 1e-9);
     // Row 200 (2.0 s) taken out: the interval 1.99 .. 2.01 s is two periods.

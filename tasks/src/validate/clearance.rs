@@ -143,7 +143,16 @@ pub(crate) fn check_clearance(
 }
 
 fn unchecked(t: f64, what: String) -> Violation {
-    Violation { t, t_end: None, kind: ViolationKind::ClearanceUnchecked, what, value: None, limit: None, pair: None }
+    Violation {
+        rows: None,
+        t,
+        t_end: None,
+        kind: ViolationKind::ClearanceUnchecked,
+        what,
+        value: None,
+        limit: None,
+        pair: None,
+    }
 }
 
 fn flush(open: &mut Option<Violation>, out: &mut Vec<Violation>) {
@@ -195,5 +204,5 @@ fn failure_violation(f: &MotionFailure, t0: f64, t1: f64, margin: f64) -> Violat
         }
         FailureReason::Unproven => (ViolationKind::UnprovenClearance, None, Some(margin)),
     };
-    Violation { t, t_end: Some(t1), kind, what, value, limit, pair }
+    Violation { rows: None, t, t_end: Some(t1), kind, what, value, limit, pair }
 }

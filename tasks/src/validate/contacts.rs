@@ -26,7 +26,7 @@ fn tick(t: f64) -> i64 {
 }
 
 fn violation(t: f64, kind: ViolationKind, what: String, value: Option<f64>, limit: Option<f64>) -> Violation {
-    Violation { t, t_end: None, kind, what, value, limit, pair: None }
+    Violation { rows: None, t, t_end: None, kind, what, value, limit, pair: None }
 }
 
 pub(super) fn check_contacts(

@@ -289,6 +289,7 @@ fn check_join(scene: &Scene, schedule: &Schedule, c: &Continues, cable_tolerance
         let d = (a - b).abs();
         if d.is_nan() || d > tolerance {
             out.push(Violation {
+                rows: None,
                 t: first.t,
                 t_end: None,
                 kind: ViolationKind::Jump,

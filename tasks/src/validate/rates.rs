@@ -49,6 +49,7 @@ pub(crate) fn check_rates(
         keep_peak(speed_peak, drive.name, speed, drive.max_speed, times[k]);
         if over(speed, drive.max_speed) {
             out.push(Violation {
+                rows: None,
                 t: times[k],
                 t_end: Some(times[k + 1]),
                 kind: drive.speed_kind,
@@ -75,6 +76,7 @@ pub(crate) fn check_rates(
                 drive.accel_kind
             };
             out.push(Violation {
+                rows: None,
                 t: times[k],
                 t_end: None,
                 kind,

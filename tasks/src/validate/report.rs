@@ -127,10 +127,14 @@ pub struct Violation {
     /// Time (s): the row, or the start of the interval.
     pub t: f64,
     /// End of the interval (s) for interval checks (speeds, clearance); for row checks, the last
-    /// row of a run of consecutive rows failing the same way (one violation for the run, its
-    /// value the worst), absent for a single row.
+    /// row of a run of rows failing the same way (one violation for the run, its value the
+    /// worst; at most `RUN_GAP_ROWS`, 10, passing rows between two failing ones), absent for a
+    /// single row.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub t_end: Option<f64>,
+    /// For a run of row checks: how many of its rows fail (absent for a single row).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rows: Option<usize>,
     pub kind: ViolationKind,
     /// The cable, angle column, `stage`, or `part / other` for clearance.
     pub what: String,

@@ -11,7 +11,7 @@ use crate::schedule::{MotorSteps, Schedule};
 const ANGLE_SLACK: f64 = 1e-12;
 
 fn row_violation(t: f64, kind: ViolationKind, what: String, value: f64, limit: f64) -> Violation {
-    Violation { t, t_end: None, kind, what, value: Some(value), limit: Some(limit), pair: None }
+    Violation { rows: None, t, t_end: None, kind, what, value: Some(value), limit: Some(limit), pair: None }
 }
 
 /// Angle limits of every section at every row. `Robot::check_angles` decides; it stops at the
@@ -91,6 +91,7 @@ pub(crate) fn check_period(schedule: &Schedule, period: f64, out: &mut Vec<Viola
         let h = w[1].t - w[0].t;
         if (h - period).abs() > 1e-9 {
             out.push(Violation {
+                rows: None,
                 t: w[0].t,
                 t_end: Some(w[1].t),
                 kind: ViolationKind::Gap,
@@ -106,6 +107,11 @@ pub(crate) fn check_period(schedule: &Schedule, period: f64, out: &mut Vec<Viola
 /// Row violations (no `t_end`, in row order) of the same kind and column on consecutive rows
 /// merged into one per run: `t` its first row, `t_end` its last, the value the one farthest
 /// from the limit.
+/// Passing rows a run of one row check may hold between two failing rows (0.1 s at the
+/// clinic's 10 ms): an error that flickers around the tolerance (a schedule rounded to 6
+/// decimals) is one run, not one per stretch of rows above it.
+pub(crate) const RUN_GAP_ROWS: usize = 10;
+
 pub(crate) fn group_runs(violations: Vec<Violation>, schedule: &Schedule) -> Vec<Violation> {
     let index = |t: f64| schedule.rows.binary_search_by(|r| r.t.total_cmp(&t)).ok();
     let beyond = |v: &Violation| match (v.value, v.limit) {
@@ -119,13 +125,14 @@ pub(crate) fn group_runs(violations: Vec<Violation>, schedule: &Schedule) -> Vec
         let row = index(v.t);
         let key = (v.kind, v.what.clone());
         let extends = match (open.get(&key), row) {
-            (Some(&(i, last)), Some(k)) if v.t_end.is_none() && k == last + 1 => Some(i),
+            (Some(&(i, last)), Some(k)) if v.t_end.is_none() && k > last && k <= last + 1 + RUN_GAP_ROWS => Some(i),
             _ => None,
         };
         match extends {
             Some(i) => {
                 let run = &mut out[i];
                 run.t_end = Some(v.t);
+                run.rows = Some(run.rows.unwrap_or(1) + 1);
                 if beyond(&v) > beyond(run) {
                     (run.value, run.limit) = (v.value, v.limit);
                 }

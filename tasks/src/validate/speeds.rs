@@ -155,5 +155,5 @@ pub(crate) fn check_speeds(
 }
 
 fn violation(t: f64, t_end: f64, kind: ViolationKind, what: String, value: f64, limit: f64) -> Violation {
-    Violation { t, t_end: Some(t_end), kind, what, value: Some(value), limit: Some(limit), pair: None }
+    Violation { rows: None, t, t_end: Some(t_end), kind, what, value: Some(value), limit: Some(limit), pair: None }
 }
