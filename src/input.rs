@@ -37,15 +37,22 @@ pub fn parse_start_time(text: &str) -> std::result::Result<u64, tasks::mcap_expo
     Ok(ns)
 }
 
-/// Parses `a,b,c` into numbers; `what` names the option in the error.
+/// Parses `a,b,c` into numbers; `what` names the option in the error. Each must lie within
+/// ±10 000 (mm, rad, degrees or seconds), the range of every number in the files
+/// (`files::values::Finite`): nothing a command takes comes near it.
 pub fn numbers(text: &str, what: &str) -> Result<Vec<f64>> {
     text.split(',')
         .map(|p| {
             let p = p.trim();
-            p.parse::<f64>()
+            let v = p
+                .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| InvalidInput(format!("{what}: `{p}` is not a finite number")).into())
+                .ok_or_else(|| InvalidInput(format!("{what}: `{p}` is not a finite number")))?;
+            if !files::values::Finite::accepts(v) {
+                return Err(InvalidInput(format!("{what}: expected a number from -10000 to 10000, got `{p}`")).into());
+            }
+            Ok(v)
         })
         .collect()
 }

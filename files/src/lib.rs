@@ -2,8 +2,9 @@
 //!
 //! - [`error`]: [`FileError`] (`FILE:LINE:COLUMN: field.path: what was expected`) and the YAML
 //!   reader that produces it ([`parse_yaml`], [`load_yaml`], [`read_text`]);
-//! - [`values`]: checked values of user files ([`Positive`], [`NonNegative`], [`Finite`],
-//!   [`LimitDeg`], [`AtLeastOne`], [`Vec3`]), rejected at their own line and column;
+//! - [`values`]: checked values of user files, each with its physical range ([`Positive`],
+//!   [`NonNegative`], [`Finite`], [`AngleDeg`], [`LimitDeg`], [`Margin`], [`Speed`], [`Accel`],
+//!   [`AtLeastOne`], [`Vec3`]), rejected at their own line and column;
 //! - `pose`: [`PoseFile`], a rigid pose as written in user files, and [`PoseError`];
 //! - [`atomic`]: writing a file whole or not at all ([`write_atomic`], [`TempFile`],
 //!   [`commit_all`] for several files that appear together);
@@ -26,7 +27,7 @@ mod yaml_locate;
 pub use atomic::{commit_all, write_atomic, TempFile};
 pub use error::{load_yaml, parse_yaml, read_text, FileError};
 pub use pose::{PoseError, PoseFile};
-pub use values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive, Vec3};
+pub use values::{Accel, AngleDeg, AtLeastOne, Finite, LimitDeg, Margin, NonNegative, Positive, Speed, Vec3};
 
 /// Tests that use the registry take it shared; the one that sweeps it takes it alone.
 #[cfg(test)]

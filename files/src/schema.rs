@@ -1,50 +1,37 @@
 //! JSON Schema of the checked file values, for the schema of the file formats. The checks the
-//! readers make are stated as schema bounds where JSON Schema can say them.
+//! readers make are stated as schema bounds where JSON Schema can say them: every range of
+//! [`crate::values`] is a `minimum` (or `exclusiveMinimum`) and a `maximum`.
 
 use std::borrow::Cow;
 
 use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 
-use crate::values::{AtLeastOne, Finite, LimitDeg, NonNegative, Positive, Vec3};
+use crate::values::{Accel, AngleDeg, AtLeastOne, Finite, LimitDeg, Margin, NonNegative, Positive, Speed, Vec3};
 
-impl JsonSchema for Positive {
-    fn schema_name() -> Cow<'static, str> {
-        "Positive".into()
-    }
-    fn json_schema(_: &mut SchemaGenerator) -> Schema {
-        json_schema!({ "type": "number", "exclusiveMinimum": 0.0, "description": "a positive number" })
-    }
+macro_rules! ranged_schema {
+    ($($name:ident),*) => {$(
+        impl JsonSchema for $name {
+            fn schema_name() -> Cow<'static, str> {
+                stringify!($name).into()
+            }
+            fn json_schema(_: &mut SchemaGenerator) -> Schema {
+                if $name::MIN_EXCLUSIVE {
+                    json_schema!({
+                        "type": "number", "exclusiveMinimum": $name::MIN, "maximum": $name::MAX,
+                        "description": $name::EXPECTED
+                    })
+                } else {
+                    json_schema!({
+                        "type": "number", "minimum": $name::MIN, "maximum": $name::MAX,
+                        "description": $name::EXPECTED
+                    })
+                }
+            }
+        }
+    )*};
 }
 
-impl JsonSchema for NonNegative {
-    fn schema_name() -> Cow<'static, str> {
-        "NonNegative".into()
-    }
-    fn json_schema(_: &mut SchemaGenerator) -> Schema {
-        json_schema!({ "type": "number", "minimum": 0.0, "description": "a number ≥ 0" })
-    }
-}
-
-impl JsonSchema for Finite {
-    fn schema_name() -> Cow<'static, str> {
-        "Finite".into()
-    }
-    fn json_schema(_: &mut SchemaGenerator) -> Schema {
-        json_schema!({ "type": "number", "description": "a finite number" })
-    }
-}
-
-impl JsonSchema for LimitDeg {
-    fn schema_name() -> Cow<'static, str> {
-        "LimitDeg".into()
-    }
-    fn json_schema(_: &mut SchemaGenerator) -> Schema {
-        json_schema!({
-            "type": "number", "exclusiveMinimum": 0.0, "exclusiveMaximum": 180.0,
-            "description": "an angle limit in degrees between 0 and 180 (exclusive)"
-        })
-    }
-}
+ranged_schema!(Positive, NonNegative, Finite, AngleDeg, LimitDeg, Margin, Speed, Accel);
 
 impl JsonSchema for AtLeastOne {
     fn schema_name() -> Cow<'static, str> {
@@ -61,8 +48,9 @@ impl JsonSchema for Vec3 {
     }
     fn json_schema(_: &mut SchemaGenerator) -> Schema {
         json_schema!({
-            "type": "array", "items": { "type": "number" }, "minItems": 3, "maxItems": 3,
-            "description": "[x, y, z]"
+            "type": "array", "items": { "type": "number", "minimum": Finite::MIN, "maximum": Finite::MAX },
+            "minItems": 3, "maxItems": 3,
+            "description": "[x, y, z], each from -10000 to 10000"
         })
     }
 }

@@ -32,7 +32,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::robot::{Cable, CableDrive, Robot, Section};
-use files::{parse_yaml, read_text, AtLeastOne, FileError, Finite, LimitDeg, NonNegative, PoseFile, Positive};
+use files::{parse_yaml, read_text, Accel, AngleDeg, AtLeastOne, FileError, LimitDeg, NonNegative, PoseFile, Positive, Speed};
 
 #[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -52,7 +52,7 @@ pub struct RobotFile {
 pub struct SectionFile {
     pub arc_length: Positive,
     pub connector: NonNegative,
-    pub plane_deg: Finite,
+    pub plane_deg: AngleDeg,
     pub limit_deg: LimitDeg,
     #[serde(default = "one_span")]
     pub spans: AtLeastOne,
@@ -70,7 +70,7 @@ fn one_span() -> AtLeastOne {
 pub struct CableFile {
     pub name: String,
     pub section: AtLeastOne,
-    pub angle_deg: Finite,
+    pub angle_deg: AngleDeg,
     pub radius: NonNegative,
     #[serde(default)]
     pub drive: Option<DriveFile>,
@@ -79,8 +79,8 @@ pub struct CableFile {
 #[derive(Debug, Clone, Copy, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DriveFile {
-    pub max_speed: Positive,
-    pub max_accel: Positive,
+    pub max_speed: Speed,
+    pub max_accel: Accel,
     #[serde(default)]
     pub spool_radius: Option<Positive>,
     #[serde(default)]

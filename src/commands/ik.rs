@@ -41,6 +41,19 @@ struct IkJson {
 pub fn run(args: &Args) -> Result<()> {
     let robot = super::load_robot(&args.robot)?;
     let [x, y, z] = input::fixed::<3>(&args.target, "target")?;
+    // Twice the straight robot (with its tool) is beyond any point it can reach by far: such a
+    // target is a typing error, not a search that fails.
+    let tool = if args.tool { robot.tip_from_tool().map_or(0.0, |t| t.translation.vector.norm()) } else { 0.0 };
+    let reach = robot.straight_length() + tool;
+    let distance = Vector3::new(x, y, z).norm();
+    if distance > 2.0 * reach {
+        return Err(InvalidInput(format!(
+            "target: expected a point within {:.0} mm of the base (twice the robot's reach of {reach:.0} mm), got one \
+             {distance:.0} mm away",
+            2.0 * reach
+        ))
+        .into());
+    }
     let frame = if args.tool { IkFrame::Tool } else { IkFrame::Tip };
     let mut target = IkTarget::position(Vector3::new(x, y, z), frame);
     if let (Some(axis), Some(tol)) = (&args.axis, args.axis_tol_deg) {

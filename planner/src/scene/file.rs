@@ -6,7 +6,7 @@ use schemars::JsonSchema;
 use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
-use files::values::{Finite, NonNegative, Positive, Vec3};
+use files::values::{Accel, AngleDeg, Finite, Margin, Speed, Vec3};
 use files::PoseFile;
 use kinematics::robot_file::RobotFile;
 
@@ -36,13 +36,13 @@ pub struct SceneFile {
     pub stage: Option<StageFile>,
     /// Start (park) angle of each section (degrees); default all 0.
     #[serde(default)]
-    pub start_deg: Option<Vec<Finite>>,
+    pub start_deg: Option<Vec<AngleDeg>>,
     /// Start position of the stage (mm); default 0.
     #[serde(default)]
     pub start_stage: Option<Finite>,
-    /// Clearance every contact-free motion must keep (mm); default 2.
+    /// Clearance every contact-free motion must keep (mm, 0 to 50); default 2.
     #[serde(default = "default_margin")]
-    pub margin: NonNegative,
+    pub margin: Margin,
     #[serde(default)]
     pub obstacles: Vec<ObstacleFile>,
     pub head: HeadFile,
@@ -68,8 +68,8 @@ pub struct SceneFile {
     pub expect: Option<serde_yaml::Value>,
 }
 
-fn default_margin() -> NonNegative {
-    NonNegative(DEFAULT_MARGIN)
+fn default_margin() -> Margin {
+    Margin(DEFAULT_MARGIN)
 }
 
 /// The insertion stage: moves the robot base along one fixed direction.
@@ -81,10 +81,10 @@ pub struct StageFile {
     pub direction: Option<Vec3>,
     /// `[min, max]` positions (mm), min < max.
     pub travel: [Finite; 2],
-    /// mm/s.
-    pub max_speed: Positive,
-    /// mm/s².
-    pub max_accel: Positive,
+    /// mm/s, 1 to 1000.
+    pub max_speed: Speed,
+    /// mm/s², 1 to 10 000.
+    pub max_accel: Accel,
 }
 
 /// `robot:` either names a robot file or holds one inline.

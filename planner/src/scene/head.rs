@@ -25,7 +25,7 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use files::values::{Finite, Positive};
+use files::values::{AngleDeg, Positive};
 use files::PoseFile;
 
 use super::mesh::{MeshDefect, MeshFile};
@@ -248,10 +248,10 @@ pub struct HeadFile {
     pub pose: PoseFile,
     /// Tilts the head back (chin up) for positive values, about the head frame's y axis through
     /// the mouth opening's centre, after `pose` (degrees).
-    pub pitch_deg: Finite,
+    pub pitch_deg: AngleDeg,
     /// Turns the face toward the patient's left for positive values, about the head frame's z
     /// axis, after `pose` and before the pitch (degrees).
-    pub yaw_deg: Finite,
+    pub yaw_deg: AngleDeg,
     pub size: HeadSize,
     pub mouth: Mouth,
     /// Incisors to the posterior pharyngeal wall along the corridor (mm); 88.
@@ -279,8 +279,8 @@ impl Default for HeadFile {
     fn default() -> Self {
         Self {
             pose: PoseFile::default(),
-            pitch_deg: Finite(0.0),
-            yaw_deg: Finite(0.0),
+            pitch_deg: AngleDeg(0.0),
+            yaw_deg: AngleDeg(0.0),
             size: HeadSize::default(),
             mouth: Mouth::default(),
             oral_depth: Positive(88.0),

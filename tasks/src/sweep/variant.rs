@@ -46,8 +46,8 @@ pub fn head_params(nominal: &HeadFile, p: &Patient) -> HeadFile {
     h.oral_depth = Positive(p.oral_depth);
     h.hard_palate.length = Positive(nominal.hard_palate.length.0 * depth_ratio);
     h.soft_palate.length = Positive(nominal.soft_palate.length.0 * depth_ratio);
-    h.pitch_deg = Finite(nominal.pitch_deg.0 + p.delta_pitch_deg);
-    h.yaw_deg = Finite(nominal.yaw_deg.0 + p.delta_yaw_deg);
+    h.pitch_deg = files::values::AngleDeg(nominal.pitch_deg.0 + p.delta_pitch_deg);
+    h.yaw_deg = files::values::AngleDeg(nominal.yaw_deg.0 + p.delta_yaw_deg);
     let at = nominal.pose.position.map_or([0.0; 3], |v| [v.0[0].0, v.0[1].0, v.0[2].0]);
     h.pose.position =
         Some(Vec3([Finite(at[0] + p.offset[0]), Finite(at[1] + p.offset[1]), Finite(at[2] + p.offset[2])]));

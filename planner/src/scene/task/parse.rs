@@ -41,9 +41,16 @@ impl<'a> Reader<'a> {
     }
 
     fn number(&self, field: &str, v: &Value) -> Result<f64, TaskError> {
+        // Within 10 m or 10 000 of any unit, as every number of a scene file
+        // (files::values::Finite): a step's lengths, angles, forces and seconds are all far
+        // below it.
         match v.as_f64() {
-            Some(x) if x.is_finite() => Ok(x),
-            _ => Err(self.bad(field, "expected a finite number")),
+            Some(x) if files::values::Finite::accepts(x) => Ok(x),
+            Some(x) => Err(self.bad(
+                field,
+                format!("expected a number from -10000 to 10000, got {}", files::values::Shown(x)),
+            )),
+            None => Err(self.bad(field, "expected a number")),
         }
     }
 
