@@ -161,6 +161,7 @@ pub(crate) fn plan_hold(
                 displacement_bound_mm: 0.0,
                 tip_travel_mm: 0.0,
                 peak_cable_speed: None,
+                sampled: false,
             }
         }
     };

@@ -336,6 +336,7 @@ pub(crate) fn plan_abort(
             displacement_bound_mm: 0.0,
             tip_travel_mm: 0.0,
             peak_cable_speed: None,
+            sampled: false,
         });
     }
     let all: Vec<&Piece> = pieces.iter().collect();

@@ -43,6 +43,10 @@ pub struct StepReport {
     /// The failure kind of a failed step (`unreachable`, `no_path`, ...; see `FailureKind`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<&'static str>,
+    /// Whether any of its motions was found by the sampling planner from random samples (the
+    /// seed's only effect, `Piece::sampled`); false when every motion is guided or a proven
+    /// straight connection, so the step's plan is the same for every seed.
+    pub sampled: bool,
     pub duration_s: f64,
     /// Metric path length of its motions (mm).
     pub displacement_bound_mm: f64,
@@ -142,6 +146,7 @@ pub fn step_reports(
         result,
         reason,
         failure: None,
+        sampled: false,
         duration_s: 0.0,
         displacement_bound_mm: 0.0,
         tip_travel_mm: 0.0,
@@ -277,6 +282,7 @@ fn measure(scene: &Scene, collision: &SceneCollision, ctx: Option<&Context>, m: 
         result: "ok",
         reason: None,
         failure: None,
+        sampled: m.pieces.iter().any(|p| p.sampled),
         duration_s: m.duration(),
         displacement_bound_mm: m.pieces.iter().map(|p| p.displacement_bound_mm).sum(),
         tip_travel_mm: m.pieces.iter().map(|p| p.tip_travel_mm).sum(),

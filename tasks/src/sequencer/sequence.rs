@@ -167,6 +167,10 @@ pub struct Piece {
     pub tip_travel_mm: f64,
     /// Peak cable speed the time scaling measured, and its limit (mm/s).
     pub peak_cable_speed: Option<(f64, f64)>,
+    /// The path came from the sampling planner's random samples: the only motions the seed
+    /// changes. False for guided segments, dwells, stops and free motions whose straight
+    /// connection was proven free (the planner's direct try, no sample drawn).
+    pub sampled: bool,
 }
 
 /// A step with its timed motions.
@@ -467,6 +471,7 @@ impl Sequencer<'_> {
             displacement_bound_mm: 0.0,
             tip_travel_mm: 0.0,
             peak_cable_speed: None,
+            sampled: false,
         })
     }
 }
@@ -589,6 +594,7 @@ impl<'a> SegmentTiming<'a> {
             displacement_bound_mm: plan.displacement_bound_mm,
             tip_travel_mm: plan.tip_travel_mm,
             peak_cable_speed: plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
+            sampled: plan.planner_stats.iterations > 0,
         };
         Ok(FreeMotion { piece: Some(piece), goal: plan.goal_index, min_clearance: plan.min_clearance })
     }
@@ -654,6 +660,7 @@ impl<'a> SegmentTiming<'a> {
             displacement_bound_mm: length,
             tip_travel_mm,
             peak_cable_speed: peak,
+            sampled: false,
         }))
     }
 
@@ -742,6 +749,7 @@ impl<'a> SegmentTiming<'a> {
             displacement_bound_mm: length,
             tip_travel_mm,
             peak_cable_speed: peak,
+            sampled: false,
         })
     }
 }
