@@ -54,7 +54,14 @@ fn a_stage_speed_of_1e_minus_300_is_refused_at_its_value() {
 
 #[test]
 fn a_margin_of_1e308_is_blamed_on_the_margin_not_the_mouth() {
-    refused("margin", "\nmargin: 2\n", "\nmargin: 1e308\n", "1e308", "margin", "a margin in mm from 0 to 50, got 1e308");
+    refused(
+        "margin",
+        "\nmargin: 2\n",
+        "\nmargin: 1e308\n",
+        "1e308",
+        "margin",
+        "a margin in mm from 0 to 50, got 1e308",
+    );
     // Just past the end of the range: still refused, so the bound is 50 and not "huge".
     refused("margin-51", "\nmargin: 2\n", "\nmargin: 50.5\n", "50.5", "margin", "a margin in mm from 0 to 50");
 }

@@ -32,7 +32,9 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::robot::{Cable, CableDrive, Robot, Section};
-use files::{parse_yaml, read_text, Accel, AngleDeg, AtLeastOne, FileError, LimitDeg, NonNegative, PoseFile, Positive, Speed};
+use files::{
+    parse_yaml, read_text, Accel, AngleDeg, AtLeastOne, FileError, LimitDeg, NonNegative, PoseFile, Positive, Speed,
+};
 
 #[derive(Debug, Clone, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
