@@ -343,8 +343,11 @@ fn bench_prints_a_table_and_json() {
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
     let rows: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    assert_eq!(rows.len(), 3);
-    for r in &rows {
+    assert_eq!(rows.len(), 4, "one object per planner, then one per query");
+    assert_eq!(rows[3]["query"], "park-to-mouth");
+    assert_eq!(rows[3]["solved"], 6);
+    assert_eq!(rows[3]["expect"], serde_json::Value::Null, "the fixed set states no expectation");
+    for r in &rows[..3] {
         assert_eq!(r["schema_version"], tasks::SCHEMA_VERSION);
         assert_eq!(r["success_rate"], 1.0);
         assert_eq!(r["runs"], 2);

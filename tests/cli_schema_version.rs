@@ -85,7 +85,7 @@ fn every_quick_command_prints_the_current_schema_version() {
 fn bench_and_dry_run_json_carry_the_current_schema_version() {
     let bench =
         lines(&["bench", "scenes/clinic.yaml", "--queries", "1", "--seeds", "1", "--iterations", "2000", "--json"]);
-    assert_eq!(bench.len(), 3, "one object per planner");
+    assert_eq!(bench.len(), 4, "one object per planner, then one per query");
     let ok = lines(&["dry-run", "scenes/regression/free_space.yaml", "--json"]);
     assert_eq!(ok[0]["success"], true, "{}", ok[0]);
     // A failing procedure (exit 3) still prints its object, with the version.
