@@ -11,7 +11,7 @@ use std::path::Path;
 use serde_json::Value;
 use support::{swabplan, temp_dir};
 
-const EXAMPLE: &str = "scenes/bench-queries.yaml";
+const EXAMPLE: &str = "scenes/bench/clinic-queries.yaml";
 
 fn json_lines(out: &std::process::Output) -> Vec<Value> {
     String::from_utf8_lossy(&out.stdout).lines().map(|l| serde_json::from_str(l).expect("JSON line")).collect()

@@ -70,7 +70,7 @@ fn bad_head_files_exit_2_located_and_write_nothing() {
         (
             "nan.yaml",
             "pose:\n  position: [700, 0, .nan]\n  rpy_deg: [0, 0, 180]\nmouth: { height: 45 }\n".into(),
-            ":2:22: pose.position[2]: expected a finite number",
+            ":2:22: pose.position[2]: expected a number from -10000 to 10000",
         ),
         ("no_mouth.yaml", pose.to_string(), ":1:1: mouth.height: missing"),
     ];

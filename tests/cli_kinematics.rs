@@ -121,7 +121,7 @@ fn a_broken_robot_file_is_reported_with_its_position() {
     let out = swabplan(&["fk", "--robot", file.to_str().unwrap(), "--angles", "0"], None);
     assert_eq!(out.status.code(), Some(2));
     let err = one_line_error(&out);
-    assert!(err.contains("bad.yaml:3:16: sections[0].connector: expected a number ≥ 0"), "{err}");
+    assert!(err.contains("bad.yaml:3:16: sections[0].connector: expected a number from 0 to 10000"), "{err}");
 }
 
 #[test]
@@ -213,12 +213,12 @@ fn ik_reaches_a_forward_kinematics_target_and_reports_unreachable_ones() {
     let out = swabplan(&["ik", "--robot", ROBOT, "--target", "-40,20,200"], None);
     assert_eq!(out.status.code(), Some(0));
     assert!(json_lines(&out)[0]["axis_error_deg"].is_null());
-    // Far beyond the 248 mm straight tip: unreachable, exit 3, and the distance is at least
-    // 1000 − 248 mm.
-    let out = swabplan(&["ik", "--robot", ROBOT, "--target", "0,0,1000"], None);
+    // Beyond the 248 mm straight tip (but within twice it, tests/cli_ranges.rs has farther):
+    // unreachable, exit 3, and the distance is at least 400 − 248 mm.
+    let out = swabplan(&["ik", "--robot", ROBOT, "--target", "0,0,400"], None);
     assert_eq!(out.status.code(), Some(3));
     let err = one_line_error(&out);
-    assert!(err.contains("unreachable") && err.contains("752.0000 mm"), "{err}");
+    assert!(err.contains("unreachable") && err.contains("152.0000 mm"), "{err}");
     // No tool on the series unit; a malformed target.
     assert_eq!(swabplan(&["ik", "--robot", UNIT, "--tool", "--target", "0,0,100"], None).status.code(), Some(2));
     assert_eq!(swabplan(&["ik", "--robot", ROBOT, "--target", "0,0"], None).status.code(), Some(2));

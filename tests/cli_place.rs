@@ -98,7 +98,13 @@ fn edited_clinic(from: &str, to: &str, tag: &str) -> PathBuf {
 fn bad_platform_blocks_are_located_errors_and_write_nothing() {
     let cases = [
         ("  x: [-150, 150]\n", "  x: [150, -150]\n", "platform.x", "min ≤ max", "minmax"),
-        ("  yaw_deg: [-35, 35]\n", "  yaw_deg: [-35, .nan]\n", "platform.yaw_deg", "finite", "nan"),
+        (
+            "  yaw_deg: [-35, 35]\n",
+            "  yaw_deg: [-35, .nan]\n",
+            "platform.yaw_deg",
+            "expected a number from -10000 to 10000, got NaN",
+            "nan",
+        ),
         (
             "    platform_column: [x, y, yaw]\n",
             "    platform_colum: [x, y, yaw]\n",

@@ -118,7 +118,7 @@ fn a_task_parameter_far_out_of_range_is_refused_at_the_step() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("task[5]") && err.contains("angle_deg"), "{err}");
-    assert!(err.contains("expected a number from -10000 to 10000, got 1e300"), "{err}");
+    assert!(err.contains("expected a finite number from -10000 to 10000, got 1e300"), "{err}");
 }
 
 #[test]

@@ -28,7 +28,7 @@ fn shipped_robots_load_with_the_papers_numbers() {
 #[test]
 fn negative_value_is_located_at_the_value() {
     let e = error_of("sections:\n  - arc_length: 50\n    connector: -10\n    plane_deg: 0\ncables: []\n");
-    assert!(e.starts_with("r.yaml:3:16: sections[0].connector: expected a number ≥ 0"), "{e}");
+    assert!(e.starts_with("r.yaml:3:16: sections[0].connector: expected a number from 0 to 10000"), "{e}");
 }
 
 #[test]

@@ -91,9 +91,9 @@ fn wrong_type_is_located() {
 #[test]
 fn negative_size_is_located() {
     let (text, line) = edited("size: [40, 40, 76.6]", "size: [40, -40, 76.6]");
-    expect_error(&text, line, "holder.size", "expected a positive number, got -40");
+    expect_error(&text, line, "holder.size", "expected a positive number from 0.001 to 10000, got -40");
     let (text, line) = edited("margin:", "margin: -1");
-    expect_error(&text, line, "margin", "≥ 0");
+    expect_error(&text, line, "margin", "expected a margin in mm from 0 to 50");
 }
 
 #[test]

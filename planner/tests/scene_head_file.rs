@@ -69,7 +69,9 @@ fn the_pose_uncertainty_is_read_and_a_negative_one_refused_at_its_place() {
     let text = e.to_string();
     // Line 6 (four of pose, one of mouth), column 27: where `-1` starts.
     assert!(
-        text.starts_with("patient.yaml:6:27:") && text.contains("uncertainty.angle_deg") && text.contains("≥ 0"),
+        text.starts_with("patient.yaml:6:27:")
+            && text.contains("uncertainty.angle_deg")
+            && text.contains("from 0 to 10000"),
         "{text}"
     );
 }
@@ -128,7 +130,7 @@ fn missing_required_fields_typos_and_nan_are_located_errors() {
         ),
         (
             "pose:\n  position: [700, .nan, 1200]\n  rpy_deg: [0, 0, 180]\nmouth: { height: 40 }\n".into(),
-            "patient.yaml:2:19: pose.position[1]: expected a finite number",
+            "patient.yaml:2:19: pose.position[1]: expected a number from -10000 to 10000",
             "NaN in the pose",
         ),
     ];

@@ -28,7 +28,7 @@ pub struct Args {
     /// Scene file (YAML).
     scene: PathBuf,
     /// The queries: a whole number N runs the first N of the fixed set (1 to 4); anything else
-    /// is a queries file (YAML, e.g. scenes/bench-queries.yaml; `./4` for a file named 4).
+    /// is a queries file (YAML, e.g. scenes/bench/clinic-queries.yaml; `./4` for a file named 4).
     #[arg(long, default_value = "4")]
     queries: String,
     /// Seeds per query.

@@ -46,10 +46,9 @@ impl<'a> Reader<'a> {
         // below it.
         match v.as_f64() {
             Some(x) if files::values::Finite::accepts(x) => Ok(x),
-            Some(x) => {
-                Err(self.bad(field, format!("expected a number from -10000 to 10000, got {}", files::values::Shown(x))))
-            }
-            None => Err(self.bad(field, "expected a number")),
+            Some(x) => Err(self
+                .bad(field, format!("expected a finite number from -10000 to 10000, got {}", files::values::Shown(x)))),
+            None => Err(self.bad(field, "expected a finite number")),
         }
     }
 

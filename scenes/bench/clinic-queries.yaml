@@ -1,5 +1,5 @@
 # Benchmark queries for the clinic scene (`swabplan bench scenes/clinic.yaml --queries
-# scenes/bench-queries.yaml`): one query per kind of goal, besides the built-in four. Format:
+# scenes/bench/clinic-queries.yaml`): one query per kind of goal, besides the built-in four. Format:
 # README.md, `swabplan bench`. World frame, mm; angles in degrees.
 queries:
   # Bend the robot a little, with the stage forward: a goal given as angles (and stage).
