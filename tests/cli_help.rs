@@ -46,14 +46,7 @@ fn time_limit_entry(help: &str) -> String {
 #[test]
 fn the_program_lists_exactly_these_commands() {
     let help = stdout(&["--help"]);
-    let commands: Vec<&str> = help
-        .lines()
-        .skip_while(|l| !l.starts_with("Commands:"))
-        .skip(1)
-        .take_while(|l| l.starts_with("  "))
-        .filter_map(|l| l.split_whitespace().next())
-        .filter(|c| *c != "help")
-        .collect();
+    let commands = support::help_commands(&help);
     let expected: Vec<&str> = DEFAULTS.iter().map(|(c, _)| *c).collect();
     assert_eq!(commands, expected, "{help}");
     // The program's own entry names no default: each command's help has its own.

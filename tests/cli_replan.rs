@@ -89,6 +89,12 @@ fn a_head_come_nearer_before_the_insertion_is_replanned_from_the_state_at_t() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Writes a measured head file: the clinic head's pose, then `rest`.
+fn write_head(path: &std::path::Path, rest: &str) {
+    let pose = "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\n";
+    std::fs::write(path, format!("{pose}{rest}")).expect("head file");
+}
+
 #[test]
 fn a_measured_heads_uncertainty_is_the_reports() {
     let dir = temp_dir("cli-replan-head");
@@ -96,12 +102,11 @@ fn a_measured_heads_uncertainty_is_the_reports() {
     // 0.5 + 98 mm · 0° + 30 mm/s · (2/30 + 0.010) s = 2.80 mm (the corridor's length does not
     // count).
     let head = dir.join("head.yaml");
-    std::fs::write(
+    write_head(
         &head,
-        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 45 }\n\
+        "mouth: { height: 45 }\n\
          uncertainty: { position_mm: 0.5, angle_deg: 0 }\n",
-    )
-    .expect("head file");
+    );
     let o = replan("8", &["--head", head.to_str().expect("utf-8")]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
@@ -110,32 +115,29 @@ fn a_measured_heads_uncertainty_is_the_reports() {
     // A mouth closed to 30 mm at 8 s (the swab in the corridor): the report changes the
     // opening, which is taken: the plan is still proven (the closed mouth keeps its margin
     // there), and not re-anchored whatever the decision.
-    std::fs::write(
+    write_head(
         &head,
-        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 30 }\n\
+        "mouth: { height: 30 }\n\
          uncertainty: { position_mm: 0, angle_deg: 0 }\n",
-    )
-    .expect("head file");
+    );
     let o = replan("8", &["--head", head.to_str().expect("utf-8"), "--head-speed-mm-s", "0"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(json(&o)["decision"], "continue");
     // Closed to 10 mm: the tongue is where the swab is, nothing is proven (status 3).
-    std::fs::write(
+    write_head(
         &head,
-        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 10 }\n\
+        "mouth: { height: 10 }\n\
          uncertainty: { position_mm: 0, angle_deg: 0 }\n",
-    )
-    .expect("head file");
+    );
     let o = replan("16", &["--head", head.to_str().expect("utf-8"), "--head-speed-mm-s", "0"]);
     assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(json(&o)["kind"], "no_retreat");
     // Another oral depth: not what a report can change, refused.
-    std::fs::write(
+    write_head(
         &head,
-        "pose:\n  position: [700, 0, 1200]\n  rpy_deg: [0, 0, 180]\npitch_deg: 10\nmouth: { height: 30 }\n\
+        "mouth: { height: 30 }\n\
          oral_depth: 84\n",
-    )
-    .expect("head file");
+    );
     let o = replan("8", &["--head", head.to_str().expect("utf-8")]);
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("more than the mouth's opening"));

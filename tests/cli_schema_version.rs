@@ -4,6 +4,8 @@
 //! constant in their own tests ([`CHECKED`] says where). A command the program lists in its help
 //! but neither [`CHECKED`] nor [`NO_JSON`] does fails [`every_command_has_its_schema_version_checked`].
 
+mod support;
+
 use std::process::Command;
 
 /// Every command and the test file that checks its JSON objects' `schema_version`.
@@ -105,14 +107,7 @@ fn every_command_has_its_schema_version_checked() {
     let out = swabplan(&["--help"]);
     assert!(out.status.success());
     let help = String::from_utf8_lossy(&out.stdout).to_string();
-    let commands: Vec<&str> = help
-        .lines()
-        .skip_while(|l| !l.starts_with("Commands:"))
-        .skip(1)
-        .take_while(|l| l.starts_with("  "))
-        .filter_map(|l| l.split_whitespace().next())
-        .filter(|c| *c != "help")
-        .collect();
+    let commands = support::help_commands(&help);
     let mut listed: Vec<&str> = commands.clone();
     listed.sort_unstable();
     let mut checked: Vec<&str> = CHECKED.iter().map(|(c, _)| *c).chain(NO_JSON.iter().map(|(c, _)| *c)).collect();

@@ -34,6 +34,17 @@ impl Serve {
         Self::start_with(out, &[])
     }
 
+    /// A service with `extra` options that has planned the task and confirmed its gate: the
+    /// plan runs.
+    fn running(out: &Path, extra: &[&str]) -> Self {
+        let mut s = Self::start_with(out, extra);
+        s.send(r#"{"type":"plan","id":"p"}"#);
+        s.next();
+        s.send(r#"{"type":"confirm","id":"c"}"#);
+        s.next();
+        s
+    }
+
     fn start_with(out: &Path, extra: &[&str]) -> Self {
         let mut child = Command::new(env!("CARGO_BIN_EXE_swabplan"))
             .args(["serve", SCENE, "--out"])
@@ -661,11 +672,7 @@ fn head_request(t: f64, world_from_head: &nalgebra::Isometry3<f64>, extra: &str)
 fn a_head_come_nearer_is_replanned_and_the_new_plan_runs() {
     use nalgebra::Translation3;
     let out = temp_dir("cli-serve-replan");
-    let mut s = Serve::start(&out);
-    s.send(r#"{"type":"plan","id":"p"}"#);
-    s.next();
-    s.send(r#"{"type":"confirm","id":"c"}"#);
-    s.next();
+    let mut s = Serve::running(&out, &[]);
     s.send(&head_request(4.89, &(scene_head() * Translation3::new(60.0, 0.0, 0.0)), ""));
     let h = s.next();
     assert_eq!(h["decision"], json!("replanned"), "{h}");
@@ -688,11 +695,7 @@ fn a_head_come_nearer_is_replanned_and_the_new_plan_runs() {
 fn a_slightly_turned_head_in_the_mouth_is_reanchored_and_then_continues() {
     use nalgebra::UnitQuaternion;
     let out = temp_dir("cli-serve-reanchor");
-    let mut s = Serve::start_with(&out, &["--head-speed-mm-s", "0"]);
-    s.send(r#"{"type":"plan","id":"p"}"#);
-    s.next();
-    s.send(r#"{"type":"confirm","id":"c"}"#);
-    s.next();
+    let mut s = Serve::running(&out, &["--head-speed-mm-s", "0"]);
     let head = scene_head() * UnitQuaternion::from_euler_angles(0.0, 0.0, 2f64.to_radians());
     let update = |t: f64| head_request(t, &head, r#","uncertainty":{"position_mm":0,"angle_deg":0}"#);
     s.send(&update(16.0));
@@ -718,11 +721,7 @@ fn a_slightly_turned_head_in_the_mouth_is_reanchored_and_then_continues() {
 fn a_closing_mouth_in_the_mouth_is_not_reanchored_and_is_kept() {
     use nalgebra::UnitQuaternion;
     let out = temp_dir("cli-serve-mouth");
-    let mut s = Serve::start_with(&out, &["--head-speed-mm-s", "0"]);
-    s.send(r#"{"type":"plan","id":"p"}"#);
-    s.next();
-    s.send(r#"{"type":"confirm","id":"c"}"#);
-    s.next();
+    let mut s = Serve::running(&out, &["--head-speed-mm-s", "0"]);
     let head = scene_head() * UnitQuaternion::from_euler_angles(0.0, 0.0, 2f64.to_radians());
     let exact = r#","uncertainty":{"position_mm":0,"angle_deg":0}"#;
     s.send(&head_request(16.0, &head, &format!(r#"{exact},"mouth_opening_mm":40"#)));

@@ -193,8 +193,8 @@ fn wrong_lengths_on_nearby_rows_are_one_violation_per_run_and_a_missing_row_a_ga
     assert_eq!(
         runs,
         [
-            (ViolationKind::CableLength, "c3", 1.0, Some(1.15), Some(5)),
-            (ViolationKind::CableLength, "c3", 1.27, None, None)
+            (ViolationKind::CableLength, "c3", s.rows[100].t, Some(s.rows[115].t), Some(5)),
+            (ViolationKind::CableLength, "c3", s.rows[127].t, None, None)
         ]
     );
     assert!((report.violations[0].value.unwrap() - 3e-4).abs() < 1e-9);

@@ -43,3 +43,14 @@ pub fn first_step_cell(text: &str, phase: &str) -> (usize, usize) {
         })
         .unwrap_or_else(|| panic!("no row in phase `{phase}`"))
 }
+
+/// The commands `swabplan --help` lists (`help` left out), in its order.
+pub fn help_commands(help: &str) -> Vec<&str> {
+    help.lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .collect()
+}
