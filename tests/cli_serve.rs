@@ -665,6 +665,17 @@ fn head_request(t: f64, world_from_head: &nalgebra::Isometry3<f64>, extra: &str)
     )
 }
 
+/// The answer to the update just sent is `continue`; then the session ends cleanly, every
+/// answer fitting the schema, and `out` is removed.
+fn continues_then_ends(mut s: Serve, out: &Path) {
+    let again = s.next();
+    assert_eq!(again["decision"], json!("continue"), "{again}");
+    let (status, answers) = s.finish();
+    assert_eq!(status.code(), Some(0));
+    check_answers(&answers);
+    let _ = std::fs::remove_dir_all(out);
+}
+
 /// A head come 60 mm nearer (along its own x, out of the mouth) while the swab speeds toward it
 /// before the insertion: the service re-plans the remainder from a stop along the path, writes
 /// the new schedule and runs it (an abort on it then works, from its own clock).
@@ -705,12 +716,7 @@ fn a_slightly_turned_head_in_the_mouth_is_reanchored_and_then_continues() {
     let csv = h["out"].as_str().expect("out");
     assert!(csv.ends_with("0002-replan.csv") && std::path::Path::new(csv).exists(), "{csv}");
     s.send(&update(0.5));
-    let again = s.next();
-    assert_eq!(again["decision"], json!("continue"), "{again}");
-    let (status, answers) = s.finish();
-    assert_eq!(status.code(), Some(0));
-    check_answers(&answers);
-    let _ = std::fs::remove_dir_all(&out);
+    continues_then_ends(s, &out);
 }
 
 /// The same 2° turn while sampling, with the mouth reported closed from 45 to 40 mm: the shape
@@ -729,10 +735,5 @@ fn a_closing_mouth_in_the_mouth_is_not_reanchored_and_is_kept() {
     assert_eq!(h["decision"], json!("retreat_and_retry"), "{h}");
     assert!(h["reason"].as_str().is_some_and(|r| r.contains("opening changed from 45.0 to 40.0 mm")), "{h}");
     s.send(&head_request(0.5, &head, exact));
-    let again = s.next();
-    assert_eq!(again["decision"], json!("continue"), "{again}");
-    let (status, answers) = s.finish();
-    assert_eq!(status.code(), Some(0));
-    check_answers(&answers);
-    let _ = std::fs::remove_dir_all(&out);
+    continues_then_ends(s, &out);
 }

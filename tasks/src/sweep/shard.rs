@@ -167,6 +167,20 @@ pub struct PlacementValues {
     pub tilt: f64,
 }
 
+impl From<Placement> for PlacementValues {
+    fn from(p: Placement) -> Self {
+        let Placement { x, y, height, yaw, tilt } = p;
+        Self { x, y, height, yaw, tilt }
+    }
+}
+
+impl From<PlacementValues> for Placement {
+    fn from(v: PlacementValues) -> Self {
+        let PlacementValues { x, y, height, yaw, tilt } = v;
+        Self { x, y, height, yaw, tilt }
+    }
+}
+
 /// A range limit that clamped the chosen candidate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -253,13 +267,7 @@ impl RunRecord {
             }),
         };
         let placement = o.placement.as_ref().map(|p| PlacementRecord {
-            placement: p.placement.map(|v| PlacementValues {
-                x: v.x,
-                y: v.y,
-                height: v.height,
-                yaw: v.yaw,
-                tilt: v.tilt,
-            }),
+            placement: p.placement.map(PlacementValues::from),
             limits: p
                 .limits
                 .iter()
@@ -290,13 +298,7 @@ impl RunRecord {
         let placement = match &self.placement {
             None => None,
             Some(p) => Some(PlacementRun {
-                placement: p.placement.map(|v| Placement {
-                    x: v.x,
-                    y: v.y,
-                    height: v.height,
-                    yaw: v.yaw,
-                    tilt: v.tilt,
-                }),
+                placement: p.placement.map(Placement::from),
                 limits: p
                     .limits
                     .iter()
