@@ -162,6 +162,7 @@ pub(crate) fn plan_hold(
                 tip_travel_mm: 0.0,
                 peak_cable_speed: None,
                 sampled: false,
+                pipeline_times: None,
             }
         }
     };

@@ -9,11 +9,13 @@
 //!   exceed;
 //! - `trajectory`: the sampled trajectory and resampling at another period;
 //! - `report`: peaks of every limit measured on the samples;
+//! - `causes`: where a trajectory's time goes, interval by interval (which limit binds);
 //! - `ticks`: the time base, whole ticks of the control period ([`ControlPeriod`], [`Tick`]).
 //!
 //! Units: mm, rad, s. The geometric path is never changed: samples lie on its straight pieces.
 
 mod body;
+mod causes;
 mod error;
 mod grid;
 mod limits;
@@ -23,6 +25,7 @@ mod ticks;
 mod trajectory;
 
 pub use body::{capsule_displacement, BodyCap, BodySpeedLimit, TipCapsule};
+pub use causes::{time_by_cause, TimeByCause, AT_LIMIT};
 pub use error::TimingError;
 pub use limits::{DriveLimit, StageLimits, TimingLimits, TipSpeedLimit, ZoneCap, DEFAULT_MOUTH_TIP_SPEED};
 pub use report::{evaluate, evaluate_continuing, Peak, TrajectoryReport};

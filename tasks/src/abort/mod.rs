@@ -337,6 +337,7 @@ pub(crate) fn plan_abort(
             tip_travel_mm: 0.0,
             peak_cable_speed: None,
             sampled: false,
+            pipeline_times: None,
         });
     }
     let all: Vec<&Piece> = pieces.iter().collect();

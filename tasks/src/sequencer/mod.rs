@@ -8,9 +8,11 @@
 //! - `assembly`: [`assemble`], timed motions joined into one trajectory and schedule (used by
 //!   the procedure and the abort planner);
 //! - `procedure`: the whole procedure as one trajectory and schedule, with its events;
+//! - `durations`: where its time goes, per step, motion and cause ([`step_durations`]);
 //! - `report`: the dry-run report per step, and its clearance part alone ([`step_clearances`]).
 
 mod assembly;
+mod durations;
 mod event;
 mod phase;
 mod procedure;
@@ -18,6 +20,7 @@ mod report;
 pub(crate) mod sequence;
 
 pub use assembly::{assemble, Assembly, AssemblyError};
+pub use durations::{step_durations, DurationError, MotionDuration, StepDuration};
 pub use event::{Event, EventKind};
 pub use phase::{Phase, UnknownPhase};
 pub(crate) use procedure::{join_steps, plan_procedure, plan_remainder};

@@ -19,13 +19,13 @@ use kinematics::KinematicsError;
 use planner::collision::{AllowedContact, AllowedContacts, CollisionError, SceneCollision, State};
 use planner::pipeline::{
     plan_between, resolve_start, GoalSpec, MotionRequest, MouthZone, NearFace, NearFaceLimit, PipelineError,
-    PipelineSettings, PlanFailure, StartSpec,
+    PipelineSettings, PlanFailure, StageTimes, StartSpec,
 };
 use planner::scene::Scene;
 use planner::space::{Config, PlanningSpace};
 use planner::timing::{
-    stop_along, time_scale, ControlPeriod, DriveLimit, StageLimits, TimingError, TimingLimits, TimingSettings,
-    TipSpeedLimit, Trajectory, TrajectoryReport, DEFAULT_MOUTH_TIP_SPEED,
+    stop_along, time_by_cause, time_scale, ControlPeriod, DriveLimit, StageLimits, TimeByCause, TimingError,
+    TimingLimits, TimingSettings, TipSpeedLimit, Trajectory, TrajectoryReport, DEFAULT_MOUTH_TIP_SPEED,
 };
 use planner::validity::CollisionValidity;
 
@@ -171,6 +171,10 @@ pub struct Piece {
     /// changes. False for guided segments, dwells, stops and free motions whose straight
     /// connection was proven free (the planner's direct try, no sample drawn).
     pub sampled: bool,
+    /// A free motion's wall-clock time per stage of the planning pipeline (goal resolution,
+    /// search, smoothing, time scaling, certification), for benchmarks and profiles; never
+    /// written to an output (it differs from run to run). `None` for every other motion.
+    pub pipeline_times: Option<StageTimes>,
 }
 
 /// A step with its timed motions.
@@ -472,6 +476,7 @@ impl Sequencer<'_> {
             tip_travel_mm: 0.0,
             peak_cable_speed: None,
             sampled: false,
+            pipeline_times: None,
         })
     }
 }
@@ -595,6 +600,7 @@ impl<'a> SegmentTiming<'a> {
             tip_travel_mm: plan.tip_travel_mm,
             peak_cable_speed: plan.timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit)),
             sampled: plan.planner_stats.iterations > 0,
+            pipeline_times: Some(plan.times),
         };
         Ok(FreeMotion { piece: Some(piece), goal: plan.goal_index, min_clearance: plan.min_clearance })
     }
@@ -661,7 +667,20 @@ impl<'a> SegmentTiming<'a> {
             tip_travel_mm,
             peak_cable_speed: peak,
             sampled: false,
+            pipeline_times: None,
         }))
+    }
+
+    /// Where `piece`'s time goes ([`planner::timing::time_by_cause`]), measured against the
+    /// limits [`Self::timed`] scales to.
+    pub(crate) fn causes(&self, piece: &Piece) -> Result<TimeByCause, SegmentTimingError> {
+        let world = self.world(piece.holding);
+        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
+        let cap = self.options.tip_speed_cap;
+        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+        let near_face = self.near_face(&world);
+        let limits = self.limits(piece.holding, &zone_cap, near_face.as_ref())?;
+        time_by_cause(&piece.trajectory, &limits).map_err(SegmentTimingError::TimeScaling)
     }
 
     /// The shortest stop along `path` (the schedule's own rows from the state to stop from)
@@ -750,6 +769,7 @@ impl<'a> SegmentTiming<'a> {
             tip_travel_mm,
             peak_cable_speed: peak,
             sampled: false,
+            pipeline_times: None,
         })
     }
 }
