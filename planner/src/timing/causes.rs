@@ -68,12 +68,12 @@ pub fn time_by_cause(trajectory: &Trajectory, limits: &TimingLimits) -> Result<T
     let mut out = TimeByCause::default();
     for k in 0..n.saturating_sub(1) {
         let h = trajectory.times[k + 1] - trajectory.times[k];
-        // (ratio, slot): the largest speed ratio of each kind of limit.
+        // The largest speed ratio of each kind of limit.
         let (mut cable, mut stage, mut zone, mut face) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         let mut moving = false;
-        for c in 0..limits.channel_count() {
+        for (c, (after, before)) in values[k + 1].iter().zip(&values[k]).enumerate() {
             let (limit, _) = limits.channel(c);
-            let rate = (values[k + 1][c] - values[k][c]).abs() / h;
+            let rate = (after - before).abs() / h;
             moving |= rate > 0.0;
             if c >= limits.cables.len() {
                 stage = stage.max(rate / limit.max_speed);
