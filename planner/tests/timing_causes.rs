@@ -52,11 +52,11 @@ fn a_dwell_is_still_and_a_bend_at_cable_speed_is_cable_time() {
     let c = time_by_cause(&dwell, &limits).expect("causes");
     assert!((c.still - 0.3).abs() < 1e-9 && c.total() == c.still, "{c:?}");
     // Bend section 1 by 0.3 rad in n intervals, n chosen so that its fastest cable runs at
-    // about 0.95 of the drive's limit; every interval's rate recomputed from the cable map.
+    // about 0.9 of the drive's limit; every interval's rate recomputed from the cable map.
     let lengths = |a: f64| cable_lengths(&robot, &[a, 0.0, 0.0, 0.0]).expect("lengths");
     let change = lengths(0.0).iter().zip(&lengths(0.3)).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
     let max_speed = limits.cables.iter().map(|d| d.max_speed).fold(f64::INFINITY, f64::min);
-    let n = (change / (0.95 * max_speed * 0.01)).round() as usize;
+    let n = (change / (0.9 * max_speed * 0.01)).round() as usize;
     assert!(n >= 5, "{n}");
     let angle = |k: usize| 0.3 * k as f64 / n as f64;
     for k in 0..n {
