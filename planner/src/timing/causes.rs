@@ -10,6 +10,7 @@
 
 use super::body::capsule_displacement;
 use super::limits::TimingLimits;
+use super::report::{samples, Samples};
 use super::trajectory::Trajectory;
 use super::TimingError;
 
@@ -52,19 +53,19 @@ impl TimeByCause {
 pub fn time_by_cause(trajectory: &Trajectory, limits: &TimingLimits) -> Result<TimeByCause, TimingError> {
     limits.validate()?;
     let n = trajectory.configs.len();
-    let (mut angles, mut row) = (Vec::new(), Vec::new());
-    let mut values = Vec::with_capacity(n);
-    let mut tips = Vec::with_capacity(n);
-    let mut bodies = Vec::with_capacity(n);
-    for q in &trajectory.configs {
-        if q.len() != limits.config_len() {
-            return Err(TimingError::Dimension { index: values.len(), expected: limits.config_len(), got: q.len() });
-        }
-        limits.channel_values(q, &mut angles, &mut row)?;
-        values.push(row.clone());
-        tips.push(limits.tip_point(q, &mut angles)?);
-        bodies.push(limits.body_pose(q, &mut angles)?);
+    if let Some(index) = trajectory.configs.iter().position(|q| q.len() != limits.config_len()) {
+        return Err(TimingError::Dimension {
+            index,
+            expected: limits.config_len(),
+            got: trajectory.configs[index].len(),
+        });
     }
+    let Samples { values, tips, bodies } = samples(trajectory, limits)?;
+    // Each sample's near-face cap once (a distance query), shared by its two intervals.
+    let caps = match &limits.body {
+        Some(_) => trajectory.configs.iter().map(|q| limits.body_cap(q)).collect::<Result<Vec<_>, _>>()?,
+        None => vec![None; n],
+    };
     let mut out = TimeByCause::default();
     for k in 0..n.saturating_sub(1) {
         let h = trajectory.times[k + 1] - trajectory.times[k];
@@ -87,8 +88,7 @@ pub fn time_by_cause(trajectory: &Trajectory, limits: &TimingLimits) -> Result<T
             }
         }
         if let (Some(body), Some(a), Some(b)) = (&limits.body, &bodies[k], &bodies[k + 1]) {
-            let caps = [limits.body_cap(&trajectory.configs[k])?, limits.body_cap(&trajectory.configs[k + 1])?];
-            if let Some(cap) = caps.into_iter().flatten().reduce(f64::min) {
+            if let Some(cap) = [caps[k], caps[k + 1]].into_iter().flatten().reduce(f64::min) {
                 face = capsule_displacement(&body.capsules, a, b) / h / cap;
             }
         }

@@ -6,7 +6,7 @@
 //! and after the last sample (so starting and stopping count too), or, for a trajectory that
 //! continues a motion, with that motion's last interval before the first sample.
 
-use nalgebra::Point3;
+use nalgebra::{Isometry3, Point3};
 
 use super::body::capsule_displacement;
 use super::limits::TimingLimits;
@@ -104,6 +104,28 @@ pub fn evaluate_continuing(
     Ok(analyse(trajectory, limits, 1.0, Some((before, period)))?.0)
 }
 
+/// What the limits measure at every sample: the drives' values, the capped point (and its
+/// cap), the capped body's pose.
+pub(crate) struct Samples {
+    pub values: Vec<Vec<f64>>,
+    pub tips: Vec<Option<(Point3<f64>, Option<f64>)>>,
+    pub bodies: Vec<Option<Isometry3<f64>>>,
+}
+
+/// [`Samples`] of `trajectory` (whose configurations have the limits' length).
+pub(crate) fn samples(trajectory: &Trajectory, limits: &TimingLimits) -> Result<Samples, TimingError> {
+    let n = trajectory.configs.len();
+    let (mut angles, mut row) = (Vec::new(), Vec::new());
+    let mut out = Samples { values: Vec::with_capacity(n), tips: Vec::with_capacity(n), bodies: Vec::with_capacity(n) };
+    for q in &trajectory.configs {
+        out.bodies.push(limits.body_pose(q, &mut angles)?);
+        limits.channel_values(q, &mut angles, &mut row)?;
+        out.values.push(row.clone());
+        out.tips.push(limits.tip_point(q, &mut angles)?);
+    }
+    Ok(out)
+}
+
 /// The report and every violation above `tolerance` (ratio); `before`: the configuration one
 /// interval (its length, s) before the first sample when the trajectory continues a motion.
 pub(crate) fn analyse(
@@ -119,16 +141,8 @@ pub(crate) fn analyse(
         return Err(TimingError::Dimension { index, expected, got: trajectory.configs[index].len() });
     }
     let channels = limits.channel_count();
+    let Samples { values, tips, bodies } = samples(trajectory, limits)?;
     let (mut angles, mut row) = (Vec::new(), Vec::new());
-    let mut values: Vec<Vec<f64>> = Vec::with_capacity(n);
-    let mut tips: Vec<Option<(Point3<f64>, Option<f64>)>> = Vec::with_capacity(n);
-    let mut bodies = Vec::with_capacity(n);
-    for q in &trajectory.configs {
-        bodies.push(limits.body_pose(q, &mut angles)?);
-        limits.channel_values(q, &mut angles, &mut row)?;
-        values.push(row.clone());
-        tips.push(limits.tip_point(q, &mut angles)?);
-    }
     let incoming = match before {
         Some((q, h)) if q.len() == expected && h.is_finite() && h > 0.0 => {
             limits.channel_values(q, &mut angles, &mut row)?;

@@ -639,11 +639,6 @@ impl<'a> SegmentTiming<'a> {
             return Ok(None);
         }
         let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
-        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
-        let cap = self.options.tip_speed_cap;
-        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let near_face = self.near_face(&world);
-        let limits = self.limits(holding, &zone_cap, near_face.as_ref())?;
         let defaults = PipelineSettings::default();
         let settings = TimingSettings {
             period: self.options.period,
@@ -651,7 +646,9 @@ impl<'a> SegmentTiming<'a> {
             safety: defaults.timing_safety,
             ..TimingSettings::default()
         };
-        let timed = time_scale(space, path, &limits, &settings).map_err(SegmentTimingError::TimeScaling)?;
+        let timed = self.with_limits(&world, holding, |limits| {
+            time_scale(space, path, limits, &settings).map_err(SegmentTimingError::TimeScaling)
+        })?;
         let peak = timed.report.peak_cable_speed.as_ref().map(|p| (p.value, p.limit));
         let tip_travel_mm =
             planner::pipeline::tip_travel_mm(self.scene, self.ctx.attached(holding), &timed.trajectory.configs)
@@ -671,16 +668,28 @@ impl<'a> SegmentTiming<'a> {
         }))
     }
 
+    /// Runs `f` with the limits [`Self::timed`] scales to in `world` (holding `holding`): the
+    /// cables and stage, the mouth zone's tip cap, the speed rule near the face.
+    fn with_limits<R>(
+        &self,
+        world: &CollisionValidity<'_>,
+        holding: Holding,
+        f: impl FnOnce(&TimingLimits<'_>) -> Result<R, SegmentTimingError>,
+    ) -> Result<R, SegmentTimingError> {
+        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
+        let cap = self.options.tip_speed_cap;
+        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
+        let near_face = self.near_face(world);
+        f(&self.limits(holding, &zone_cap, near_face.as_ref())?)
+    }
+
     /// Where `piece`'s time goes ([`planner::timing::time_by_cause`]), measured against the
     /// limits [`Self::timed`] scales to.
     pub(crate) fn causes(&self, piece: &Piece) -> Result<TimeByCause, SegmentTimingError> {
         let world = self.world(piece.holding);
-        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
-        let cap = self.options.tip_speed_cap;
-        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let near_face = self.near_face(&world);
-        let limits = self.limits(piece.holding, &zone_cap, near_face.as_ref())?;
-        time_by_cause(&piece.trajectory, &limits).map_err(SegmentTimingError::TimeScaling)
+        self.with_limits(&world, piece.holding, |limits| {
+            time_by_cause(&piece.trajectory, limits).map_err(SegmentTimingError::TimeScaling)
+        })
     }
 
     /// The shortest stop along `path` (the schedule's own rows from the state to stop from)
@@ -696,11 +705,6 @@ impl<'a> SegmentTiming<'a> {
     ) -> Result<Option<Piece>, SegmentTimingError> {
         let world = self.world(holding);
         let space: &PlanningSpace = world.space();
-        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
-        let cap = self.options.tip_speed_cap;
-        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let near_face = self.near_face(&world);
-        let limits = self.limits(holding, &zone_cap, near_face.as_ref())?;
         let length: f64 = path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum();
         let defaults = PipelineSettings::default();
         let settings = TimingSettings {
@@ -709,7 +713,9 @@ impl<'a> SegmentTiming<'a> {
             safety: 1.0,
             ..TimingSettings::default()
         };
-        let timed = stop_along(space, path, &limits, &settings, before).map_err(SegmentTimingError::TimeScaling)?;
+        let timed = self.with_limits(&world, holding, |limits| {
+            stop_along(space, path, limits, &settings, before).map_err(SegmentTimingError::TimeScaling)
+        })?;
         if timed.trajectory.configs.len() < 2 {
             return Ok(None);
         }
@@ -728,16 +734,13 @@ impl<'a> SegmentTiming<'a> {
         before: Option<&Config>,
     ) -> Result<TrajectoryReport, SegmentTimingError> {
         let world = self.world(holding);
-        let zone = MouthZone::from_landmarks(&self.scene.head.landmarks);
-        let cap = self.options.tip_speed_cap;
-        let zone_cap = move |p: &Point3<f64>, _: &[f64]| zone.contains(p).then_some(cap);
-        let near_face = self.near_face(&world);
-        let limits = self.limits(holding, &zone_cap, near_face.as_ref())?;
-        match before {
-            Some(b) => planner::timing::evaluate_continuing(trajectory, &limits, b, self.options.period),
-            None => planner::timing::evaluate(trajectory, &limits),
-        }
-        .map_err(SegmentTimingError::TimeScaling)
+        self.with_limits(&world, holding, |limits| {
+            match before {
+                Some(b) => planner::timing::evaluate_continuing(trajectory, limits, b, self.options.period),
+                None => planner::timing::evaluate(trajectory, limits),
+            }
+            .map_err(SegmentTimingError::TimeScaling)
+        })
     }
 
     /// A timed trajectory as a piece, measured (metric length, tip travel, peak cable speed).
