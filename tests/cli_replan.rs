@@ -20,6 +20,9 @@ use tasks::Planner;
 struct Planned {
     schedule: PathBuf,
     world_from_head: Isometry3<f64>,
+    /// 1.05 s into `insert`, on the free motion toward the mouth, 0.5 s before it would come
+    /// within the margin of a face 60 mm nearer (`tasks/tests/replan_decide.rs`), on a row.
+    nearer_at: String,
 }
 
 fn planned() -> &'static Planned {
@@ -31,7 +34,9 @@ fn planned() -> &'static Planned {
         let dir = temp_dir("cli-replan-plan");
         let schedule = dir.join("schedule.csv");
         p.schedule.write_csv(&schedule).expect("written");
-        Planned { schedule, world_from_head: *planner.head_pose() }
+        let insert = p.step_interval(2).expect("insert");
+        let nearer_at = format!("{:.2}", insert.0 + 1.05);
+        Planned { schedule, world_from_head: *planner.head_pose(), nearer_at }
     })
 }
 
@@ -70,12 +75,14 @@ fn a_head_come_nearer_before_the_insertion_is_replanned_from_the_state_at_t() {
     let dir = temp_dir("cli-replan-replanned");
     let out = dir.join("new.csv");
     let pose = pose_arg(&(planned().world_from_head * Translation3::new(60.0, 0.0, 0.0)));
-    let o = replan("4.89", &["--head-pose", &pose, "--out", out.to_str().expect("utf-8")]);
+    let at_text = &planned().nearer_at;
+    let at: f64 = at_text.parse().expect("a time");
+    let o = replan(at_text, &["--head-pose", &pose, "--out", out.to_str().expect("utf-8")]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
     assert_eq!(v["decision"], "replanned", "{v}");
     assert_eq!(v["refused"][0]["decision"], "continue");
-    assert!(v["certified_until"].as_f64().is_some_and(|c| c >= 4.89 + 0.5 - 1e-9), "{v}");
+    assert!(v["certified_until"].as_f64().is_some_and(|c| c >= at + 0.5 - 1e-9), "{v}");
     let robot = kinematics::load_robot(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/robots/cruciform.yaml"))
         .expect("robot");
     let read = |p: &std::path::Path| {
@@ -84,8 +91,8 @@ fn a_head_come_nearer_before_the_insertion_is_replanned_from_the_state_at_t() {
     let new = read(&out);
     let old = read(&planned().schedule);
     assert_eq!(new.rows.len(), v["rows"].as_u64().expect("rows") as usize);
-    let at = old.rows.iter().find(|r| (r.t - 4.89).abs() < 1e-9).expect("row at 4.89");
-    assert_eq!((new.rows[0].t, &new.rows[0].angles, new.rows[0].stage), (0.0, &at.angles, at.stage));
+    let row = old.rows.iter().find(|r| (r.t - at).abs() < 1e-9).expect("a row at the time");
+    assert_eq!((new.rows[0].t, &new.rows[0].angles, new.rows[0].stage), (0.0, &row.angles, row.stage));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -683,11 +683,16 @@ fn continues_then_ends(mut s: Serve, out: &Path) {
 fn a_head_come_nearer_is_replanned_and_the_new_plan_runs() {
     use nalgebra::Translation3;
     let out = temp_dir("cli-serve-replan");
+    // 1.05 s into `insert` of the plan the service makes (`tasks/tests/replan_decide.rs`).
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/clinic.yaml");
+    let planner = tasks::Planner::load(&path).expect("scene");
+    let plan = planner.plan(&tasks::SequenceOptions::default()).expect("planned");
+    let at = ((plan.step_interval(2).expect("insert").0 + 1.05) * 100.0).round() / 100.0;
     let mut s = Serve::running(&out, &[]);
-    s.send(&head_request(4.89, &(scene_head() * Translation3::new(60.0, 0.0, 0.0)), ""));
+    s.send(&head_request(at, &(scene_head() * Translation3::new(60.0, 0.0, 0.0)), ""));
     let h = s.next();
     assert_eq!(h["decision"], json!("replanned"), "{h}");
-    assert!(h["certified_until"].as_f64().is_some_and(|c| c >= 4.89 + 0.5 - 1e-9), "{h}");
+    assert!(h["certified_until"].as_f64().is_some_and(|c| c >= at + 0.5 - 1e-9), "{h}");
     let csv = h["out"].as_str().expect("out");
     assert!(csv.ends_with("0002-replan.csv") && std::path::Path::new(csv).exists(), "{csv}");
     s.send(r#"{"type":"abort","id":"a","t":1.0}"#);

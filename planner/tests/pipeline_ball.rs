@@ -6,10 +6,13 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Point3;
 use planner::collision::SceneCollision;
-use planner::pipeline::{plan_motion, GoalSpec, MotionRequest, PlanFailure, StartSpec, ToolRegion};
+use planner::pipeline::{
+    certify_trajectory, plan_motion, GoalSpec, MotionRequest, PipelineError, PlanFailure, StartSpec, ToolRegion,
+};
 use planner::scene::{load_scene, Scene};
 use planner::smoothing::acceleration_cost;
 use planner::space::Validity;
+use planner::timing::Trajectory;
 use planner::validity::CollisionValidity;
 
 /// The robot standing straight up at the origin, no stage, head, holder and tube far away, and
@@ -254,4 +257,32 @@ fn validity_free_radius_is_certified() {
     }
     assert!(tested > 50);
     assert!(world.counts().valid > 0 && world.counts().radius > 0);
+}
+
+#[test]
+fn certify_trajectory_proves_the_pieces_and_each_corner_cut_alone() {
+    let scene = ball_scene();
+    let col = SceneCollision::new(&scene).unwrap();
+    let world = CollisionValidity::new(&col.model, None, &col.touch_nothing, false);
+    let plan = plan_motion(&scene, &col, &request(&START, &GOAL, 0)).expect("a path around the ball");
+    assert!(plan.path.len() > 2, "a detour with corners");
+    let (clearance, segments) = certify_trajectory(&world, &plan.path, plan.trajectory()).expect("its own samples");
+    assert_eq!(segments, plan.trajectory().configs.len() - 1);
+    assert!(clearance >= scene.margin);
+    // Two samples, the start on the first piece and the goal on the last: executed, the motion
+    // cuts every corner between them, straight through the ball, which the pieces' proofs do
+    // not cover.
+    let cut = Trajectory::new(vec![0.0, 1.0], vec![START.to_vec(), GOAL.to_vec()]).unwrap();
+    match certify_trajectory(&world, &plan.path, &cut) {
+        Err(PlanFailure::Internal(PipelineError::NotCertified { segment: 0, .. })) => {}
+        other => panic!("expected segment 0 not certified, got {other:?}"),
+    }
+    // A sample beside the path is no state of any proven piece: refused, not guessed.
+    let mut beside = plan.trajectory().clone();
+    let k = beside.configs.len() / 2;
+    beside.configs[k][1] += 1e-3;
+    match certify_trajectory(&world, &plan.path, &beside) {
+        Err(PlanFailure::Internal(PipelineError::SampleOffPath { sample })) => assert_eq!(sample, k),
+        other => panic!("expected sample {k} off the path, got {other:?}"),
+    }
 }

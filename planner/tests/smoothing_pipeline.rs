@@ -388,3 +388,54 @@ fn bad_input_is_a_typed_error() {
         Err(SmoothingError::OutOfBounds { index: 1 })
     ));
 }
+
+/// A counting wrapper: how many motion checks the smoother asked for.
+struct Counting<'a> {
+    inner: &'a BoxWorld,
+    motions: std::cell::Cell<usize>,
+}
+
+impl Validity for Counting<'_> {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.inner.is_valid(q)
+    }
+    fn free_radius(&self, q: &[f64]) -> f64 {
+        self.inner.free_radius(q)
+    }
+    fn motion_is_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.motions.set(self.motions.get() + 1);
+        self.inner.motion_is_valid(a, b)
+    }
+}
+
+#[test]
+fn a_straight_segment_is_returned_without_a_solve_and_the_qp_would_keep_it_straight() {
+    let space = space();
+    let far = world(vec![(vec![1.0, 1.0, 80.0], vec![1.3, 1.3, 95.0])], 1.0);
+    let (a, b) = (vec![-0.5, 0.2, 10.0], vec![0.6, -0.3, 60.0]);
+    // A repeated end point (as a planner's path may have) is dropped like any zero-length piece.
+    let path = vec![a.clone(), a.clone(), b.clone()];
+    let counting = Counting { inner: &far, motions: std::cell::Cell::new(0) };
+    let out = smooth_knots(&space, &path, &counting, &no_shortcut()).expect("smoothing");
+    assert_eq!(out.outcome, SmoothingOutcome::Straight);
+    assert_eq!(out.path, vec![a.clone(), b.clone()]);
+    // The input's own two segments are verified (`verify_input`), and nothing after: no QP
+    // result to re-check.
+    assert!(no_shortcut().verify_input);
+    assert_eq!((out.checks, counting.motions.get()), (0, 2));
+
+    // The reason, by the QP itself (the second method): the straight segment resampled into
+    // knots and solved in its certified boxes comes back on the same segment (only re-spaced).
+    let mut knots = resample_path(&space, &[a.clone(), b.clone()], 24);
+    let regions = build_regions(&space, &far, &mut knots, 3);
+    let bounds = knot_bounds(&space, &knots, &regions, 1.0);
+    let solved = KnotQp::new(&space, &knots, &bounds, &QpSettings::default()).expect("qp").solve().expect("solved");
+    let dir: Vec<f64> = a.iter().zip(&b).map(|(x, y)| y - x).collect();
+    let len2: f64 = dir.iter().map(|d| d * d).sum();
+    for q in &solved.knots {
+        let u = q.iter().zip(&a).zip(&dir).map(|((x, s), d)| (x - s) * d).sum::<f64>() / len2;
+        let on: Vec<f64> = a.iter().zip(&dir).map(|(s, d)| s + u.clamp(0.0, 1.0) * d).collect();
+        let off = space.distance(q, &on);
+        assert!(off < 1e-4, "QP knot {q:?} is {off} mm (metric) off the segment");
+    }
+}

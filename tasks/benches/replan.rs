@@ -5,7 +5,7 @@
 //! - `replan/continue_head_update`: a whole `Planner::replan` answering `continue` (the head
 //!   moved 1 mm, the default uncertainty), re-pose included;
 //! - `replan/replanned_remainder`: a whole answer re-planning the remainder (the head 60 mm
-//!   nearer at 4.89 s, before the insertion; target ≤ 100 ms);
+//!   nearer 1.05 s into `insert`, before the insertion; target ≤ 100 ms);
 //! - `replan/reanchored_2deg`, `replan/reanchored_5deg`: the head turned 2° (5°: the most
 //!   re-anchoring follows) while sampling, a report known exactly: the rest of the mouth
 //!   motions moved with the head (target ≤ 20 ms);
@@ -47,6 +47,9 @@ fn bench(c: &mut Criterion) {
             UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_deg.to_radians()),
         )
     };
+    // The cases of `tests/replan_decide.rs`, their times from the steps' starts as there.
+    let nearer_at = procedure.step_interval(2).expect("insert").0 + 1.05;
+    let retreat_at = procedure.step_interval(3).expect("sample").0 + 1.49;
     let cases = [
         (
             "replan/continue_head_update",
@@ -57,14 +60,14 @@ fn bench(c: &mut Criterion) {
         ),
         (
             "replan/replanned_remainder",
-            4.89,
+            nearer_at,
             home * Translation3::new(60.0, 0.0, 0.0),
             ReplanSettings::default(),
             Decision::Replanned,
         ),
         ("replan/reanchored_2deg", 16.0, turned([0.0; 3], 2.0), exact.clone(), Decision::Reanchored),
         ("replan/reanchored_5deg", 16.0, turned([0.0; 3], 5.0), exact.clone(), Decision::Reanchored),
-        ("replan/retreat_and_retry", 16.0, turned([-6.0, 0.0, 0.0], 6.0), exact, Decision::RetreatAndRetry),
+        ("replan/retreat_and_retry", retreat_at, turned([-6.0, 0.0, 0.0], 6.0), exact, Decision::RetreatAndRetry),
     ];
     let mut group = c.benchmark_group("replan");
     group.sample_size(10);

@@ -89,7 +89,10 @@ fn the_head_where_it_was_continues() {
 fn a_head_come_nearer_before_the_insertion_replans_the_remainder() {
     let (planner, procedure) = planned();
     let insert = procedure.step_interval(2).expect("insert");
-    let at = 4.89;
+    // On the free motion toward the mouth, 0.5 s before it would come within the margin of the
+    // nearer face (from the step's start: the motion's timing moves with every change of the
+    // time scaling, the geometry of the case does not).
+    let at = insert.0 + 1.05;
     assert!(insert.0 < at && at < insert.1);
     let mut p = planner.clone();
     let settings = ReplanSettings::default();
@@ -178,7 +181,10 @@ fn a_slightly_turned_head_while_sampling_is_followed() {
 #[test]
 fn a_turned_head_while_sampling_backs_out_and_tries_again() {
     let (planner, procedure) = planned();
-    let at = 16.0;
+    // A state in the first stroke, from the sampling's start (see `replan::retreat`: the lift
+    // off the target is proven only where the moved tonsil is not pressed beyond its
+    // allowance, which holds at some states of the stroke and not at others).
+    let at = procedure.step_interval(3).expect("sample").0 + 1.49;
     let mut p = planner.clone();
     let r = p.replan(procedure, at, moved(planner, [-6.0, 0.0, 0.0], 6.0), &exact()).expect("answer");
     assert_eq!(r.decision, Decision::RetreatAndRetry, "{}", r.reason());

@@ -120,7 +120,17 @@ pub enum PipelineError {
     /// A sample of the trajectory is outside the planning space.
     #[error("trajectory sample {segment} or {} is outside the limits", segment + 1)]
     SegmentOutOfLimits { segment: usize },
-    /// A segment between two samples fails the final certified motion check.
+    /// A vertex of the smoothed path is outside the planning space.
+    #[error("smoothed path vertex {piece} or {} is outside the limits", piece + 1)]
+    PieceOutOfLimits { piece: usize },
+    /// A straight piece of the smoothed path fails the final certified motion check.
+    #[error("smoothed path piece {piece} fails the certified motion check")]
+    PieceNotCertified { piece: usize },
+    /// A trajectory sample on no piece of the smoothed path (the time scaling left the path).
+    #[error("trajectory sample {sample} lies on no piece of the smoothed path")]
+    SampleOffPath { sample: usize },
+    /// A segment between two samples (cutting a corner of the path) fails the final certified
+    /// motion check.
     #[error("trajectory segment {segment} (t = {t:.3} s) fails the certified motion check")]
     NotCertified { segment: usize, t: f64 },
     /// An invariant of the caller's that did not hold (which one).

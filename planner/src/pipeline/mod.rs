@@ -306,7 +306,7 @@ pub fn plan_between(
     let timing_ms = ms(t2.elapsed());
 
     let t3 = Instant::now();
-    let (min_clearance, verified_segments) = verify_trajectory(world, &timed.trajectory)?;
+    let (min_clearance, verified_segments) = certify_trajectory(world, &path, &timed.trajectory)?;
     let verify_ms = ms(t3.elapsed());
     let tip_travel_mm =
         tip_travel_mm(scene, world.swab(), &timed.trajectory.configs).map_err(PipelineError::TipTravel)?;
@@ -430,24 +430,92 @@ fn time_scale_path(
     Ok(time_scale(space, path, &limits, &settings).map_err(PipelineError::TimeScaling)?)
 }
 
-/// Proves every segment between consecutive samples (the controller interpolates linearly
-/// between them, which cuts the corners the samples straddle); returns the smallest clearance.
-fn verify_trajectory(world: &CollisionValidity<'_>, trajectory: &Trajectory) -> Result<(f64, usize), PlanFailure> {
-    let mut min_clearance = f64::INFINITY;
+/// How far (metric, mm: a bound on any body point's travel) a trajectory sample may lie from the
+/// path piece it is taken on and still count as a state of that piece. The samples are
+/// interpolations (time scaling) of interpolations (its grid) of the path's vertices, off the
+/// exact line by rounding only (about 1e-12 mm here); 1e-9 mm is far below the f32 rounding the
+/// margin already absorbs (`collision` module documentation).
+const ON_PIECE: f64 = 1e-9;
+
+/// Proves the trajectory the controller executes, `trajectory` sampled along `path` (as
+/// [`plan_between`] makes it). The controller interpolates linearly between samples, so
+/// a sample segment within one straight piece of `path` is a stretch of that piece's motion, and
+/// a segment whose samples straddle a vertex cuts the corner. Each piece of `path` is proven
+/// once (a chain: each vertex's clearance computed once), then every corner-cutting segment
+/// alone; a sample that lies on no piece (which the time scaling never produces) is an error,
+/// never a guess. Returns the smallest clearance over the checks and the sample segments proven.
+pub fn certify_trajectory(
+    world: &CollisionValidity<'_>,
+    path: &[Config],
+    trajectory: &Trajectory,
+) -> Result<(f64, usize), PlanFailure> {
     let configs = &trajectory.configs;
     if configs.len() == 1 {
         let c = world.clearance(&configs[0]).ok_or(PipelineError::SampleOutOfLimits)?;
         return Ok((c.distance, 0));
     }
-    // Consecutive segments share their samples: each sample's clearance is computed once.
+    let space = world.space();
+    // The pieces with positive length, as the time scaling's grid takes them.
+    let mut vertices: Vec<&Config> = Vec::with_capacity(path.len());
+    for q in path {
+        match vertices.last() {
+            Some(last) if space.distance(last, q) <= 0.0 => {}
+            _ => vertices.push(q),
+        }
+    }
+    if vertices.len() < 2 {
+        return Err(PipelineError::Invariant("a moving trajectory on a path of zero length").into());
+    }
+    let mut min_clearance = f64::INFINITY;
     let mut chain = world.motion_chain();
-    for (k, w) in configs.windows(2).enumerate() {
+    for (k, w) in vertices.windows(2).enumerate() {
         let check =
-            world.check_motion_in(&mut chain, &w[0], &w[1]).ok_or(PipelineError::SegmentOutOfLimits { segment: k })?;
+            world.check_motion_in(&mut chain, w[0], w[1]).ok_or(PipelineError::PieceOutOfLimits { piece: k })?;
+        if !check.free {
+            return Err(PipelineError::PieceNotCertified { piece: k }.into());
+        }
+        min_clearance = min_clearance.min(check.min_clearance);
+    }
+    // Each sample's piece: the first at or after the previous sample's that holds it (the
+    // samples advance along the path).
+    let mut pieces = Vec::with_capacity(configs.len());
+    let mut piece = 0;
+    for (k, q) in configs.iter().enumerate() {
+        while piece + 1 < vertices.len() && !on_piece(space, vertices[piece], vertices[piece + 1], q) {
+            piece += 1;
+        }
+        if piece + 1 >= vertices.len() {
+            return Err(PipelineError::SampleOffPath { sample: k }.into());
+        }
+        pieces.push(piece);
+    }
+    let mut corner_chain = world.motion_chain();
+    for (k, w) in configs.windows(2).enumerate() {
+        let (i, j) = (pieces[k], pieces[k + 1]);
+        // Both samples on piece i, or the first at vertex i + 1 and both on piece i + 1: inside
+        // that piece's proof.
+        if i == j || (j == i + 1 && on_piece(space, vertices[j], vertices[j + 1], &w[0])) {
+            continue;
+        }
+        let check = world
+            .check_motion_in(&mut corner_chain, &w[0], &w[1])
+            .ok_or(PipelineError::SegmentOutOfLimits { segment: k })?;
         if !check.free {
             return Err(PipelineError::NotCertified { segment: k, t: trajectory.times[k] }.into());
         }
         min_clearance = min_clearance.min(check.min_clearance);
     }
     Ok((min_clearance, configs.len() - 1))
+}
+
+/// Whether `q` is a state of the straight motion `a → b` (within [`ON_PIECE`]).
+fn on_piece(space: &PlanningSpace, a: &[f64], b: &[f64], q: &[f64]) -> bool {
+    // The fraction along the piece, by least squares over the coordinates; the metric distance
+    // to the state there bounds how far any body point is from a proven state.
+    let (num, den) = a.iter().zip(b).zip(q).fold((0.0, 0.0), |(n, d), ((x, y), z)| {
+        let (dir, off) = (y - x, z - x);
+        (n + dir * off, d + dir * dir)
+    });
+    let u = if den > 0.0 { (num / den).clamp(0.0, 1.0) } else { 0.0 };
+    space.distance(&space.interpolate(a, b, u), q) <= ON_PIECE
 }

@@ -75,6 +75,12 @@ pub enum SmoothingOutcome {
     Smoothed { shrinks: usize, shrink: f64, status: QpStatus },
     /// Every attempt failed: the input of the QP stage is returned unchanged.
     FellBack { attempts: usize, reason: FallbackReason },
+    /// The input of the QP stage is one straight segment, returned unchanged without a solve.
+    /// The QP's cost separates by coordinate and each coordinate's optimum is the same profile
+    /// between its two end values, so its optimum lies on that segment: it would only re-space
+    /// the knots along it (which the time scaling's arc length ignores) and hand the time
+    /// scaling and the certification collinear "corners" at the solver's tolerance.
+    Straight,
 }
 
 /// Result of [`smooth_knots`].
@@ -154,6 +160,18 @@ fn smooth_knots_checked<V: Validity + ?Sized>(
     validity: &V,
     settings: &SmoothingSettings,
 ) -> Result<KnotSmoothing, SmoothingError> {
+    let straight = dedup(space, path.to_vec());
+    if straight.len() <= 2 {
+        return Ok(KnotSmoothing {
+            path: straight.clone(),
+            outcome: SmoothingOutcome::Straight,
+            cost_before: acceleration_cost(space, &straight),
+            cost_after: acceleration_cost(space, &straight),
+            initial_knots: straight,
+            pinned_segments: 0,
+            checks: 0,
+        });
+    }
     let mut knots = resample_path(space, path, settings.knot_count);
     let regions = build_regions(space, validity, &mut knots, settings.max_refinements);
     let pinned_segments = regions.iter().filter(|r| matches!(r, SegmentRegion::Pinned)).count();
