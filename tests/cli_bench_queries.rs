@@ -147,6 +147,75 @@ fn the_example_queries_give_their_expected_outcomes_and_an_ompl_log() {
     }
 }
 
+/// The per-query stage keys (`bench`'s README paragraph), each a median and a 95th percentile.
+const STAGES: [&str; 5] = ["resolve_ms", "search_ms", "smoothing_ms", "timing_ms", "verify_ms"];
+
+#[test]
+fn bench_runs_only_the_planners_named_and_reports_each_stage_per_query() {
+    let out = swabplan(&[
+        "bench",
+        "scenes/clinic.yaml",
+        "--queries",
+        EXAMPLE,
+        "--seeds",
+        "2",
+        "--planner",
+        "prm",
+        "--planner",
+        "rrt-connect",
+        "--planner",
+        "prm",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = json_lines(&out);
+    let planners: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.get("query").is_none())
+        .map(|r| r["planner"].as_str().expect("a planner row"))
+        .collect();
+    assert_eq!(planners, ["prm", "rrt-connect"], "in the order given, each once");
+    let queries: Vec<&Value> = rows.iter().filter(|r| r.get("query").is_some()).collect();
+    assert_eq!(queries.len(), 5);
+    let num = |q: &Value, key: &str| q[key].as_f64().unwrap_or_else(|| panic!("{key} is a number in {q}"));
+    for q in &queries[..4] {
+        assert_eq!(q["schema_version"], tasks::SCHEMA_VERSION);
+        assert_eq!(q["runs"], 4, "2 planners x 2 seeds");
+        assert_eq!(q["solved"], 4, "{q}");
+        let (total, total_p95) = (num(q, "pipeline_ms_median"), num(q, "pipeline_ms_p95"));
+        assert!(total > 0.0 && total_p95 >= total, "{q}");
+        for stage in STAGES {
+            let (m, p) = (num(q, &format!("{stage}_median")), num(q, &format!("{stage}_p95")));
+            assert!(m >= 0.0 && p >= m, "{stage}: median {m}, p95 {p}");
+            // Each run's sum is at least each of its stages, so every order statistic is too.
+            assert!(total >= m && total_p95 >= p, "{stage}: {m}/{p} above the pipeline's {total}/{total_p95}");
+        }
+        assert!(num(q, "tool_travel_mm_median") > 0.0, "{q}");
+        assert!(num(q, "expansions_median") >= 0.0, "{q}");
+    }
+    // The torso query never solves: nothing to take a median of.
+    let torso = queries[4];
+    assert_eq!(torso["solved"], 0);
+    for key in ["pipeline_ms_median", "resolve_ms_p95", "tool_travel_mm_median", "expansions_median"] {
+        assert!(torso[key].is_null(), "{key}: {}", torso[key]);
+    }
+
+    let table = swabplan(&["bench", "scenes/clinic.yaml", "--queries", "1", "--seeds", "1", "--planner", "rrt-star"]);
+    assert_eq!(table.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&table.stdout);
+    assert!(text.contains("rrt-star") && !text.contains("rrt-connect") && !text.contains("\nprm"), "{text}");
+    assert!(text.contains("search p50/p95") && text.contains("expansions"), "{text}");
+}
+
+#[test]
+fn an_unknown_planner_is_a_usage_error() {
+    let out = swabplan(&["bench", "scenes/clinic.yaml", "--queries", "1", "--seeds", "1", "--planner", "rrt"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty(), "nothing benchmarked");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("rrt-connect") && err.contains("rrt-star") && err.contains("prm"), "{err}");
+}
+
 #[test]
 fn a_query_not_as_expected_is_status_3_after_the_results() {
     let dir = temp_dir("bench-queries-mismatch");

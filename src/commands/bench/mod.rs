@@ -15,9 +15,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use planner::pipeline::{bench_queries, plan_motion, MotionRequest, PlanFailure, PlannerChoice};
+use planner::pipeline::{bench_queries, plan_motion, MotionRequest, PlanFailure, PlannerChoice, StageTimes};
 use serde::Serialize;
 
+use super::plan::PlannerName;
 use crate::exit::{InvalidInput, NoSolution};
 use crate::output::{print_json, print_line};
 use ompl_log::{Experiment, Measured, PlannerRuns, Run};
@@ -34,6 +35,9 @@ pub struct Args {
     /// Seeds per query.
     #[arg(long, default_value_t = 10)]
     seeds: u64,
+    /// A planner to run (repeatable, in the order given; default rrt-connect, rrt-star and prm).
+    #[arg(long = "planner", value_enum)]
+    planners: Vec<PlannerName>,
     /// Iteration limit of each run.
     #[arg(long, default_value_t = 10_000)]
     iterations: usize,
@@ -73,6 +77,25 @@ struct QueryJson {
     /// Whether the outcome is the expected one (`null` for the fixed set, which expects nothing).
     as_expected: Option<bool>,
     planning_ms_median: f64,
+    // Over the solved runs, each stage of the pipeline apart (ms, `MotionPlan::times`): the
+    // start's and goal's resolution (the goal's inverse kinematics), the planner's search alone,
+    // smoothing, time scaling, the final certification, and their sum.
+    resolve_ms_median: f64,
+    resolve_ms_p95: f64,
+    search_ms_median: f64,
+    search_ms_p95: f64,
+    smoothing_ms_median: f64,
+    smoothing_ms_p95: f64,
+    timing_ms_median: f64,
+    timing_ms_p95: f64,
+    verify_ms_median: f64,
+    verify_ms_p95: f64,
+    pipeline_ms_median: f64,
+    pipeline_ms_p95: f64,
+    /// `MotionPlan::tip_travel_mm`: the held swab's tip, else the tool's origin (mm).
+    tool_travel_mm_median: f64,
+    /// The planner's iterations (`PlanStats::iterations`; 0 for a straight motion).
+    expansions_median: f64,
     /// How the failed runs failed: kind → count.
     failures: BTreeMap<&'static str, usize>,
     planners: Vec<QueryPlannerJson>,
@@ -135,7 +158,7 @@ pub fn run(args: &Args) -> Result<()> {
         crate::output::location::output_file("--log", log)?;
     }
     let began = Instant::now();
-    let planners = [PlannerChoice::RrtConnect, PlannerChoice::RrtStar, PlannerChoice::Prm { roadmap: None }];
+    let planners = planner_choices(&args.planners);
     let mut all_runs: Vec<PlannerRuns> = Vec::new();
     for choice in &planners {
         let mut runs = Vec::new();
@@ -158,6 +181,7 @@ pub fn run(args: &Args) -> Result<()> {
                         clearance_mm: plan.min_clearance,
                         iterations: plan.planner_stats.iterations,
                         nodes: plan.planner_stats.nodes,
+                        stages: plan.times,
                     }),
                     // A query the planner cannot even take is a mistake in the query, not a result.
                     Err(PlanFailure::InvalidRequest(e)) => {
@@ -204,6 +228,30 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// The planners `--planner` names, each once in the order first given; all three when none is.
+fn planner_choices(names: &[PlannerName]) -> Vec<PlannerChoice> {
+    let all = [PlannerName::RrtConnect, PlannerName::RrtStar, PlannerName::Prm];
+    let mut chosen: Vec<PlannerName> = Vec::new();
+    for n in if names.is_empty() { &all[..] } else { names } {
+        if !chosen.contains(n) {
+            chosen.push(*n);
+        }
+    }
+    chosen
+        .into_iter()
+        .map(|n| match n {
+            PlannerName::RrtConnect => PlannerChoice::RrtConnect,
+            PlannerName::RrtStar => PlannerChoice::RrtStar,
+            PlannerName::Prm => PlannerChoice::Prm { roadmap: None },
+        })
+        .collect()
+}
+
+/// The sum of the pipeline's stages (ms).
+fn pipeline_ms(t: &StageTimes) -> f64 {
+    t.resolve_ms + t.planning_ms + t.smoothing_ms + t.timing_ms + t.verify_ms
+}
+
 fn planner_row(p: &PlannerRuns, names: &[String]) -> PlannerJson {
     let ok: Vec<&Measured> = p.runs.iter().filter_map(|r| r.outcome.as_ref().ok()).collect();
     let mut plan_ms: Vec<f64> = ok.iter().map(|m| m.time_s * 1e3).collect();
@@ -229,6 +277,7 @@ fn planner_row(p: &PlannerRuns, names: &[String]) -> PlannerJson {
 fn query_row(index: usize, q: &BenchQuery, all: &[PlannerRuns]) -> QueryJson {
     let mut failures = BTreeMap::new();
     let mut plan_ms = Vec::new();
+    let mut solved_runs: Vec<&Measured> = Vec::new();
     let mut planners = Vec::new();
     let (mut runs, mut solved) = (0, 0);
     for p in all {
@@ -236,7 +285,10 @@ fn query_row(index: usize, q: &BenchQuery, all: &[PlannerRuns]) -> QueryJson {
         let ok = mine.iter().filter(|r| r.outcome.is_ok()).count();
         for r in &mine {
             match &r.outcome {
-                Ok(m) => plan_ms.push(m.time_s * 1e3),
+                Ok(m) => {
+                    plan_ms.push(m.time_s * 1e3);
+                    solved_runs.push(m);
+                }
                 Err((kind, _)) => *failures.entry(*kind).or_insert(0) += 1,
             }
         }
@@ -253,6 +305,15 @@ fn query_row(index: usize, q: &BenchQuery, all: &[PlannerRuns]) -> QueryJson {
         Expect::Solved => outcome == "solved",
         Expect::NoSolution => outcome == "no_solution",
     });
+    let of = |f: &dyn Fn(&Measured) -> f64| -> Vec<f64> { solved_runs.iter().map(|m| f(m)).collect() };
+    let mut resolve = of(&|m| m.stages.resolve_ms);
+    let mut search = of(&|m| m.stages.planning_ms);
+    let mut smoothing = of(&|m| m.stages.smoothing_ms);
+    let mut timing = of(&|m| m.stages.timing_ms);
+    let mut verify = of(&|m| m.stages.verify_ms);
+    let mut pipeline = of(&|m| pipeline_ms(&m.stages));
+    let mut travel = of(&|m| m.tip_travel_mm);
+    let mut expansions = of(&|m| m.iterations as f64);
     QueryJson {
         query: q.name.clone(),
         expect: q.expect,
@@ -261,6 +322,20 @@ fn query_row(index: usize, q: &BenchQuery, all: &[PlannerRuns]) -> QueryJson {
         outcome,
         as_expected,
         planning_ms_median: quantile(&mut plan_ms, 0.5),
+        resolve_ms_median: quantile(&mut resolve, 0.5),
+        resolve_ms_p95: quantile(&mut resolve, 0.95),
+        search_ms_median: quantile(&mut search, 0.5),
+        search_ms_p95: quantile(&mut search, 0.95),
+        smoothing_ms_median: quantile(&mut smoothing, 0.5),
+        smoothing_ms_p95: quantile(&mut smoothing, 0.95),
+        timing_ms_median: quantile(&mut timing, 0.5),
+        timing_ms_p95: quantile(&mut timing, 0.95),
+        verify_ms_median: quantile(&mut verify, 0.5),
+        verify_ms_p95: quantile(&mut verify, 0.95),
+        pipeline_ms_median: quantile(&mut pipeline, 0.5),
+        pipeline_ms_p95: quantile(&mut pipeline, 0.95),
+        tool_travel_mm_median: quantile(&mut travel, 0.5),
+        expansions_median: quantile(&mut expansions, 0.5),
         failures,
         planners,
     }
@@ -286,9 +361,22 @@ fn table(rows: &[PlannerJson], per_query: &[QueryJson], seeds: u64) -> Result<()
     print_line("")?;
     let width = per_query.iter().map(|q| q.query.len()).max().unwrap_or(5).max(5);
     print_line(&format!(
-        "{:<width$} {:>11} {:>7} {:<11} {:>11}",
-        "query", "expect", "solved", "outcome", "as expected"
+        "{:<width$} {:>11} {:>7} {:<11} {:>11} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15} {:>10} {:>10}",
+        "query",
+        "expect",
+        "solved",
+        "outcome",
+        "as expected",
+        "ik ms p50/p95",
+        "search p50/p95",
+        "smooth p50/p95",
+        "timing p50/p95",
+        "verify p50/p95",
+        "total p50/p95",
+        "travel mm",
+        "expansions"
     ))?;
+    let pair = |m: f64, p: f64| format!("{m:.2}/{p:.2}");
     for q in per_query {
         let expect = match q.expect {
             Some(Expect::Solved) => "solved",
@@ -301,16 +389,24 @@ fn table(rows: &[PlannerJson], per_query: &[QueryJson], seeds: u64) -> Result<()
             None => "-",
         };
         print_line(&format!(
-            "{:<width$} {:>11} {:>7} {:<11} {:>11}",
+            "{:<width$} {:>11} {:>7} {:<11} {:>11} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15} {:>10.1} {:>10.0}",
             q.query,
             expect,
             format!("{}/{}", q.solved, q.runs),
             q.outcome,
-            as_expected
+            as_expected,
+            pair(q.resolve_ms_median, q.resolve_ms_p95),
+            pair(q.search_ms_median, q.search_ms_p95),
+            pair(q.smoothing_ms_median, q.smoothing_ms_p95),
+            pair(q.timing_ms_median, q.timing_ms_p95),
+            pair(q.verify_ms_median, q.verify_ms_p95),
+            pair(q.pipeline_ms_median, q.pipeline_ms_p95),
+            q.tool_travel_mm_median,
+            q.expansions_median
         ))?;
     }
     print_line(&format!(
-        "{} queries x {} seeds x {} planners; planning includes the goal's inverse kinematics",
+        "{} queries x {} seeds x {} planners; planning includes the goal's inverse kinematics; per query, over the solved runs: each stage apart (ik: start and goal resolution), travel of the swab tip (the tool when nothing is held), planner iterations",
         per_query.len(),
         seeds,
         rows.len()

@@ -26,6 +26,9 @@ pub struct Measured {
     pub clearance_mm: f64,
     pub iterations: usize,
     pub nodes: usize,
+    /// Each stage's wall time (ms), for the per-query results (the log keeps `time_s` and
+    /// `smoothing_s`).
+    pub stages: planner::pipeline::StageTimes,
 }
 
 /// One run: a query (its index) with a seed; a failure is its kind and the attempt's time (s).
