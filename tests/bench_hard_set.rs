@@ -136,6 +136,51 @@ fn rrt_connect_solves_every_query_with_a_search_over_a_few_seeds() {
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
+/// The (query, seed) pairs at which the time scaling's forward pass was forced to a stop at an
+/// interior grid node and then had to cross the next interval at a rounding-level speed: a
+/// motion of about 10⁶ s, whose samples (gigabytes) the process could not allocate. Found by
+/// `bench --seeds 100`; the time scaling now splits such an interval.
+const STALLED_SEEDS: [(&str, u64); 5] = [
+    ("tube-mouth-to-holder-top", 37),
+    ("tube-mouth-to-holder-top", 53),
+    ("tube-rim-to-bin-tool", 54),
+    ("under-chin-to-holder-top", 53),
+    ("under-chin-to-holder-top", 92),
+];
+
+#[test]
+fn the_seeds_that_stalled_the_time_scaling_give_a_motion_of_seconds_within_the_limits() {
+    let set = load();
+    // The slowest of the 500 runs of seeds 0..19 takes under 15 s (`bench`); a minute is far
+    // above any of them and far below the stalled 10⁶ s.
+    const LONGEST: f64 = 60.0;
+    let mut problems = Vec::new();
+    for (name, seed) in STALLED_SEEDS {
+        let q = set.queries.iter().find(|q| q.name == name).unwrap_or_else(|| panic!("no query {name}"));
+        match rrt_connect(&set, q, seed) {
+            Ok(plan) => {
+                let report = &plan.timed.report;
+                if !(report.duration > 0.0 && report.duration < LONGEST) {
+                    problems.push(format!("{name} seed {seed}: {} s", report.duration));
+                }
+                if report.worst_ratio() > 1.0 + 1e-9 {
+                    problems.push(format!("{name} seed {seed}: a limit exceeded by {}", report.worst_ratio()));
+                }
+                // The samples are the report's: one per control tick.
+                let ticks = (report.duration / 0.01).round() as usize + 1;
+                if plan.trajectory().times.len() != ticks {
+                    problems.push(format!(
+                        "{name} seed {seed}: {} samples for {ticks} ticks",
+                        plan.trajectory().times.len()
+                    ));
+                }
+            }
+            Err(e) => problems.push(format!("{name}: {e}")),
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
 #[test]
 #[ignore = "the full check: 20 seeds of the whole pipeline per query (about a minute)"]
 fn rrt_connect_needs_a_median_of_50_expansions_on_every_query() {

@@ -304,6 +304,29 @@ fn degenerate_and_bad_input() {
     assert!(matches!(time_scale(&space, &nan, &limits, &settings), Err(TimingError::NonFinite { index: 1 })));
     let zero_period = TimingSettings { period: 0.0, ..TimingSettings::default() };
     assert!(matches!(time_scale(&space, &corner_path(), &limits, &zero_period), Err(TimingError::BadSettings(_))));
+    let no_time = TimingSettings { max_duration: 0.0, ..TimingSettings::default() };
+    assert!(matches!(time_scale(&space, &corner_path(), &limits, &no_time), Err(TimingError::BadSettings(_))));
+}
+
+#[test]
+fn a_motion_longer_than_max_duration_is_an_error_and_never_sampled() {
+    let robot = robot();
+    let space = space(&robot, false);
+    let limits = TimingLimits::from_robot(&robot).expect("limits");
+    let timed = time_scale(&space, &corner_path(), &limits, &TimingSettings::default()).expect("timed");
+    let duration = timed.report.duration;
+    assert!(duration > 0.1, "{duration}");
+    let short = TimingSettings { max_duration: 0.5 * duration, ..TimingSettings::default() };
+    match time_scale(&space, &corner_path(), &limits, &short) {
+        Err(TimingError::TooLong { duration: d, max }) => {
+            assert_eq!(max, 0.5 * duration);
+            // Whichever pass ran over the bound (the first, or one after a repair) reports it.
+            assert!(d > max && d <= duration, "{d} vs {duration}");
+        }
+        other => panic!("expected TooLong, got {other:?}"),
+    }
+    let ample = TimingSettings { max_duration: 2.0 * duration, ..TimingSettings::default() };
+    assert_eq!(time_scale(&space, &corner_path(), &limits, &ample).expect("timed").trajectory, timed.trajectory);
 }
 
 #[test]

@@ -40,9 +40,8 @@ queries:
     attached: true
     expect: solved
   # The same transfer back: up out of the tube's bore first, then over or round the reagent box.
-  # Known failure, not fixed here: with seeds 37 and 53 the time scaling runs out of memory (an
-  # allocation of 2.5 to 3.2 GB in planner::timing::scaling::sample; without a limit the
-  # `bench --seeds 100` process grew to 24 GB and was killed), e.g. `swabplan plan scenes/bench/cluttered-clinic.yaml --from
+  # Seeds 37 and 53 once stalled the time scaling (a motion of ~10^6 s whose samples did not
+  # fit in memory; tests/bench_hard_set.rs keeps them), e.g. `swabplan plan scenes/bench/cluttered-clinic.yaml --from
   # 4.61,0,71.92,0,151.9 --to 34.2,0,42.33,0,25.2 --deg --attached --seed 37`.
   - name: tube-mouth-to-holder-top
     start: { angles_deg: [4.61, 0, 71.92, 0], stage: 151.9 }
@@ -129,9 +128,8 @@ queries:
     expect: solved
   # The tube to the tool over the bin's centre (its height such that the hanging swab's tip is
   # 6 mm below the rim when vertical).
-  # Known failure, not fixed here: with seed 54 the time scaling runs out of memory (an
-  # allocation of 2.5 to 3.2 GB in planner::timing::scaling::sample; without a limit the
-  # `bench --seeds 100` process grew to 24 GB and was killed), e.g. `swabplan plan scenes/bench/cluttered-clinic.yaml --from
+  # Seed 54 once stalled the time scaling (a motion of ~10^6 s whose samples did not
+  # fit in memory; tests/bench_hard_set.rs keeps them), e.g. `swabplan plan scenes/bench/cluttered-clinic.yaml --from
   # 2.29,0,74.24,0,150 --to-tool 404.3,0,1075 --deg --attached --seed 54`.
   - name: tube-rim-to-bin-tool
     start: { angles_deg: [2.29, 0, 74.24, 0], stage: 150 }
@@ -168,9 +166,8 @@ queries:
     expect: solved
   # From under the chin to the holder: out from between jaw and chest, back over the table's
   # clutter to the holder.
-  # Known failure, not fixed here: with seeds 53 and 92 the time scaling runs out of memory (an
-  # allocation of 2.5 to 3.2 GB in planner::timing::scaling::sample; without a limit the
-  # `bench --seeds 100` process grew to 24 GB and was killed), e.g. `swabplan plan scenes/bench/cluttered-clinic.yaml --from
+  # Seeds 53 and 92 once stalled the time scaling (a motion of ~10^6 s whose samples did not
+  # fit in memory; tests/bench_hard_set.rs keeps them), e.g. `swabplan plan scenes/bench/cluttered-clinic.yaml --from
   # 9.06,-13.86,6.01,22.04,182.1 --to 34.2,0,42.33,0,25.2 --deg --attached --seed 53`.
   - name: under-chin-to-holder-top
     start: { angles_deg: [9.06, -13.86, 6.01, 22.04], stage: 182.1 }

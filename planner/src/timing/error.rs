@@ -24,6 +24,9 @@ pub enum TimingError {
     /// A moving start (metric mm/s along the path) faster than the path lets come to rest.
     #[error("the path is too short to come to rest from {speed:.3} mm/s within the limits (at most {max:.3} mm/s)")]
     CannotStop { speed: f64, max: f64 },
+    /// The time scaling's duration (s) beyond [`super::TimingSettings::max_duration`].
+    #[error("the timed motion would last {duration:.3e} s, more than the {max} s allowed")]
+    TooLong { duration: f64, max: f64 },
     #[error("the sampled trajectory still exceeds a limit by a factor {ratio:.4} after every repair")]
     LimitsNotMet { ratio: f64 },
     /// The robot model refused a configuration (after [`TimingError::Dimension`] was checked, a

@@ -10,6 +10,10 @@
 //! path (`super::body`). A backward pass computes the largest controllable `x` at each node (ending at
 //! rest), a forward pass from rest takes the largest feasible `u`. Both solve their 1-D problems
 //! by bisection on an interval known to contain 0, so they never step outside the constraints.
+//! The greedy forward pass can be forced to rest at an interior node (its x pinned at the
+//! controllable bound by a braking constraint); the interval after it, one constant u from rest
+//! to rest, could then only be crawled at a rounding-level speed, so such an interval is split
+//! at its midpoint and the passes repeated.
 //!
 //! Starting in motion ([`Start::Moving`], [`time_scale_from`]): the configuration one control
 //! period before the path's start is given (the previous row of the schedule being continued),
@@ -52,11 +56,15 @@ pub struct TimingSettings {
     pub safety: f64,
     /// Local repairs before falling back to a uniform stretch.
     pub max_repairs: usize,
+    /// Longest trajectory (s) a time scaling may return: a longer one is
+    /// [`TimingError::TooLong`], never sampled (a motion that slow is a failed scaling, and its
+    /// samples would not fit in memory).
+    pub max_duration: f64,
 }
 
 impl Default for TimingSettings {
     fn default() -> Self {
-        Self { period: 0.01, max_step: 0.5, safety: 0.95, max_repairs: 12 }
+        Self { period: 0.01, max_step: 0.5, safety: 0.95, max_repairs: 12, max_duration: 300.0 }
     }
 }
 
@@ -64,8 +72,10 @@ impl TimingSettings {
     /// Checks the settings; the period as whole nanoseconds.
     fn validate(&self) -> Result<ControlPeriod, TimingError> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
-        if !positive(self.period) || !positive(self.max_step) {
-            return Err(TimingError::BadSettings("period and max_step must be positive and finite".into()));
+        if !positive(self.period) || !positive(self.max_step) || !positive(self.max_duration) {
+            return Err(TimingError::BadSettings(
+                "period, max_step and max_duration must be positive and finite".into(),
+            ));
         }
         if !(self.safety > 0.0 && self.safety <= 1.0) {
             return Err(TimingError::BadSettings("safety must be in (0, 1]".into()));
@@ -375,6 +385,39 @@ fn timed(ds: &[f64], x: &[f64]) -> Result<Timed, TimingError> {
     Ok(Timed { t, sdot, u })
 }
 
+/// Intervals crossed at next to no speed: both ends (nearly) at rest. The forward pass can be
+/// forced to a stop at an interior node (x there pinned to β by a braking constraint) that the
+/// one-acceleration-per-interval model cannot leave within the next interval; its time would be
+/// 2Δs/(ṡᵢ + ṡᵢ₊₁), without bound. Splitting such an interval lets the motion start again.
+/// (A stop's last, partial, interval also ends near rest, but it is short: it takes less than a
+/// control period and is no stall.)
+fn stalled_intervals(ds: &[f64], x: &[f64], period: f64) -> Vec<usize> {
+    let sdot: Vec<f64> = x.iter().map(|v| v.max(0.0).sqrt()).collect();
+    // Relative to the fastest node: rounding leaves ~1e-11 mm²/s² where the exact x is 0.
+    let floor = 1e-6 * sdot.iter().copied().fold(0.0, f64::max);
+    (0..ds.len())
+        .filter(|&i| {
+            let speed = sdot[i] + sdot[i + 1];
+            speed <= floor && 2.0 * ds[i] > period * speed
+        })
+        .collect()
+}
+
+/// Splits the intervals `at` of `grid` at their midpoints (on the path's straight pieces: grid
+/// nodes lie on them, so a midpoint does too), each new node's repair scales the tighter of its
+/// neighbours'.
+fn split_intervals(space: &PlanningSpace, grid: &mut Grid, scales: &mut Scales, at: &[usize]) {
+    for &i in at.iter().rev() {
+        let (s, q) = (0.5 * (grid.s[i] + grid.s[i + 1]), space.interpolate(&grid.q[i], &grid.q[i + 1], 0.5));
+        grid.s.insert(i + 1, s);
+        grid.q.insert(i + 1, q);
+        for v in [&mut scales.speed, &mut scales.accel] {
+            let tighter = v[i].min(v[i + 1]);
+            v.insert(i + 1, tighter);
+        }
+    }
+}
+
 /// Samples the timed grid at every tick of `period` with time scaled by `stretch` (≥ 1), the
 /// duration rounded up to whole ticks: by a uniform slow-down when `uniform`, else by holding the
 /// end until the next tick.
@@ -491,18 +534,23 @@ fn scale(
     // The start speed along the path (metric mm/s); a start that does not move is a rest.
     let start_speed = before.map_or(0.0, |b| space.distance(b, &path[0]) / period.as_seconds());
     let before = before.filter(|_| start_speed > 0.0);
-    let full = build_grid(space, path, limits, settings, before)?;
+    let mut full = build_grid(space, path, limits, settings, before)?;
     if before.is_some() && full.s.len() < 2 {
         return Err(TimingError::CannotStop { speed: start_speed, max: 0.0 });
     }
     let stop = stop && before.is_some();
-    let prof = profile(&full, limits, before.map(|b| (b, space.distance(b, &path[0]))))?;
+    let before_span = before.map(|b| (b, space.distance(b, &path[0])));
+    let mut prof = profile(&full, limits, before_span)?;
     let incoming = before.map(|b| (b.as_slice(), period.as_seconds()));
     let x_start = start_speed * start_speed;
     let mut scales = Scales { speed: vec![1.0; full.s.len()], accel: vec![1.0; full.s.len()] };
     // Ratios within this of 1 count as met: the samples' differences are exact to rounding.
     const TOLERANCE: f64 = 1.0 + 1e-9;
     let mut repairs = 0;
+    // Rounds of splitting stalled intervals (each halves them; a few suffice, see
+    // `stalled_intervals`), after which a stall is an error.
+    const MAX_SPLITS: usize = 8;
+    let mut splits = 0;
     loop {
         let cannot = |beta: f64| TimingError::CannotStop { speed: start_speed, max: beta.max(0.0).sqrt() };
         let (grid, x) = if stop {
@@ -518,7 +566,18 @@ fn scale(
         };
         let nodes = grid.s.len();
         let ds: Vec<f64> = grid.s.windows(2).map(|w| w[1] - w[0]).collect();
+        let stalls = stalled_intervals(&ds, &x, settings.period);
+        if !stalls.is_empty() && splits < MAX_SPLITS {
+            // The cut grid of a stop shares its intervals' indices with the full one (its last,
+            // partial, interval lies in the full one of the same index).
+            drop(grid);
+            split_intervals(space, &mut full, &mut scales, &stalls);
+            prof = profile(&full, limits, before_span)?;
+            splits += 1;
+            continue;
+        }
         let timing = timed(&ds, &x)?;
+        check_duration(timing.t[nodes - 1], settings)?;
         let trajectory = sample(space, &grid, &timing, period, 1.0, before.is_none());
         let (report, violations) = analyse(&trajectory, limits, TOLERANCE, incoming)?;
         if violations.is_empty() {
@@ -531,7 +590,7 @@ fn scale(
                 let ratio = violations.iter().map(|v| v.ratio).fold(1.0, f64::max);
                 return Err(TimingError::LimitsNotMet { ratio });
             }
-            return stretch_until_met(space, &full, &timing, limits, period, repairs, nodes);
+            return stretch_until_met(space, &full, &timing, limits, settings, repairs, nodes);
         }
         repairs += 1;
         let k = trajectory.duration() / timing.t[nodes - 1].max(f64::MIN_POSITIVE);
@@ -567,13 +626,15 @@ fn stretch_until_met(
     grid: &Grid,
     timing: &Timed,
     limits: &TimingLimits,
-    period: ControlPeriod,
+    settings: &TimingSettings,
     repairs: usize,
     nodes: usize,
 ) -> Result<TimedTrajectory, TimingError> {
+    let period = settings.validate()?;
     let mut stretch = 1.0;
     let mut worst = f64::INFINITY;
     for _ in 0..30 {
+        check_duration(timing.t[nodes - 1] * stretch, settings)?;
         let trajectory = sample(space, grid, timing, period, stretch, true);
         let (report, violations) = analyse(&trajectory, limits, 1.0 + 1e-9, None)?;
         worst = violations.iter().map(|v| v.ratio).fold(1.0, f64::max);
@@ -586,6 +647,15 @@ fn stretch_until_met(
         stretch *= worst * 1.01;
     }
     Err(TimingError::LimitsNotMet { ratio: worst })
+}
+
+/// A trajectory of `duration` (s) is not sampled when it is longer than the settings allow.
+fn check_duration(duration: f64, settings: &TimingSettings) -> Result<(), TimingError> {
+    if duration.is_finite() && duration <= settings.max_duration {
+        Ok(())
+    } else {
+        Err(TimingError::TooLong { duration, max: settings.max_duration })
+    }
 }
 
 fn check_path(space: &PlanningSpace, path: &[Config], limits: &TimingLimits) -> Result<(), TimingError> {
