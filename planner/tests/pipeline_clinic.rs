@@ -106,3 +106,68 @@ fn a_goal_for_the_held_swab_tip_is_reached_through_the_inverse_kinematics() {
     let axis = swab.rotation * nalgebra::Vector3::z();
     assert!(axis.angle(&lm.corridor_direction) <= 3f64.to_radians() + 1e-9);
 }
+
+/// The near-face rule's floor band (`timing::FloorBand`) spares distance queries and changes no
+/// cap: the straight robot pushed along the corridor from the approach (stage 70, the swab's
+/// tip 30 mm before the mouth) through the mouth and past the posterior wall (stage 200), timed
+/// with the band and with every grid node queried (the second method), gives the same
+/// trajectory, with fewer queries.
+#[test]
+fn the_near_face_floor_band_spares_queries_and_changes_no_cap() {
+    use planner::pipeline::{NearFace, NearFaceLimit};
+    use planner::timing::{time_scale, BodySpeedLimit, FloorBand, TimingLimits, TimingSettings};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    let scene = clinic();
+    let collision = SceneCollision::new(&scene).expect("collision model");
+    let world = CollisionValidity::new(&collision.model, Some(&collision.swab), &collision.touch_nothing, true);
+    let rule = NearFace::default();
+    let near_face = NearFaceLimit::new(rule, &world, scene.world_from_base);
+    let limit = near_face.limit();
+    let band = limit.floor_band.expect("the rule has a floor band");
+    assert_eq!(band.within, rule.floor_distance());
+    let (banded_calls, plain_calls) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let counted_near = |q: &[f64]| {
+        banded_calls.fetch_add(1, Ordering::Relaxed);
+        (band.cap_near)(q)
+    };
+    let counted_cap = |q: &[f64]| {
+        plain_calls.fetch_add(1, Ordering::Relaxed);
+        (limit.cap)(q)
+    };
+    let banded = BodySpeedLimit { floor_band: Some(FloorBand { cap_near: &counted_near, ..band }), ..limit.clone() };
+    let plain = BodySpeedLimit { cap: &counted_cap, floor_band: None, ..limit.clone() };
+    let stage = scene.stage.as_ref().expect("the clinic has a stage");
+    let base = TimingLimits::from_robot(&scene.robot).expect("limits").with_stage(planner::timing::StageLimits {
+        index: scene.robot.dof(),
+        limit: planner::timing::DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
+        axis: scene.world_from_base.rotation * stage.direction.into_inner(),
+    });
+    let path = vec![vec![0.0, 0.0, 0.0, 0.0, 70.0], vec![0.0, 0.0, 0.0, 0.0, 200.0]];
+    let settings = TimingSettings::default();
+    let with_band = time_scale(world.space(), &path, &base.clone().with_body(banded), &settings).expect("banded");
+    let without = time_scale(world.space(), &path, &base.with_body(plain), &settings).expect("plain");
+    assert_eq!(with_band.trajectory, without.trajectory);
+    assert_eq!(with_band.report, without.report);
+    let (b, p) = (banded_calls.load(Ordering::Relaxed), plain_calls.load(Ordering::Relaxed));
+    // The report's samples ask `cap` in both runs; the grid asks `cap_near` only with the band.
+    assert!(b > 0 && b < p, "{b} banded queries, {p} without the band");
+    // The rule slows the motion near the face: it binds (else nothing here would be tested).
+    let free = time_scale(
+        world.space(),
+        &path,
+        &TimingLimits::from_robot(&scene.robot).expect("limits").with_stage(planner::timing::StageLimits {
+            index: scene.robot.dof(),
+            limit: planner::timing::DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
+            axis: scene.world_from_base.rotation * stage.direction.into_inner(),
+        }),
+        &settings,
+    )
+    .expect("free");
+    assert!(
+        with_band.report.duration > free.report.duration + 1.0,
+        "{} vs {}",
+        with_band.report.duration,
+        free.report.duration
+    );
+}

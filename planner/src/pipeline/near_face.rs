@@ -22,7 +22,7 @@ use nalgebra::{Isometry3, Point3};
 
 use crate::collision::{CollisionModel, State, Swab};
 use crate::geometry::Rig;
-use crate::timing::{BodySpeedLimit, TipCapsule, DEFAULT_MOUTH_TIP_SPEED};
+use crate::timing::{BodySpeedLimit, FloorBand, TipCapsule, DEFAULT_MOUTH_TIP_SPEED};
 use crate::validity::CollisionValidity;
 
 /// Default least time to contact (s).
@@ -97,6 +97,8 @@ pub fn capped_body(model: &CollisionModel, swab: Option<&Swab>) -> Vec<TipCapsul
 
 /// The cap of a configuration, owned.
 type CapFn<'w> = Box<dyn Fn(&[f64]) -> Option<f64> + Sync + 'w>;
+/// The cap of a configuration and an upper bound on its distance, owned.
+type CapNearFn<'w> = Box<dyn Fn(&[f64]) -> (Option<f64>, f64) + Sync + 'w>;
 
 /// The rule over one planning world (its model, held swab and stage): the time scaling's
 /// [`BodySpeedLimit`] for the tool and what it holds.
@@ -105,6 +107,8 @@ pub struct NearFaceLimit<'w> {
     floor: f64,
     world_from_base: Isometry3<f64>,
     cap: CapFn<'w>,
+    cap_near: CapNearFn<'w>,
+    floor_distance: f64,
 }
 
 impl<'w> NearFaceLimit<'w> {
@@ -117,7 +121,21 @@ impl<'w> NearFaceLimit<'w> {
             Some(state) => rule.cap_at(world.model(), &state, world.swab()),
             None => Some(rule.floor),
         });
-        Self { capsules, floor: rule.floor, world_from_base, cap }
+        // `distance` is the distance of a pair found (an upper bound on the nearest) at or below
+        // the floor distance, exact up to `reach`, `reach` beyond: an upper bound wherever it is
+        // at most the floor distance, which is all the floor band asks.
+        let cap_near = Box::new(move |q: &[f64]| match world.state(q) {
+            Some(state) => {
+                let d = rule.distance(world.model(), &state, world.swab());
+                if d.is_nan() {
+                    (Some(rule.floor), f64::INFINITY)
+                } else {
+                    (rule.cap(d), d)
+                }
+            }
+            None => (Some(rule.floor), f64::INFINITY),
+        });
+        Self { capsules, floor: rule.floor, world_from_base, cap, cap_near, floor_distance: rule.floor_distance() }
     }
 
     /// The time scaling's limit.
@@ -127,6 +145,7 @@ impl<'w> NearFaceLimit<'w> {
             world_from_base: self.world_from_base,
             cap: &*self.cap,
             floor: self.floor,
+            floor_band: Some(FloorBand { cap_near: &*self.cap_near, within: self.floor_distance }),
         }
     }
 }

@@ -6,8 +6,9 @@ use kinematics::forward::base_from_tip;
 use kinematics::Robot;
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use super::body::BodySpeedLimit;
+use super::body::{capsule_displacement, BodySpeedLimit};
 use super::TimingError;
+use crate::space::Config;
 
 /// Default speed cap of the swab tip inside the mouth (mm/s).
 pub const DEFAULT_MOUTH_TIP_SPEED: f64 = 20.0;
@@ -202,7 +203,43 @@ impl TimingLimits<'_> {
     /// is not finite or below the limit's floor is an error.
     pub(crate) fn body_cap(&self, q: &[f64]) -> Result<Option<f64>, TimingError> {
         let Some(body) = self.body.as_ref() else { return Ok(None) };
-        let cap = (body.cap)(q);
+        self.checked_body_cap((body.cap)(q))
+    }
+
+    /// The body's caps at `qs`, whose tip poses are `poses` (from [`Self::body_pose`]): as
+    /// [`Self::body_cap`] at each, with the floor band's distance bound carried from the last
+    /// configuration queried (see [`super::FloorBand`]); the same caps, fewer queries.
+    pub(crate) fn body_caps(
+        &self,
+        qs: &[Config],
+        poses: &[Option<Isometry3<f64>>],
+    ) -> Result<Vec<Option<f64>>, TimingError> {
+        let Some(body) = self.body.as_ref() else { return Ok(vec![None; qs.len()]) };
+        let Some(band) = body.floor_band else { return qs.iter().map(|q| self.body_cap(q)).collect() };
+        // Room for the distances' f32 rounding (~1e-4 mm at a metre): a skipped node's distance
+        // is below `within` by at least this.
+        const ROOM: f64 = 1e-2;
+        let mut anchor: Option<(Isometry3<f64>, f64)> = None;
+        let mut caps = Vec::with_capacity(qs.len());
+        for (q, pose) in qs.iter().zip(poses) {
+            if let (Some((at, bound)), Some(pose)) = (&anchor, pose) {
+                if bound + capsule_displacement(&body.capsules, at, pose) <= band.within - ROOM {
+                    caps.push(Some(body.floor));
+                    continue;
+                }
+            }
+            let (cap, bound) = (band.cap_near)(q);
+            caps.push(self.checked_body_cap(cap)?);
+            anchor = match pose {
+                Some(pose) if bound + ROOM <= band.within => Some((*pose, bound)),
+                _ => None,
+            };
+        }
+        Ok(caps)
+    }
+
+    fn checked_body_cap(&self, cap: Option<f64>) -> Result<Option<f64>, TimingError> {
+        let Some(body) = self.body.as_ref() else { return Ok(None) };
         if let Some(c) = cap {
             if !(c.is_finite() && c > 0.0 && c >= body.floor) {
                 return Err(TimingError::BadLimit(format!(

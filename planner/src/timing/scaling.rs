@@ -213,7 +213,7 @@ fn profile(grid: &Grid, limits: &TimingLimits, before: Option<(&Config, f64)>) -
             }
         }
     }
-    let body_caps = grid.q.iter().map(|q| limits.body_cap(q)).collect::<Result<Vec<_>, _>>()?;
+    let body_caps = limits.body_caps(&grid.q, &bodies)?;
     let body_cap = tightened(&body_caps);
     let (speed, accel) = (0..channels).map(|c| limits.channel(c).0).map(|l| (l.max_speed, l.max_accel)).unzip();
     Ok(Profile { ds, chord, first, second, tip_chord, tip_cap, body_chord, body_cap, speed, accel })
