@@ -146,24 +146,16 @@ fn the_near_face_floor_band_spares_queries_and_changes_no_cap() {
     let path = vec![vec![0.0, 0.0, 0.0, 0.0, 70.0], vec![0.0, 0.0, 0.0, 0.0, 200.0]];
     let settings = TimingSettings::default();
     let with_band = time_scale(world.space(), &path, &base.clone().with_body(banded), &settings).expect("banded");
-    let without = time_scale(world.space(), &path, &base.with_body(plain), &settings).expect("plain");
+    let without = time_scale(world.space(), &path, &base.clone().with_body(plain), &settings).expect("plain");
     assert_eq!(with_band.trajectory, without.trajectory);
     assert_eq!(with_band.report, without.report);
+    // Only the grid asks `cap_near`; without the band it asks `cap` at every node (and the
+    // report at the faster samples).
     let (b, p) = (banded_calls.load(Ordering::Relaxed), plain_calls.load(Ordering::Relaxed));
-    // The report's samples ask `cap` in both runs; the grid asks `cap_near` only with the band.
-    assert!(b > 0 && b < p, "{b} banded queries, {p} without the band");
+    let nodes = with_band.grid_nodes;
+    assert!(b > 0 && b < nodes && p >= nodes, "{b} banded queries, {p} without the band, {nodes} grid nodes");
     // The rule slows the motion near the face: it binds (else nothing here would be tested).
-    let free = time_scale(
-        world.space(),
-        &path,
-        &TimingLimits::from_robot(&scene.robot).expect("limits").with_stage(planner::timing::StageLimits {
-            index: scene.robot.dof(),
-            limit: planner::timing::DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
-            axis: scene.world_from_base.rotation * stage.direction.into_inner(),
-        }),
-        &settings,
-    )
-    .expect("free");
+    let free = time_scale(world.space(), &path, &base, &settings).expect("free");
     assert!(
         with_band.report.duration > free.report.duration + 1.0,
         "{} vs {}",
