@@ -107,15 +107,19 @@ fn a_goal_for_the_held_swab_tip_is_reached_through_the_inverse_kinematics() {
     assert!(axis.angle(&lm.corridor_direction) <= 3f64.to_radians() + 1e-9);
 }
 
-/// The near-face rule's floor band (`timing::FloorBand`) spares distance queries and changes no
-/// cap: the straight robot pushed along the corridor from the approach (stage 70, the swab's
-/// tip 30 mm before the mouth) through the mouth and past the posterior wall (stage 200), timed
-/// with the band and with every grid node queried (the second method), gives the same
-/// trajectory, with fewer queries.
+/// The near-face rule's bands (`timing::CapBands`) spare distance queries and change no cap:
+/// timed with the bands and with every grid node and sample queried (the second method), the
+/// same trajectory and report, with fewer queries. Two motions with the swab held: the straight
+/// robot pushed along the corridor from the approach (stage 70, the swab's tip 30 mm before the
+/// mouth) through the mouth and past the posterior wall (stage 200), where the floor band
+/// (within 10 mm of the head) settles caps; and the swab carried from over the holder to over
+/// the tube, everywhere more than 150 mm from the head, where the band beyond settles them.
 #[test]
-fn the_near_face_floor_band_spares_queries_and_changes_no_cap() {
+fn the_near_face_bands_spare_queries_and_change_no_cap() {
     use planner::pipeline::{NearFace, NearFaceLimit};
-    use planner::timing::{time_scale, BodySpeedLimit, FloorBand, TimingLimits, TimingSettings};
+    use planner::timing::{
+        time_scale, BodySpeedLimit, CapBands, DriveLimit, StageLimits, TimingLimits, TimingSettings,
+    };
     use std::sync::atomic::{AtomicUsize, Ordering};
 
     let scene = clinic();
@@ -124,42 +128,52 @@ fn the_near_face_floor_band_spares_queries_and_changes_no_cap() {
     let rule = NearFace::default();
     let near_face = NearFaceLimit::new(rule, &world, scene.world_from_base);
     let limit = near_face.limit();
-    let band = limit.floor_band.expect("the rule has a floor band");
-    assert_eq!(band.within, rule.floor_distance());
-    let (banded_calls, plain_calls) = (AtomicUsize::new(0), AtomicUsize::new(0));
-    let counted_near = |q: &[f64]| {
-        banded_calls.fetch_add(1, Ordering::Relaxed);
-        (band.cap_near)(q)
-    };
-    let counted_cap = |q: &[f64]| {
-        plain_calls.fetch_add(1, Ordering::Relaxed);
-        (limit.cap)(q)
-    };
-    let banded = BodySpeedLimit { floor_band: Some(FloorBand { cap_near: &counted_near, ..band }), ..limit.clone() };
-    let plain = BodySpeedLimit { cap: &counted_cap, floor_band: None, ..limit.clone() };
+    let bands = limit.bands.expect("the rule has bands");
+    assert_eq!((bands.floor_within, bands.none_beyond), (rule.floor_distance(), rule.reach));
     let stage = scene.stage.as_ref().expect("the clinic has a stage");
-    let base = TimingLimits::from_robot(&scene.robot).expect("limits").with_stage(planner::timing::StageLimits {
+    let base = TimingLimits::from_robot(&scene.robot).expect("limits").with_stage(StageLimits {
         index: scene.robot.dof(),
-        limit: planner::timing::DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
+        limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
         axis: scene.world_from_base.rotation * stage.direction.into_inner(),
     });
-    let path = vec![vec![0.0, 0.0, 0.0, 0.0, 70.0], vec![0.0, 0.0, 0.0, 0.0, 200.0]];
     let settings = TimingSettings::default();
-    let with_band = time_scale(world.space(), &path, &base.clone().with_body(banded), &settings).expect("banded");
-    let without = time_scale(world.space(), &path, &base.clone().with_body(plain), &settings).expect("plain");
-    assert_eq!(with_band.trajectory, without.trajectory);
-    assert_eq!(with_band.report, without.report);
-    // Only the grid asks `cap_near`; without the band it asks `cap` at every node (and the
-    // report at the faster samples).
-    let (b, p) = (banded_calls.load(Ordering::Relaxed), plain_calls.load(Ordering::Relaxed));
-    let nodes = with_band.grid_nodes;
-    assert!(b > 0 && b < nodes && p >= nodes, "{b} banded queries, {p} without the band, {nodes} grid nodes");
-    // The rule slows the motion near the face: it binds (else nothing here would be tested).
-    let free = time_scale(world.space(), &path, &base, &settings).expect("free");
+    let deg = |a: [f64; 4], s: f64| -> Vec<f64> { a.iter().map(|v| v.to_radians()).chain([s]).collect() };
+    let corridor = vec![deg([0.0; 4], 70.0), deg([0.0; 4], 200.0)];
+    let table = vec![deg([34.2, 0.0, 42.33, 0.0], 45.2), deg([2.29, 0.0, 74.24, 0.0], 170.0)];
+    // How many times fewer queries each asks at least: the corridor's swab is within 10 mm of
+    // the tissue only near and past the wall (a few nodes in ten); the table's motion is all
+    // far from the head.
+    for (name, path, fewer) in [("corridor", corridor, 1), ("table", table, 4)] {
+        let (banded_calls, plain_calls) = (AtomicUsize::new(0), AtomicUsize::new(0));
+        let counted_near = |q: &[f64]| {
+            banded_calls.fetch_add(1, Ordering::Relaxed);
+            (bands.cap_near)(q)
+        };
+        let counted_cap = |q: &[f64]| {
+            plain_calls.fetch_add(1, Ordering::Relaxed);
+            (limit.cap)(q)
+        };
+        let banded = BodySpeedLimit { bands: Some(CapBands { cap_near: &counted_near, ..bands }), ..limit.clone() };
+        let plain = BodySpeedLimit { cap: &counted_cap, bands: None, ..limit.clone() };
+        let with_bands = time_scale(world.space(), &path, &base.clone().with_body(banded), &settings).expect(name);
+        let without = time_scale(world.space(), &path, &base.clone().with_body(plain), &settings).expect(name);
+        assert_eq!(with_bands.trajectory, without.trajectory, "{name}");
+        assert_eq!(with_bands.report, without.report, "{name}");
+        let (b, p) = (banded_calls.load(Ordering::Relaxed), plain_calls.load(Ordering::Relaxed));
+        let nodes = with_bands.grid_nodes;
+        // Without the bands every grid node is asked (and the samples faster than the floor).
+        assert!(p >= nodes, "{name}: {p} queries for {nodes} grid nodes");
+        assert!(b > 0 && fewer * b < p, "{name}: {b} queries with the bands, {p} without");
+    }
+    // On the corridor the rule binds (else the floor band would test nothing there).
+    let corridor = vec![deg([0.0; 4], 70.0), deg([0.0; 4], 200.0)];
+    let capped =
+        time_scale(world.space(), &corridor, &base.clone().with_body(limit.clone()), &settings).expect("capped");
+    let free = time_scale(world.space(), &corridor, &base, &settings).expect("free");
     assert!(
-        with_band.report.duration > free.report.duration + 1.0,
+        capped.report.duration > free.report.duration + 1.0,
         "{} vs {}",
-        with_band.report.duration,
+        capped.report.duration,
         free.report.duration
     );
 }

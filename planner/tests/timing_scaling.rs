@@ -237,7 +237,7 @@ fn body_speed_cap_holds_for_every_point_of_the_body() {
         world_from_base: Isometry3::identity(),
         cap: &body_cap,
         floor: 1.0,
-        floor_band: None,
+        bands: None,
     });
     let settings = TimingSettings::default();
     let fast = time_scale(&space, &path, &free, &settings).expect("free");

@@ -442,6 +442,21 @@ impl CollisionModel {
     /// every distance up to `enough` means the same stops there). Solids are searched nearest
     /// box first, so a far tool costs no exact query.
     pub fn tool_distance_to(&self, state: &State, attached: Option<&Swab>, rig: Rig, enough: f64, beyond: f64) -> f64 {
+        self.tool_distance_bounds(state, attached, rig, enough, beyond).0
+    }
+
+    /// [`Self::tool_distance_to`] and a lower bound on the exact distance: the value itself
+    /// within `(enough, beyond)`, −∞ at or below `enough` (the value is then a pair's distance,
+    /// an upper bound), and at `beyond` the least of `beyond` and the boxes' bounds (at least
+    /// `beyond`; more when no solid's box came that near).
+    pub fn tool_distance_bounds(
+        &self,
+        state: &State,
+        attached: Option<&Swab>,
+        rig: Rig,
+        enough: f64,
+        beyond: f64,
+    ) -> (f64, f64) {
         // Only the tool's and the swab's capsules: posing the whole body would cost more than
         // the search when the tool is far.
         let w = self.world_from_base_at(state.stage);
@@ -460,14 +475,25 @@ impl CollisionModel {
                 push((tool * a).coords, (tool * b).coords, r);
             }
         }
-        let Some(tool_box) = caps.iter().map(|c| c.2).reduce(|a, b| a.union(&b)) else { return beyond };
+        let Some(tool_box) = caps.iter().map(|c| c.2).reduce(|a, b| a.union(&b)) else {
+            return (beyond, f64::INFINITY);
+        };
         let world = &self.world;
         let mut best = beyond as f32;
+        // The least box bound of the solids left out (all of them when none is near).
+        let mut far = f32::INFINITY;
         let mut near: Vec<(f32, usize)> = (0..world.len())
             .filter(|&o| world.solid_rig(o) == Some(rig))
             .map(|o| (tool_box.signed_lower_bound(world.aabb(o)), o))
-            .filter(|(bound, _)| *bound < best)
+            .filter(|(bound, _)| {
+                let keep = *bound < best;
+                if !keep {
+                    far = far.min(*bound);
+                }
+                keep
+            })
             .collect();
+        let none_near = near.is_empty();
         near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let enough = enough as f32;
         for (bound, o) in near {
@@ -481,7 +507,17 @@ impl CollisionModel {
                 }
             }
         }
-        f64::from(best).min(beyond)
+        let value = f64::from(best).min(beyond);
+        let lower = if best <= enough {
+            f64::NEG_INFINITY
+        } else if value < beyond {
+            value
+        } else if none_near {
+            f64::from(far).max(beyond)
+        } else {
+            beyond
+        };
+        (value, lower)
     }
 
     pub(crate) fn clearance_of(&self, posed: &Posed, allowed: &AllowedContacts) -> Clearance {

@@ -22,7 +22,7 @@ use nalgebra::{Isometry3, Point3};
 
 use crate::collision::{CollisionModel, State, Swab};
 use crate::geometry::Rig;
-use crate::timing::{BodySpeedLimit, FloorBand, TipCapsule, DEFAULT_MOUTH_TIP_SPEED};
+use crate::timing::{BodySpeedLimit, CapBands, CapNear, TipCapsule, DEFAULT_MOUTH_TIP_SPEED};
 use crate::validity::CollisionValidity;
 
 /// Default least time to contact (s).
@@ -68,6 +68,12 @@ impl NearFace {
         model.tool_distance_to(state, swab, Rig::Head, self.floor_distance(), self.reach)
     }
 
+    /// [`Self::distance`] and a lower bound on the exact distance (see
+    /// [`CollisionModel::tool_distance_bounds`]).
+    pub fn distance_bounds(&self, model: &CollisionModel, state: &State, swab: Option<&Swab>) -> (f64, f64) {
+        model.tool_distance_bounds(state, swab, Rig::Head, self.floor_distance(), self.reach)
+    }
+
     /// The cap at `state` (a NaN distance, which no geometry gives, caps at the floor).
     pub fn cap_at(&self, model: &CollisionModel, state: &State, swab: Option<&Swab>) -> Option<f64> {
         let d = self.distance(model, state, swab);
@@ -97,8 +103,8 @@ pub fn capped_body(model: &CollisionModel, swab: Option<&Swab>) -> Vec<TipCapsul
 
 /// The cap of a configuration, owned.
 type CapFn<'w> = Box<dyn Fn(&[f64]) -> Option<f64> + Sync + 'w>;
-/// The cap of a configuration and an upper bound on its distance, owned.
-type CapNearFn<'w> = Box<dyn Fn(&[f64]) -> (Option<f64>, f64) + Sync + 'w>;
+/// The cap of a configuration and bounds on its distance, owned.
+type CapNearFn<'w> = Box<dyn Fn(&[f64]) -> CapNear + Sync + 'w>;
 
 /// The rule over one planning world (its model, held swab and stage): the time scaling's
 /// [`BodySpeedLimit`] for the tool and what it holds.
@@ -109,6 +115,7 @@ pub struct NearFaceLimit<'w> {
     cap: CapFn<'w>,
     cap_near: CapNearFn<'w>,
     floor_distance: f64,
+    reach: f64,
 }
 
 impl<'w> NearFaceLimit<'w> {
@@ -121,21 +128,30 @@ impl<'w> NearFaceLimit<'w> {
             Some(state) => rule.cap_at(world.model(), &state, world.swab()),
             None => Some(rule.floor),
         });
-        // `distance` is the distance of a pair found (an upper bound on the nearest) at or below
-        // the floor distance, exact up to `reach`, `reach` beyond: an upper bound wherever it is
-        // at most the floor distance, which is all the floor band asks.
+        // The distance is a pair's (an upper bound on the nearest) at or below the floor
+        // distance, exact up to `reach`, `reach` beyond (with its lower bound apart): always an
+        // upper bound, and the cap is the one `cap` gives.
+        let unknown = CapNear { cap: Some(rule.floor), lower: f64::NEG_INFINITY, upper: f64::INFINITY };
         let cap_near = Box::new(move |q: &[f64]| match world.state(q) {
             Some(state) => {
-                let d = rule.distance(world.model(), &state, world.swab());
+                let (d, lower) = rule.distance_bounds(world.model(), &state, world.swab());
                 if d.is_nan() {
-                    (Some(rule.floor), f64::INFINITY)
+                    unknown
                 } else {
-                    (rule.cap(d), d)
+                    CapNear { cap: rule.cap(d), lower, upper: d }
                 }
             }
-            None => (Some(rule.floor), f64::INFINITY),
+            None => unknown,
         });
-        Self { capsules, floor: rule.floor, world_from_base, cap, cap_near, floor_distance: rule.floor_distance() }
+        Self {
+            capsules,
+            floor: rule.floor,
+            world_from_base,
+            cap,
+            cap_near,
+            floor_distance: rule.floor_distance(),
+            reach: rule.reach,
+        }
     }
 
     /// The time scaling's limit.
@@ -145,7 +161,11 @@ impl<'w> NearFaceLimit<'w> {
             world_from_base: self.world_from_base,
             cap: &*self.cap,
             floor: self.floor,
-            floor_band: Some(FloorBand { cap_near: &*self.cap_near, within: self.floor_distance }),
+            bands: Some(CapBands {
+                cap_near: &*self.cap_near,
+                floor_within: self.floor_distance,
+                none_beyond: self.reach,
+            }),
         }
     }
 }

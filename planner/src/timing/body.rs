@@ -13,23 +13,35 @@ use nalgebra::{Isometry3, Point3};
 /// The cap at a configuration (mm/s), `None` where the body is not capped.
 pub type BodyCap<'a> = &'a (dyn Fn(&[f64]) -> Option<f64> + Sync);
 
-/// The cap at a configuration (as [`BodyCap`]) with an upper bound (mm) on the distance it is
-/// decided by; see [`FloorBand`].
-pub type BodyCapNear<'a> = &'a (dyn Fn(&[f64]) -> (Option<f64>, f64) + Sync);
+/// The cap at a configuration (as [`BodyCap`]) with bounds on the distance it is decided by;
+/// see [`CapBands`].
+pub type BodyCapNear<'a> = &'a (dyn Fn(&[f64]) -> CapNear + Sync);
 
-/// Where the cap is a function of one distance `d(q)` from the body to fixed solids and is the
-/// limit's floor wherever `d ≤ within`. `d` moves by no more than the body's displacement: the
-/// nearest pair's body point moves at most the bound of [`capsule_displacement`], so
-/// `d(q′) ≤ d(q) + δ`. A configuration whose body moved δ from one with an upper bound `u ≥ d`
-/// and `u + δ ≤ within` therefore has the floor as its cap without a distance query; the time
-/// scaling's grid asks `cap_near` only where that does not settle it (the in-mouth steps,
-/// where the swab touches the allowed tissue, ask it about one node in ten).
+/// A cap and what is known of the distance `d` it was decided by (mm): `lower ≤ d ≤ upper`
+/// (either may be infinite: not known).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapNear {
+    pub cap: Option<f64>,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// Where the cap is a function of one distance `d(q)` from the body to fixed solids, the
+/// limit's floor wherever `d ≤ floor_within` and `None` (no cap) wherever `d ≥ none_beyond`.
+/// `d` moves by no more than the body's displacement: the nearest pair's body point moves at
+/// most the bound δ of [`capsule_displacement`], so `d(q′) ≤ d(q) + δ`, and every point moving
+/// at most δ, `d(q′) ≥ d(q) − δ`. A configuration whose body moved δ from one with
+/// `upper + δ ≤ floor_within` has the floor as its cap, from one with
+/// `lower − δ ≥ none_beyond` no cap, both without a distance query: the time scaling asks
+/// `cap_near` only where neither settles it (a motion over the table, far from the face, asks
+/// it twice instead of at its 1317 nodes and samples: planner/tests/pipeline_clinic.rs).
 #[derive(Clone, Copy)]
-pub struct FloorBand<'a> {
-    /// The cap and an upper bound on `d` (anything above `within` when the bound is not known).
+pub struct CapBands<'a> {
     pub cap_near: BodyCapNear<'a>,
     /// Distance (mm) at or below which the cap is the floor.
-    pub within: f64,
+    pub floor_within: f64,
+    /// Distance (mm) at or beyond which nothing is capped.
+    pub none_beyond: f64,
 }
 
 /// A capsule fixed to the tip: segment ends in the tip frame and radius (mm).
@@ -46,8 +58,8 @@ pub struct BodySpeedLimit<'a> {
     /// No cap is below this (mm/s; a cap below it is an error): an interval no faster needs no
     /// cap, which spares most of `cap`'s calls where the motion is slow anyway.
     pub floor: f64,
-    /// Where `cap` is the floor within a distance (optional; see [`FloorBand`]).
-    pub floor_band: Option<FloorBand<'a>>,
+    /// Where `cap` is the floor or nothing by a distance (optional; see [`CapBands`]).
+    pub bands: Option<CapBands<'a>>,
 }
 
 impl std::fmt::Debug for BodySpeedLimit<'_> {

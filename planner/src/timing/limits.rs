@@ -8,7 +8,6 @@ use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::body::{capsule_displacement, BodySpeedLimit};
 use super::TimingError;
-use crate::space::Config;
 
 /// Default speed cap of the swab tip inside the mouth (mm/s).
 pub const DEFAULT_MOUTH_TIP_SPEED: f64 = 20.0;
@@ -207,33 +206,35 @@ impl TimingLimits<'_> {
     }
 
     /// The body's caps at `qs`, whose tip poses are `poses` (from [`Self::body_pose`]): as
-    /// [`Self::body_cap`] at each, with the floor band's distance bound carried from the last
-    /// configuration queried (see [`super::FloorBand`]); the same caps, fewer queries.
-    pub(crate) fn body_caps(
+    /// [`Self::body_cap`] at each, with the bands' distance bounds carried from the last
+    /// configuration queried (see [`super::CapBands`]); the same caps, fewer queries.
+    pub(crate) fn body_caps<Q: AsRef<[f64]>>(
         &self,
-        qs: &[Config],
+        qs: &[Q],
         poses: &[Option<Isometry3<f64>>],
     ) -> Result<Vec<Option<f64>>, TimingError> {
         let Some(body) = self.body.as_ref() else { return Ok(vec![None; qs.len()]) };
-        let Some(band) = body.floor_band else { return qs.iter().map(|q| self.body_cap(q)).collect() };
+        let Some(bands) = body.bands else { return qs.iter().map(|q| self.body_cap(q.as_ref())).collect() };
         // Room for the distances' f32 rounding (~1e-4 mm at a metre): a skipped node's distance
-        // is below `within` by at least this.
+        // is inside its band by at least this.
         const ROOM: f64 = 1e-2;
-        let mut anchor: Option<(Isometry3<f64>, f64)> = None;
+        let mut anchor: Option<(Isometry3<f64>, f64, f64)> = None;
         let mut caps = Vec::with_capacity(qs.len());
         for (q, pose) in qs.iter().zip(poses) {
-            if let (Some((at, bound)), Some(pose)) = (&anchor, pose) {
-                if bound + capsule_displacement(&body.capsules, at, pose) <= band.within - ROOM {
+            if let (Some((at, lower, upper)), Some(pose)) = (&anchor, pose) {
+                let moved = capsule_displacement(&body.capsules, at, pose);
+                if upper + moved <= bands.floor_within - ROOM {
                     caps.push(Some(body.floor));
                     continue;
                 }
+                if lower - moved >= bands.none_beyond + ROOM {
+                    caps.push(None);
+                    continue;
+                }
             }
-            let (cap, bound) = (band.cap_near)(q);
-            caps.push(self.checked_body_cap(cap)?);
-            anchor = match pose {
-                Some(pose) if bound + ROOM <= band.within => Some((*pose, bound)),
-                _ => None,
-            };
+            let near = (bands.cap_near)(q.as_ref());
+            caps.push(self.checked_body_cap(near.cap)?);
+            anchor = pose.map(|p| (p, near.lower, near.upper));
         }
         Ok(caps)
     }

@@ -225,12 +225,13 @@ pub(crate) fn analyse(
             })
             .collect();
         // A sample's cap only matters next to an interval faster than the floor.
+        let fast: Vec<usize> =
+            (0..n).filter(|&k| (k > 0 && speed[k - 1] > body.floor) || (k + 1 < n && speed[k] > body.floor)).collect();
+        let configs: Vec<&[f64]> = fast.iter().map(|&k| trajectory.configs[k].as_slice()).collect();
+        let poses: Vec<Option<Isometry3<f64>>> = fast.iter().map(|&k| bodies[k]).collect();
         let mut caps: Vec<Option<f64>> = vec![None; n];
-        for k in 0..n {
-            let fast = (k > 0 && speed[k - 1] > body.floor) || (k + 1 < n && speed[k] > body.floor);
-            if fast {
-                caps[k] = limits.body_cap(&trajectory.configs[k])?;
-            }
+        for (k, cap) in fast.iter().zip(limits.body_caps(&configs, &poses)?) {
+            caps[*k] = cap;
         }
         for k in 0..n.saturating_sub(1) {
             // None: not capped, or not computed (no faster than the floor, which every cap is at
