@@ -44,6 +44,20 @@ impl PlanningSpace {
     pub fn clamp(&self, q: &[f64]) -> Config {
         q.iter().zip(&self.lower).zip(&self.upper).map(|((v, lo), hi)| v.clamp(*lo, *hi)).collect()
     }
+
+    /// The vertices of `path` with a piece of positive length between each two: a vertex at no
+    /// distance from the one kept before it is dropped (the pieces the time scaling times and
+    /// the final certification proves).
+    pub fn distinct_vertices<'p>(&self, path: &'p [Config]) -> Vec<&'p Config> {
+        let mut vertices: Vec<&Config> = Vec::with_capacity(path.len());
+        for q in path {
+            match vertices.last() {
+                Some(last) if self.distance(last, q) <= 0.0 => {}
+                _ => vertices.push(q),
+            }
+        }
+        vertices
+    }
 }
 
 /// What the planners ask of the world. Implemented by the collision model (certified), and by

@@ -22,6 +22,17 @@ pub enum PlannerName {
     Prm,
 }
 
+impl PlannerName {
+    /// The planner this names; `roadmap`: PRM's roadmap file, if any.
+    pub fn choice(self, roadmap: Option<PathBuf>) -> PlannerChoice {
+        match self {
+            PlannerName::RrtConnect => PlannerChoice::RrtConnect,
+            PlannerName::RrtStar => PlannerChoice::RrtStar,
+            PlannerName::Prm => PlannerChoice::Prm { roadmap },
+        }
+    }
+}
+
 #[derive(clap::Args)]
 #[command(group = clap::ArgGroup::new("from_group").required(true).args(["from", "from_start", "from_cables"]))]
 #[command(group = clap::ArgGroup::new("to_group").required(true).args(["to", "to_tool", "to_swab_tip"]))]
@@ -183,11 +194,7 @@ fn request(args: &Args, dof: usize) -> Result<MotionRequest> {
     if args.roadmap.is_some() && args.planner != PlannerName::Prm {
         return Err(InvalidInput("--roadmap needs --planner prm".into()).into());
     }
-    let planner = match args.planner {
-        PlannerName::RrtConnect => PlannerChoice::RrtConnect,
-        PlannerName::RrtStar => PlannerChoice::RrtStar,
-        PlannerName::Prm => PlannerChoice::Prm { roadmap: args.roadmap.clone() },
-    };
+    let planner = args.planner.choice(args.roadmap.clone());
     let mut r = MotionRequest::new(start, goal);
     r.attached = args.attached || args.to_swab_tip.is_some();
     r.planner = planner;

@@ -34,7 +34,7 @@ fn main() {
             if stages.len() <= k {
                 stages.push((format!("{kind} ({phase})"), Default::default()));
             }
-            let total = t.resolve_ms + t.planning_ms + t.smoothing_ms + t.timing_ms + t.verify_ms;
+            let total = t.total_ms();
             for (slot, v) in stages[k].1.iter_mut().zip([
                 t.resolve_ms,
                 t.planning_ms,

@@ -172,6 +172,13 @@ pub struct StageTimes {
     pub verify_ms: f64,
 }
 
+impl StageTimes {
+    /// The whole pipeline (ms): every stage's time summed.
+    pub fn total_ms(&self) -> f64 {
+        self.resolve_ms + self.planning_ms + self.smoothing_ms + self.timing_ms + self.verify_ms
+    }
+}
+
 /// A planned, smoothed, time-scaled and verified motion.
 #[derive(Debug, Clone)]
 pub struct MotionPlan {
@@ -456,13 +463,7 @@ pub fn certify_trajectory(
     }
     let space = world.space();
     // The pieces with positive length, as the time scaling's grid takes them.
-    let mut vertices: Vec<&Config> = Vec::with_capacity(path.len());
-    for q in path {
-        match vertices.last() {
-            Some(last) if space.distance(last, q) <= 0.0 => {}
-            _ => vertices.push(q),
-        }
-    }
+    let vertices = space.distinct_vertices(path);
     if vertices.len() < 2 {
         return Err(PipelineError::Invariant("a moving trajectory on a path of zero length").into());
     }

@@ -162,11 +162,12 @@ fn smooth_knots_checked<V: Validity + ?Sized>(
 ) -> Result<KnotSmoothing, SmoothingError> {
     let straight = dedup(space, path.to_vec());
     if straight.len() <= 2 {
+        let cost = acceleration_cost(space, &straight);
         return Ok(KnotSmoothing {
             path: straight.clone(),
             outcome: SmoothingOutcome::Straight,
-            cost_before: acceleration_cost(space, &straight),
-            cost_after: acceleration_cost(space, &straight),
+            cost_before: cost,
+            cost_after: cost,
             initial_knots: straight,
             pinned_segments: 0,
             checks: 0,

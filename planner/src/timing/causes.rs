@@ -61,11 +61,8 @@ pub fn time_by_cause(trajectory: &Trajectory, limits: &TimingLimits) -> Result<T
         });
     }
     let Samples { values, tips, bodies } = samples(trajectory, limits)?;
-    // Each sample's near-face cap once (a distance query), shared by its two intervals.
-    let caps = match &limits.body {
-        Some(_) => trajectory.configs.iter().map(|q| limits.body_cap(q)).collect::<Result<Vec<_>, _>>()?,
-        None => vec![None; n],
-    };
+    // Each sample's near-face cap once, shared by its two intervals (the bands spare most queries).
+    let caps = limits.body_caps(&trajectory.configs, &bodies)?;
     let mut out = TimeByCause::default();
     for k in 0..n.saturating_sub(1) {
         let h = trajectory.times[k + 1] - trajectory.times[k];

@@ -99,14 +99,7 @@ pub(crate) fn build_grid(
     settings: &TimingSettings,
     before: Option<&Config>,
 ) -> Result<Grid, TimingError> {
-    // Vertices with positive-length pieces between them.
-    let mut vertices: Vec<&Config> = Vec::with_capacity(path.len());
-    for q in path {
-        match vertices.last() {
-            Some(last) if space.distance(last, q) <= 0.0 => {}
-            _ => vertices.push(q),
-        }
-    }
+    let vertices = space.distinct_vertices(path);
     let mut grid = Grid { s: vec![0.0], q: vec![vertices[0].clone()] };
     if vertices.len() < 2 {
         return Ok(grid);

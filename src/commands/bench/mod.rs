@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use planner::pipeline::{bench_queries, plan_motion, MotionRequest, PlanFailure, PlannerChoice, StageTimes};
+use planner::pipeline::{bench_queries, plan_motion, MotionRequest, PlanFailure, PlannerChoice};
 use serde::Serialize;
 
 use super::plan::PlannerName;
@@ -237,19 +237,7 @@ fn planner_choices(names: &[PlannerName]) -> Vec<PlannerChoice> {
             chosen.push(*n);
         }
     }
-    chosen
-        .into_iter()
-        .map(|n| match n {
-            PlannerName::RrtConnect => PlannerChoice::RrtConnect,
-            PlannerName::RrtStar => PlannerChoice::RrtStar,
-            PlannerName::Prm => PlannerChoice::Prm { roadmap: None },
-        })
-        .collect()
-}
-
-/// The sum of the pipeline's stages (ms).
-fn pipeline_ms(t: &StageTimes) -> f64 {
-    t.resolve_ms + t.planning_ms + t.smoothing_ms + t.timing_ms + t.verify_ms
+    chosen.into_iter().map(|n| n.choice(None)).collect()
 }
 
 fn planner_row(p: &PlannerRuns, names: &[String]) -> PlannerJson {
@@ -311,7 +299,7 @@ fn query_row(index: usize, q: &BenchQuery, all: &[PlannerRuns]) -> QueryJson {
     let mut smoothing = of(&|m| m.stages.smoothing_ms);
     let mut timing = of(&|m| m.stages.timing_ms);
     let mut verify = of(&|m| m.stages.verify_ms);
-    let mut pipeline = of(&|m| pipeline_ms(&m.stages));
+    let mut pipeline = of(&|m| m.stages.total_ms());
     let mut travel = of(&|m| m.tip_travel_mm);
     let mut expansions = of(&|m| m.iterations as f64);
     QueryJson {
