@@ -2,6 +2,8 @@
 //! solids in the world frame, described with nalgebra types (parry's glam types stay inside the
 //! collision module).
 
+use std::sync::Arc;
+
 use nalgebra::{Isometry3, Point3, Vector3};
 
 /// A solid shape in its own frame. Every shape is a solid: a body wholly inside it collides.
@@ -33,6 +35,31 @@ pub enum Shape {
         vertices: Vec<Point3<f64>>,
         triangles: Vec<[u32; 3]>,
     },
+    /// One labelled region of the solid a closed triangle mesh encloses (a scanned head split by
+    /// region): the triangles `part` (indices into `mesh.triangles`) of the shared `mesh`. Its
+    /// distance is that to its own triangles less `grown` mm (the mesh's error: the region
+    /// counts as grown by it, except for an allowed contact). A body whose segment reaches its
+    /// triangles has entered the solid by a depth the surface does not tell, and counts as in
+    /// as deep as anything can be. The inside is [`Shape::MeshInterior`]'s.
+    MeshRegion {
+        mesh: Arc<ClosedMesh>,
+        part: Vec<u32>,
+        grown: f64,
+    },
+    /// The inside of a closed mesh split into [`Shape::MeshRegion`]s: a body whose segment
+    /// starts inside collides with it (as deep as anything can be); it has no surface of its
+    /// own, so any other body is infinitely far from it (its regions measure the surface).
+    MeshInterior {
+        mesh: Arc<ClosedMesh>,
+    },
+}
+
+/// A closed, consistently oriented triangle mesh shared by the [`Shape::MeshRegion`]s that
+/// split it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedMesh {
+    pub vertices: Vec<Point3<f64>>,
+    pub triangles: Vec<[u32; 3]>,
 }
 
 /// One of the platform's five adjustments (scenes/README.md, `platform`): floor `x`, `y`

@@ -377,3 +377,120 @@ fn grown_head_solids_count_nearer_for_pairs_not_allowed() {
     assert!(rules().grown(m.world(), Rig::Head, f64::NAN).is_err());
     assert!(rules().grown(m.world(), Rig::Head, -1.0).is_err());
 }
+
+/// The box mesh of [`box_mesh`] split into regions: `groups[k]` holds triangles 2k and 2k + 1
+/// (face k of `box_mesh`: −z, +z, −y, +y, −x, +x), and its inside (group `inside`).
+fn box_regions(c: [f64; 3], h: f64, groups: [&str; 6], grown: f64, pose: Isometry3<f64>) -> Vec<Solid> {
+    use planner::geometry::ClosedMesh;
+    let Shape::TriMesh { vertices, triangles } = box_mesh(c, h, false) else { unreachable!() };
+    let mesh = std::sync::Arc::new(ClosedMesh { vertices, triangles });
+    let mut names: Vec<&str> = groups.to_vec();
+    names.dedup();
+    let mut solids: Vec<Solid> = names
+        .iter()
+        .map(|g| {
+            let part = (0..6u32).filter(|&f| groups[f as usize] == *g).flat_map(|f| [2 * f, 2 * f + 1]).collect();
+            solid(&format!("box/{g}"), g, pose, Shape::MeshRegion { mesh: mesh.clone(), part, grown })
+        })
+        .collect();
+    solids.push(solid("box/inside", "inside", pose, Shape::MeshInterior { mesh }));
+    solids
+}
+
+#[test]
+fn a_mesh_split_into_regions_keeps_each_region_its_contacts_and_its_error() {
+    let s_ = Isometry3::identity();
+    // A 20 mm cube whose bottom face (the posterior wall) sits at z = 412.5, the rest tongue:
+    // the swab tip (segment to z = 411.5, radius 1.5) presses the wall by 0.5 mm.
+    let wall = |z: f64, grown: f64| {
+        box_regions(
+            [0.0, 0.0, z + 10.0],
+            10.0,
+            ["posterior_wall", "tongue", "tongue", "tongue", "tongue", "tongue"],
+            grown,
+            s_,
+        )
+    };
+    let rules = |m: &CollisionModel, allowance: f64| {
+        m.allowed_contacts(2.0, vec![AllowedContact::new(PartId::SwabTip, "posterior_wall", allowance)]).unwrap()
+    };
+    let m = model(wall(412.5, 0.0));
+    let s = m.state(&[0.0; 4], 0.0).unwrap();
+    let c = m.clearance(&s, Some(&swab()), &rules(&m, 1.0));
+    // The nearest pair that counts: the tip's end (0, 0, 411.5) to the side faces' lower edge
+    // (±10, ·, 412.5): √(10² + 1²) − 1.5.
+    let side = (101f64).sqrt() - 1.5;
+    assert!((c.obstacle_distance - side).abs() < F32, "{}", c.obstacle_distance);
+    assert_eq!(
+        c.obstacle_closest.as_ref().unwrap().other,
+        Other::Obstacle { solid: "box/tongue".into(), group: "tongue".into() }
+    );
+    assert!((c.allowed_slack - 0.5).abs() < F32, "{}", c.allowed_slack);
+    assert!(!c.collision && m.keeps_margin(&s, Some(&swab()), &rules(&m, 1.0)));
+    // Grown by its error (2 mm): every pair not allowed is 2 mm nearer, the contact is not.
+    let m = model(wall(412.5, 2.0));
+    let c = m.clearance(&s, Some(&swab()), &rules(&m, 1.0));
+    assert!((c.obstacle_distance - (side - 2.0)).abs() < F32, "{}", c.obstacle_distance);
+    assert!((c.allowed_slack - 0.5).abs() < F32, "{}", c.allowed_slack);
+    // The same press into a tongue face: a collision (the allowance names the wall only).
+    let m = model(box_regions(
+        [0.0, 0.0, 422.5],
+        10.0,
+        ["tongue", "posterior_wall", "posterior_wall", "posterior_wall", "posterior_wall", "posterior_wall"],
+        0.0,
+        s_,
+    ));
+    let c = m.clearance(&s, Some(&swab()), &rules(&m, 1.0));
+    assert!(c.collision && (c.obstacle_distance + 0.5).abs() < F32, "{}", c.obstacle_distance);
+    // The tip's segment through the wall (the cube 1.5 mm lower): entered by a depth the
+    // surface does not tell, so even a 3 mm allowance (more than the 2 mm it went in) refuses it.
+    let m = model(wall(411.0, 0.0));
+    let c = m.clearance(&s, Some(&swab()), &rules(&m, 3.0));
+    assert!(c.collision && c.allowed_slack < -1.0, "{c:?}");
+    assert!(m.in_collision(&s, Some(&swab()), &rules(&m, 3.0)));
+    // Wholly inside (a 30 mm cube around the tip, the shaft allowed to cross its faces): the
+    // inside makes it a collision, named as such.
+    let m = model(box_regions([0.0, 0.0, 403.0], 15.0, ["a", "a", "a", "b", "b", "b"], 0.0, s_));
+    let shaft = |g: &str| AllowedContact::new(PartId::SwabShaft, g, 1000.0);
+    let r = m.allowed_contacts(1.0, vec![shaft("a"), shaft("b")]).unwrap();
+    assert!(m.in_collision(&s, Some(&swab()), &r));
+    let c = m.clearance(&s, Some(&swab()), &r);
+    let pair = c.obstacle_closest.clone().unwrap();
+    assert!(c.obstacle_distance < 0.0 && pair.part == PartId::SwabTip, "{c:?}");
+    assert_eq!(pair.other, Other::Obstacle { solid: "box/inside".into(), group: "inside".into() });
+}
+
+#[test]
+fn a_mesh_head_moves_without_rebuilding_its_regions() {
+    use planner::geometry::Rig;
+    let groups = ["posterior_wall", "tongue", "tongue", "tongue", "tongue", "tongue"];
+    let on_head = |pose: Isometry3<f64>| {
+        let mut solids = box_regions([0.0, 0.0, 0.0], 10.0, groups, 0.5, Isometry3::identity());
+        for s in &mut solids {
+            *s = Solid::on_rig(s.name.clone(), s.group.clone(), Rig::Head, &pose, s.rig_from_shape, s.shape.clone());
+        }
+        solids
+    };
+    let here = at(60.0, 0.0, 100.0);
+    let there =
+        Isometry3::from_parts(Translation3::new(0.0, 45.0, 300.0), UnitQuaternion::from_euler_angles(0.3, -0.2, 0.9));
+    let mut moved = model(on_head(here));
+    let addresses = moved.world().shape_addresses();
+    moved.set_rig_pose(Rig::Head, &there).unwrap();
+    assert_eq!(moved.world().shape_addresses(), addresses, "no region rebuilt");
+    let built = model(on_head(there));
+    let s = moved.state(&[0.3, -0.2, 0.4, 0.1], 0.0).unwrap();
+    let none = |m: &CollisionModel| m.allowed_contacts(2.0, vec![]).unwrap();
+    let (a, b) = (moved.clearance(&s, Some(&swab()), &none(&moved)), built.clearance(&s, Some(&swab()), &none(&built)));
+    assert!(
+        (a.obstacle_distance - b.obstacle_distance).abs() < F32,
+        "{} vs {}",
+        a.obstacle_distance,
+        b.obstacle_distance
+    );
+    // Before the move: 60 − 10 − 21 − 0.5 (the growth) from the straight robot.
+    let straight = model(on_head(here));
+    let s0 = straight.state(&[0.0; 4], 0.0).unwrap();
+    let c = straight.clearance(&s0, None, &none(&straight));
+    assert!((c.obstacle_distance - 28.5).abs() < F32, "{}", c.obstacle_distance);
+}

@@ -24,7 +24,7 @@ mod motion;
 pub mod parts;
 mod scene_model;
 mod swab;
-mod world;
+pub(crate) mod world;
 
 pub use allowed::{AllowedContact, AllowedContacts};
 pub use displacement::DisplacementBound;

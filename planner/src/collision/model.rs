@@ -393,7 +393,7 @@ impl CollisionModel {
                         }
                         Some(p) => {
                             // Boxes apart: d > 0 ≥ −p, so only overlapping boxes can exceed it.
-                            if cap.aabb.within(ob, 0.0) && world.signed_distance(o, &cap.segment, cap.radius) < -p {
+                            if cap.aabb.within(ob, 0.0) && world.contact_distance(o, &cap.segment, cap.radius) < -p {
                                 return true;
                             }
                         }
@@ -563,7 +563,7 @@ impl CollisionModel {
                 }
                 _ => {
                     let cap = &caps[i];
-                    let d = world.signed_distance(o, &cap.segment, cap.radius + grow);
+                    let d = world.signed_distance_below(o, &cap.segment, cap.radius + grow, obs.0);
                     if d < obs.0 {
                         obs = (d, i, o);
                     }
@@ -623,7 +623,7 @@ impl CollisionModel {
                         if cap.aabb.signed_lower_bound(world.aabb(o)) + p >= slack.0 {
                             continue;
                         }
-                        let s = world.signed_distance(o, &cap.segment, cap.radius) + p;
+                        let s = world.contact_distance_below(o, &cap.segment, cap.radius, slack.0 - p) + p;
                         if s < slack.0 {
                             slack = (s, c, o);
                         }

@@ -79,6 +79,11 @@ enum Core {
     Convex { local_from_world: Pose, shape: Convex },
     /// A closed triangle mesh (outward-oriented), queried in its own frame.
     Mesh { local_from_world: Pose, mesh: Box<TriMesh> },
+    /// One region of a closed mesh (`Shape::MeshRegion`): its triangles and `grown` mm. `depth`
+    /// bounds any penetration into the mesh's solid (half its box's diagonal).
+    Region { local_from_world: Pose, surface: Arc<TriMesh>, grown: f32, depth: f32 },
+    /// The inside of a closed mesh (`Shape::MeshInterior`), with its voxel classification.
+    Interior { local_from_world: Pose, inside: Arc<Inside>, depth: f32 },
 }
 
 #[derive(Debug, Clone)]
@@ -266,6 +271,8 @@ impl World {
             .filter_map(|e| match &e.core {
                 Core::Convex { shape: Convex::Hull(h), .. } => Some(&**h as *const ConvexPolyhedron as usize),
                 Core::Mesh { mesh, .. } => Some(&**mesh as *const TriMesh as usize),
+                Core::Region { surface, .. } => Some(&**surface as *const TriMesh as usize),
+                Core::Interior { inside, .. } => Some(&**inside as *const Inside as usize),
                 _ => None,
             })
             .collect()
@@ -342,6 +349,15 @@ impl World {
                 let local = transform(local_from_world, segment);
                 mesh.contains_local_point(local.a) || hit(mesh_distance(&local, mesh), r + gap)
             }
+            Core::Region { local_from_world, surface, grown, .. } => {
+                let local = transform(local_from_world, segment);
+                let t = r + grown + gap;
+                // Only whether some triangle comes within t: the search stops above it.
+                segment_mesh_distance(&local, surface, t * (1.0 + 1e-5) + 1e-5).is_some_and(|d| hit(d, t))
+            }
+            Core::Interior { local_from_world, inside, .. } => {
+                inside.contains(local_from_world.transform_point(segment.a))
+            }
         }
     }
 
@@ -350,6 +366,29 @@ impl World {
     /// to its surface minus `r`, and when the segment's start lies inside, `−(r + distance of
     /// the segment to the surface)` (a penetration no deeper than the true one).
     pub(crate) fn signed_distance(&self, i: usize, segment: &Segment, r: f32) -> f32 {
+        self.signed_distance_grown(i, segment, r, true, f32::INFINITY)
+    }
+
+    /// [`World::signed_distance`] when it is below `limit`, else some value at or above it (a
+    /// mesh region's search stops there: the best-first searches need nothing farther).
+    pub(crate) fn signed_distance_below(&self, i: usize, segment: &Segment, r: f32, limit: f32) -> f32 {
+        self.signed_distance_grown(i, segment, r, true, limit)
+    }
+
+    /// [`World::signed_distance`] for an allowed contact: against the solid as it is, a mesh
+    /// region's growth (its error) left out, as a planned contact is bounded by its force limit,
+    /// not by where the surface is thought to be (`AllowedContacts::grown` treats the widening
+    /// the same way).
+    pub(crate) fn contact_distance(&self, i: usize, segment: &Segment, r: f32) -> f32 {
+        self.signed_distance_grown(i, segment, r, false, f32::INFINITY)
+    }
+
+    /// [`World::contact_distance`] below `limit`, as [`World::signed_distance_below`].
+    pub(crate) fn contact_distance_below(&self, i: usize, segment: &Segment, r: f32, limit: f32) -> f32 {
+        self.signed_distance_grown(i, segment, r, false, limit)
+    }
+
+    fn signed_distance_grown(&self, i: usize, segment: &Segment, r: f32, with_growth: bool, limit: f32) -> f32 {
         match &self.solids[i].core {
             Core::Point { centre, radius } => segment.distance_to_local_point(*centre, true) - r - radius,
             Core::Segment { segment: s, radius, .. } => {
@@ -373,6 +412,55 @@ impl World {
                     d - r
                 }
             }
+            Core::Region { local_from_world, surface, grown, depth } => {
+                let grown = if with_growth { *grown } else { 0.0 };
+                // A segment that reaches the surface (d = 0) has entered the solid by a depth
+                // the surface distance does not tell: report the deepest any body can be, so
+                // that no allowance accepts it.
+                let local = transform(local_from_world, segment);
+                match segment_mesh_distance(&local, surface, limit + r + grown) {
+                    Some(d) if d <= 0.0 => -(r + grown + depth),
+                    Some(d) => d - r - grown,
+                    None => limit,
+                }
+            }
+            Core::Interior { local_from_world, inside, depth } => {
+                if inside.contains(local_from_world.transform_point(segment.a)) {
+                    -(r + depth)
+                } else {
+                    f32::INFINITY
+                }
+            }
+        }
+    }
+}
+
+impl World {
+    /// The point of solid `i`'s boundary closest to `p` and whether `p` lies inside the solid,
+    /// for balls, capsules and convex solids (`None` for meshes and unknown solids).
+    pub(crate) fn boundary_projection(&self, i: usize, p: Vector) -> Option<(Vector, bool)> {
+        let around = |c: Vector, r: f32| {
+            let d = p - c;
+            let len = d.length();
+            let dir = if len > 0.0 { d / len } else { Vector::X };
+            (c + dir * r, len < r)
+        };
+        match &self.solids.get(i)?.core {
+            Core::Point { centre, radius } => Some(around(*centre, *radius)),
+            Core::Segment { segment, radius, .. } => {
+                let c = segment.project_local_point(p, true).point;
+                Some(around(c, *radius))
+            }
+            Core::Convex { local_from_world, shape } => {
+                let local = local_from_world.transform_point(p);
+                let proj = match shape {
+                    Convex::Cuboid(c) => c.project_local_point(local, false),
+                    Convex::Cylinder(c) => c.project_local_point(local, false),
+                    Convex::Hull(c) => c.project_local_point(local, false),
+                };
+                Some((local_from_world.inverse().transform_point(proj.point), proj.is_inside))
+            }
+            Core::Mesh { .. } | Core::Region { .. } | Core::Interior { .. } => None,
         }
     }
 }
@@ -447,6 +535,16 @@ fn as_shape(core: &Core) -> (Pose, Box<dyn parry3d::shape::Shape>, Vector) {
             let inside = w.transform_point(mesh.vertices()[0]);
             (w, Box::new((**mesh).clone()), inside)
         }
+        Core::Region { local_from_world, surface, .. } => {
+            let w = local_from_world.inverse();
+            let inside = w.transform_point(surface.vertices()[0]);
+            (w, Box::new((**surface).clone()), inside)
+        }
+        Core::Interior { local_from_world, inside, .. } => {
+            let w = local_from_world.inverse();
+            let point = w.transform_point(inside.mesh.vertices()[0]);
+            (w, Box::new(inside.mesh.clone()), point)
+        }
     }
 }
 
@@ -456,7 +554,12 @@ fn solid_distance(a: &Core, b: &Core) -> Option<f32> {
     let (pa, sa, ia) = as_shape(a);
     let (pb, sb, ib) = as_shape(b);
     for (mesh, point) in [(a, ib), (b, ia)] {
-        if let Core::Mesh { local_from_world, mesh } = mesh {
+        let closed = match mesh {
+            Core::Mesh { local_from_world, mesh } => Some((local_from_world, &**mesh)),
+            Core::Interior { local_from_world, inside, .. } => Some((local_from_world, &inside.mesh)),
+            _ => None,
+        };
+        if let Some((local_from_world, mesh)) = closed {
             if mesh.contains_local_point(local_from_world.transform_point(point)) {
                 return Some(0.0);
             }
@@ -490,6 +593,136 @@ fn convex_depth(local: &Segment, shape: &Convex) -> f32 {
     };
     // No contact from EPA on a touching pair means a zero-depth touch.
     c.map_or(0.0, |c| c.dist.min(0.0))
+}
+
+/// Distance between a segment and a triangle mesh's surface (its frame), `None` when it is at
+/// or above `max`: a search of the mesh's tree that prunes a node by the segment's exact
+/// distance to the node's box. parry's own segment-vs-mesh distance prunes by the gap between
+/// the two boxes, which for a long oblique segment (the swab's shaft through the mouth) visits
+/// nearly every triangle in its box.
+fn segment_mesh_distance(local: &Segment, mesh: &TriMesh, max: f32) -> Option<f32> {
+    // The gap between the boxes first (cheap, and enough to prune most nodes), the exact
+    // distance to the node's box when that does not prune; less 1e-4 mm for the f32 rounding:
+    // a bound, never above the truth.
+    let (lo, hi) = (local.a.min(local.b), local.a.max(local.b));
+    let bound = |node: &parry3d::partitioning::BvhNode, best: f32| {
+        let (mins, maxs) = (node.mins(), node.maxs());
+        let gap = (mins - hi).max(lo - maxs).max(Vector::ZERO).length() - 1e-4;
+        if gap >= best {
+            gap
+        } else {
+            segment_box_distance(local, mins, maxs) - 1e-4
+        }
+    };
+    let id = Pose::IDENTITY;
+    let leaf = |i: u32, _: f32| Some(distance_support_map_support_map(&id, local, &mesh.triangle(i)));
+    mesh.bvh().find_best(max, bound, leaf).map(|(_, d)| d)
+}
+
+/// The distance between a segment and an axis-aligned box: the squared distance along the
+/// segment is a sum of per-axis gaps squared, a quadratic in the segment's parameter between
+/// the points where it crosses a face's plane; each piece's minimiser, and the least distance
+/// of a box point to the segment's point there (in f64: the quadratic's coefficients cancel).
+fn segment_box_distance(s: &Segment, lo: Vector, hi: Vector) -> f32 {
+    let v = |p: Vector| [f64::from(p.x), f64::from(p.y), f64::from(p.z)];
+    let (a, b, lo, hi) = (v(s.a), v(s.b), v(lo), v(hi));
+    let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let at = |t: f64| [a[0] + d[0] * t, a[1] + d[1] * t, a[2] + d[2] * t];
+    let mut ts = [0f64; 8];
+    let mut n = 1;
+    for k in 0..3 {
+        if d[k] != 0.0 {
+            for plane in [lo[k], hi[k]] {
+                let t = (plane - a[k]) / d[k];
+                if t > 0.0 && t < 1.0 {
+                    ts[n] = t;
+                    n += 1;
+                }
+            }
+        }
+    }
+    ts[n] = 1.0;
+    n += 1;
+    let ts = &mut ts[..n];
+    ts.sort_unstable_by(f64::total_cmp);
+    let mut best = f64::INFINITY;
+    for w in ts.windows(2) {
+        let (t0, t1) = (w[0], w[1]);
+        let mid = at(0.5 * (t0 + t1));
+        // Σ (c + e t)² over the axes outside the box on this piece: minimised at −Σce / Σe².
+        let (mut ee, mut ce) = (0f64, 0f64);
+        for k in 0..3 {
+            let (c, e) = if mid[k] < lo[k] {
+                (a[k] - lo[k], d[k])
+            } else if mid[k] > hi[k] {
+                (a[k] - hi[k], d[k])
+            } else {
+                continue;
+            };
+            ee += e * e;
+            ce += c * e;
+        }
+        let t = if ee > 0.0 { (-ce / ee).clamp(t0, t1) } else { t0 };
+        let p = at(t);
+        let gap2: f64 = (0..3).map(|k| (p[k] - p[k].clamp(lo[k], hi[k])).powi(2)).sum();
+        best = best.min(gap2);
+    }
+    best.sqrt() as f32
+}
+
+/// The inside of a closed mesh, with a voxel classification in its frame: each cell wholly
+/// inside or outside (its centre's distance to the surface more than its half-diagonal)
+/// answers at once; a cell the surface passes through asks the mesh.
+#[derive(Debug)]
+pub(crate) struct Inside {
+    mesh: TriMesh,
+    origin: Vector,
+    cell: f32,
+    dims: [usize; 3],
+    /// 0 outside, 1 inside, 2 ask the mesh.
+    cells: Vec<u8>,
+}
+
+impl Inside {
+    /// At most this many cells: about 0.1 s to classify on a 200k-triangle mesh.
+    const MAX_CELLS: f32 = 65_536.0;
+
+    fn new(mesh: TriMesh) -> Self {
+        let a = mesh.local_aabb();
+        let size = a.maxs - a.mins;
+        let cell = ((size.x * size.y * size.z) / Self::MAX_CELLS).cbrt().max(1.0);
+        let dims = [0, 1, 2].map(|k| ((size[k] / cell).ceil() as usize).max(1));
+        let half = 0.5 * cell * 3f32.sqrt();
+        let mut cells = Vec::with_capacity(dims[0] * dims[1] * dims[2]);
+        for z in 0..dims[2] {
+            for y in 0..dims[1] {
+                for x in 0..dims[0] {
+                    let c = a.mins + (Vector::new(x as f32, y as f32, z as f32) + Vector::splat(0.5)) * cell;
+                    let proj = mesh.project_local_point(c, false);
+                    // f32 rounding of the projection: a thousandth of a mm of slack.
+                    let clear = (c - proj.point).length() > half * (1.0 + 1e-4) + 1e-3;
+                    cells.push(if !clear { 2 } else { u8::from(proj.is_inside) });
+                }
+            }
+        }
+        Self { mesh, origin: a.mins, cell, dims, cells }
+    }
+
+    fn contains(&self, p: Vector) -> bool {
+        let q = (p - self.origin) / self.cell;
+        if q.cmplt(Vector::ZERO).any() {
+            return false;
+        }
+        let [x, y, z] = [q.x as usize, q.y as usize, q.z as usize];
+        if x >= self.dims[0] || y >= self.dims[1] || z >= self.dims[2] {
+            return false;
+        }
+        match self.cells[(z * self.dims[1] + y) * self.dims[0] + x] {
+            0 => false,
+            1 => true,
+            _ => self.mesh.contains_local_point(p),
+        }
+    }
 }
 
 fn mesh_distance(local: &Segment, mesh: &TriMesh) -> f32 {
@@ -562,6 +795,21 @@ fn convert(s: &Solid) -> Result<(Core, Aabb), CollisionError> {
                 .map_err(|source| CollisionError::BadMesh { name: s.name.clone(), source })?;
             Core::Mesh { local_from_world: Pose::IDENTITY, mesh: Box::new(mesh) }
         }
+        Shape::MeshRegion { mesh, part, grown } => {
+            if !(grown.is_finite() && *grown >= 0.0) {
+                return Err(bad("a mesh region's growth must be ≥ 0 mm"));
+            }
+            let bad_mesh = |source| CollisionError::BadMesh { name: s.name.clone(), source };
+            let (surface, depth) = convert_region(mesh, part).map_err(bad_mesh)?;
+            Core::Region { local_from_world: Pose::IDENTITY, surface: Arc::new(surface), grown: *grown as f32, depth }
+        }
+        Shape::MeshInterior { mesh } => {
+            let bad_mesh = |source| CollisionError::BadMesh { name: s.name.clone(), source };
+            let whole = convert_mesh(&mesh.vertices, &mesh.triangles).map_err(bad_mesh)?;
+            let a = whole.local_aabb();
+            let depth = 0.5 * (a.maxs - a.mins).length();
+            Core::Interior { local_from_world: Pose::IDENTITY, inside: Arc::new(Inside::new(whole)), depth }
+        }
     };
     place(&mut core, &pose);
     let aabb = aabb_of(&core);
@@ -583,7 +831,10 @@ fn place(core: &mut Core, pose: &Pose) {
                 *pose * Pose::from_rotation(parry3d::math::Rot3::from_rotation_x(std::f32::consts::FRAC_PI_2));
             *local_from_world = world_from_cyl.inverse();
         }
-        Core::Convex { local_from_world, .. } | Core::Mesh { local_from_world, .. } => {
+        Core::Convex { local_from_world, .. }
+        | Core::Mesh { local_from_world, .. }
+        | Core::Region { local_from_world, .. }
+        | Core::Interior { local_from_world, .. } => {
             *local_from_world = pose.inverse();
         }
     }
@@ -607,9 +858,58 @@ fn aabb_of(core: &Core) -> Aabb {
             let a = mesh.compute_aabb(&local_from_world.inverse());
             Aabb { min: a.mins, max: a.maxs }
         }
+        Core::Region { local_from_world, surface, grown, .. } => {
+            let a = surface.compute_aabb(&local_from_world.inverse());
+            let g = Vector::splat(*grown);
+            Aabb { min: a.mins - g, max: a.maxs + g }
+        }
+        Core::Interior { local_from_world, inside, .. } => {
+            let a = inside.mesh.compute_aabb(&local_from_world.inverse());
+            Aabb { min: a.mins, max: a.maxs }
+        }
     };
     let pad = Vector::splat(1e-5 * (1.0 + aabb.min.abs().max(aabb.max.abs()).max_element()));
     Aabb { min: aabb.min - pad, max: aabb.max + pad }
+}
+
+/// A region's own triangles as a mesh of their own (its vertices only), and half the diagonal of
+/// the whole mesh's box (no body penetrates its solid deeper).
+fn convert_region(mesh: &crate::geometry::ClosedMesh, part: &[u32]) -> Result<(TriMesh, f32), MeshSolidError> {
+    if mesh.vertices.iter().any(|p| !p.coords.iter().all(|v| v.is_finite())) {
+        return Err(MeshSolidError::NotFinite);
+    }
+    let (mut lo, mut hi) = (nalgebra::Point3::from([f64::INFINITY; 3]), nalgebra::Point3::from([f64::NEG_INFINITY; 3]));
+    for p in &mesh.vertices {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let depth = (0.5 * (hi - lo).norm()) as f32;
+    let mut index: HashMap<u32, u32> = HashMap::new();
+    let mut verts = Vec::new();
+    let mut tris = Vec::with_capacity(part.len());
+    for &t in part {
+        let tri = mesh
+            .triangles
+            .get(t as usize)
+            .ok_or(MeshSolidError::VertexIndex { triangle: [t, t, t], vertices: mesh.triangles.len() })?;
+        let mut out = [0u32; 3];
+        for (o, &v) in out.iter_mut().zip(tri) {
+            let p = mesh
+                .vertices
+                .get(v as usize)
+                .ok_or(MeshSolidError::VertexIndex { triangle: *tri, vertices: mesh.vertices.len() })?;
+            *o = *index.entry(v).or_insert_with(|| {
+                verts.push(to_vec(&p.coords));
+                (verts.len() - 1) as u32
+            });
+        }
+        tris.push(out);
+    }
+    if tris.is_empty() {
+        return Err(MeshSolidError::NoTriangles);
+    }
+    let surface = TriMesh::new(verts, tris).map_err(MeshSolidError::Rejected)?;
+    Ok((surface, depth))
 }
 
 fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> Result<TriMesh, MeshSolidError> {
@@ -655,4 +955,33 @@ fn convert_mesh(vertices: &[nalgebra::Point3<f64>], triangles: &[[u32; 3]]) -> R
     let mut mesh = TriMesh::new(verts, tris).map_err(MeshSolidError::Rejected)?;
     mesh.set_flags(TriMeshFlags::ORIENTED).map_err(MeshSolidError::Topology)?;
     Ok(mesh)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The segment–box distance against the least distance of 20,001 points along the segment
+    /// to the box (each a clamp), on random segments and boxes.
+    #[test]
+    fn segment_box_distance_matches_sampling_the_segment() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut v = |r: f32| Vector::new(rng.random_range(-r..r), rng.random_range(-r..r), rng.random_range(-r..r));
+        for _ in 0..300 {
+            let (c, h) = (v(20.0), v(10.0).abs() + Vector::splat(0.1));
+            let (lo, hi) = (c - h, c + h);
+            let s = Segment::new(v(40.0), v(40.0));
+            let sampled = (0..=20_000)
+                .map(|i| {
+                    let p = s.a + (s.b - s.a) * (i as f32 / 20_000.0);
+                    (p - p.clamp(lo, hi)).length()
+                })
+                .fold(f32::INFINITY, f32::min);
+            let exact = segment_box_distance(&s, lo, hi);
+            // Sampling finds a distance at or above the least, by at most half a step's length.
+            let step = (s.b - s.a).length() / 20_000.0;
+            assert!(exact <= sampled + 1e-4 && sampled <= exact + step + 1e-4, "{exact} vs {sampled}");
+        }
+    }
 }

@@ -25,10 +25,13 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
-use files::values::{AngleDeg, Positive};
+use files::values::{AngleDeg, NonNegative, Positive};
 use files::PoseFile;
 
-use super::mesh::{MeshDefect, MeshFile};
+use super::head_mesh::{
+    check_landmarks, label, region_solids, triangulate_parts, HeadMeshError, LandmarksInHead, Parametric, Triangulated,
+};
+use super::mesh::{MeshData, MeshDefect, MeshFile};
 use super::shapes::{aabb, capsule, hull, place_on_head, Part};
 use super::tissue::TissueFile;
 use super::uncertainty::PoseUncertainty;
@@ -54,7 +57,8 @@ pub const HEAD_REGIONS: [&str; 16] = [
     "face",
 ];
 
-/// The group of the single solid of a head given as a mesh.
+/// The group of the inside of a head given as a mesh (`head/mesh/inside`); its surface is
+/// split into the regions of [`HEAD_REGIONS`].
 pub const HEAD_MESH_GROUP: &str = "head_mesh";
 
 /// A parameter group: every field optional in the file, defaulting to the value given.
@@ -272,7 +276,12 @@ pub struct HeadFile {
     pub tissue: TissueFile,
     /// The error of the reported pose (`super::uncertainty`); assumed when not given.
     pub uncertainty: PoseUncertainty,
+    /// A closed mesh of the head (a scan, in the head frame) instead of the parametric solids;
+    /// its triangles are labelled by region from the parameters (`super::head_mesh`).
     pub mesh: Option<MeshFile>,
+    /// How far the mesh may be from the true surface (mm): the scan's or the triangulation's
+    /// error. Required with `mesh`; every region of the mesh counts as grown by it.
+    pub mesh_error_mm: Option<NonNegative>,
 }
 
 impl Default for HeadFile {
@@ -298,6 +307,7 @@ impl Default for HeadFile {
             tissue: TissueFile::default(),
             uncertainty: PoseUncertainty::default(),
             mesh: None,
+            mesh_error_mm: None,
         }
     }
 }
@@ -399,6 +409,12 @@ pub enum HeadError {
     Narrow { field: &'static str, gap: f64, needed: f64 },
     #[error("the tongue would not fit in the mouth")]
     TongueBase,
+    /// A mesh without its error, or an error without a mesh.
+    #[error("{0}")]
+    MeshErrorMissing(&'static str),
+    /// The mesh and the parameters do not describe the same head.
+    #[error("{0}")]
+    MeshFit(#[source] HeadMeshError),
 }
 
 impl HeadError {
@@ -417,6 +433,8 @@ impl HeadError {
             HeadError::UvulaGap { .. } => "mouth.height",
             HeadError::Narrow { field, .. } => field,
             HeadError::TongueBase => "tongue.base_from_wall",
+            HeadError::MeshErrorMissing(_) => "mesh_error_mm",
+            HeadError::MeshFit(_) => "mesh",
         };
         format!("head.{name}")
     }
@@ -431,22 +449,55 @@ impl HeadModel {
             * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -p.pitch_deg.0.to_radians());
         let world_from_head = pose * Isometry3::from_parts(Translation3::identity(), turn);
         let l = layout(p, clearance)?;
-        let solids = match &p.mesh {
-            Some(m) => {
+        let solids = match (&p.mesh, p.mesh_error_mm) {
+            (Some(m), Some(error)) => {
                 m.mesh.check_closed().map_err(HeadError::Mesh)?;
-                let part = (
-                    Isometry3::identity(),
-                    Shape::TriMesh { vertices: m.mesh.vertices.clone(), triangles: m.mesh.triangles.clone() },
-                );
-                vec![place_on_head("head/mesh", HEAD_MESH_GROUP, &world_from_head, part)]
+                let parametric = Parametric::new(head_solids(p, &l)).map_err(HeadError::MeshFit)?;
+                let at_origin = landmarks(p, &l, &Isometry3::identity());
+                let fit = LandmarksInHead {
+                    target: at_origin.posterior_wall.point,
+                    targets: at_origin.targets().iter().map(|t| (t.region, t.point)).collect(),
+                };
+                let labels = label(&parametric, &m.mesh);
+                check_landmarks(&m.mesh, &labels, &fit, clearance, error.0).map_err(HeadError::MeshFit)?;
+                region_solids(&m.mesh, &labels, error.0, &world_from_head)
             }
-            None => head_solids(p, &l)
+            (Some(_), None) => {
+                return Err(HeadError::MeshErrorMissing(
+                    "a head mesh needs its error: expected `mesh_error_mm`, a number of mm from 0 to 10000",
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(HeadError::MeshErrorMissing(
+                    "`mesh_error_mm` is the error of `mesh`; expected no value without a mesh",
+                ))
+            }
+            (None, None) => head_solids(p, &l)
                 .into_iter()
                 .map(|(group, name, part)| place_on_head(format!("{group}/{name}"), group, &world_from_head, part))
                 .collect(),
         };
         let landmarks = landmarks(p, &l, &world_from_head);
         Ok((Self { params: p.clone(), world_from_head, landmarks, layout: l }, solids))
+    }
+
+    /// The parametric head of `p` (its pose ignored) triangulated in the head frame on a grid of
+    /// `spacing` mm ([`head_mesh`](super::head_mesh)): the mesh a scan of this head would give,
+    /// with its measured error. `clearance` as in [`HeadModel::build`].
+    pub fn triangulate(p: &HeadFile, clearance: f64, spacing: f64) -> Result<Triangulated, HeadError> {
+        let l = layout(p, clearance)?;
+        triangulate_parts(head_solids(p, &l), spacing).map_err(HeadError::MeshFit)
+    }
+
+    /// The solids of a closed head `mesh` (head frame) for this head, as the loader makes them
+    /// from `head.mesh` (`super::head_mesh`): its triangles labelled by this head's parametric
+    /// regions, one solid per region, grown by `error` mm, placed at this head's pose. Unlike
+    /// the loader, it does not check the landmarks against the mesh.
+    pub fn mesh_solids(&self, mesh: &MeshData, error: f64) -> Result<Vec<Solid>, HeadError> {
+        mesh.check_closed().map_err(HeadError::Mesh)?;
+        let parametric = Parametric::new(head_solids(&self.params, &self.layout)).map_err(HeadError::MeshFit)?;
+        let labels = label(&parametric, mesh);
+        Ok(region_solids(mesh, &labels, error, &self.world_from_head))
     }
 
     /// The same head at `world_from_head` (absolute, as [`HeadModel::build`] computes it from

@@ -407,6 +407,10 @@ fn solid_is_finite(s: &Solid) -> bool {
         Shape::Capsule { radius, half_length } => radius.is_finite() && half_length.is_finite(),
         Shape::ConvexHull { points } => points.iter().all(|p| p.iter().all(|c| c.is_finite())),
         Shape::TriMesh { vertices, .. } => vertices.iter().all(|p| p.iter().all(|c| c.is_finite())),
+        Shape::MeshRegion { mesh, grown, .. } => {
+            grown.is_finite() && mesh.vertices.iter().all(|p| p.iter().all(|c| c.is_finite()))
+        }
+        Shape::MeshInterior { mesh } => mesh.vertices.iter().all(|p| p.iter().all(|c| c.is_finite())),
     };
     pose_ok && shape_ok
 }

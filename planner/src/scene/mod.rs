@@ -21,6 +21,7 @@
 mod file;
 mod furniture;
 pub mod head;
+pub mod head_mesh;
 mod holder;
 mod load;
 mod measured;
@@ -41,6 +42,7 @@ pub use head::{HeadError, HeadLandmarks, HeadModel, SamplingTarget, HEAD_MESH_GR
 pub use holder::{HolderError, HolderGeometry};
 pub use load::{load_scene, load_scene_with_head, parse_scene, parse_scene_with_head, PlatformLayout, Scene, Stage};
 pub use measured::{anatomy_fields, head_json_schema, load_head_file, parse_head_file, HeadSource, MeasuredHead};
+pub use mesh::MeshData;
 pub use platform::{file_key, Placement, Platform, PlatformError, MM_PER_DEG};
 pub use schema::scene_json_schema;
 pub use swab::{SwabError, SwabGeometry};

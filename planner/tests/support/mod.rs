@@ -56,7 +56,9 @@ pub fn distance(solid: &Solid, p: &Point3<f64>) -> f64 {
             let pt = parry3d::math::Vector::new(q.x as f32, q.y as f32, q.z as f32);
             f64::from(hull.distance_to_point(&parry3d::math::Pose::IDENTITY, pt, true))
         }
-        Shape::TriMesh { .. } => panic!("no meshes expected here"),
+        Shape::TriMesh { .. } | Shape::MeshRegion { .. } | Shape::MeshInterior { .. } => {
+            panic!("no meshes expected here")
+        }
     }
 }
 

@@ -130,6 +130,14 @@ fn add_solid(e: &mut SceneEntity, solid: &Solid) -> Result<(), McapError> {
             let points = vertices.iter().map(Vector3::point_from_mm).collect();
             e.triangles.push(triangles(pose, points, faces.iter().flatten().copied().collect(), color));
         }
+        Shape::MeshRegion { mesh, part, .. } => {
+            // The region's own triangles (the shared vertex list; unused vertices cost only bytes).
+            let points = mesh.vertices.iter().map(Vector3::point_from_mm).collect();
+            let indices = part.iter().filter_map(|&t| mesh.triangles.get(t as usize)).flatten().copied().collect();
+            e.triangles.push(triangles(pose, points, indices, color));
+        }
+        // The inside of a mesh split into regions: the regions draw its surface.
+        Shape::MeshInterior { .. } => {}
     }
     Ok(())
 }
