@@ -29,8 +29,9 @@ pub const REQUIRED: [(&str, &str); 3] = [
 ];
 
 /// The top-level [`HeadFile`] fields that are not anatomy: the pose (measured), the extra
-/// turns after it (0 unless given: the pose is the measurement) and the optional mesh.
-const NOT_ANATOMY: [&str; 4] = ["pose", "pitch_deg", "yaw_deg", "mesh"];
+/// turns after it (0 unless given: the pose is the measurement) and the optional mesh with its
+/// error.
+const NOT_ANATOMY: [&str; 5] = ["pose", "pitch_deg", "yaw_deg", "mesh", "mesh_error_mm"];
 
 /// A head file as read: the head's parameters and what was left at its defaults.
 #[derive(Debug, Clone)]
