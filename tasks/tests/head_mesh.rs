@@ -157,3 +157,48 @@ fn the_loader_refuses_a_mesh_the_corridor_does_not_fit_or_without_its_error() {
     assert!(err.contains("head.mesh_error_mm"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A whole procedure planned on a scanned head keeps the margin from the true head. The truth:
+/// the clinic scene with its palatoglossal arches 32 mm apart (on the default 27 mm head the
+/// tonsil strokes keep only 0.28 mm beyond the margin, less than any mesh error leaves); the
+/// scan: that head triangulated on a 1.5 mm grid (about 1M triangles, error about 1.3 mm),
+/// loaded as `head.mesh` with its error. Every row of the plan, with its phase's rules, is
+/// measured against the parametric head: each pair that must keep the margin keeps it (the
+/// regions were grown by the error), and a planned press is at most the error deeper than on
+/// the mesh (presses are not grown: the force limit bounds them). Slow unless optimised:
+/// `cargo test --release -p swabplan-tasks --test head_mesh -- --ignored` (about 3 min).
+#[test]
+#[ignore]
+fn a_procedure_planned_on_a_scanned_head_keeps_the_margin_from_the_true_head() {
+    let wide = "  palatoglossal_arches: { gap: 32 }\n";
+    let truth = clinic_with_head(wide).expect("the wide head loads");
+    let t = triangulated(&truth, 1.5);
+    let dir = temp_dir("scanned-head");
+    let file = dir.join("head.obj");
+    write_obj(&t.mesh, std::io::BufWriter::new(std::fs::File::create(&file).expect("obj"))).expect("write");
+    let scanned = clinic_with_head(&format!("{wide}  mesh: {}\n  mesh_error_mm: {}\n", file.display(), t.error_mm))
+        .expect("loads");
+    std::fs::remove_dir_all(&dir).ok();
+    let planner = tasks::Planner::from_scene(scanned).expect("planner");
+    let procedure = planner.plan(&tasks::SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
+    let truth = tasks::Planner::from_scene(truth).expect("truth");
+    let model = &truth.collision().model;
+    let margin = truth.scene().margin;
+    let (mut least, mut deepest, mut rows) = (f64::INFINITY, f64::INFINITY, 0);
+    for row in &procedure.schedule.rows {
+        let phase = procedure.phase_at(row.t).expect("a phase");
+        let (holding, rules) = &procedure.phases[&phase];
+        let rules = model.allowed_contacts(rules.margin(), rules.entries().to_vec()).expect("the same groups");
+        let state = model.state(&row.angles, row.stage.unwrap_or(0.0)).expect("state");
+        let c = model.clearance(&state, holding.part(truth.collision()), &rules);
+        assert!(c.distance >= margin - 1e-3, "at {} s: {} mm ({:?}) from the true head", row.t, c.distance, c.closest);
+        least = least.min(c.distance);
+        deepest = deepest.min(c.allowed_slack);
+        rows += 1;
+    }
+    assert!(deepest >= -t.error_mm - 1e-3, "a press {} mm beyond its allowance on the true head", -deepest);
+    eprintln!(
+        "{rows} rows: least clearance {least:.3} mm, least allowed slack {deepest:.3} mm, mesh error {}",
+        t.error_mm
+    );
+}

@@ -131,9 +131,20 @@ fn add_solid(e: &mut SceneEntity, solid: &Solid) -> Result<(), McapError> {
             e.triangles.push(triangles(pose, points, faces.iter().flatten().copied().collect(), color));
         }
         Shape::MeshRegion { mesh, part, .. } => {
-            // The region's own triangles (the shared vertex list; unused vertices cost only bytes).
-            let points = mesh.vertices.iter().map(Vector3::point_from_mm).collect();
-            let indices = part.iter().filter_map(|&t| mesh.triangles.get(t as usize)).flatten().copied().collect();
+            // The region's own triangles over its own vertices (a scan's vertex list is shared
+            // by every region: each region writing all of it would repeat it per region).
+            let mut index = std::collections::HashMap::new();
+            let mut points = Vec::new();
+            let mut indices = Vec::with_capacity(3 * part.len());
+            for t in part.iter().filter_map(|&t| mesh.triangles.get(t as usize)) {
+                for &v in t {
+                    let i = *index.entry(v).or_insert_with(|| {
+                        points.push(Vector3::point_from_mm(&mesh.vertices[v as usize]));
+                        points.len() as u32 - 1
+                    });
+                    indices.push(i);
+                }
+            }
             e.triangles.push(triangles(pose, points, indices, color));
         }
         // The inside of a mesh split into regions: the regions draw its surface.
