@@ -602,13 +602,14 @@ fn convex_depth(local: &Segment, shape: &Convex) -> f32 {
 /// nearly every triangle in its box.
 fn segment_mesh_distance(local: &Segment, mesh: &TriMesh, max: f32) -> Option<f32> {
     // The gap between the boxes first (cheap, and enough to prune most nodes), the exact
-    // distance to the node's box when that does not prune; less 1e-4 mm for the f32 rounding:
+    // distance to the node's box when that does not prune (not for a triangle's own box: its
+    // distance to the triangle itself costs about as much); less 1e-4 mm for the f32 rounding:
     // a bound, never above the truth.
     let (lo, hi) = (local.a.min(local.b), local.a.max(local.b));
     let bound = |node: &parry3d::partitioning::BvhNode, best: f32| {
         let (mins, maxs) = (node.mins(), node.maxs());
         let gap = (mins - hi).max(lo - maxs).max(Vector::ZERO).length() - 1e-4;
-        if gap >= best {
+        if gap >= best || node.is_leaf() {
             gap
         } else {
             segment_box_distance(local, mins, maxs) - 1e-4
