@@ -965,6 +965,31 @@ mod tests {
 
     /// The segment–box distance against the least distance of 20,001 points along the segment
     /// to the box (each a clamp), on random segments and boxes.
+    /// The voxel-accelerated inside test against the mesh's own, on 20,000 random points in and
+    /// around the parametric head triangulated (a closed mesh with a deep cavity, the mouth).
+    #[test]
+    fn the_voxel_inside_test_agrees_with_the_mesh() {
+        let t = crate::scene::HeadModel::triangulate(&crate::scene::head::HeadFile::default(), 3.5, 8.0).unwrap();
+        let mesh = convert_mesh(&t.mesh.vertices, &t.mesh.triangles).unwrap();
+        let a = mesh.local_aabb();
+        let inside = Inside::new(mesh.clone());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let pad = Vector::splat(10.0);
+        let (lo, hi) = (a.mins - pad, a.maxs + pad);
+        let mut counted = [0usize; 2];
+        for _ in 0..20_000 {
+            let p =
+                Vector::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y), rng.random_range(lo.z..hi.z));
+            let truth = mesh.contains_local_point(p);
+            assert_eq!(inside.contains(p), truth, "at {p:?}");
+            counted[usize::from(truth)] += 1;
+        }
+        assert!(counted[0] > 1000 && counted[1] > 1000, "{counted:?}");
+        // Most cells answer without the mesh.
+        let asked = inside.cells.iter().filter(|&&c| c == 2).count();
+        assert!(asked * 2 < inside.cells.len(), "{asked} of {}", inside.cells.len());
+    }
+
     #[test]
     fn segment_box_distance_matches_sampling_the_segment() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
