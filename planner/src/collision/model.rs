@@ -393,7 +393,9 @@ impl CollisionModel {
                         }
                         Some(p) => {
                             // Boxes apart: d > 0 ≥ −p, so only overlapping boxes can exceed it.
-                            if cap.aabb.within(ob, 0.0) && world.contact_distance(o, &cap.segment, cap.radius) < -p {
+                            if cap.aabb.within(ob, 0.0)
+                                && world.contact_distance_below(o, &cap.segment, cap.radius, -p) < -p
+                            {
                                 return true;
                             }
                         }

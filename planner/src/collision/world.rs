@@ -375,15 +375,10 @@ impl World {
         self.signed_distance_grown(i, segment, r, true, limit)
     }
 
-    /// [`World::signed_distance`] for an allowed contact: against the solid as it is, a mesh
-    /// region's growth (its error) left out, as a planned contact is bounded by its force limit,
-    /// not by where the surface is thought to be (`AllowedContacts::grown` treats the widening
-    /// the same way).
-    pub(crate) fn contact_distance(&self, i: usize, segment: &Segment, r: f32) -> f32 {
-        self.signed_distance_grown(i, segment, r, false, f32::INFINITY)
-    }
-
-    /// [`World::contact_distance`] below `limit`, as [`World::signed_distance_below`].
+    /// [`World::signed_distance_below`] for an allowed contact: against the solid as it is, a
+    /// mesh region's growth (its error) left out, as a planned contact is bounded by its force
+    /// limit, not by where the surface is thought to be (`AllowedContacts::grown` treats the
+    /// widening the same way).
     pub(crate) fn contact_distance_below(&self, i: usize, segment: &Segment, r: f32, limit: f32) -> f32 {
         self.signed_distance_grown(i, segment, r, false, limit)
     }
@@ -418,7 +413,9 @@ impl World {
                 // the surface distance does not tell: report the deepest any body can be, so
                 // that no allowance accepts it.
                 let local = transform(local_from_world, segment);
-                match segment_mesh_distance(&local, surface, limit + r + grown) {
+                // At least a hair above 0, so that a segment reaching the surface (d = 0, the
+                // deepest report) is always found, whatever the limit.
+                match segment_mesh_distance(&local, surface, (limit + r + grown).max(1e-6)) {
                     Some(d) if d <= 0.0 => -(r + grown + depth),
                     Some(d) => d - r - grown,
                     None => limit,
