@@ -202,3 +202,71 @@ fn a_procedure_planned_on_a_scanned_head_keeps_the_margin_from_the_true_head() {
         t.error_mm
     );
 }
+
+/// The pruned clearance against a mesh head (the best-first search over regions, their trees
+/// cut off at the best so far, the boxes' and the regions' bounds) equals the least over every
+/// capsule and every triangle, each pair measured by parry's GJK, with the mesh's rules: a
+/// capsule axis that reaches a triangle or starts inside is in as deep as anything can be
+/// (the coarse 12 mm mesh fills the mouth, so the in-mouth rows are in).
+#[test]
+fn the_pruned_mesh_clearance_equals_every_triangle_measured() {
+    use parry3d::math::{Pose, Vector};
+    use parry3d::query::PointQuery;
+    let (planner, procedure) = planned_clinic();
+    let scene = planner.scene();
+    let t = triangulated(scene, 12.0);
+    let mut only_head = scene.clone();
+    only_head.solids = scene.head.mesh_solids(&t.mesh, 0.5).expect("mesh solids");
+    let mesh = SceneCollision::new(&only_head).expect("mesh world");
+    let model = &mesh.model;
+    let none = model.allowed_contacts(scene.margin, vec![]).expect("rules");
+    let v = |p: &Point3<f64>| Vector::new(p.x as f32, p.y as f32, p.z as f32);
+    let w = only_head.solids[0].world_from_shape;
+    let verts: Vec<Vector> = t.mesh.vertices.iter().map(|p| v(&(w * p))).collect();
+    let mut closed = parry3d::shape::TriMesh::new(verts.clone(), t.mesh.triangles.clone()).expect("mesh");
+    closed.set_flags(parry3d::shape::TriMeshFlags::ORIENTED).expect("oriented");
+    let (lo, hi) =
+        verts.iter().fold((Vector::splat(f32::MAX), Vector::splat(f32::MIN)), |(l, h), p| (l.min(*p), h.max(*p)));
+    let depth = 0.5 * (hi - lo).length();
+    let rows: Vec<_> = procedure.schedule.rows.iter().step_by(60).collect();
+    let (mut near, mut inside) = (0, 0);
+    for row in &rows {
+        let state = model.state(&row.angles, row.stage.unwrap_or(0.0)).expect("state");
+        let c = model.clearance(&state, Some(&mesh.swab), &none);
+        let mut least = f32::INFINITY;
+        for cap in model.capsules(&state, Some(&mesh.swab)) {
+            let (a, b, r) = (v(&cap.a), v(&cap.b), cap.radius as f32 + 0.5);
+            let seg = parry3d::shape::Segment::new(a, b);
+            let d = t
+                .mesh
+                .triangles
+                .iter()
+                .map(|tri| {
+                    let tri = parry3d::shape::Triangle::new(
+                        verts[tri[0] as usize],
+                        verts[tri[1] as usize],
+                        verts[tri[2] as usize],
+                    );
+                    parry3d::query::distance(&Pose::IDENTITY, &seg, &Pose::IDENTITY, &tri).expect("supported").distance
+                })
+                .fold(f32::INFINITY, f32::min);
+            let inside = closed.contains_local_point(a);
+            least = least.min(if d <= 0.0 || inside { -(r + depth) } else { d - r });
+        }
+        let got = c.obstacle_distance as f32;
+        if least > 0.0 {
+            assert!(
+                (got - least).abs() <= 1e-3 * (1.0 + least),
+                "at {} s: {got} pruned, {least} over every triangle",
+                row.t
+            );
+        } else {
+            // In: the search stops at the first pair found in (which of them reports the
+            // deepest sentinel does not matter; the state collides).
+            assert!(got <= 0.0 && c.collision, "at {} s: {got} pruned, in by every triangle", row.t);
+            inside += 1;
+        }
+        near += usize::from(least > 0.0 && least < 20.0);
+    }
+    assert!(rows.len() > 60 && near > 5 && inside > 5, "{} rows, {near} within 20 mm, {inside} in", rows.len());
+}

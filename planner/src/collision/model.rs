@@ -556,7 +556,11 @@ impl CollisionModel {
                     let group = world.group_of(o);
                     for (c, cap) in caps.iter().enumerate().take(end).skip(start) {
                         if allowed.allowance(cap.row as usize, group).is_none() {
-                            let b = cap.aabb.signed_lower_bound(ob) - grow;
+                            let b = (cap.aabb.signed_lower_bound(ob) - grow).max(world.lower_bound(
+                                o,
+                                &cap.segment,
+                                cap.radius + grow,
+                            ));
                             if b < obs.0 {
                                 heap.push(Node::new(b, 2, o, c));
                             }

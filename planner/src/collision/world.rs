@@ -369,6 +369,35 @@ impl World {
         self.signed_distance_grown(i, segment, r, true, f32::INFINITY)
     }
 
+    /// A lower bound of [`World::signed_distance`] for a mesh's region or inside, tighter than
+    /// the boxes' (the segment's exact distance to the region's box; for the inside, whether
+    /// the segment starts in the mesh's box); −∞ for other solids (their boxes bound them).
+    pub(crate) fn lower_bound(&self, i: usize, segment: &Segment, r: f32) -> f32 {
+        match &self.solids[i].core {
+            Core::Region { local_from_world, surface, grown, depth } => {
+                let local = transform(local_from_world, segment);
+                let a = surface.local_aabb();
+                let d = segment_box_distance(&local, a.mins, a.maxs) - 1e-4;
+                // A segment that may reach the triangles may get the deepest report.
+                if d > 0.0 {
+                    d - r - grown
+                } else {
+                    -(r + grown + depth)
+                }
+            }
+            Core::Interior { local_from_world, inside, depth } => {
+                let a = local_from_world.transform_point(segment.a);
+                let b = inside.mesh.local_aabb();
+                if a.cmplt(b.mins).any() || a.cmpgt(b.maxs).any() {
+                    f32::INFINITY
+                } else {
+                    -(r + depth)
+                }
+            }
+            _ => f32::NEG_INFINITY,
+        }
+    }
+
     /// [`World::signed_distance`] when it is below `limit`, else some value at or above it (a
     /// mesh region's search stops there: the best-first searches need nothing farther).
     pub(crate) fn signed_distance_below(&self, i: usize, segment: &Segment, r: f32, limit: f32) -> f32 {
