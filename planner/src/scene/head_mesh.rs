@@ -8,15 +8,16 @@
 //!   the smallest signed distance (negative inside), ties to the region listed first in
 //!   [`HEAD_REGIONS`](super::HEAD_REGIONS). Each labelled region becomes one solid
 //!   (`head/mesh/<region>`, group `<region>`) of shape
-//!   [`Shape::MeshRegion`](crate::geometry::Shape::MeshRegion), and one more solid is its
+//!   [`Shape::MeshRegion`], and one more solid is its
 //!   inside (`head/mesh/inside`, group `head_mesh`), so a body wholly inside collides.
 //! - **Error.** The file's `mesh_error_mm` (the scan's or the triangulation's error) grows every
-//!   region by that much, so every pair keeps the margin from the mesh plus its error.
+//!   region by that much for every pair but a planned contact, so every such pair keeps the
+//!   margin from the mesh plus its error.
 //! - **Landmarks.** The parameters place the corridor and the sampling targets; they must fit
 //!   the mesh (`check_landmarks`): the corridor keeps the swab tip with the margin and the
 //!   error from it, and each sampling target lies within that distance of it.
 //!
-//! [`triangulate`] turns the parametric head into such a mesh (for tests and benchmarks, which
+//! [`HeadModel::triangulate`](super::HeadModel::triangulate) turns the parametric head into such a mesh (for tests and benchmarks, which
 //! generate their meshes; none is committed): marching tetrahedra over a grid of the union's
 //! signed distance, with its error measured both ways.
 
@@ -200,7 +201,7 @@ pub(crate) fn check_landmarks(
     Ok(())
 }
 
-/// The parametric head triangulated by [`triangulate`].
+/// The parametric head triangulated by [`HeadModel::triangulate`](super::HeadModel::triangulate).
 #[derive(Debug, Clone)]
 pub struct Triangulated {
     pub mesh: MeshData,
