@@ -17,8 +17,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let spacing: f64 = spacing.parse()?;
     let clearance = scene.swab.tip_radius + scene.margin;
     let t = HeadModel::triangulate(&scene.head.params, clearance, spacing)?;
-    let mut file = std::io::BufWriter::new(std::fs::File::create(out)?);
+    // Whole or nothing: written beside the target, renamed over it once complete.
+    let mut file = files::TempFile::create(out)?;
     write_obj(&t.mesh, &mut file)?;
+    file.commit()?;
     println!(
         "{}",
         serde_json::json!({
