@@ -19,21 +19,22 @@ R = rot(math.pi, -math.radians(10))
 home = [700.0, 0.0, 1200.0]
 def moved(dx):
     return [home[i] + R[i][0]*dx for i in range(3)] + [0.0, -10.0, 180.0]
+def ask(p, req):
+    """Writes one request line and reads its answer line: (answer, ms)."""
+    t0 = time.perf_counter(); p.stdin.write(json.dumps(req) + "\n"); p.stdin.flush()
+    line = p.stdout.readline(); return json.loads(line), (time.perf_counter() - t0) * 1e3
 times = {"replanned": [], "continue": []}
 for k in range(runs):
     out = tempfile.mkdtemp(prefix="swabplan-serve-timing-")
     p = subprocess.Popen([exe, "serve", "scenes/clinic.yaml", "--out", out], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
-    def ask(req):
-        t0 = time.perf_counter(); p.stdin.write(json.dumps(req) + "\n"); p.stdin.flush()
-        line = p.stdout.readline(); return json.loads(line), (time.perf_counter() - t0) * 1e3
-    plan, _ = ask({"type": "plan"}); gate = plan["gate"]["t"]
-    ask({"type": "confirm"})
+    plan, _ = ask(p, {"type": "plan"}); gate = plan["gate"]["t"]
+    ask(p, {"type": "confirm"})
     for name, dx in (("continue", 1.0), ("replanned", 60.0)):
-        a, ms = ask({"type": "head", "t": gate + 1.05, "pose": moved(dx)})
+        a, ms = ask(p, {"type": "head", "t": gate + 1.05, "pose": moved(dx)})
         if a.get("decision") != name:
             print("unexpected", name, a, file=sys.stderr); continue
         times[name].append(ms)
-    ask({"type": "shutdown"}); p.wait(); shutil.rmtree(out, ignore_errors=True)
+    ask(p, {"type": "shutdown"}); p.wait(); shutil.rmtree(out, ignore_errors=True)
 for n, v in times.items():
     if v: print(n, "median %.1f ms (%.1f-%.1f, %d)" % (statistics.median(v), min(v), max(v), len(v)))
 # `reanchored`: fresh services with --head-speed-mm-s 0, the head turned 2° about its z at 16 s
@@ -47,12 +48,9 @@ re = []
 for k in range(runs):
     out = tempfile.mkdtemp(prefix="swabplan-serve-timing-")
     p = subprocess.Popen([exe, "serve", "scenes/clinic.yaml", "--out", out, "--head-speed-mm-s", "0"], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
-    def ask(req):
-        t0 = time.perf_counter(); p.stdin.write(json.dumps(req) + "\n"); p.stdin.flush()
-        line = p.stdout.readline(); return json.loads(line), (time.perf_counter() - t0) * 1e3
-    ask({"type": "plan"}); ask({"type": "confirm"})
-    a, ms = ask({"type": "head", "t": 16.0, "pose": turned, "uncertainty": {"position_mm": 0, "angle_deg": 0}})
+    ask(p, {"type": "plan"}); ask(p, {"type": "confirm"})
+    a, ms = ask(p, {"type": "head", "t": 16.0, "pose": turned, "uncertainty": {"position_mm": 0, "angle_deg": 0}})
     if a.get("decision") == "reanchored": re.append(ms)
     else: print("unexpected reanchored", a, file=sys.stderr)
-    ask({"type": "shutdown"}); p.wait(); shutil.rmtree(out, ignore_errors=True)
+    ask(p, {"type": "shutdown"}); p.wait(); shutil.rmtree(out, ignore_errors=True)
 if re: print("reanchored median %.1f ms (%.1f-%.1f, %d)" % (statistics.median(re), min(re), max(re), len(re)))
