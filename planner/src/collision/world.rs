@@ -752,9 +752,10 @@ impl Inside {
     }
 }
 
+/// The distance between a segment and a closed mesh obstacle's surface: the same search as a
+/// mesh region's, unbounded.
 fn mesh_distance(local: &Segment, mesh: &TriMesh) -> f32 {
-    // An unsupported pair cannot happen (segment vs mesh is supported); 0 is the safe answer.
-    parry3d::query::distance(&Pose::IDENTITY, local, &Pose::IDENTITY, mesh).map_or(0.0, |d| d.distance)
+    segment_mesh_distance(local, mesh, f32::INFINITY).unwrap_or(f32::INFINITY)
 }
 
 fn to_pose(iso: &Isometry3<f64>) -> Pose {

@@ -360,6 +360,14 @@ pub struct HeadModel {
     layout: Layout,
 }
 
+/// The region of each triangle of a closed head `mesh`, labelled from the parametric solids of
+/// `p` (`super::head_mesh`); a mesh that is not closed is refused.
+fn mesh_labels(p: &HeadFile, l: &Layout, mesh: &MeshData) -> Result<Vec<usize>, HeadError> {
+    mesh.check_closed().map_err(HeadError::Mesh)?;
+    let parametric = Parametric::new(head_solids(p, l)).map_err(HeadError::MeshFit)?;
+    Ok(label(&parametric, mesh))
+}
+
 /// Head-frame quantities the solids and landmarks share.
 #[derive(Debug, Clone)]
 struct Layout {
@@ -451,14 +459,12 @@ impl HeadModel {
         let l = layout(p, clearance)?;
         let solids = match (&p.mesh, p.mesh_error_mm) {
             (Some(m), Some(error)) => {
-                m.mesh.check_closed().map_err(HeadError::Mesh)?;
-                let parametric = Parametric::new(head_solids(p, &l)).map_err(HeadError::MeshFit)?;
+                let labels = mesh_labels(p, &l, &m.mesh)?;
                 let at_origin = landmarks(p, &l, &Isometry3::identity());
                 let fit = LandmarksInHead {
                     target: at_origin.posterior_wall.point,
                     targets: at_origin.targets().iter().map(|t| (t.region, t.point)).collect(),
                 };
-                let labels = label(&parametric, &m.mesh);
                 check_landmarks(&m.mesh, &labels, &fit, clearance, error.0).map_err(HeadError::MeshFit)?;
                 region_solids(&m.mesh, &labels, error.0, &world_from_head)
             }
@@ -494,9 +500,7 @@ impl HeadModel {
     /// regions, one solid per region, grown by `error` mm, placed at this head's pose. Unlike
     /// the loader, it does not check the landmarks against the mesh.
     pub fn mesh_solids(&self, mesh: &MeshData, error: f64) -> Result<Vec<Solid>, HeadError> {
-        mesh.check_closed().map_err(HeadError::Mesh)?;
-        let parametric = Parametric::new(head_solids(&self.params, &self.layout)).map_err(HeadError::MeshFit)?;
-        let labels = label(&parametric, mesh);
+        let labels = mesh_labels(&self.params, &self.layout, mesh)?;
         Ok(region_solids(mesh, &labels, error, &self.world_from_head))
     }
 

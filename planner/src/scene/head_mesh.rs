@@ -31,7 +31,7 @@ use parry3d::shape::TriMesh;
 
 use super::mesh::MeshData;
 use super::shapes::{place_on_head, Part};
-use crate::collision::world::Aabb;
+use crate::collision::world::{self, Aabb};
 use crate::collision::World;
 use crate::geometry::{ClosedMesh, Shape, Solid};
 
@@ -375,9 +375,8 @@ fn measure_error(
     Ok((up(beyond), up(excess), samples))
 }
 
-#[inline]
-pub(crate) fn to_vec(p: &Point3<f64>) -> Vector {
-    Vector::new(p.x as f32, p.y as f32, p.z as f32)
+fn to_vec(p: &Point3<f64>) -> Vector {
+    world::to_vec(&p.coords)
 }
 
 /// Writes `mesh` as a Wavefront OBJ (what `head.mesh` reads back).
