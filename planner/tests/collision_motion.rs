@@ -127,7 +127,15 @@ fn free_motions_are_accepted_and_every_state_keeps_the_margin() {
         assert!(g.keeps_margin(&State::lerp(&a, &b, i as f64 / 2000.0), Some(&s), &rules_g));
     }
     let r = g.check_motion(&a, &b, Some(&s), &rules_g, &MotionOptions { max_checks: 10 });
-    assert!(!r.free && r.failure.unwrap().reason == FailureReason::Unproven);
+    assert!(!r.free, "{r:?}");
+    let f = r.failure.expect("a failure");
+    assert_eq!(f.reason, FailureReason::Unproven);
+    // It names the tightest state checked: its clearance is the least of those checked (here
+    // the swab against the plate, 2.25 mm along the whole motion) at its parameter.
+    let c = f.clearance.expect("the tightest state's clearance");
+    assert!((c.distance - r.min_clearance).abs() < 1e-12 && (c.distance - 2.25).abs() < 1e-3, "{c:?}");
+    assert!(f.pair.is_some_and(|p| matches!(p.other, Other::Obstacle { .. })));
+    assert_eq!(f.state, State::lerp(&a, &b, f.t));
     // Bending and moving together, away from the plate.
     let a = m.state(&[0.2, -0.3, 0.1, 0.4], 0.0).unwrap();
     let b = m.state(&[-0.4, 0.5, -0.6, -0.2], -10.0).unwrap();

@@ -12,6 +12,9 @@ use tasks::replan::ReplanSettings;
 use tasks::simulate::{run, LoopSettings, Outcome};
 use tasks::{Planner, SequenceOptions};
 
+/// The version of this program's JSON lines (each run's, the totals').
+const SCHEMA_VERSION: u32 = 1;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let runs: u64 = args.next().map(|a| a.parse()).transpose()?.unwrap_or(200);
@@ -49,9 +52,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut within_bound = 0;
     let mut decisions = std::collections::BTreeMap::new();
     let mut closing = std::collections::BTreeMap::new();
+    let mut ends = std::collections::BTreeMap::new();
     for s in &stats {
         let s = s.as_ref().map_err(|e| e.to_string())?;
-        println!("{}", serde_json::to_string(s)?);
+        let mut line = serde_json::to_value(s)?;
+        if let Some(o) = line.as_object_mut() {
+            o.insert("schema_version".into(), SCHEMA_VERSION.into());
+        }
+        println!("{line}");
         n[match s.outcome {
             Outcome::Finished => 0,
             Outcome::Aborted => 1,
@@ -63,6 +71,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         below_margin += s.below_margin;
         beyond_allowance += s.beyond_allowance;
         min = f64::min(min, s.min_clearance);
+        if let Some(e) = &s.no_retreat {
+            let why = e.plan_failure.unwrap_or("other");
+            let side = if e.within_bound { "within_bound" } else { "head_outran_bound" };
+            *ends.entry(format!("{side}/{why}")).or_insert(0usize) += 1;
+        }
         if s.mouth_closes_mm > 0.0 {
             *closing.entry(format!("{:?}", s.outcome)).or_insert(0usize) += 1;
         }
@@ -73,9 +86,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "{}",
         serde_json::json!({
-            "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2], "unfinished": n[3],
+            "schema_version": SCHEMA_VERSION, "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2], "unfinished": n[3],
             "ticks_below_zero": below_zero, "ticks_below_zero_within_bound": within_bound, "ticks_below_margin": below_margin, "ticks_beyond_allowance": beyond_allowance, "min_clearance": min,
-            "decisions": decisions, "mouth_closing_runs_by_outcome": closing,
+            "decisions": decisions, "mouth_closing_runs_by_outcome": closing, "no_retreat_by_cause": ends,
         })
     );
     Ok(())

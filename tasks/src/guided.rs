@@ -559,7 +559,9 @@ impl<'a> Guide<'a> {
                             FailureReason::Collision => "collision",
                             FailureReason::Allowance => "pressed deeper than allowed",
                             FailureReason::Margin => "closer than the margin",
-                            FailureReason::Unproven => "not proven free within the check budget",
+                            FailureReason::Unproven => {
+                                "not proven free within the check budget, its tightest state checked"
+                            }
                         };
                         let detail = match (f.reason, c) {
                             (FailureReason::Allowance, Some(c)) => {

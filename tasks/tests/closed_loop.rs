@@ -120,7 +120,7 @@ fn one_run_in_ten_closes_its_mouth_within_the_settings() {
 /// most raised to 20 mm), reported with the pose, a bound of 10 mm/s covering each jaw's half
 /// of the closing: the gap under the uvula no longer takes the swab with the margin, so the
 /// run does not go in: it aborts and follows the retreat to park, where the same run with the
-/// mouth left open goes on into the mouth. No tick touches the true head (rebuilt as it
+/// mouth left open finishes the procedure. No tick touches the true head (rebuilt as it
 /// closes) or runs past what was proven.
 #[test]
 fn a_mouth_closing_before_the_insertion_is_not_entered() {
@@ -149,5 +149,5 @@ fn a_mouth_closing_before_the_insertion_is_not_entered() {
     let open = HeadMotionSettings { mouth_closing_every: 0, ..still };
     let open = run(planner, procedure, seed, &settings(10.0, open)).expect("runs");
     assert_eq!(open.mouth_closes_mm, 0.0);
-    assert!(open.outcome != Outcome::Aborted && open.decisions.contains_key("reanchored"), "{open:?}");
+    assert_eq!(open.outcome, Outcome::Finished, "{open:?}");
 }

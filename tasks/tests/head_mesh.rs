@@ -159,8 +159,9 @@ fn the_loader_refuses_a_mesh_the_corridor_does_not_fit_or_without_its_error() {
 }
 
 /// A whole procedure planned on a scanned head keeps the margin from the true head. The truth:
-/// the clinic scene with its palatoglossal arches 32 mm apart (on the default 27 mm head the
-/// tonsil strokes keep only 0.28 mm beyond the margin, less than any mesh error leaves); the
+/// the clinic scene with its palatoglossal arches 32 mm apart (chosen when the default 27 mm
+/// head's tonsil strokes kept only 0.28 mm beyond the margin from the pillar, then an obstacle
+/// and now wiped with the tonsil); the
 /// scan: that head triangulated on a 1.5 mm grid (about 1M triangles, error about 1.3 mm),
 /// loaded as `head.mesh` with its error. Every row of the plan, with its phase's rules, is
 /// measured against the parametric head: each pair that must keep the margin keeps it (the

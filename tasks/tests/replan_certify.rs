@@ -1,13 +1,14 @@
 //! Whether the clinic plan is still certified once the head moved (`Planner::certify_remainder`):
-//! against the head where it was planned for, with the head grown up to what the validator's
-//! smallest clearance (a head pair's, inside the mouth) leaves, and against heads moved by amounts whose effect is plain from the
+//! against the head where it was planned for, with the head grown up to what the head's
+//! nearest pair (inside the mouth) leaves, and against heads moved by amounts whose effect is plain from the
 //! geometry (the grasp happens at the tray, far from the head; 40 mm toward the robot puts the
 //! face where the swab enters).
 
 mod support;
 
 use nalgebra::Translation3;
-use planner::collision::FailureReason;
+use planner::collision::{AllowedContact, AllowedContacts, FailureReason, PartId};
+use planner::scene::{PoseUncertainty, HEAD_MESH_GROUP, HEAD_REGIONS};
 use tasks::replan::CertifyError;
 use tasks::sequencer::Procedure;
 use tasks::validate::{validate_with_plan, ValidateOptions};
@@ -26,26 +27,77 @@ fn validator_min(planner: &Planner, procedure: &Procedure) -> (f64, f64) {
     (m.mm, m.t)
 }
 
+/// The smallest clearance of the head's pairs over the plan's rows, with each row's phase rules
+/// (the head alone: every other group may be touched), and where: measured row by row, not by
+/// the certification under test.
+fn head_min(planner: &Planner, procedure: &Procedure) -> (f64, f64) {
+    let model = &planner.collision().model;
+    let world = model.world();
+    let others: Vec<String> =
+        world.groups().filter(|g| !HEAD_REGIONS.contains(g) && *g != HEAD_MESH_GROUP).map(String::from).collect();
+    let parts: Vec<PartId> =
+        (0..PartId::count(model.dof())).filter_map(|i| PartId::from_index(i, model.dof())).collect();
+    let mut least = (f64::INFINITY, 0.0);
+    for row in &procedure.schedule.rows {
+        let (holding, rules) = &procedure.phases[&procedure.phase_at(row.t).expect("a phase")];
+        let mut entries = rules.entries().to_vec();
+        for g in &others {
+            for &p in &parts {
+                if !entries.iter().any(|e| e.part == p && &e.group == g) {
+                    entries.push(AllowedContact::new(p, g.clone(), 1e3));
+                }
+            }
+        }
+        let head_only = AllowedContacts::new(world, model.dof(), rules.margin(), entries).expect("table");
+        let state = model.state(&row.angles, row.stage.unwrap_or(0.0)).expect("state");
+        let c = model.clearance(&state, holding.part(planner.collision()), &head_only);
+        if c.distance < least.0 {
+            least = (c.distance, row.t);
+        }
+    }
+    least
+}
+
 #[test]
-fn the_unmoved_plan_holds_up_to_the_margin_the_validator_leaves() {
+fn the_unmoved_plan_holds_up_to_the_margin_the_head_leaves() {
     let (planner, procedure) = planned();
     let end = procedure.schedule.duration();
     let all = planner.certify_remainder(procedure, 0.0, end, 0.0).expect("certify");
     assert!(all.holds(), "{:?}", all.failure);
     assert_eq!(all.certified_until, end);
     assert_eq!(all.motions, procedure.schedule.rows.len() - 1);
-    let (c, t) = validator_min(planner, procedure);
+    let (c, _) = validator_min(planner, procedure);
     assert!((all.min_clearance - c).abs() < 1e-9, "{} vs the validator's {c}", all.min_clearance);
-    let slack = c - planner.scene().margin;
+    // Only the head grows: the slack is what its nearest pair leaves beyond the margin.
+    let (h, t) = head_min(planner, procedure);
+    let slack = h - planner.scene().margin;
     assert!(slack > 0.1, "{slack}");
     // Widened by a little less than the slack: still proven; a little more: not, at the latest
-    // where the validator's smallest clearance is.
-    let below = planner.certify_remainder(procedure, 0.0, end, slack - 0.05).expect("certify");
+    // where the head's smallest clearance is (between rows it may dip a little lower).
+    let below = planner.certify_remainder(procedure, 0.0, end, slack - 0.1).expect("certify");
     assert!(below.holds(), "{:?}", below.failure);
-    let above = planner.certify_remainder(procedure, 0.0, end, slack + 0.05).expect("certify");
+    let above = planner.certify_remainder(procedure, 0.0, end, slack + 0.1).expect("certify");
     let f = above.failure.as_ref().expect("fails");
     assert_eq!(f.reason, FailureReason::Margin, "{f:?}");
     assert!(f.t0 <= t && above.certified_until == f.t0, "{f:?} vs {t}");
+}
+
+/// The room the closed loop needs (issue 13): a report as exact as the simulation's camera, a
+/// head at 30 mm/s and the oldest a 30 Hz report is while its answer runs (two frames and
+/// 10 ms: 76.7 ms) widen the margin by 2.3 mm; the still plan certifies with it from start to
+/// end, the mouth included (the insertion stops 4 mm beyond the margin short of the wall, and
+/// the tonsil's pillar is wiped with it: `Region::wiped_groups`). With the default uncertainty
+/// of the head file it does not (next test).
+#[test]
+fn an_exact_report_of_a_30_mm_s_head_certifies_the_whole_plan() {
+    let (planner, procedure) = planned();
+    let head = &planner.scene().head;
+    let latency = tasks::simulate::LoopSettings::latency(30.0, 0.010);
+    let w = PoseUncertainty::exact().widening(head.landmarks.corridor_length, 30.0, latency);
+    assert!((w - 2.3).abs() < 1e-9, "{w}");
+    let end = procedure.schedule.duration();
+    let c = planner.certify_remainder(procedure, 0.0, end, w).expect("certify");
+    assert!(c.holds(), "{:?}", c.failure);
 }
 
 #[test]
@@ -89,8 +141,9 @@ fn bad_requests_are_errors() {
 }
 
 /// scenes/README.md's arithmetic: the default uncertainty (1 mm, 1°) with a 30 mm/s head and
-/// 43 ms of latency widens the margin by about 4 mm, more than the 0.28 mm the plan keeps above
-/// the margin inside the mouth, so `sample` does not certify against such a report; `park`, whose
+/// 43 ms of latency widens the margin by about 4 mm, more than the 3.2 mm the plan keeps above
+/// the margin at the tonsils (the tip from the tongue), so `sample` does not certify against
+/// such a report; `park`, whose
 /// smallest clearance is 18 mm, does. Only the head's solids are grown: the grasp, 3 mm from
 /// the holder and far from the head, certifies.
 #[test]

@@ -3,7 +3,7 @@
 
 use nalgebra::Point3;
 use planner::collision::{pair_names, CollisionModel, MotionOptions, Other, SceneCollision, State};
-use planner::scene::task::{BreakParams, Step};
+use planner::scene::task::{BreakParams, Region, Step};
 use planner::scene::{load_scene, parse_scene, Scene};
 use tasks::guided::GuideOptions;
 use tasks::steps::break_off::tip_part_inside;
@@ -75,7 +75,8 @@ fn insertion_is_guided_along_the_corridor_and_certified_free() {
     let (first, last) = (&seg.states[0], &seg.states[seg.states.len() - 1]);
     assert!(((tip_at(&ctx, first).0 - lm.mouth_centre).dot(&axis) + 30.0).abs() < 0.1, "starts 30 mm before the mouth");
     let wall_gap = lm.corridor_length - (tip_at(&ctx, last).0 - lm.mouth_centre).dot(&axis);
-    assert!(wall_gap > scene.margin && wall_gap < scene.margin + 3.0, "ends {wall_gap:.2} mm short of the wall");
+    let want = scene.margin + tasks::steps::WALL_GAP;
+    assert!((wall_gap - want).abs() < 0.05, "ends {wall_gap:.2} mm short of the wall, not {want}");
     // With the stage the robot stays (nearly) straight: the stage does the insertion.
     for s in &seg.states {
         assert!(s.angles().iter().all(|a| a.abs() < 0.1f64.to_radians()), "robot bends: {:?}", s.angles());
@@ -104,11 +105,19 @@ fn strokes_touch_only_the_target_with_the_tip_to_about_the_press_depth() {
             assert!(seg.label.starts_with("approach") || seg.label.starts_with("return"), "{}", seg.label);
             continue;
         }
-        assert_eq!(entries.len(), 1, "{}: one allowed contact", seg.label);
-        let e = &entries[0];
-        assert_eq!(e.part, planner::collision::PartId::SwabTip, "only the tip may touch");
-        assert!(seg.label.ends_with(e.group.as_str()) || seg.label.contains(e.group.as_str()));
-        assert!((e.max_penetration - (press + PRESS_TOLERANCE)).abs() < 1e-12);
+        // The region wiped and, for a tonsil, its pillar (`Region::wiped_groups`), each the tip
+        // only, with the press's allowance.
+        let region = Region::ALL.into_iter().find(|r| seg.label.contains(r.name())).expect("a region's segment");
+        let mut groups: Vec<&str> = entries.iter().map(|e| e.group.as_str()).collect();
+        groups.sort_unstable();
+        let mut wiped = region.wiped_groups().to_vec();
+        wiped.sort_unstable();
+        assert_eq!(groups, wiped, "{}", seg.label);
+        for e in entries {
+            assert_eq!(e.part, planner::collision::PartId::SwabTip, "only the tip may touch");
+            assert!((e.max_penetration - (press + PRESS_TOLERANCE)).abs() < 1e-12);
+        }
+        let e = entries.iter().find(|e| e.group == region.name()).expect("the region itself");
         for s in &seg.states {
             // Every other pair keeps the margin; the allowed one stays within its allowance.
             let c = col.model.clearance(s, Some(&col.swab), &seg.allowed);

@@ -57,13 +57,15 @@ pub enum FailureReason {
 /// The failing state of a motion.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionFailure {
-    /// Motion parameter of the state (0 = start, 1 = end).
+    /// Motion parameter of the state (0 = start, 1 = end). For `Unproven` (the budget ran out
+    /// with gaps left, no one state to blame) the tightest state checked: what kept the
+    /// cover radii small.
     pub t: f64,
     pub state: State,
     pub reason: FailureReason,
-    /// The offending pair (none for `Unproven`).
+    /// The offending pair (for `Unproven`, the tightest state's closest pair).
     pub pair: Option<Pair>,
-    /// The state's clearance (none for `Unproven`).
+    /// The state's clearance.
     pub clearance: Option<Clearance>,
 }
 
@@ -169,6 +171,8 @@ impl<'a> MotionChain<'a> {
             let r0 = judge(0.0, from, &start, out)?;
             let end = model.clearance(to, attached, allowed);
             let r1 = judge(1.0, to, &end, out)?;
+            // The tightest state checked, for an `Unproven` failure's report.
+            let mut tightest = if end.distance < start.distance { (1.0, end.clone()) } else { (0.0, start.clone()) };
             self.end = Some((to.clone(), end));
             let mut gaps = vec![(r0, 1.0 - r1)];
             while let Some((lo, hi)) = gaps.pop() {
@@ -177,17 +181,21 @@ impl<'a> MotionChain<'a> {
                 }
                 let mid = 0.5 * (lo + hi);
                 if out.checks >= self.options.max_checks {
+                    let (t, c) = tightest;
                     return Err(Box::new(MotionFailure {
-                        t: mid,
-                        state: State::lerp(from, to, mid),
+                        t,
+                        state: State::lerp(from, to, t),
                         reason: FailureReason::Unproven,
-                        pair: None,
-                        clearance: None,
+                        pair: c.closest.clone(),
+                        clearance: Some(c),
                     }));
                 }
                 let state = State::lerp(from, to, mid);
                 let c = model.clearance(&state, attached, allowed);
                 let r = judge(mid, &state, &c, out)?;
+                if c.distance < tightest.1.distance {
+                    tightest = (mid, c);
+                }
                 // Right first onto the stack, so the leftmost gap is taken next.
                 gaps.push((mid + r, hi));
                 gaps.push((lo, mid - r));

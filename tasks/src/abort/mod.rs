@@ -480,7 +480,10 @@ impl Planner<'_> {
                 for r in &p.regions {
                     // The region's own depth: a press given as a force depends on its stiffness.
                     let depth = p.press_depth_in(self.scene.head.params.tissue.stiffness(*r));
-                    entries.push(AllowedContact::new(PartId::SwabTip, r.name(), depth + PRESS_TOLERANCE));
+                    let world = self.ctx.collision.model.world();
+                    for g in r.wiped_groups().iter().filter(|g| world.group_index(g).is_some()) {
+                        entries.push(AllowedContact::new(PartId::SwabTip, *g, depth + PRESS_TOLERANCE));
+                    }
                 }
             }
         }

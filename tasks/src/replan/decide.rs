@@ -378,7 +378,7 @@ impl Planner {
         refused.push((Decision::Continue, Refusal::NotCertified { until: c.certified_until, failure: c.failure }));
         // Every new plan's free motions keep the margin plus the widening from the head, so
         // that they certify; its guided segments (the corridor, the strokes: the mouth leaves no
-        // room for more, the plan keeps 0.28 mm beyond the margin there) keep the margin and
+        // room for much more, the clinic plan keeps 3.16 mm beyond the margin there) keep the margin and
         // are certified like the rest, as far as the horizon.
         self.set_head_growth(Some(widening))?;
         let ladder = Ladder {

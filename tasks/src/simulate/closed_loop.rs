@@ -7,11 +7,12 @@ use serde::Serialize;
 use thiserror::Error;
 
 use super::head_motion::{HeadMotion, HeadMotionSettings};
-use crate::replan::{HeadReport, NewPlan, ReplanError, ReplanSettings, MOUTH_OPENING_TOLERANCE_MM};
+use crate::replan::{HeadReport, NewPlan, Refusal, ReplanError, ReplanSettings, MOUTH_OPENING_TOLERANCE_MM};
 use crate::schedule::Schedule;
 use crate::sequencer::{Phase, Procedure};
 use crate::steps::Holding;
 use crate::{Planner, PlannerError};
+use planner::collision::FailureReason;
 
 /// How the controller and the camera run.
 #[derive(Debug, Clone)]
@@ -91,6 +92,27 @@ pub struct RunStats {
     pub jerks: Vec<f64>,
     /// How far this run's mouth closes (mm; 0: it does not).
     pub mouth_closes_mm: f64,
+    /// For a run that ended with no proven answer: when and why.
+    pub no_retreat: Option<NoRetreat>,
+}
+
+/// Where a run with no proven answer ended.
+#[derive(Debug, Clone, Serialize)]
+pub struct NoRetreat {
+    /// The tick's time (s).
+    pub t: f64,
+    /// How far the true head moved between the report answered last and the one refused (mm,
+    /// the widening's measure).
+    pub head_moved_mm: f64,
+    /// `head_moved_mm` within the widening: the head kept to the speed bound, and still nothing
+    /// was proven (the robot was already where the plan keeps the least room).
+    pub within_bound: bool,
+    /// Why the plan itself was refused (`continue`), when it was a motion that failed: the
+    /// widened margin, an allowance (the head came onto a pressing tip), ...; and the pair.
+    pub plan_failure: Option<&'static str>,
+    pub plan_pair: Option<String>,
+    /// The refusals, each decision's.
+    pub why: String,
 }
 
 #[derive(Debug, Error)]
@@ -144,6 +166,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         beyond_certified: 0,
         jerks: motion.jerks.iter().map(|j| j.t0).collect(),
         mouth_closes_mm: motion.closing.as_ref().map_or(0.0, |c| c.mm),
+        no_retreat: None,
     };
     let mut current = Current {
         procedure: Some(procedure.clone()),
@@ -163,6 +186,16 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
     let opening = head.params.mouth.height.0;
     // When the report answered last was captured (s).
     let mut answered: Option<f64> = None;
+    // How far the true head moved from `then` to `now` (s): a bound on every point within the
+    // corridor's length of the mouth, the widening's own terms; each jaw moves by half the
+    // opening's change (the model opens it symmetrically).
+    let moved_since = |then: f64, now: f64| {
+        let (a, b) = (planned_head * motion.at(then), planned_head * motion.at(now));
+        let moved = b * a.inverse();
+        let mouth = a * mouth_in_head;
+        let jaw = 0.5 * (motion.closed_by(now) - motion.closed_by(then)).abs();
+        (moved * mouth - mouth).norm() + lever * moved.rotation.angle() + jaw
+    };
     let mut k = 0usize;
     loop {
         if k >= motion.offsets.len() {
@@ -205,9 +238,33 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
                         }
                     }
                 }
-                Err(ReplanError::NoRetreat { .. } | ReplanError::MouthClosed { .. }) => {
+                Err(e @ (ReplanError::NoRetreat { .. } | ReplanError::MouthClosed { .. })) => {
                     *stats.decisions.entry("no_retreat").or_default() += 1;
                     stats.outcome = Outcome::NoRetreat;
+                    let moved = moved_since(answered.unwrap_or(0.0), captured);
+                    // Why the plan itself stopped holding: the first refusal's failure.
+                    let first = match &e {
+                        ReplanError::NoRetreat { refused } => refused.first().and_then(|(_, r)| match r {
+                            Refusal::NotCertified { failure: Some(f), .. } => {
+                                Some((f.reason, f.pair.as_ref().map(|[a, b]| format!("{a} vs {b}"))))
+                            }
+                            _ => None,
+                        }),
+                        _ => None,
+                    };
+                    stats.no_retreat = Some(NoRetreat {
+                        t,
+                        head_moved_mm: moved,
+                        within_bound: moved <= widening,
+                        plan_failure: first.as_ref().map(|(r, _)| match r {
+                            FailureReason::Collision => "collision",
+                            FailureReason::Margin => "margin",
+                            FailureReason::Allowance => "allowance",
+                            FailureReason::Unproven => "unproven",
+                        }),
+                        plan_pair: first.and_then(|(_, p)| p),
+                        why: e.to_string(),
+                    });
                     return Ok(stats);
                 }
                 Err(e) => return Err(LoopError::Replan(e)),
@@ -236,16 +293,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         stats.below_margin += usize::from(c.distance < margin);
         stats.below_zero += usize::from(c.distance <= 0.0);
         if c.distance <= 0.0 {
-            // How far the head moved since the report: a bound on every point within the
-            // corridor's length of the mouth, the widening's own terms.
-            let then = planned_head * motion.at(answered.unwrap_or(0.0));
-            let now = planned_head * motion.at(t);
-            let moved = now * then.inverse();
-            let mouth = then * mouth_in_head;
-            // Each jaw moves by half the opening's change (the model opens it symmetrically).
-            let jaw = 0.5 * (motion.closed_by(t) - motion.closed_by(answered.unwrap_or(0.0))).abs();
-            let d = (moved * mouth - mouth).norm() + lever * moved.rotation.angle() + jaw;
-            stats.below_zero_within_bound += usize::from(d <= widening);
+            stats.below_zero_within_bound += usize::from(moved_since(answered.unwrap_or(0.0), t) <= widening);
         }
         stats.beyond_allowance += usize::from(c.allowed_slack < 0.0);
         stats.ticks += 1;

@@ -1,8 +1,14 @@
 //! The simulated patient's head: where it truly is at every tick, as an offset from the head the
 //! plan was made for (in that head's frame).
 //!
-//! - A random walk of position and angle (an Ornstein–Uhlenbeck process per axis: standard
-//!   deviation `sway_mm`, `sway_deg`, time constant `sway_tau_s`), drawn on the ticks.
+//! - A random walk of position and angle, per axis white noise through two first-order stages
+//!   of time constant `sway_tau_s` (an Ornstein–Uhlenbeck process, then a low-pass of the same
+//!   time constant), scaled to the standard deviation `sway_mm`, `sway_deg`, drawn on the
+//!   ticks. The second stage is what makes it a head: a plain Ornstein–Uhlenbeck process has no
+//!   speed (drawn at 100 Hz with 2 mm and 1 s it moves 0.28 mm per axis per tick, an RMS of
+//!   28 mm/s per axis that grows as the tick shrinks); this one moves at an RMS speed of
+//!   `sway_mm / sway_tau_s` per axis (2 mm/s, 2°/s) whatever the tick, and has the same
+//!   deviation and time constant.
 //! - A few jerks: a displacement of 10–20 mm in a uniformly random direction, at 50–100 mm/s,
 //!   lasting at least 0.15 s (a linear ramp), after which the head stays where it went.
 //!
@@ -108,13 +114,16 @@ impl HeadMotion {
             let (u1, u2) = (uniform().max(1e-300), uniform());
             (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
         };
-        let mut walk = [0.0f64; 6];
+        // Two equal first-order stages pass half the first one's variance: its deviation is
+        // √2 times the walk's.
+        let (mut first, mut walk) = ([0.0f64; 6], [0.0f64; 6]);
         let sd = [s.sway_mm, s.sway_mm, s.sway_mm, s.sway_deg, s.sway_deg, s.sway_deg];
         let mut offsets = Vec::with_capacity(ticks);
         for k in 0..ticks {
             let t = k as f64 * period;
-            for (w, sd) in walk.iter_mut().zip(sd) {
-                *w = *w * decay + sd * kick * normal();
+            for ((f, w), sd) in first.iter_mut().zip(walk.iter_mut()).zip(sd) {
+                *w += (*f - *w) * (1.0 - decay);
+                *f = *f * decay + std::f64::consts::SQRT_2 * sd * kick * normal();
             }
             let jerked: Vector3<f64> = jerks
                 .iter()
@@ -147,5 +156,36 @@ impl HeadMotion {
     pub fn at(&self, t: f64) -> Isometry3<f64> {
         let k = ((t / self.period).round().max(0.0) as usize).min(self.offsets.len().saturating_sub(1));
         self.offsets.get(k).copied().unwrap_or_else(Isometry3::identity)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The walk's deviation and speed against the continuous process's, worked by hand: white
+    /// noise through two first-order stages of time constant τ has the variance of the first
+    /// stage's halved and a speed variance of σ²/τ² (the integrals of the spectrum
+    /// 2σ₁²τ/(1+ω²τ²)² without and with ω²); so σ = 2 mm gives 2 mm/s, per axis, and 2° gives
+    /// 2°/s. A plain Ornstein–Uhlenbeck walk at 100 Hz would show about 28 mm/s.
+    #[test]
+    fn the_walk_has_its_deviation_and_a_heads_speed() {
+        let s = HeadMotionSettings { jerks: (0, 0), mouth_closing_every: 0, ..Default::default() };
+        let (period, ticks) = (0.01, 400_000);
+        let m = HeadMotion::draw(3, ticks, period, 10.0, &s);
+        let skip = 1000; // 10 s to forget the start at 0
+        let n = (ticks - skip) as f64;
+        for axis in 0..3 {
+            let x: Vec<f64> = m.offsets[skip..].iter().map(|o| o.translation.vector[axis]).collect();
+            let mean = x.iter().sum::<f64>() / n;
+            let sd = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+            let speed = (x.windows(2).map(|w| ((w[1] - w[0]) / period).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            assert!((sd - 2.0).abs() < 0.2, "axis {axis}: deviation {sd} mm");
+            assert!((speed - 2.0).abs() < 0.1, "axis {axis}: RMS speed {speed} mm/s");
+        }
+        let turn: Vec<f64> = m.offsets[skip..].iter().map(|o| o.rotation.angle().to_degrees()).collect();
+        let rate = (turn.windows(2).map(|w| ((w[1] - w[0]) / period).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        // The rate of the turn's size is at most the angular speed (√3 · 2°/s for three axes).
+        assert!(rate < 2.0 * 3f64.sqrt() * 1.05, "{rate} °/s");
     }
 }

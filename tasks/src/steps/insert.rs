@@ -12,8 +12,13 @@ use super::{Context, Holding, Progress, StepFailure, StepPlan};
 use crate::guided::{line, AxisRule, Waypoint};
 use planner::scene::task::{InsertParams, Step};
 
-/// Gap beyond the margin between the inserted tip end and the posterior wall (mm).
-pub const WALL_GAP: f64 = 2.0;
+/// Gap beyond the margin between the inserted tip end and the posterior wall (mm). It is the
+/// room the insertion's end keeps for a head moving between its reports (the widening of
+/// `tasks::replan`): at 2 mm the wall was the nearest thing of the whole corridor (the clinic's
+/// is otherwise more than 7 mm beyond the margin) and held less than the 2.3 mm a 30 mm/s head
+/// covers in a 30 Hz camera's latency; at 4 mm it exceeds the sampling's own least room (the
+/// tip 3.16 mm beyond the margin from the tongue at the tonsils).
+pub const WALL_GAP: f64 = 4.0;
 
 pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &InsertParams) -> Result<StepPlan, StepFailure> {
     if p.holding != Holding::Swab {

@@ -27,6 +27,8 @@ pub mod sample;
 pub mod stroke;
 pub(crate) mod tube;
 
+pub use insert::WALL_GAP;
+
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 use thiserror::Error;
 

@@ -13,8 +13,8 @@
 //! surface at the stroke window's middle, touching nothing; press there; half a pass to one end
 //! of the window, then the passes (length L, alternating, `strokes` of them), half a pass back
 //! to the middle; lift off; back to the corridor's end, touching nothing. Press, strokes and
-//! lift-off allow only `swab_tip` against that region, by the press depth +
-//! [`PRESS_TOLERANCE`].
+//! lift-off allow only `swab_tip` against that region and, for a tonsil, its pillar (the
+//! palatoglossal arch: `Region::wiped_groups`), by the press depth + [`PRESS_TOLERANCE`].
 //!
 //! Force: the press at a region is the task's `press_depth`, or its `press_force_n` over the
 //! region's stiffness (`head.tissue`); a stroke whose expected force (stiffness × press, at the
@@ -127,8 +127,18 @@ pub fn plan(ctx: &Context, p: &mut Progress, index: usize, params: &SampleParams
             legs.push((format!("return from {name}"), at(off, 0.0), home_centre, false));
             legs
         };
-        let touch =
-            |k: &Stroke| ctx.allowed(vec![AllowedContact::new(PartId::SwabTip, name, k.press_depth + PRESS_TOLERANCE)]);
+        // The region and its pillar (`Region::wiped_groups`); a scanned head may have no
+        // triangles of a group, and then nothing of it to touch.
+        let world = ctx.collision.model.world();
+        let wiped = region.wiped_groups().iter().filter(|g| world.group_index(g).is_some());
+        let touch = |k: &Stroke| {
+            ctx.allowed(
+                wiped
+                    .clone()
+                    .map(|g| AllowedContact::new(PartId::SwabTip, *g, k.press_depth + PRESS_TOLERANCE))
+                    .collect(),
+            )
+        };
         let run = |k: &Stroke| -> Result<Vec<Segment>, StepFailure> {
             // Every planned contact tick's expected force must be below the abort force: refused
             // before planning at the stroke's press, and after it at the deepest state reached.

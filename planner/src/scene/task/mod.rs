@@ -57,6 +57,20 @@ impl Region {
     pub fn parse(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|r| r.name() == name)
     }
+
+    /// The head groups the swab tip may touch while it wipes this region: the region, and for a
+    /// tonsil its palatoglossal arch, the anterior pillar in front of it (the procedure wipes
+    /// "both tonsil/pillar areas"; the head model has no posterior pillar of its own, it is part
+    /// of `posterior_wall`). The plan presses only the region's target; the pillar is allowed
+    /// the same press so that a head moving the pillar onto the wiping tip is a contact with the
+    /// area being sampled, bounded by the force limit, not a collision.
+    pub fn wiped_groups(self) -> &'static [&'static str] {
+        match self {
+            Region::PosteriorWall => &["posterior_wall"],
+            Region::TonsilLeft => &["tonsil_left", "palatoglossal_arch_left"],
+            Region::TonsilRight => &["tonsil_right", "palatoglossal_arch_right"],
+        }
+    }
 }
 
 impl fmt::Display for Region {
