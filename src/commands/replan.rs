@@ -3,7 +3,7 @@
 //! do now that the head is where the report says, its mouth opened as the head file says (see
 //! `tasks::replan`): `continue`, `replanned`, `reanchored`, `retreat_and_retry` or `abort`. The schedule must be the scene's procedure as planned with
 //! `--seed` (as for `abort`). Prints `{"schema_version", "decision", "t", "certified_until",
-//! "reason", "out", "widening_mm", "refused": [{"decision", "reason"}], "rows"}`; a new plan's
+//! "reason", "out", "widening_mm", "margin_mm", "refused": [{"decision", "reason"}], "rows"}`; a new plan's
 //! CSV (with `--out`) starts at the state at T, its time 0 being T. Exit 0 for every decision,
 //! abort included; 3 when not even a retreat is proven; 2 for bad input.
 
@@ -80,6 +80,7 @@ struct Answer {
     reason: String,
     out: Option<String>,
     widening_mm: f64,
+    margin_mm: f64,
     refused: Vec<RefusedJson>,
     /// Rows of the new plan (0 for `continue`).
     rows: usize,
@@ -164,6 +165,7 @@ pub fn run(args: &Args) -> Result<()> {
         reason: answer.reason(),
         out,
         widening_mm: answer.widening,
+        margin_mm: answer.margin,
         refused: answer
             .refused
             .iter()

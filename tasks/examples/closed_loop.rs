@@ -49,7 +49,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let mut n = [0usize; 4];
     let (mut below_zero, mut below_margin, mut beyond_allowance, mut min) = (0, 0, 0, f64::INFINITY);
-    let mut within_bound = 0;
+    let (mut within_bound, mut escapes) = (0, 0);
     let mut decisions = std::collections::BTreeMap::new();
     let mut closing = std::collections::BTreeMap::new();
     let mut ends = std::collections::BTreeMap::new();
@@ -68,6 +68,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }] += 1;
         below_zero += s.below_zero;
         within_bound += s.below_zero_within_bound;
+        escapes += s.escapes;
         below_margin += s.below_margin;
         beyond_allowance += s.beyond_allowance;
         min = f64::min(min, s.min_clearance);
@@ -87,7 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{}",
         serde_json::json!({
             "schema_version": SCHEMA_VERSION, "runs": runs, "head_speed_mm_s": speed, "finished": n[0], "aborted": n[1], "no_retreat": n[2], "unfinished": n[3],
-            "ticks_below_zero": below_zero, "ticks_below_zero_within_bound": within_bound, "ticks_below_margin": below_margin, "ticks_beyond_allowance": beyond_allowance, "min_clearance": min,
+            "ticks_below_zero": below_zero, "ticks_below_zero_within_bound": within_bound, "ticks_below_margin": below_margin, "ticks_beyond_allowance": beyond_allowance, "min_clearance": min, "escapes": escapes,
             "decisions": decisions, "mouth_closing_runs_by_outcome": closing, "no_retreat_by_cause": ends,
         })
     );

@@ -22,7 +22,7 @@ use planner::collision::{CollisionError, RidingContact, SceneCollision};
 use planner::geometry::{Adjustment, Rides, Rig, RigPoses};
 use planner::scene::{load_scene, load_scene_with_head, HeadError, Placement, Scene};
 
-use crate::abort::{plan_abort, AbortError, Retreat};
+use crate::abort::{plan_abort, plan_abort_with, AbortError, Retreat};
 use crate::hold::{plan_hold, plan_resume, Hold, HoldError, ResumeError};
 use crate::replan::{certify_remainder, Certified, CertifyError};
 use crate::schedule::Schedule;
@@ -157,6 +157,28 @@ impl Planner {
         options: &SequenceOptions,
     ) -> Result<Retreat, AbortError> {
         plan_abort(&self.scene, &self.collision, procedure, schedule, at, options)
+    }
+
+    /// [`Planner::abort`] with the sampling contacts allowed `extra_allowance` mm deeper (the
+    /// escape of [`crate::replan`]).
+    pub(crate) fn abort_with(
+        &self,
+        procedure: &Procedure,
+        at: f64,
+        options: &SequenceOptions,
+        extra_allowance: f64,
+    ) -> Result<Retreat, AbortError> {
+        plan_abort_with(&self.scene, &self.collision, procedure, &procedure.schedule, at, options, extra_allowance)
+    }
+
+    /// This planner with `margin` (mm) for every motion instead of the scene's, the head's
+    /// growth kept: the planner of an escape that keeps less than the margin ([`crate::replan`]).
+    pub(crate) fn with_margin(&self, margin: f64) -> Result<Planner, PlannerError> {
+        let mut p = self.clone();
+        p.layout.margin = margin;
+        p.scene.margin = margin;
+        p.collision.set_margin(margin).map_err(PlannerError::Collision)?;
+        Ok(p)
     }
 
     /// A hold from `procedure`'s schedule at `at`: the abort's stop along the path, to rest

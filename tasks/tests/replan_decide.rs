@@ -12,8 +12,11 @@
 //!   the planned ones seen from the planned head;
 //! - the head 6 mm farther and turned 6°, more than re-anchoring follows: it backs out along
 //!   the moved corridor and tries again (`retreat_and_retry`);
-//! - the same with the scene's default uncertainty (4 mm of widening, more than the plan keeps
-//!   inside the mouth): nothing is proven, not even the retreat, and the answer says why.
+//! - the same with the scene's default uncertainty (5 mm of widening, more than the plan keeps
+//!   inside the mouth): nothing is proven, not even the retreat or its escape, and the answer
+//!   says why;
+//! - the head come 0.8 mm onto the tip pressing the posterior wall: the escape, the retreat
+//!   allowed that press.
 
 mod support;
 
@@ -206,10 +209,20 @@ fn the_default_uncertainty_in_the_mouth_leaves_nothing_proven() {
     let e = p.replan(procedure, 16.0, moved(planner, [0.0; 3], 5.0), &ReplanSettings::default()).expect_err("none");
     let ReplanError::NoRetreat { refused } = e else { panic!("{e}") };
     let order: Vec<Decision> = refused.iter().map(|(d, _)| *d).collect();
+    // The retreat, then the escape (the widening, 5 mm, leaves the state within the margin of
+    // the grown head), which finds no way out either.
     assert_eq!(
         order,
-        [Decision::Continue, Decision::Replanned, Decision::Reanchored, Decision::RetreatAndRetry, Decision::Abort]
+        [
+            Decision::Continue,
+            Decision::Replanned,
+            Decision::Reanchored,
+            Decision::RetreatAndRetry,
+            Decision::Abort,
+            Decision::Abort
+        ]
     );
+    assert!(refused[5].1.to_string().contains("escap"), "{}", refused[5].1);
 }
 
 #[test]
@@ -419,4 +432,59 @@ fn a_bad_mouth_opening_changes_nothing() {
         assert_eq!(p.head_pose(), planner.head_pose(), "{bad}: the pose is not taken");
         assert_eq!(p.scene().head.params.mouth.height.0, 45.0);
     }
+}
+
+/// The escape (`tasks::replan`): the head come 0.8 mm toward the swab, along the posterior
+/// wall's normal, while the tip presses the wall 1 mm deep: it now presses 1.8 mm, beyond the
+/// contact's allowance (1 mm + 0.5), so no motion from there keeps it (the plan, the
+/// re-anchored one, the way out and the ordinary retreat are all refused at their first
+/// motion); the answer is the retreat allowed the state's press plus 0.1 mm, 0.4 mm deeper (the
+/// wall is a flat face, so the arithmetic is the geometry's), the margin kept. The validator,
+/// given the escape's rules, finds the retreat free against the moved head.
+#[test]
+fn a_head_come_onto_the_pressing_tip_escapes_allowed_that_press() {
+    let (planner, procedure) = planned();
+    let model = &planner.collision().model;
+    let lm = &planner.scene().head.landmarks;
+    // A state of the wall's strokes pressing its full 1 mm (contacts.csv's press).
+    let (sample, _) = procedure.step_interval(3).expect("sample");
+    let k = procedure
+        .schedule
+        .rows
+        .iter()
+        .position(|r| {
+            r.t > sample && {
+                let s = model.state(&r.angles, r.stage.unwrap_or(0.0)).expect("state");
+                let c = model.clearance(&s, Some(&planner.collision().swab), &planner.collision().touch_nothing);
+                c.distance < -0.999
+            }
+        })
+        .expect("a full press");
+    let at = procedure.schedule.rows[k].t;
+    let s =
+        model.state(&procedure.schedule.rows[k].angles, procedure.schedule.rows[k].stage.unwrap_or(0.0)).expect("s");
+    let bare = model.clearance(&s, Some(&planner.collision().swab), &planner.collision().touch_nothing);
+    let pair = bare.closest.as_ref().map(planner::collision::pair_names).expect("pair");
+    assert_eq!(pair[1], "posterior_wall", "{pair:?}");
+    let press = -bare.distance;
+    let n = lm.posterior_wall.normal.into_inner();
+    let onto = Translation3::from(n * 0.8) * planner.head_pose();
+    let mut p = planner.clone();
+    let r = p.replan(procedure, at, onto, &exact()).expect("answer");
+    assert_eq!(r.decision, Decision::Abort, "{}", r.reason());
+    let e = r.escape.expect("an escape");
+    let want = press + 0.8 - (1.0 + tasks::steps::PRESS_TOLERANCE) + tasks::replan::ESCAPE_SLACK_MM;
+    assert!((e.deeper - want).abs() < 0.02, "{} mm deeper, {want} by hand", e.deeper);
+    assert_eq!((e.margin, r.margin), (planner.scene().margin, planner.scene().margin));
+    let Some(NewPlan::Retreat(retreat)) = &r.plan else { panic!("the retreat") };
+    let rules = procedure.continuation_rules(at, &p.collision().touch_nothing).expect("rules");
+    let rules = tasks::replan::loosened(p.collision(), &rules, e.margin, e.deeper).expect("loosened");
+    let join = Continues::from_schedule(&procedure.schedule, at, procedure.period).expect("join");
+    let options = ValidateOptions { continues: Some(&join), ..ValidateOptions::default() };
+    let report = validate_with_rules(p.scene(), p.collision(), &retreat.schedule, &rules, &options).expect("validates");
+    assert!(report.violations.is_empty(), "{:?}", report.violations);
+    // Without the escape's rules the validator sees the press beyond the allowance.
+    let plain = procedure.continuation_rules(at, &p.collision().touch_nothing).expect("rules");
+    let report = validate_with_rules(p.scene(), p.collision(), &retreat.schedule, &plain, &options).expect("validates");
+    assert!(report.violations.iter().any(|v| v.kind == ViolationKind::Allowance), "{:?}", report.violations);
 }

@@ -67,6 +67,17 @@ impl SceneCollision {
         Ok(())
     }
 
+    /// Gives `touch_nothing` the margin `margin` (mm, finite and ≥ 0), keeping its growth: the
+    /// planner of an escape that keeps less than the scene's margin (`tasks::replan`).
+    pub fn set_margin(&mut self, margin: f64) -> Result<(), CollisionError> {
+        let plain = self.model.allowed_contacts(margin, Vec::new())?;
+        self.touch_nothing = match self.touch_nothing.growth_of_rig() {
+            Some((rig, by)) => plain.grown(self.model.world(), rig, by)?,
+            None => plain,
+        };
+        Ok(())
+    }
+
     /// The scene's start (park) state.
     pub fn start_state(&self, scene: &Scene) -> Result<State, CollisionError> {
         self.model.state(&scene.start, scene.start_stage)

@@ -125,6 +125,7 @@ pub fn answer_head(ctx: HeadContext<'_>, update: &HeadRequest) -> HeadOutcome {
             certified_until: answer.certified_until,
             reason,
             out,
+            margin_mm: answer.margin,
         },
         plan,
     }

@@ -555,7 +555,7 @@ pub enum Decision {
 }
 
 /// The answer to a head update that was decided: `{schema_version, decision, t,
-/// certified_until, reason, out}`.
+/// certified_until, reason, out, margin_mm}`.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HeadAnswer {
@@ -570,6 +570,9 @@ pub struct HeadAnswer {
     pub reason: String,
     /// The schedule written for the decision (none for `continue`).
     pub out: Option<String>,
+    /// The margin the certificate keeps from the grown head (mm): the scene's, or less for an
+    /// abort that escapes (`tasks::replan`).
+    pub margin_mm: f64,
 }
 
 /// The answer to a head update replaced, before it was started, by a newer one.

@@ -257,7 +257,7 @@ fn with_planner<R>(
 ) -> Result<R, AbortError> {
     let ctx =
         Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
-    f(&Planner { ctx: &ctx, scene, collision, options })
+    f(&Planner { ctx: &ctx, scene, collision, options, extra_allowance: 0.0 })
 }
 
 /// The abort's stop alone from the schedule's state at `at` (a re-plan from where it rests): as
@@ -295,9 +295,24 @@ pub(crate) fn plan_abort(
     at: f64,
     options: &SequenceOptions,
 ) -> Result<Retreat, AbortError> {
+    plan_abort_with(scene, collision, procedure, schedule, at, options, 0.0)
+}
+
+/// [`plan_abort`] with the sampling contacts allowed `extra_allowance` mm deeper than their
+/// press and tolerance (mm, ≥ 0): the escape of `tasks::replan` from a tip the head came
+/// onto, pressed deeper than the plan allowed.
+pub(crate) fn plan_abort_with(
+    scene: &Scene,
+    collision: &SceneCollision,
+    procedure: &Procedure,
+    schedule: &Schedule,
+    at: f64,
+    options: &SequenceOptions,
+    extra_allowance: f64,
+) -> Result<Retreat, AbortError> {
     let ctx =
         Context::new(scene, collision, options.guide).map_err(|e| AbortError::Internal(AbortInternal::Context(e)))?;
-    let planner = Planner { ctx: &ctx, scene, collision, options };
+    let planner = Planner { ctx: &ctx, scene, collision, options, extra_allowance };
     let WayOut { summary, origin, step, holding, at, mut pieces, end: here, guided, mut min_clearance } =
         planner.way_out(procedure, schedule, at)?;
     let no = |reason: RetreatError| AbortError::NoRetreat { step, at, reason };
@@ -380,6 +395,8 @@ struct Planner<'a> {
     scene: &'a Scene,
     collision: &'a SceneCollision,
     options: &'a SequenceOptions,
+    /// Added to the sampling contacts' allowance (mm; 0 but for an escape).
+    extra_allowance: f64,
 }
 
 impl Planner<'_> {
@@ -482,7 +499,8 @@ impl Planner<'_> {
                     let depth = p.press_depth_in(self.scene.head.params.tissue.stiffness(*r));
                     let world = self.ctx.collision.model.world();
                     for g in r.wiped_groups().iter().filter(|g| world.group_index(g).is_some()) {
-                        entries.push(AllowedContact::new(PartId::SwabTip, *g, depth + PRESS_TOLERANCE));
+                        let allowance = depth + PRESS_TOLERANCE + self.extra_allowance;
+                        entries.push(AllowedContact::new(PartId::SwabTip, *g, allowance));
                     }
                 }
             }

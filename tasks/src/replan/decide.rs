@@ -10,7 +10,13 @@
 //!    little: the rest of those steps moved with the head ([`crate::replan`]'s `reanchor`);
 //! 4. `retreat_and_retry`, the swab in the mouth zone: the abort's stop and way out of the mouth
 //!    along the reported head's corridor, then the task again from its `insert` step;
-//! 5. `abort`: the certified retreat to park, planned against the reported head.
+//! 5. `abort`: the certified retreat to park, planned against the reported head; when the
+//!    robot is already within the margin plus the widening of the reported head (the head came
+//!    onto it between two reports, so that no motion from where it is keeps the margin), the
+//!    escape: the same retreat planned and certified keeping what the state still keeps less
+//!    [`ESCAPE_SLACK_MM`] (`Replan::margin`, never under [`ESCAPE_FLOOR_MM`]), and a tip pressed
+//!    beyond its allowance allowed that much deeper, so that the way out is proven not to come
+//!    nearer than where it starts.
 //!
 //! Every new plan is planned with the scene's margin against the reported head (the best
 //! estimate of where it is), then certified with the widening from its first row, the state at
@@ -19,6 +25,7 @@
 //! When not even the abort is proven for the horizon, the answer is an error: nothing to do that
 //! is known to be free.
 
+use std::collections::BTreeMap;
 use std::fmt;
 
 use nalgebra::{Isometry3, Point3};
@@ -26,18 +33,19 @@ use thiserror::Error;
 
 use kinematics::forward::base_from_tip;
 use kinematics::KinematicsError;
-use planner::collision::{SceneCollision, State, Swab};
+use planner::collision::{AllowedContact, AllowedContacts, SceneCollision, State, Swab};
+use planner::geometry::Rig;
 use planner::pipeline::MouthZone;
 use planner::scene::task::Step;
 use planner::scene::{HeadError, PoseUncertainty, Scene};
 
-use planner::timing::Tick;
+use planner::timing::{ControlPeriod, Tick};
 
 use super::certify::{certify_remainder, certify_schedule, Certified, CertifyError, CertifyFailure};
 use super::reanchor::{reanchor, HeadMotion};
-use crate::abort::{plan_stop_at, plan_way_out, AbortError, Retreat};
+use crate::abort::{plan_stop_at, plan_way_out, AbortError, Retreat, RetreatError};
 use crate::schedule::Schedule;
-use crate::sequencer::{plan_remainder, Procedure, SequenceOptions, SequenceStart};
+use crate::sequencer::{plan_remainder, Phase, Procedure, SequenceOptions, SequenceStart};
 use crate::steps::Holding;
 use crate::sweep::variant::VariantError;
 use crate::{MouthFit, Planner, PlannerError};
@@ -161,6 +169,9 @@ pub enum Refusal {
     MouthTooSmall { opening_mm: f64, why: HeadError },
     /// Planning the new plan failed (the planner's message).
     Planning(String),
+    /// No escape: the state keeps `clearance_mm` from the grown head, the margin (`floor_mm`
+    /// none: nothing to escape from, the retreat's own refusal stands), or not above `floor_mm`.
+    NoEscape { clearance_mm: f64, floor_mm: Option<f64> },
 }
 
 impl fmt::Display for Refusal {
@@ -202,6 +213,14 @@ impl fmt::Display for Refusal {
                 write!(f, "a mouth opened {opening_mm:.1} mm is too small for the swab: {why}")
             }
             Refusal::Planning(m) => write!(f, "planning: {m}"),
+            Refusal::NoEscape { clearance_mm, floor_mm: None } => write!(
+                f,
+                "no escape: where the robot is keeps the margin from the grown head ({clearance_mm:.2} mm): nothing to escape from"
+            ),
+            Refusal::NoEscape { clearance_mm, floor_mm: Some(floor) } => write!(
+                f,
+                "no escape: the robot is {clearance_mm:.2} mm from the grown head, an escape needs more than {floor:.2} mm"
+            ),
         }
     }
 }
@@ -224,6 +243,13 @@ impl NewPlan {
     }
 }
 
+/// What an escape gives up (mm): it keeps the state's clearance from the grown head less this,
+/// and a press that far deeper than the state's (room for the motion check's cover radii).
+pub const ESCAPE_SLACK_MM: f64 = 0.1;
+/// The least margin an escape keeps (mm): below it the robot model's own error (the margin's
+/// reason) could already touch; nothing is proven then.
+pub const ESCAPE_FLOOR_MM: f64 = 0.5;
+
 /// The answer to a head update.
 #[derive(Debug, Clone)]
 pub struct Replan {
@@ -236,6 +262,12 @@ pub struct Replan {
     pub certified_until: f64,
     /// The widening the certification used (mm).
     pub widening: f64,
+    /// The margin the certificate keeps from the grown head (mm): the scene's, or for an
+    /// escape less (see the module documentation).
+    pub margin: f64,
+    /// For an `abort` that escapes: the margin it keeps and how much deeper than planned its
+    /// contacts may press ([`loosened`] gives its rules).
+    pub escape: Option<Escape>,
     /// The chosen plan's certification (its own clock: 0 is `at` for a new plan).
     pub certified: Certified,
     /// The new plan; `None` for `continue`.
@@ -370,6 +402,8 @@ impl Planner {
                 at,
                 certified_until,
                 widening,
+                margin: scene.margin,
+                escape: None,
                 certified: c,
                 plan: None,
                 refused,
@@ -459,6 +493,8 @@ impl Planner {
                         at,
                         certified_until: at + c.certified_until,
                         widening,
+                        margin: scene.margin,
+                        escape: None,
                         certified: c,
                         plan: Some(NewPlan::Procedure(Box::new(p))),
                         refused,
@@ -469,37 +505,151 @@ impl Planner {
         }
 
         // 5. The retreat to park.
-        let retreat = match self.abort(current, &current.schedule, at, &settings.options) {
-            Ok(r) => r,
-            Err(e) => {
-                refused.push((Decision::Abort, Refusal::Planning(e.to_string())));
-                return Err(ReplanError::NoRetreat { refused });
-            }
-        };
         let collision = self.collision();
         let Some(rules) = current.continuation_rules(at, &collision.touch_nothing) else {
             return Err(ReplanError::OutsideSchedule { at, end });
         };
-        let rows = &retreat.schedule.rows;
-        let phase_of = |t: f64| period.nearest(t).and_then(|k| rows.get(k as usize)).and_then(|r| r.step);
-        // The whole retreat: it is the last plan, a controller should know how far it holds.
-        let r_end = retreat.schedule.duration();
-        let c = certify_schedule(collision, &retreat.schedule, &phase_of, &rules, 0.0, r_end, widening)?;
-        if c.certified_until < settings.horizon.min(r_end) - 1e-9 {
-            refused
-                .push((Decision::Abort, Refusal::NotCertified { until: at + c.certified_until, failure: c.failure }));
-            return Err(ReplanError::NoRetreat { refused });
-        }
+        let certified = match self.abort(current, &current.schedule, at, &settings.options) {
+            Ok(r) => {
+                let c = certify_retreat(collision, &r, &rules, period, widening)?;
+                if c.certified_until < settings.horizon.min(r.schedule.duration()) - 1e-9 {
+                    Err(Refusal::NotCertified { until: at + c.certified_until, failure: c.failure })
+                } else {
+                    Ok((r, c))
+                }
+            }
+            Err(e) => Err(Refusal::Planning(e.to_string())),
+        };
+        let (retreat, c, escape) = match certified {
+            Ok((r, c)) => (r, c, None),
+            Err(r) => {
+                refused.push((Decision::Abort, r));
+                match self.escape(current, l, &rules, settings)? {
+                    Ok((r, c, e)) => (r, c, Some(e)),
+                    Err(r) => {
+                        refused.push((Decision::Abort, r));
+                        return Err(ReplanError::NoRetreat { refused });
+                    }
+                }
+            }
+        };
         Ok(Replan {
             decision: Decision::Abort,
             at,
             certified_until: at + c.certified_until,
             widening,
+            margin: escape.map_or(scene.margin, |e| e.margin),
+            escape,
             certified: c,
             plan: Some(NewPlan::Retreat(Box::new(retreat))),
             refused,
         })
     }
+
+    /// The escape (see the module documentation): `Ok(Err(_))` when there is none.
+    fn escape(
+        &self,
+        current: &Procedure,
+        l: &Ladder,
+        rules: &BTreeMap<Phase, (Holding, AllowedContacts)>,
+        settings: &ReplanSettings,
+    ) -> Result<Result<(Retreat, Certified, Escape), Refusal>, ReplanError> {
+        let (at, widening) = (l.at, l.widening);
+        let collision = self.collision();
+        let model = &collision.model;
+        let margin = self.scene().margin;
+        let Some(span) = current.span_at(at) else {
+            return Err(ReplanError::OutsideSchedule { at, end: current.schedule.duration() });
+        };
+        let Some(row) = current.schedule.rows.get(l.tick as usize) else {
+            return Err(ReplanError::OutsideSchedule { at, end: current.schedule.duration() });
+        };
+        let here = model
+            .state(&row.angles, row.stage.unwrap_or(self.scene().start_stage))
+            .map_err(|source| CertifyError::Row { t: at, source })?;
+        let table = rules.get(&span.phase).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
+        let grown =
+            table.grown(model.world(), Rig::Head, widening).map_err(|source| CertifyError::Row { t: at, source })?;
+        let c = model.clearance(&here, span.holding.part(collision), &grown);
+        if c.distance >= margin && c.allowed_slack >= 0.0 {
+            // Where it is keeps the margin: the retreat's refusal stands.
+            return Ok(Err(Refusal::NoEscape { clearance_mm: c.distance, floor_mm: None }));
+        }
+        let floor = ESCAPE_FLOOR_MM + ESCAPE_SLACK_MM;
+        let deeper = if c.allowed_slack < 0.0 { ESCAPE_SLACK_MM - c.allowed_slack } else { 0.0 };
+        // The retreat starts with a stop along the path, which may come nearer still: when its
+        // rest is what the margin refuses, once more keeping what the rest keeps.
+        let mut clearance = c.distance;
+        let retreat = loop {
+            if clearance.is_nan() || clearance < floor {
+                return Ok(Err(Refusal::NoEscape { clearance_mm: clearance, floor_mm: Some(floor) }));
+            }
+            let keep = margin.min(clearance - ESCAPE_SLACK_MM);
+            let relaxed = self.with_margin(keep)?;
+            match relaxed.abort_with(current, at, &settings.options, deeper) {
+                Ok(r) => break (r, relaxed, keep),
+                Err(AbortError::NoRetreat { reason: RetreatError::NotFree { clearance: rest, .. }, .. })
+                    if rest < clearance && clearance == c.distance =>
+                {
+                    clearance = rest;
+                }
+                Err(e) => return Ok(Err(Refusal::Planning(format!("escaping with {keep:.2} mm: {e}")))),
+            }
+        };
+        let (retreat, relaxed, keep) = retreat;
+        let loose = loosened(collision, rules, keep, deeper).map_err(|source| CertifyError::Row { t: at, source })?;
+        let c = certify_retreat(relaxed.collision(), &retreat, &loose, current.period, widening)?;
+        if c.certified_until < settings.horizon.min(retreat.schedule.duration()) - 1e-9 {
+            return Ok(Err(Refusal::NotCertified { until: at + c.certified_until, failure: c.failure }));
+        }
+        Ok(Ok((retreat, c, Escape { margin: keep, deeper })))
+    }
+}
+
+/// What an escape keeps: its margin and how much deeper its contacts may press (mm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Escape {
+    pub margin: f64,
+    pub deeper: f64,
+}
+
+/// `rules` with `margin` for every table and each allowed contact `deeper` mm deeper: an
+/// escape's rules ([`Replan::escape`]), to certify it again against a newer report.
+pub fn loosened(
+    collision: &SceneCollision,
+    rules: &BTreeMap<Phase, (Holding, AllowedContacts)>,
+    margin: f64,
+    deeper: f64,
+) -> Result<BTreeMap<Phase, (Holding, AllowedContacts)>, planner::collision::CollisionError> {
+    let model = &collision.model;
+    let mut loose = BTreeMap::new();
+    for (phase, (holding, a)) in rules {
+        let entries = a
+            .entries()
+            .iter()
+            .map(|e| AllowedContact::new(e.part, e.group.clone(), e.max_penetration + deeper))
+            .collect();
+        let grown = AllowedContacts::new(model.world(), model.dof(), margin, entries)?;
+        let grown = match a.growth_of_rig() {
+            Some((rig, by)) => grown.grown(model.world(), rig, by)?,
+            None => grown,
+        };
+        loose.insert(*phase, (*holding, grown));
+    }
+    Ok(loose)
+}
+
+/// The whole retreat certified (it is the last plan: a controller should know how far it holds).
+fn certify_retreat(
+    collision: &SceneCollision,
+    retreat: &Retreat,
+    rules: &BTreeMap<Phase, (Holding, AllowedContacts)>,
+    period: ControlPeriod,
+    widening: f64,
+) -> Result<Certified, CertifyError> {
+    let rows = &retreat.schedule.rows;
+    let phase_of = |t: f64| period.nearest(t).and_then(|k| rows.get(k as usize)).and_then(|r| r.step);
+    certify_schedule(collision, &retreat.schedule, &phase_of, rules, 0.0, retreat.schedule.duration(), widening)
 }
 
 /// What a report did to the mouth.

@@ -25,7 +25,8 @@ mod reanchor;
 
 pub use certify::{certify_remainder, certify_schedule, Certified, CertifyError, CertifyFailure};
 pub use decide::{
-    Decision, HeadReport, NewPlan, Refusal, Replan, ReplanError, ReplanSettings, DEFAULT_HEAD_SPEED_MM_S,
-    DEFAULT_HORIZON_S, DEFAULT_LATENCY_S, MOUTH_OPENING_TOLERANCE_MM,
+    loosened, Decision, Escape, HeadReport, NewPlan, Refusal, Replan, ReplanError, ReplanSettings,
+    DEFAULT_HEAD_SPEED_MM_S, DEFAULT_HORIZON_S, DEFAULT_LATENCY_S, ESCAPE_FLOOR_MM, ESCAPE_SLACK_MM,
+    MOUTH_OPENING_TOLERANCE_MM,
 };
 pub use reanchor::{in_head_frame, MAX_SHIFT_MM, MAX_TURN_DEG};

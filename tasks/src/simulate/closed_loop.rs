@@ -7,7 +7,9 @@ use serde::Serialize;
 use thiserror::Error;
 
 use super::head_motion::{HeadMotion, HeadMotionSettings};
-use crate::replan::{HeadReport, NewPlan, Refusal, ReplanError, ReplanSettings, MOUTH_OPENING_TOLERANCE_MM};
+use crate::replan::{
+    certify_schedule, loosened, HeadReport, NewPlan, Refusal, ReplanError, ReplanSettings, MOUTH_OPENING_TOLERANCE_MM,
+};
 use crate::schedule::Schedule;
 use crate::sequencer::{Phase, Procedure};
 use crate::steps::Holding;
@@ -85,8 +87,9 @@ pub struct RunStats {
     pub beyond_allowance: usize,
     /// Answers by decision (`continue`, `replanned`, ...).
     pub decisions: BTreeMap<&'static str, usize>,
-    /// Ticks executed past the latest answer's `certified_until` (0: every tick was proven
-    /// against the last report).
+    /// Ticks of a plan executed past the latest answer's `certified_until` (0: every tick was
+    /// proven against the last report; a retreat that runs past what its reports proved ends
+    /// the run, [`Outcome::NoRetreat`]).
     pub beyond_certified: usize,
     /// The jerks' start times (s).
     pub jerks: Vec<f64>,
@@ -94,6 +97,8 @@ pub struct RunStats {
     pub mouth_closes_mm: f64,
     /// For a run that ended with no proven answer: when and why.
     pub no_retreat: Option<NoRetreat>,
+    /// Answers that were an escape (an `abort` keeping less than the margin, `tasks::replan`).
+    pub escapes: usize,
 }
 
 /// Where a run with no proven answer ended.
@@ -109,6 +114,7 @@ pub struct NoRetreat {
     pub within_bound: bool,
     /// Why the plan itself was refused (`continue`), when it was a motion that failed: the
     /// widened margin, an allowance (the head came onto a pressing tip), ...; and the pair.
+    /// `retreat_unproven`: a retreat under way that the reports no longer proved.
     pub plan_failure: Option<&'static str>,
     pub plan_pair: Option<String>,
     /// The refusals, each decision's.
@@ -167,6 +173,7 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         jerks: motion.jerks.iter().map(|j| j.t0).collect(),
         mouth_closes_mm: motion.closing.as_ref().map_or(0.0, |c| c.mm),
         no_retreat: None,
+        escapes: 0,
     };
     let mut current = Current {
         procedure: Some(procedure.clone()),
@@ -207,8 +214,52 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
         while (next_frame as f64) * frame + frame + s.answer_s <= t + 1e-9 {
             let captured = next_frame as f64 * frame;
             next_frame += 1;
-            let Some(p) = current.procedure.as_ref() else { continue }; // a retreat is followed to its end
             let local = (k - current.start) as f64 * period;
+            let Some(p) = current.procedure.as_ref() else {
+                // A retreat is followed to its end (there is nothing to switch to), each report
+                // proving what is left of it for the horizon again: proven, the report counts as
+                // answered; not, it runs on while the last proven report still covers the head
+                // (its latency), and past that the run ends.
+                if local > current.schedule.duration() {
+                    continue;
+                }
+                service.set_head_pose(planned_head * motion.at(captured))?;
+                let open = opening - motion.closed_by(captured);
+                if (open - service.scene().head.params.mouth.height.0).abs() > MOUTH_OPENING_TOLERANCE_MM
+                    && service.set_mouth_opening(open).is_err()
+                {
+                    certified_until = certified_until.min(answered.unwrap_or(0.0) + s.replan.latency);
+                    *stats.decisions.entry("retreat_unproven").or_default() += 1;
+                    continue;
+                }
+                let rows = &current.schedule.rows;
+                let phase_of =
+                    |t: f64| procedure.period.nearest(t).and_then(|k| rows.get(k as usize)).and_then(|r| r.step);
+                let until = (local + s.replan.horizon).min(current.schedule.duration());
+                let c = certify_schedule(
+                    service.collision(),
+                    &current.schedule,
+                    &phase_of,
+                    &current.rules,
+                    local,
+                    until,
+                    widening,
+                );
+                match c {
+                    Ok(c) if c.certified_until >= until - 1e-9 => {
+                        answered = Some(captured);
+                        certified_until = t + (c.certified_until - local);
+                        *stats.decisions.entry("retreat_proven").or_default() += 1;
+                    }
+                    _ => {
+                        // What the last proven report proved holds only while the head is
+                        // within the widening of it: for the latency after its frame.
+                        certified_until = certified_until.min(answered.unwrap_or(0.0) + s.replan.latency);
+                        *stats.decisions.entry("retreat_unproven").or_default() += 1;
+                    }
+                }
+                continue;
+            };
             if local > p.schedule.duration() {
                 continue;
             }
@@ -232,8 +283,13 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
                             };
                         }
                         Some(NewPlan::Retreat(r)) => {
-                            let rules =
+                            let mut rules =
                                 p.continuation_rules(local, &service.collision().touch_nothing).unwrap_or_default();
+                            if let Some(e) = a.escape {
+                                rules = loosened(service.collision(), &rules, e.margin, e.deeper)
+                                    .map_err(|e| LoopError::Pose(PlannerError::Collision(e)))?;
+                                stats.escapes += 1;
+                            }
                             current = Current { procedure: None, schedule: r.schedule.clone(), rules, start: k };
                         }
                     }
@@ -276,7 +332,24 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
             return Ok(stats);
         };
         if t > certified_until + 1e-9 {
-            stats.beyond_certified += 1;
+            if current.procedure.is_some() {
+                stats.beyond_certified += 1;
+            } else {
+                // A retreat the reports no longer prove: nothing is, as for a report with no
+                // proven answer; the controller stops there, unproven, and the run ends.
+                *stats.decisions.entry("no_retreat").or_default() += 1;
+                stats.outcome = Outcome::NoRetreat;
+                let moved = moved_since(answered.unwrap_or(0.0), t);
+                stats.no_retreat = Some(NoRetreat {
+                    t,
+                    head_moved_mm: moved,
+                    within_bound: moved <= widening,
+                    plan_failure: Some("retreat_unproven"),
+                    plan_pair: None,
+                    why: "the retreat under way is no longer proven against the reports since".into(),
+                });
+                return Ok(stats);
+            }
         }
         // Against the true head, with the rules of the tick's phase.
         truth.set_head_pose(planned_head * motion.at(t))?;

@@ -11,7 +11,10 @@
 //! The controller calls the library, not `swabplan serve` through a pipe: the decisions are the
 //! same, the pipe's time is not in them (answers are modelled to take `answer_s`). In one run
 //! of ten the mouth closes (by up to 10 mm); the camera reports the opening with the pose, and
-//! the true head is rebuilt with it at every tick it changes. When a report has no
+//! the true head is rebuilt with it at every tick it changes. An `abort`'s retreat (or an
+//! escape's) is followed to its end, each report proving what is left of it again; one that
+//! runs past what its reports proved ends the run as a report with no proven answer does. When
+//! a report has no
 //! proven answer, the run ends there ([`Outcome::NoRetreat`], with when and why in
 //! [`RunStats::no_retreat`]): what a real controller does then (stop along the path, unproven)
 //! is not simulated.
