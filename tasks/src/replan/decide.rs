@@ -579,7 +579,7 @@ impl Planner {
         let deeper = if c.allowed_slack < 0.0 { ESCAPE_SLACK_MM - c.allowed_slack } else { 0.0 };
         // The retreat starts with a stop along the path, which may come nearer still: when its
         // rest is what the margin refuses, once more keeping what the rest keeps.
-        let mut clearance = c.distance;
+        let (mut clearance, mut again) = (c.distance, true);
         let retreat = loop {
             if clearance.is_nan() || clearance < floor {
                 return Ok(Err(Refusal::NoEscape { clearance_mm: clearance, floor_mm: Some(floor) }));
@@ -589,9 +589,9 @@ impl Planner {
             match relaxed.abort_with(current, at, &settings.options, deeper) {
                 Ok(r) => break (r, relaxed, keep),
                 Err(AbortError::NoRetreat { reason: RetreatError::NotFree { clearance: rest, .. }, .. })
-                    if rest < clearance && clearance == c.distance =>
+                    if again && rest < clearance =>
                 {
-                    clearance = rest;
+                    (clearance, again) = (rest, false);
                 }
                 Err(e) => return Ok(Err(Refusal::Planning(format!("escaping with {keep:.2} mm: {e}")))),
             }
