@@ -101,6 +101,28 @@ pub fn pivot_line(from: Point3<f64>, to: Point3<f64>, pivot: Point3<f64>, radius
         .collect()
 }
 
+/// As [`pivot_line`] with the pivot moving evenly from `pivot_from` to `pivot_to` along the
+/// line: a swab whose shaft crosses the mouth off its centre (the head moved) brought back to
+/// turning about it without a jump of its axis.
+pub fn pivot_line_moving(
+    from: Point3<f64>,
+    to: Point3<f64>,
+    pivot_from: Point3<f64>,
+    pivot_to: Point3<f64>,
+    radius: f64,
+    step: f64,
+) -> Vec<Waypoint> {
+    let n = ((to - from).norm() / step).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|i| {
+            let f = i as f64 / n as f64;
+            let c = from + (to - from) * f;
+            let axis = Unit::new_normalize(c - (pivot_from + (pivot_to - pivot_from) * f));
+            Waypoint { point: c + axis.into_inner() * radius, axis }
+        })
+        .collect()
+}
+
 /// Waypoints turning the axis about the fixed `point` from `from` to `to` (great circle),
 /// every `step` rad or closer, both ends included.
 pub fn turn(point: Point3<f64>, from: Unit<Vector3<f64>>, to: Unit<Vector3<f64>>, step: f64) -> Vec<Waypoint> {
@@ -584,5 +606,34 @@ impl<'a> Guide<'a> {
             }
         }
         Ok(cert)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With one pivot the moving line is the plain one, to the bit; with two, its first
+    /// waypoint's axis passes through the first pivot and its last through the second (each
+    /// end-sphere centre, the point less the radius along the axis, on the line from its pivot).
+    #[test]
+    fn a_moving_pivot_starts_and_ends_on_its_pivots() {
+        let (from, to) = (Point3::new(90.0, 3.0, -2.0), Point3::new(80.0, -4.0, 5.0));
+        let (a, b) = (Point3::new(0.0, 0.0, 0.0), Point3::new(1.5, -2.0, 0.7));
+        let plain = pivot_line(from, to, a, 1.5, 0.5);
+        let moving = pivot_line_moving(from, to, a, a, 1.5, 0.5);
+        assert_eq!(plain.len(), moving.len());
+        for (p, m) in plain.iter().zip(&moving) {
+            assert_eq!((p.point, p.axis), (m.point, m.axis));
+        }
+        let moving = pivot_line_moving(from, to, a, b, 1.5, 0.5);
+        let through = |w: &Waypoint, pivot: Point3<f64>| {
+            let centre = w.point - w.axis.into_inner() * 1.5;
+            (centre - pivot).normalize().cross(&w.axis).norm()
+        };
+        let (first, last) = (&moving[0], &moving[moving.len() - 1]);
+        assert!(through(first, a) < 1e-12 && through(last, b) < 1e-12);
+        assert!(through(first, b) > 1e-3, "the ends differ");
+        assert!((first.point - first.axis.into_inner() * 1.5 - from).norm() < 1e-12);
     }
 }

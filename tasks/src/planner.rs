@@ -22,7 +22,7 @@ use planner::collision::{CollisionError, RidingContact, SceneCollision};
 use planner::geometry::{Adjustment, Rides, Rig, RigPoses};
 use planner::scene::{load_scene, load_scene_with_head, HeadError, Placement, Scene};
 
-use crate::abort::{plan_abort, plan_abort_with, AbortError, Retreat};
+use crate::abort::{plan_abort, AbortError, Retreat};
 use crate::hold::{plan_hold, plan_resume, Hold, HoldError, ResumeError};
 use crate::replan::{certify_remainder, Certified, CertifyError};
 use crate::schedule::Schedule;
@@ -156,7 +156,7 @@ impl Planner {
         at: f64,
         options: &SequenceOptions,
     ) -> Result<Retreat, AbortError> {
-        plan_abort(&self.scene, &self.collision, procedure, schedule, at, options)
+        plan_abort(&self.scene, &self.collision, procedure, schedule, at, options, 0.0)
     }
 
     /// [`Planner::abort`] with the sampling contacts allowed `extra_allowance` mm deeper (the
@@ -168,7 +168,7 @@ impl Planner {
         options: &SequenceOptions,
         extra_allowance: f64,
     ) -> Result<Retreat, AbortError> {
-        plan_abort_with(&self.scene, &self.collision, procedure, &procedure.schedule, at, options, extra_allowance)
+        plan_abort(&self.scene, &self.collision, procedure, &procedure.schedule, at, options, extra_allowance)
     }
 
     /// This planner with `margin` (mm) for every motion instead of the scene's, the head's

@@ -8,7 +8,9 @@
 //! - in the mouth (`insert`, `sample`, `retract`): from a sampling position the tip is first
 //!   lifted off the nearest target along its normal (with the sampling contacts), then brought
 //!   back to the corridor's end turning about the mouth centre as the strokes do, touching
-//!   nothing; then, with the tip on the corridor's axis and the swab along it, straight out
+//!   nothing (when the head moved since the strokes were placed, the shaft crosses the mouth
+//!   off its centre: the lift turns about where it crosses and the way back brings the pivot
+//!   over to the centre); then, with the tip on the corridor's axis and the swab along it, straight out
 //!   along the corridor to the pre-insertion pose, touching nothing;
 //! - in the tube (`tube`, `break`, `break_handle`): straight up the tube's axis until the swab
 //!   tip (the break point, for the handle part) is clear of the rim, with the step's contacts;
@@ -43,7 +45,7 @@ use planner::scene::Scene;
 use planner::space::Config;
 use planner::timing::{ControlPeriod, TimingError, Trajectory};
 
-use crate::guided::{line, pivot_line, AxisRule, Waypoint};
+use crate::guided::{line, pivot_line, pivot_line_moving, AxisRule, Waypoint};
 use crate::schedule::Schedule;
 use crate::sequencer::sequence::{SegmentTiming, SegmentTimingError, DEPART};
 use crate::sequencer::{assemble, AssemblyError, Phase, Piece, Procedure, SequenceOptions};
@@ -60,6 +62,9 @@ pub const RETREAT_PARK: Phase = Phase::RetreatPark;
 /// along it.
 const ON_AXIS: f64 = 0.5;
 const ON_AXIS_ANGLE: f64 = 0.02;
+/// How far off the mouth's centre the shaft must cross the mouth for the lift to turn about
+/// where it crosses instead (mm): the plan's own strokes turn about the centre itself.
+const PIVOT_OFF_CENTRE: f64 = 0.01;
 /// Extra lifts beyond the approach's height tried in turn (mm).
 const LIFT_EXTRA: [f64; 7] = [0.0, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0];
 
@@ -286,22 +291,10 @@ pub(crate) fn plan_stop_at(
 }
 
 /// Plans the retreat from the schedule's state at `at` (see the module documentation);
-/// `procedure` is the scene's task planned with `options.seed`, which `schedule` follows.
+/// `procedure` is the scene's task planned with `options.seed`, which `schedule` follows. The
+/// sampling contacts are allowed `extra_allowance` mm deeper than their press and tolerance
+/// (mm, ≥ 0; 0 but for the escape of `tasks::replan` from a tip the head came onto).
 pub(crate) fn plan_abort(
-    scene: &Scene,
-    collision: &SceneCollision,
-    procedure: &Procedure,
-    schedule: &Schedule,
-    at: f64,
-    options: &SequenceOptions,
-) -> Result<Retreat, AbortError> {
-    plan_abort_with(scene, collision, procedure, schedule, at, options, 0.0)
-}
-
-/// [`plan_abort`] with the sampling contacts allowed `extra_allowance` mm deeper than their
-/// press and tolerance (mm, ≥ 0): the escape of `tasks::replan` from a tip the head came
-/// onto, pressed deeper than the plan allowed.
-pub(crate) fn plan_abort_with(
     scene: &Scene,
     collision: &SceneCollision,
     procedure: &Procedure,
@@ -542,9 +535,16 @@ impl Planner<'_> {
         if sampling {
             let r = scene.swab.tip_radius;
             let pivot = lm.mouth_centre;
-            let centres = |from: Point3<f64>, to: Point3<f64>| pivot_line(from, to, pivot, r, step);
             let here = self.ctx.here(&tip, &state);
             let centre = here.point - here.axis.into_inner() * r;
+            // Where the shaft crosses the mouth now: the mouth's centre, unless the head moved
+            // since the strokes were placed; then the lift turns about where the shaft is and the
+            // way back to the corridor brings the pivot over to the centre, so that no waypoint
+            // turns the axis at once (a jump the guided path refuses).
+            let axis = here.axis.into_inner();
+            let crossing = here.point + axis * (pivot - here.point).dot(&axis);
+            let crossing = if (crossing - pivot).norm() > PIVOT_OFF_CENTRE { crossing } else { pivot };
+            let centres = |from: Point3<f64>, to: Point3<f64>| pivot_line(from, to, crossing, r, step);
             // The target touched (the closest region when within the margin), else the nearest:
             // lift off it along its normal when nearer than the approach.
             let off = r + scene.margin + LIFT_GAP;
@@ -608,8 +608,9 @@ impl Planner<'_> {
             }
             let home = lm.corridor_point(depth);
             let home_centre = home - lm.corridor_direction.into_inner() * r;
+            let back = pivot_line_moving(c, home_centre, crossing, pivot, r, step);
             let seg = self
-                .segment("back to the corridor", &tip, &state, &centres(c, home_centre), Holding::Swab, self.none()?)
+                .segment("back to the corridor", &tip, &state, &back, Holding::Swab, self.none()?)
                 .map_err(RetreatError::Leg)?;
             state = seg.states.last().cloned().unwrap_or(state);
             segs.push(seg);

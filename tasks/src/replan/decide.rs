@@ -509,6 +509,8 @@ impl Planner {
         let Some(rules) = current.continuation_rules(at, &collision.touch_nothing) else {
             return Err(ReplanError::OutsideSchedule { at, end });
         };
+        // Where the ordinary retreat's stop comes to rest, when the margin refuses it there.
+        let mut rest = None;
         let certified = match self.abort(current, &current.schedule, at, &settings.options) {
             Ok(r) => {
                 let c = certify_retreat(collision, &r, &rules, period, widening)?;
@@ -518,13 +520,18 @@ impl Planner {
                     Ok((r, c))
                 }
             }
-            Err(e) => Err(Refusal::Planning(e.to_string())),
+            Err(e) => {
+                if let AbortError::NoRetreat { reason: RetreatError::NotFree { clearance, .. }, .. } = &e {
+                    rest = Some(*clearance);
+                }
+                Err(Refusal::Planning(e.to_string()))
+            }
         };
         let (retreat, c, escape) = match certified {
             Ok((r, c)) => (r, c, None),
             Err(r) => {
                 refused.push((Decision::Abort, r));
-                match self.escape(current, l, &rules, settings)? {
+                match self.escape(current, l, &rules, rest, settings)? {
                     Ok((r, c, e)) => (r, c, Some(e)),
                     Err(r) => {
                         refused.push((Decision::Abort, r));
@@ -546,12 +553,15 @@ impl Planner {
         })
     }
 
-    /// The escape (see the module documentation): `Ok(Err(_))` when there is none.
+    /// The escape (see the module documentation): `Ok(Err(_))` when there is none. `rest`: the
+    /// clearance (from the grown head) where the ordinary retreat's stop came to rest, when the
+    /// margin refused it there.
     fn escape(
         &self,
         current: &Procedure,
         l: &Ladder,
         rules: &BTreeMap<Phase, (Holding, AllowedContacts)>,
+        rest: Option<f64>,
         settings: &ReplanSettings,
     ) -> Result<Result<(Retreat, Certified, Escape), Refusal>, ReplanError> {
         let (at, widening) = (l.at, l.widening);
@@ -571,15 +581,16 @@ impl Planner {
         let grown =
             table.grown(model.world(), Rig::Head, widening).map_err(|source| CertifyError::Row { t: at, source })?;
         let c = model.clearance(&here, span.holding.part(collision), &grown);
-        if c.distance >= margin && c.allowed_slack >= 0.0 {
+        let start = rest.map_or(c.distance, |r| r.min(c.distance));
+        if start >= margin && c.allowed_slack >= 0.0 {
             // Where it is keeps the margin: the retreat's refusal stands.
-            return Ok(Err(Refusal::NoEscape { clearance_mm: c.distance, floor_mm: None }));
+            return Ok(Err(Refusal::NoEscape { clearance_mm: start, floor_mm: None }));
         }
         let floor = ESCAPE_FLOOR_MM + ESCAPE_SLACK_MM;
         let deeper = if c.allowed_slack < 0.0 { ESCAPE_SLACK_MM - c.allowed_slack } else { 0.0 };
         // The retreat starts with a stop along the path, which may come nearer still: when its
         // rest is what the margin refuses, once more keeping what the rest keeps.
-        let (mut clearance, mut again) = (c.distance, true);
+        let (mut clearance, mut again) = (start, true);
         let retreat = loop {
             if clearance.is_nan() || clearance < floor {
                 return Ok(Err(Refusal::NoEscape { clearance_mm: clearance, floor_mm: Some(floor) }));

@@ -112,7 +112,7 @@ pub fn add_retreats(
             let tick = k0 + ((k1 - k0) * (2 * k as u64 + 1) + RETREAT_SAMPLES as u64) / parts;
             let at = procedure.period.seconds(tick);
             out.samples += 1;
-            match crate::abort::plan_abort(scene, collision, procedure, &procedure.schedule, at, options) {
+            match crate::abort::plan_abort(scene, collision, procedure, &procedure.schedule, at, options, 0.0) {
                 Ok(retreat) => {
                     let d = retreat.duration();
                     if out.worst_s.is_none_or(|w| d > w) {
