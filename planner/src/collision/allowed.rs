@@ -123,6 +123,22 @@ impl AllowedContacts {
         Ok(self)
     }
 
+    /// These contacts with the margin `margin` and every allowance `deeper` mm deeper (mm, ≥ 0),
+    /// their growth kept: an escape's rules (`tasks::replan`). `world` and `dof` as for
+    /// [`AllowedContacts::new`].
+    pub fn loosened(&self, world: &World, dof: usize, margin: f64, deeper: f64) -> Result<Self, CollisionError> {
+        let entries = self
+            .entries
+            .iter()
+            .map(|e| AllowedContact::new(e.part, e.group.clone(), e.max_penetration + deeper))
+            .collect();
+        let plain = Self::new(world, dof, margin, entries)?;
+        match self.grown {
+            Some((rig, by)) => plain.grown(world, rig, by),
+            None => Ok(plain),
+        }
+    }
+
     /// The rig whose solids are grown, and by how much (mm).
     pub fn growth_of_rig(&self) -> Option<(Rig, f64)> {
         self.grown

@@ -70,11 +70,7 @@ impl SceneCollision {
     /// Gives `touch_nothing` the margin `margin` (mm, finite and ≥ 0), keeping its growth: the
     /// planner of an escape that keeps less than the scene's margin (`tasks::replan`).
     pub fn set_margin(&mut self, margin: f64) -> Result<(), CollisionError> {
-        let plain = self.model.allowed_contacts(margin, Vec::new())?;
-        self.touch_nothing = match self.touch_nothing.growth_of_rig() {
-            Some((rig, by)) => plain.grown(self.model.world(), rig, by)?,
-            None => plain,
-        };
+        self.touch_nothing = self.touch_nothing.loosened(self.model.world(), self.model.dof(), margin, 0.0)?;
         Ok(())
     }
 

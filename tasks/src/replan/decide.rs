@@ -33,7 +33,7 @@ use thiserror::Error;
 
 use kinematics::forward::base_from_tip;
 use kinematics::KinematicsError;
-use planner::collision::{AllowedContact, AllowedContacts, SceneCollision, State, Swab};
+use planner::collision::{AllowedContacts, SceneCollision, State, Swab};
 use planner::geometry::Rig;
 use planner::pipeline::MouthZone;
 use planner::scene::task::Step;
@@ -425,6 +425,8 @@ impl Planner {
             motion,
             span_step: span.step,
             holding: span.holding,
+            phase: span.phase,
+            here,
             mouth,
         };
         let answer = self.ladder(current, &ladder, settings, refused);
@@ -568,19 +570,10 @@ impl Planner {
         let collision = self.collision();
         let model = &collision.model;
         let margin = self.scene().margin;
-        let Some(span) = current.span_at(at) else {
-            return Err(ReplanError::OutsideSchedule { at, end: current.schedule.duration() });
-        };
-        let Some(row) = current.schedule.rows.get(l.tick as usize) else {
-            return Err(ReplanError::OutsideSchedule { at, end: current.schedule.duration() });
-        };
-        let here = model
-            .state(&row.angles, row.stage.unwrap_or(self.scene().start_stage))
-            .map_err(|source| CertifyError::Row { t: at, source })?;
-        let table = rules.get(&span.phase).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
+        let table = rules.get(&l.phase).map_or_else(|| collision.touch_nothing.clone(), |(_, a)| a.clone());
         let grown =
             table.grown(model.world(), Rig::Head, widening).map_err(|source| CertifyError::Row { t: at, source })?;
-        let c = model.clearance(&here, span.holding.part(collision), &grown);
+        let c = model.clearance(&l.here, l.holding.part(collision), &grown);
         let start = rest.map_or(c.distance, |r| r.min(c.distance));
         if start >= margin && c.allowed_slack >= 0.0 {
             // Where it is keeps the margin: the retreat's refusal stands.
@@ -633,21 +626,10 @@ pub fn loosened(
     deeper: f64,
 ) -> Result<BTreeMap<Phase, (Holding, AllowedContacts)>, planner::collision::CollisionError> {
     let model = &collision.model;
-    let mut loose = BTreeMap::new();
-    for (phase, (holding, a)) in rules {
-        let entries = a
-            .entries()
-            .iter()
-            .map(|e| AllowedContact::new(e.part, e.group.clone(), e.max_penetration + deeper))
-            .collect();
-        let grown = AllowedContacts::new(model.world(), model.dof(), margin, entries)?;
-        let grown = match a.growth_of_rig() {
-            Some((rig, by)) => grown.grown(model.world(), rig, by)?,
-            None => grown,
-        };
-        loose.insert(*phase, (*holding, grown));
-    }
-    Ok(loose)
+    rules
+        .iter()
+        .map(|(phase, (holding, a))| Ok((*phase, (*holding, a.loosened(model.world(), model.dof(), margin, deeper)?))))
+        .collect()
 }
 
 /// The whole retreat certified (it is the last plan: a controller should know how far it holds).
@@ -658,9 +640,23 @@ fn certify_retreat(
     period: ControlPeriod,
     widening: f64,
 ) -> Result<Certified, CertifyError> {
-    let rows = &retreat.schedule.rows;
+    certify_by_rows(collision, &retreat.schedule, rules, period, 0.0, retreat.schedule.duration(), widening)
+}
+
+/// [`certify_schedule`] of a schedule whose rows name their phase (a retreat's), from `at` to
+/// `until` (s).
+pub(crate) fn certify_by_rows(
+    collision: &SceneCollision,
+    schedule: &Schedule,
+    rules: &BTreeMap<Phase, (Holding, AllowedContacts)>,
+    period: ControlPeriod,
+    at: f64,
+    until: f64,
+    widening: f64,
+) -> Result<Certified, CertifyError> {
+    let rows = &schedule.rows;
     let phase_of = |t: f64| period.nearest(t).and_then(|k| rows.get(k as usize)).and_then(|r| r.step);
-    certify_schedule(collision, &retreat.schedule, &phase_of, rules, 0.0, retreat.schedule.duration(), widening)
+    certify_schedule(collision, schedule, &phase_of, rules, at, until, widening)
 }
 
 /// What a report did to the mouth.
@@ -683,6 +679,9 @@ struct Ladder {
     motion: HeadMotion,
     span_step: usize,
     holding: Holding,
+    /// The phase under way and the robot's state at `at`.
+    phase: Phase,
+    here: State,
     mouth: MouthChange,
 }
 

@@ -24,6 +24,7 @@ mod decide;
 mod reanchor;
 
 pub use certify::{certify_remainder, certify_schedule, Certified, CertifyError, CertifyFailure};
+pub(crate) use decide::certify_by_rows;
 pub use decide::{
     loosened, Decision, Escape, HeadReport, NewPlan, Refusal, Replan, ReplanError, ReplanSettings,
     DEFAULT_HEAD_SPEED_MM_S, DEFAULT_HORIZON_S, DEFAULT_LATENCY_S, ESCAPE_FLOOR_MM, ESCAPE_SLACK_MM,

@@ -8,7 +8,7 @@ use thiserror::Error;
 
 use super::head_motion::{HeadMotion, HeadMotionSettings};
 use crate::replan::{
-    certify_schedule, loosened, HeadReport, NewPlan, Refusal, ReplanError, ReplanSettings, MOUTH_OPENING_TOLERANCE_MM,
+    certify_by_rows, loosened, HeadReport, NewPlan, Refusal, ReplanError, ReplanSettings, MOUTH_OPENING_TOLERANCE_MM,
 };
 use crate::schedule::Schedule;
 use crate::sequencer::{Phase, Procedure};
@@ -232,15 +232,12 @@ pub fn run(planner: &Planner, procedure: &Procedure, seed: u64, s: &LoopSettings
                     *stats.decisions.entry("retreat_unproven").or_default() += 1;
                     continue;
                 }
-                let rows = &current.schedule.rows;
-                let phase_of =
-                    |t: f64| procedure.period.nearest(t).and_then(|k| rows.get(k as usize)).and_then(|r| r.step);
                 let until = (local + s.replan.horizon).min(current.schedule.duration());
-                let c = certify_schedule(
+                let c = certify_by_rows(
                     service.collision(),
                     &current.schedule,
-                    &phase_of,
                     &current.rules,
+                    procedure.period,
                     local,
                     until,
                     widening,
