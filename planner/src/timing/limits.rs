@@ -176,26 +176,31 @@ impl<'a> TimingLimits<'a> {
         }
         Ok(())
     }
-
-    /// World position of the capped point and its cap at `q` (None when there is no tip limit).
-    pub(crate) fn tip_point(&self, q: &[f64], angles: &mut Vec<f64>) -> Result<Option<TipPoint>, TimingError> {
-        let Some(tip) = self.tip.as_ref() else { return Ok(None) };
-        self.angles(q, angles);
-        let base = (base_from_tip(self.robot, angles)? * tip.tip_from_point).translation.vector;
-        let stage = self.stage.map_or(Vector3::zeros(), |s| s.axis * q[s.index]);
-        let p = tip.world_from_base * Point3::from(base) + stage;
-        let cap = (tip.zone_cap)(&p, q);
-        Ok(Some((p, cap)))
-    }
 }
 
 impl TimingLimits<'_> {
-    /// The world pose of the tip frame at `q` (None when there is no body limit).
-    pub(crate) fn body_pose(&self, q: &[f64], angles: &mut Vec<f64>) -> Result<Option<Isometry3<f64>>, TimingError> {
-        let Some(body) = self.body.as_ref() else { return Ok(None) };
+    /// The world pose of the tip frame at `q` (None when there is no body limit) and the capped
+    /// point's world position and cap (None when there is no tip limit): one forward kinematics
+    /// for both, which the time scaling needs at every grid node and sample.
+    pub(crate) fn poses(
+        &self,
+        q: &[f64],
+        angles: &mut Vec<f64>,
+    ) -> Result<(Option<Isometry3<f64>>, Option<TipPoint>), TimingError> {
+        if self.body.is_none() && self.tip.is_none() {
+            return Ok((None, None));
+        }
         self.angles(q, angles);
+        let base_from_tip = base_from_tip(self.robot, angles)?;
         let stage = self.stage.map_or(Vector3::zeros(), |s| s.axis * q[s.index]);
-        Ok(Some(nalgebra::Translation3::from(stage) * body.world_from_base * base_from_tip(self.robot, angles)?))
+        let body =
+            self.body.as_ref().map(|body| nalgebra::Translation3::from(stage) * body.world_from_base * base_from_tip);
+        let tip = self.tip.as_ref().map(|tip| {
+            let base = (base_from_tip * tip.tip_from_point).translation.vector;
+            let p = tip.world_from_base * Point3::from(base) + stage;
+            (p, (tip.zone_cap)(&p, q))
+        });
+        Ok((body, tip))
     }
 
     /// The body's cap at `q` (None where it is not capped, or without a body limit); a cap that
@@ -205,7 +210,7 @@ impl TimingLimits<'_> {
         self.checked_body_cap((body.cap)(q))
     }
 
-    /// The body's caps at `qs`, whose tip poses are `poses` (from [`Self::body_pose`]): as
+    /// The body's caps at `qs`, whose tip poses are `poses` (from [`Self::poses`]): as
     /// [`Self::body_cap`] at each, with the bands' distance bounds carried from the last
     /// configuration queried (see [`super::CapBands`]); the same caps, fewer queries.
     pub(crate) fn body_caps<Q: AsRef<[f64]>>(

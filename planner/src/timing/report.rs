@@ -118,10 +118,11 @@ pub(crate) fn samples(trajectory: &Trajectory, limits: &TimingLimits) -> Result<
     let (mut angles, mut row) = (Vec::new(), Vec::new());
     let mut out = Samples { values: Vec::with_capacity(n), tips: Vec::with_capacity(n), bodies: Vec::with_capacity(n) };
     for q in &trajectory.configs {
-        out.bodies.push(limits.body_pose(q, &mut angles)?);
+        let (body, tip) = limits.poses(q, &mut angles)?;
+        out.bodies.push(body);
+        out.tips.push(tip);
         limits.channel_values(q, &mut angles, &mut row)?;
         out.values.push(row.clone());
-        out.tips.push(limits.tip_point(q, &mut angles)?);
     }
     Ok(out)
 }

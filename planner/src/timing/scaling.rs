@@ -145,12 +145,13 @@ fn profile(grid: &Grid, limits: &TimingLimits, before: Option<(&Config, f64)>) -
     let mut tips = Vec::with_capacity(n);
     let mut bodies = Vec::with_capacity(n);
     for q in &grid.q {
-        bodies.push(limits.body_pose(q, &mut angles)?);
+        let (body, tip) = limits.poses(q, &mut angles)?;
+        bodies.push(body);
+        tips.push(tip);
         limits.channel_values(q, &mut angles, &mut row)?;
         for (c, v) in row.iter().enumerate() {
             values[c].push(*v);
         }
-        tips.push(limits.tip_point(q, &mut angles)?);
     }
     let mut chord = vec![vec![0.0; n.saturating_sub(1)]; channels];
     let mut first = vec![vec![0.0; n]; channels];
