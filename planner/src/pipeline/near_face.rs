@@ -105,6 +105,8 @@ pub fn capped_body(model: &CollisionModel, swab: Option<&Swab>) -> Vec<TipCapsul
 type CapFn<'w> = Box<dyn Fn(&[f64]) -> Option<f64> + Sync + 'w>;
 /// The cap of a configuration and bounds on its distance, owned.
 type CapNearFn<'w> = Box<dyn Fn(&[f64]) -> CapNear + Sync + 'w>;
+/// The cap at a distance, owned.
+type CapAtFn = Box<dyn Fn(f64) -> Option<f64> + Sync>;
 
 /// The rule over one planning world (its model, held swab and stage): the time scaling's
 /// [`BodySpeedLimit`] for the tool and what it holds.
@@ -114,6 +116,7 @@ pub struct NearFaceLimit<'w> {
     world_from_base: Isometry3<f64>,
     cap: CapFn<'w>,
     cap_near: CapNearFn<'w>,
+    cap_at: CapAtFn,
     floor_distance: f64,
     reach: f64,
 }
@@ -149,6 +152,7 @@ impl<'w> NearFaceLimit<'w> {
             world_from_base,
             cap,
             cap_near,
+            cap_at: Box::new(move |d: f64| rule.cap(d)),
             floor_distance: rule.floor_distance(),
             reach: rule.reach,
         }
@@ -163,6 +167,7 @@ impl<'w> NearFaceLimit<'w> {
             floor: self.floor,
             bands: Some(CapBands {
                 cap_near: &*self.cap_near,
+                cap_at: &*self.cap_at,
                 floor_within: self.floor_distance,
                 none_beyond: self.reach,
             }),

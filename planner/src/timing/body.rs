@@ -17,6 +17,9 @@ pub type BodyCap<'a> = &'a (dyn Fn(&[f64]) -> Option<f64> + Sync);
 /// see [`CapBands`].
 pub type BodyCapNear<'a> = &'a (dyn Fn(&[f64]) -> CapNear + Sync);
 
+/// The cap (mm/s) at a distance (mm), `None` where nothing is capped; see [`CapBands`].
+pub type CapAtDistance<'a> = &'a (dyn Fn(f64) -> Option<f64> + Sync);
+
 /// A cap and what is known of the distance `d` it was decided by (mm): `lower ≤ d ≤ upper`
 /// (either may be infinite: not known).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,9 +38,16 @@ pub struct CapNear {
 /// `lower − δ ≥ none_beyond` no cap, both without a distance query: the time scaling asks
 /// `cap_near` only where neither settles it (a motion over the table, far from the face, asks
 /// it twice instead of at its 1317 nodes and samples: planner/tests/pipeline_clinic.rs).
+///
+/// The same bound gives a lower bound on the cap itself, `cap_at(lower − δ)` (the cap does not
+/// fall as the distance grows): a check of rates against the caps asks the distance only where
+/// that bound does not already settle it (`super::report`).
 #[derive(Clone, Copy)]
 pub struct CapBands<'a> {
     pub cap_near: BodyCapNear<'a>,
+    /// The cap at a distance (mm), `None` where nothing is capped: the function `cap_near`'s cap
+    /// is of its distance, and not decreasing in it.
+    pub cap_at: CapAtDistance<'a>,
     /// Distance (mm) at or below which the cap is the floor.
     pub floor_within: f64,
     /// Distance (mm) at or beyond which nothing is capped.

@@ -220,9 +220,6 @@ impl TimingLimits<'_> {
     ) -> Result<Vec<Option<f64>>, TimingError> {
         let Some(body) = self.body.as_ref() else { return Ok(vec![None; qs.len()]) };
         let Some(bands) = body.bands else { return qs.iter().map(|q| self.body_cap(q.as_ref())).collect() };
-        // Room for the distances' f32 rounding (~1e-4 mm at a metre): a skipped node's distance
-        // is inside its band by at least this.
-        const ROOM: f64 = 1e-2;
         let mut anchor: Option<(Isometry3<f64>, f64, f64)> = None;
         let mut caps = Vec::with_capacity(qs.len());
         for (q, pose) in qs.iter().zip(poses) {
@@ -244,6 +241,47 @@ impl TimingLimits<'_> {
         Ok(caps)
     }
 
+    /// As [`Self::body_caps`], except that a configuration whose cap the bands' distance bound
+    /// already bounds from below by some `c` with `settled(i, c)` gets [`SampleCap::AtLeast`]`(c)`
+    /// and no query (the anchor of later bounds stays the last configuration queried).
+    pub(crate) fn body_caps_bounded<Q: AsRef<[f64]>>(
+        &self,
+        qs: &[Q],
+        poses: &[Option<Isometry3<f64>>],
+        mut settled: impl FnMut(usize, f64) -> bool,
+    ) -> Result<Vec<SampleCap>, TimingError> {
+        let Some(body) = self.body.as_ref() else { return Ok(vec![SampleCap::Exact(None); qs.len()]) };
+        let Some(bands) = body.bands else {
+            return qs.iter().map(|q| self.body_cap(q.as_ref()).map(SampleCap::Exact)).collect();
+        };
+        let mut anchor: Option<(Isometry3<f64>, f64, f64)> = None;
+        let mut caps = Vec::with_capacity(qs.len());
+        for (i, (q, pose)) in qs.iter().zip(poses).enumerate() {
+            if let (Some((at, lower, upper)), Some(pose)) = (&anchor, pose) {
+                let moved = capsule_displacement(&body.capsules, at, pose);
+                if upper + moved <= bands.floor_within - ROOM {
+                    caps.push(SampleCap::Exact(Some(body.floor)));
+                    continue;
+                }
+                if lower - moved >= bands.none_beyond + ROOM {
+                    caps.push(SampleCap::Exact(None));
+                    continue;
+                }
+                // d ≥ lower − moved (less the rounding room), and the cap does not fall with d.
+                if let Some(c) = (bands.cap_at)(lower - moved - ROOM) {
+                    if settled(i, c) {
+                        caps.push(SampleCap::AtLeast(c));
+                        continue;
+                    }
+                }
+            }
+            let near = (bands.cap_near)(q.as_ref());
+            caps.push(SampleCap::Exact(self.checked_body_cap(near.cap)?));
+            anchor = pose.map(|p| (p, near.lower, near.upper));
+        }
+        Ok(caps)
+    }
+
     fn checked_body_cap(&self, cap: Option<f64>) -> Result<Option<f64>, TimingError> {
         let Some(body) = self.body.as_ref() else { return Ok(None) };
         if let Some(c) = cap {
@@ -256,6 +294,19 @@ impl TimingLimits<'_> {
         }
         Ok(cap)
     }
+}
+
+/// Room for the distances' f32 rounding (~1e-4 mm at a metre): a skipped node's distance is
+/// inside its band, and a bound below it, by at least this.
+const ROOM: f64 = 1e-2;
+
+/// A configuration's body cap as [`TimingLimits::body_caps_bounded`] gives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum SampleCap {
+    /// The cap (None: not capped), as [`TimingLimits::body_cap`] gives it.
+    Exact(Option<f64>),
+    /// Not queried: the cap is at least this (mm/s).
+    AtLeast(f64),
 }
 
 /// The capped point's world position and its speed cap there (None outside every zone).

@@ -24,7 +24,9 @@ mod scaling;
 mod ticks;
 mod trajectory;
 
-pub use body::{capsule_displacement, BodyCap, BodyCapNear, BodySpeedLimit, CapBands, CapNear, TipCapsule};
+pub use body::{
+    capsule_displacement, BodyCap, BodyCapNear, BodySpeedLimit, CapAtDistance, CapBands, CapNear, TipCapsule,
+};
 pub use causes::{time_by_cause, TimeByCause, AT_LIMIT};
 pub use error::TimingError;
 pub use limits::{DriveLimit, StageLimits, TimingLimits, TipSpeedLimit, ZoneCap, DEFAULT_MOUTH_TIP_SPEED};

@@ -9,7 +9,7 @@
 use nalgebra::{Isometry3, Point3};
 
 use super::body::capsule_displacement;
-use super::limits::TimingLimits;
+use super::limits::{SampleCap, TimingLimits};
 use super::trajectory::Trajectory;
 use super::TimingError;
 
@@ -68,6 +68,31 @@ impl TrajectoryReport {
         .flatten()
         .map(Peak::ratio)
         .fold(0.0, f64::max)
+    }
+}
+
+/// A sample's cap is not queried where a lower bound on it keeps the intervals beside it at or
+/// below this share of it (unless they could hold the peak: see [`analyse`]). The time scaling
+/// plans at 0.95 of the caps where they bind, so those are queried.
+const SETTLED_RATIO: f64 = 0.9;
+
+/// The cap of the interval from sample `k` to `k + 1`, the smaller of its ends' (None when
+/// neither is capped), and whether it is exact: no end only bounded, or a bound no lower than
+/// the other end's exact cap.
+fn interval_cap(caps: &[SampleCap], k: usize) -> Option<(f64, bool)> {
+    let (mut exact, mut bound): (Option<f64>, Option<f64>) = (None, None);
+    for c in [caps[k], caps[k + 1]] {
+        match c {
+            SampleCap::Exact(Some(v)) => exact = Some(exact.map_or(v, |e| e.min(v))),
+            SampleCap::Exact(None) => {}
+            SampleCap::AtLeast(v) => bound = Some(bound.map_or(v, |b| b.min(v))),
+        }
+    }
+    match (exact, bound) {
+        (Some(e), Some(b)) if b < e => Some((b, false)),
+        (Some(e), _) => Some((e, true)),
+        (None, Some(b)) => Some((b, false)),
+        (None, None) => None,
     }
 }
 
@@ -230,14 +255,54 @@ pub(crate) fn analyse(
             (0..n).filter(|&k| (k > 0 && speed[k - 1] > body.floor) || (k + 1 < n && speed[k] > body.floor)).collect();
         let configs: Vec<&[f64]> = fast.iter().map(|&k| trajectory.configs[k].as_slice()).collect();
         let poses: Vec<Option<Isometry3<f64>>> = fast.iter().map(|&k| bodies[k]).collect();
-        let mut caps: Vec<Option<f64>> = vec![None; n];
-        for (k, cap) in fast.iter().zip(limits.body_caps(&configs, &poses)?) {
+        // A sample's cap bounds the intervals on either side of it. Where a lower bound on it
+        // (the distance moves no more than the body) keeps both well within it, it is not
+        // queried; below, every interval that could hold the peak or exceed the tolerance is
+        // made exact, so the report and the violations are those of every cap queried.
+        let beside = |k: usize| {
+            let before = if k > 0 { speed[k - 1] } else { 0.0 };
+            before.max(speed.get(k).copied().unwrap_or(0.0))
+        };
+        let bounded = limits.body_caps_bounded(&configs, &poses, |j, c| beside(fast[j]) <= SETTLED_RATIO * c)?;
+        let mut caps: Vec<SampleCap> = vec![SampleCap::Exact(None); n];
+        for (k, cap) in fast.iter().zip(bounded) {
             caps[*k] = cap;
+        }
+        let mut peak = f64::NEG_INFINITY;
+        for (k, v) in speed.iter().enumerate() {
+            if let Some((cap, true)) = interval_cap(&caps, k) {
+                peak = peak.max(v / cap);
+            }
+        }
+        // The bounded intervals from the highest bound down, until no bound left reaches the
+        // peak or the tolerance (a bound made lower by a neighbour's query is taken again).
+        let mut open: Vec<(f64, usize)> = (0..n.saturating_sub(1))
+            .filter_map(|k| match interval_cap(&caps, k) {
+                Some((cap, false)) => Some((speed[k] / cap, k)),
+                _ => None,
+            })
+            .collect();
+        open.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        for (first_bound, k) in open {
+            if first_bound < peak && first_bound <= tolerance {
+                break;
+            }
+            let Some((cap, exact)) = interval_cap(&caps, k) else { continue };
+            if !exact && (speed[k] / cap >= peak || speed[k] / cap > tolerance) {
+                for j in [k, k + 1] {
+                    if let SampleCap::AtLeast(_) = caps[j] {
+                        caps[j] = SampleCap::Exact(limits.body_cap(&trajectory.configs[j])?);
+                    }
+                }
+            }
+            if let Some((cap, true)) = interval_cap(&caps, k) {
+                peak = peak.max(speed[k] / cap);
+            }
         }
         for k in 0..n.saturating_sub(1) {
             // None: not capped, or not computed (no faster than the floor, which every cap is at
-            // least: nothing to exceed).
-            let Some(cap) = [caps[k], caps[k + 1]].into_iter().flatten().reduce(f64::min) else { continue };
+            // least: nothing to exceed). A bound left is below the peak and the tolerance.
+            let Some((cap, _)) = interval_cap(&caps, k) else { continue };
             keep_peak(&mut report.peak_body_speed, speed[k], cap, "body", t[k]);
             if speed[k] / cap > tolerance {
                 violations.push(Violation { start: t[k], end: t[k + 1], ratio: speed[k] / cap, accel: false });
