@@ -5,6 +5,7 @@
 //! - [`parts`]: the named robot and swab parts and which pairs count as adjacent;
 //! - `swab`: the swab's shaft and tip capsules once it is grasped;
 //! - `world`: the obstacle set (the only place scene solids become parry shapes);
+//! - `segment_triangle`: a segment's distance to a triangle in closed form (a head mesh's leaf test);
 //! - `allowed`: per-step allowed contacts and the margin;
 //! - `model`: the collision model ([`CollisionModel`]), its states, `in_collision`, `keeps_margin` and `clearance`;
 //! - `displacement`: how far any robot or swab point can move between two states;
@@ -23,6 +24,7 @@ mod model;
 mod motion;
 pub mod parts;
 mod scene_model;
+mod segment_triangle;
 mod swab;
 pub(crate) mod world;
 

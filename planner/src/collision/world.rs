@@ -25,6 +25,7 @@ use parry3d::shape::{ConvexPolyhedron, Cuboid, Cylinder, Segment, Shape as _, Tr
 
 use crate::geometry::{Rides, Rig, RigPoses, Shape, Solid};
 
+use super::segment_triangle::segment_triangle_distance;
 use super::{CollisionError, MeshSolidError};
 
 /// An axis-aligned box in f32 (world frame).
@@ -641,8 +642,10 @@ fn segment_mesh_distance(local: &Segment, mesh: &TriMesh, max: f32) -> Option<f3
             segment_box_distance(local, mins, maxs) - 1e-4
         }
     };
-    let id = Pose::IDENTITY;
-    let leaf = |i: u32, _: f32| Some(distance_support_map_support_map(&id, local, &mesh.triangle(i)));
+    let leaf = |i: u32, _: f32| {
+        let t = mesh.triangle(i);
+        Some(segment_triangle_distance(local.a, local.b, t.a, t.b, t.c))
+    };
     mesh.bvh().find_best(max, bound, leaf).map(|(_, d)| d)
 }
 
