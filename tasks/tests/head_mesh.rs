@@ -159,26 +159,24 @@ fn the_loader_refuses_a_mesh_the_corridor_does_not_fit_or_without_its_error() {
 }
 
 /// A whole procedure planned on a scanned head keeps the margin from the true head. The truth:
-/// the clinic scene with its palatoglossal arches 32 mm apart (chosen when the default 27 mm
-/// head's tonsil strokes kept only 0.28 mm beyond the margin from the pillar, then an obstacle
-/// and now wiped with the tonsil); the
-/// scan: that head triangulated on a 1.5 mm grid (about 1M triangles, error about 1.3 mm),
-/// loaded as `head.mesh` with its error. Every row of the plan, with its phase's rules, is
-/// measured against the parametric head: each pair that must keep the margin keeps it (the
-/// regions were grown by the error), and a planned press is at most the error deeper than on
-/// the mesh (presses are not grown: the force limit bounds them). Slow unless optimised:
-/// `cargo test --release -p swabplan-tasks --test head_mesh -- --ignored` (about 3 min).
+/// the clinic scene's own head (its tonsils wiped with their pillars, the insertion 4 mm beyond
+/// the margin short of the wall: until then only a head with its arches 32 mm apart planned on
+/// the mesh); the scan: that head triangulated on a 1.5 mm grid (about 1M triangles, error
+/// about 1.3 mm), loaded as `head.mesh` with its error. Every row of the plan, with its phase's
+/// rules, is measured against the parametric head: each pair that must keep the margin keeps it
+/// (the regions were grown by the error), and a planned press is at most the error deeper than
+/// on the mesh (presses are not grown: the force limit bounds them). Slow unless optimised:
+/// `cargo test --release -p swabplan-tasks --test head_mesh -- --ignored` (about 25 s).
 #[test]
 #[ignore]
 fn a_procedure_planned_on_a_scanned_head_keeps_the_margin_from_the_true_head() {
-    let wide = "  palatoglossal_arches: { gap: 32 }\n";
-    let truth = clinic_with_head(wide).expect("the wide head loads");
+    let truth = clinic_with_head("").expect("the clinic head loads");
     let t = triangulated(&truth, 1.5);
     let dir = temp_dir("scanned-head");
     let file = dir.join("head.obj");
     write_obj(&t.mesh, std::io::BufWriter::new(std::fs::File::create(&file).expect("obj"))).expect("write");
-    let scanned = clinic_with_head(&format!("{wide}  mesh: {}\n  mesh_error_mm: {}\n", file.display(), t.error_mm))
-        .expect("loads");
+    let scanned =
+        clinic_with_head(&format!("  mesh: {}\n  mesh_error_mm: {}\n", file.display(), t.error_mm)).expect("loads");
     std::fs::remove_dir_all(&dir).ok();
     let planner = tasks::Planner::from_scene(scanned).expect("planner");
     let procedure = planner.plan(&tasks::SequenceOptions::default()).unwrap_or_else(|f| panic!("{}", f.error));
