@@ -243,7 +243,8 @@ impl TimingLimits<'_> {
 
     /// As [`Self::body_caps`], except that a configuration whose cap the bands' distance bound
     /// already bounds from below by some `c` with `settled(i, c)` gets [`SampleCap::AtLeast`]`(c)`
-    /// and no query (the anchor of later bounds stays the last configuration queried).
+    /// and no query (the anchor of later bounds stays the last configuration queried, up to
+    /// [`REFRESH_MM`] of the body's displacement from it).
     pub(crate) fn body_caps_bounded<Q: AsRef<[f64]>>(
         &self,
         qs: &[Q],
@@ -268,7 +269,7 @@ impl TimingLimits<'_> {
                     continue;
                 }
                 // d ≥ lower − moved (less the rounding room), and the cap does not fall with d.
-                if let Some(c) = (bands.cap_at)(lower - moved - ROOM) {
+                if let Some(c) = (bands.cap_at)(lower - moved - ROOM).filter(|_| moved <= REFRESH_MM) {
                     if settled(i, c) {
                         caps.push(SampleCap::AtLeast(c));
                         continue;
@@ -299,6 +300,12 @@ impl TimingLimits<'_> {
 /// Room for the distances' f32 rounding (~1e-4 mm at a metre): a skipped node's distance is
 /// inside its band, and a bound below it, by at least this.
 const ROOM: f64 = 1e-2;
+
+/// A sample whose body moved more than this (mm) from the last one queried is queried, not
+/// bounded, though its bound might settle it: it becomes the anchor, so that the bands go on
+/// settling the samples after it (a stale anchor settles none, and the check then queries them
+/// anyway; on the clinic's release motion that cost a quarter more time scaling).
+const REFRESH_MM: f64 = 10.0;
 
 /// A configuration's body cap as [`TimingLimits::body_caps_bounded`] gives it.
 #[derive(Debug, Clone, Copy, PartialEq)]
