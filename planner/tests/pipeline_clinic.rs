@@ -107,18 +107,26 @@ fn a_goal_for_the_held_swab_tip_is_reached_through_the_inverse_kinematics() {
     assert!(axis.angle(&lm.corridor_direction) <= 3f64.to_radians() + 1e-9);
 }
 
-/// The near-face rule's bands (`timing::CapBands`) spare distance queries and change no cap:
-/// timed with the bands and with every grid node and sample queried (the second method), the
-/// same trajectory and report, with fewer queries. Two motions with the swab held: the straight
-/// robot pushed along the corridor from the approach (stage 70, the swab's tip 30 mm before the
+/// The near-face rule's bands (`timing::CapBands`) and the bounds they give spare distance
+/// queries and change no cap: timed with them and with every grid node and sample queried (the
+/// second method), the same trajectory and report, with no more queries (every query counted,
+/// the bounded check's exact ones too). Four motions with the swab held: the straight robot
+/// pushed along the corridor from the approach (stage 70, the swab's tip 30 mm before the
 /// mouth) through the mouth and past the posterior wall (stage 200), where the floor band
-/// (within 10 mm of the head) settles caps; and the swab carried from over the holder to over
-/// the tube, everywhere more than 150 mm from the head, where the band beyond settles them.
+/// (within 10 mm of the head) settles caps; the swab carried from over the holder to over the
+/// tube, everywhere more than 150 mm from the head, where the band beyond settles them; and,
+/// 10-150 mm from the head, where every query is exact, the straight robot brought to the
+/// approach (its tip from 100 to 30 mm before the mouth) and the bent robot swinging its swab
+/// across the face. The samples' check (`timing::evaluate`) is compared too on each timed
+/// motion run at half, the same and three times its speed (the last above the caps: a peak
+/// above 1 and violations), where a sample whose cap the last query's bound settles is not
+/// queried unless an interval beside it could hold the peak.
 #[test]
 fn the_near_face_bands_spare_queries_and_change_no_cap() {
     use planner::pipeline::{NearFace, NearFaceLimit};
     use planner::timing::{
-        time_scale, BodySpeedLimit, CapBands, DriveLimit, StageLimits, TimingLimits, TimingSettings,
+        evaluate, time_scale, BodySpeedLimit, CapBands, DriveLimit, StageLimits, TimingLimits, TimingSettings,
+        Trajectory,
     };
     use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -138,33 +146,70 @@ fn the_near_face_bands_spare_queries_and_change_no_cap() {
     });
     let settings = TimingSettings::default();
     let deg = |a: [f64; 4], s: f64| -> Vec<f64> { a.iter().map(|v| v.to_radians()).chain([s]).collect() };
-    let corridor = vec![deg([0.0; 4], 70.0), deg([0.0; 4], 200.0)];
-    let table = vec![deg([34.2, 0.0, 42.33, 0.0], 45.2), deg([2.29, 0.0, 74.24, 0.0], 170.0)];
-    // How many times fewer queries each asks at least: the corridor's swab is within 10 mm of
-    // the tissue only near and past the wall (a few nodes in ten); the table's motion is all
-    // far from the head.
-    for (name, path, fewer) in [("corridor", corridor, 1), ("table", table, 4)] {
-        let (banded_calls, plain_calls) = (AtomicUsize::new(0), AtomicUsize::new(0));
-        let counted_near = |q: &[f64]| {
-            banded_calls.fetch_add(1, Ordering::Relaxed);
-            (bands.cap_near)(q)
-        };
-        let counted_cap = |q: &[f64]| {
-            plain_calls.fetch_add(1, Ordering::Relaxed);
-            (limit.cap)(q)
-        };
-        let banded = BodySpeedLimit { bands: Some(CapBands { cap_near: &counted_near, ..bands }), ..limit.clone() };
-        let plain = BodySpeedLimit { cap: &counted_cap, bands: None, ..limit.clone() };
-        let with_bands = time_scale(world.space(), &path, &base.clone().with_body(banded), &settings).expect(name);
-        let without = time_scale(world.space(), &path, &base.clone().with_body(plain), &settings).expect(name);
+    // With the time scaling, how many times fewer queries each asks at least (0: no fewer
+    // asked): the corridor's swab is within 10 mm of the tissue only near and past the wall (a
+    // few nodes in ten); the table's motion is all far from the head.
+    let motions = [
+        ("corridor", vec![deg([0.0; 4], 70.0), deg([0.0; 4], 200.0)], 1),
+        ("table", vec![deg([34.2, 0.0, 42.33, 0.0], 45.2), deg([2.29, 0.0, 74.24, 0.0], 170.0)], 4),
+        ("approach", vec![deg([0.0; 4], 0.0), deg([0.0; 4], 70.0)], 0),
+        ("swing", vec![deg([-30.0, 0.0, 30.0, 0.0], 30.0), deg([30.0, 0.0, -30.0, 0.0], 30.0)], 0),
+    ];
+    let (banded_calls, plain_calls) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let counted_near = |q: &[f64]| {
+        banded_calls.fetch_add(1, Ordering::Relaxed);
+        (bands.cap_near)(q)
+    };
+    let counted_exact = |q: &[f64]| {
+        banded_calls.fetch_add(1, Ordering::Relaxed);
+        (limit.cap)(q)
+    };
+    let counted_cap = |q: &[f64]| {
+        plain_calls.fetch_add(1, Ordering::Relaxed);
+        (limit.cap)(q)
+    };
+    let banded = BodySpeedLimit {
+        cap: &counted_exact,
+        bands: Some(CapBands { cap_near: &counted_near, ..bands }),
+        ..limit.clone()
+    };
+    let plain = BodySpeedLimit { cap: &counted_cap, bands: None, ..limit.clone() };
+    let (banded, plain) = (base.clone().with_body(banded), base.clone().with_body(plain));
+    let counts = || (banded_calls.swap(0, Ordering::Relaxed), plain_calls.swap(0, Ordering::Relaxed));
+    let mut spared_in_the_check = false;
+    for (name, path, fewer) in motions {
+        let with_bands = time_scale(world.space(), &path, &banded, &settings).expect(name);
+        let without = time_scale(world.space(), &path, &plain, &settings).expect(name);
         assert_eq!(with_bands.trajectory, without.trajectory, "{name}");
         assert_eq!(with_bands.report, without.report, "{name}");
-        let (b, p) = (banded_calls.load(Ordering::Relaxed), plain_calls.load(Ordering::Relaxed));
+        let (b, p) = counts();
         let nodes = with_bands.grid_nodes;
         // Without the bands every grid node is asked (and the samples faster than the floor).
         assert!(p >= nodes, "{name}: {p} queries for {nodes} grid nodes");
-        assert!(b > 0 && fewer * b < p, "{name}: {b} queries with the bands, {p} without");
+        assert!(b > 0 && b <= p && fewer * b < p, "{name}: {b} queries with the bands, {p} without");
+        for speed_up in [0.5, 1.0, 3.0] {
+            let times = with_bands.trajectory.times.iter().map(|t| t / speed_up).collect();
+            let trajectory = Trajectory::new(times, with_bands.trajectory.configs.clone()).expect("a trajectory");
+            let (with_bounds, every) = (evaluate(&trajectory, &banded), evaluate(&trajectory, &plain));
+            assert_eq!(with_bounds.expect(name), every.clone().expect(name), "{name} at {speed_up}x");
+            let (b, p) = counts();
+            assert!(b <= p, "{name} at {speed_up}x: {b} queries with the bounds, {p} without");
+            let peak = every.expect(name).peak_body_speed.map_or(0.0, |p| p.ratio());
+            if speed_up == 3.0 && name != "table" {
+                assert!(peak > 1.0, "{name}: the caps are exceeded (peak {peak})");
+            }
+            if (name, speed_up) == ("approach", 1.0) {
+                // Straight at the face, the bound is nearly the distance itself: most samples
+                // are settled by it (the rule does not bind here, the stage's 40 mm/s does).
+                assert!(peak < 0.9 && 2 * b < p, "approach: {b} queries with the bounds, {p} without, peak {peak}");
+                spared_in_the_check = true;
+            }
+            if (name, speed_up) == ("swing", 1.0) {
+                assert!(peak > 0.9, "swing: the rule binds (peak {peak})");
+            }
+        }
     }
+    assert!(spared_in_the_check);
     // On the corridor the rule binds (else the floor band would test nothing there).
     let corridor = vec![deg([0.0; 4], 70.0), deg([0.0; 4], 200.0)];
     let capped =
@@ -176,96 +221,4 @@ fn the_near_face_bands_spare_queries_and_change_no_cap() {
         capped.report.duration,
         free.report.duration
     );
-}
-
-/// A check of the samples against the near-face cap asks the distance only where a lower bound
-/// on the cap (the distance moves no more than the body: `timing::CapBands`) leaves an interval
-/// beside the sample near its cap, or where it could hold the peak: the report is that of every
-/// sample queried (the second method), with fewer queries where the rule does not bind. The
-/// swab held 10-150 mm from the head, where every query is exact: the straight robot brought
-/// to the approach (its tip from 100 to 30 mm before the mouth) and the bent robot swinging
-/// its swab across the face, each timed (as with every sample queried), then run at half, the
-/// same and three times the speed (the last above the caps: a peak above 1 and violations).
-#[test]
-fn bounded_caps_spare_queries_and_change_no_report() {
-    use planner::pipeline::{NearFace, NearFaceLimit};
-    use planner::timing::{
-        evaluate, time_scale, BodySpeedLimit, CapBands, DriveLimit, StageLimits, TimingLimits, TimingSettings,
-        Trajectory,
-    };
-    use std::sync::atomic::{AtomicUsize, Ordering};
-
-    let scene = clinic();
-    let collision = SceneCollision::new(&scene).expect("collision model");
-    let world = CollisionValidity::new(&collision.model, Some(&collision.swab), &collision.touch_nothing, true);
-    let near_face = NearFaceLimit::new(NearFace::default(), &world, scene.world_from_base);
-    let limit = near_face.limit();
-    let bands = limit.bands.expect("the rule has bands");
-    let stage = scene.stage.as_ref().expect("the clinic has a stage");
-    let base = TimingLimits::from_robot(&scene.robot).expect("limits").with_stage(StageLimits {
-        index: scene.robot.dof(),
-        limit: DriveLimit { max_speed: stage.max_speed, max_accel: stage.max_accel },
-        axis: scene.world_from_base.rotation * stage.direction.into_inner(),
-    });
-    let deg = |a: [f64; 4], s: f64| -> Vec<f64> { a.iter().map(|v| v.to_radians()).chain([s]).collect() };
-    let motions = [
-        ("approach", vec![deg([0.0; 4], 0.0), deg([0.0; 4], 70.0)]),
-        ("swing", vec![deg([-30.0, 0.0, 30.0, 0.0], 30.0), deg([30.0, 0.0, -30.0, 0.0], 30.0)]),
-    ];
-    let mut spared_somewhere = false;
-    for (name, path) in motions {
-        let timed =
-            time_scale(world.space(), &path, &base.clone().with_body(limit.clone()), &TimingSettings::default())
-                .expect(name);
-        // Timed with every sample queried (the repairs follow the violations): the same.
-        let plain = BodySpeedLimit { bands: None, ..limit.clone() };
-        let timed_plain =
-            time_scale(world.space(), &path, &base.clone().with_body(plain), &TimingSettings::default()).expect(name);
-        assert_eq!((&timed.trajectory, &timed.report), (&timed_plain.trajectory, &timed_plain.report), "{name}");
-        for speed_up in [0.5, 1.0, 3.0] {
-            let trajectory = Trajectory::new(
-                timed.trajectory.times.iter().map(|t| t / speed_up).collect(),
-                timed.trajectory.configs.clone(),
-            )
-            .expect("a trajectory");
-            let (banded_calls, plain_calls) = (AtomicUsize::new(0), AtomicUsize::new(0));
-            let counted_near = |q: &[f64]| {
-                banded_calls.fetch_add(1, Ordering::Relaxed);
-                (bands.cap_near)(q)
-            };
-            let counted_cap = |q: &[f64]| {
-                plain_calls.fetch_add(1, Ordering::Relaxed);
-                (limit.cap)(q)
-            };
-            let counted_exact = |q: &[f64]| {
-                banded_calls.fetch_add(1, Ordering::Relaxed);
-                (limit.cap)(q)
-            };
-            let banded = BodySpeedLimit {
-                cap: &counted_exact,
-                bands: Some(CapBands { cap_near: &counted_near, ..bands }),
-                ..limit.clone()
-            };
-            let plain = BodySpeedLimit { cap: &counted_cap, bands: None, ..limit.clone() };
-            let with_bounds = evaluate(&trajectory, &base.clone().with_body(banded)).expect(name);
-            let every = evaluate(&trajectory, &base.clone().with_body(plain)).expect(name);
-            let (b, p) = (banded_calls.load(Ordering::Relaxed), plain_calls.load(Ordering::Relaxed));
-            assert_eq!(with_bounds, every, "{name} at {speed_up}x");
-            assert!(b <= p, "{name} at {speed_up}x: {b} queries with the bounds, {p} without");
-            let peak = every.peak_body_speed.as_ref().map_or(0.0, |p| p.ratio());
-            if speed_up == 3.0 {
-                assert!(peak > 1.0, "{name}: the caps are exceeded (peak {peak})");
-            }
-            if (name, speed_up) == ("approach", 1.0) {
-                // Straight at the face, the bound is nearly the distance itself: most samples
-                // are settled by it (the rule does not bind here, the stage's 40 mm/s does).
-                assert!(peak < 0.9 && 2 * b < p, "approach: {b} queries with the bounds, {p} without, peak {peak}");
-                spared_somewhere = true;
-            }
-            if (name, speed_up) == ("swing", 1.0) {
-                assert!(peak > 0.9, "swing: the rule binds (peak {peak})");
-            }
-        }
-    }
-    assert!(spared_somewhere);
 }

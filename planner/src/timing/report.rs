@@ -275,7 +275,8 @@ pub(crate) fn analyse(
             }
         }
         // The bounded intervals from the highest bound down, until no bound left reaches the
-        // peak or the tolerance (a bound made lower by a neighbour's query is taken again).
+        // peak or the tolerance; an interval whose bound a neighbour's query has since raised
+        // the cap of is judged by its cap as it is then.
         let mut open: Vec<(f64, usize)> = (0..n.saturating_sub(1))
             .filter_map(|k| match interval_cap(&caps, k) {
                 Some((cap, false)) => Some((speed[k] / cap, k)),
