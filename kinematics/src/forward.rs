@@ -176,6 +176,40 @@ pub fn lever_arms(robot: &Robot, tip_reach: f64) -> Vec<f64> {
     arms
 }
 
+/// A bound (mm) on the second derivative of the path of any point rigidly attached to the tip
+/// within `tip_reach` of the tip's origin (tool, held swab) along the straight-line motion in
+/// angle space `α(t) = α₀ + t·Δ`, `t ∈ [0, 1]`: `|d²p/dt²| ≤` the value, whatever `α₀`.
+///
+/// With it a rigid part's displacement between two states is bounded from their end poses:
+/// `f(t) = p(t) − p(0) − t (p(1) − p(0))` vanishes at both ends, so `f′` vanishes somewhere in
+/// between and `|f′| ≤ W`: every point moves at most `|t − s| (|p(1) − p(0)| + W)` from `s` to
+/// `t`, which for opposed bends (the chord short, the lever arms' sum long) is far less than
+/// [`lever_arms`]' bound.
+///
+/// Proof sketch. The point is `y₁`, with `y_j = t_j(α_j) + R_j(α_j) y_{j+1}` and `y_{n+1} = x`
+/// (`|x| ≤ tip_reach`): `R_j` turns by α_j about an axis fixed in the section's start frame, so
+/// `|R′v|, |R″v| ≤ |v|`; the section's end
+/// `t_j = S ∫₀¹ (sin(αu) e + cos(αu) z) du + d (sin α e + cos α z)` has `|t′| ≤ S/2 + d` and
+/// `|t″| ≤ S/3 + d`. Differentiating along the motion,
+/// `y_j″ = t_j″Δ_j² + R_j″Δ_j² y_{j+1} + 2 R_j′Δ_j y_{j+1}′ + R_j y_{j+1}″`; with `Y_j ≥ |y_j|`
+/// (`Σ_{k≥j} (S_k + d_k) + tip_reach`: a chord is never longer than its arc),
+/// `V_j = Σ_{k≥j} |Δ_k| (S_k/2 + d_k + Y_{k+1}) ≥ |y_j′|` (the lever arms) and
+/// `W_j = (S_j/3 + d_j + Y_{j+1}) Δ_j² + 2 |Δ_j| V_{j+1} + W_{j+1} ≥ |y_j″|`; the value is `W₁`.
+/// The insertion stage moves every point linearly in `t`: it adds nothing. `tests/lever_arm_bound.rs`
+/// checks the bound against second differences.
+pub fn rigid_path_curvature(robot: &Robot, tip_reach: f64, deltas: &[f64]) -> Result<f64, KinematicsError> {
+    robot.check_angle_count(deltas)?;
+    let (mut reach, mut speed, mut curvature) = (tip_reach, 0.0, 0.0);
+    for (s, d) in robot.sections().iter().zip(deltas).rev() {
+        let d = d.abs();
+        // `reach` is Y_{j+1}, `speed` V_{j+1}, `curvature` W_{j+1} here.
+        curvature += (s.arc_length / 3.0 + s.connector + reach) * d * d + 2.0 * d * speed;
+        speed += d * (0.5 * s.arc_length + s.connector + reach);
+        reach += s.straight_length();
+    }
+    Ok(curvature)
+}
+
 /// Unit z axis of a frame.
 #[inline]
 pub fn z_axis(frame: &Isometry3<f64>) -> Vector3<f64> {

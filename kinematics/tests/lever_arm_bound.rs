@@ -69,3 +69,74 @@ fn arms_are_the_distal_lengths_worked_by_hand() {
     // Without a tool the body radius is the reach beyond the backbone.
     assert!((forward::lever_arms(&robot, 0.0)[3] - (39.0 + 21.0)).abs() < 1e-12);
 }
+
+/// Points rigidly attached to the tip, out to `TIP_REACH`, as functions of the angles.
+fn tip_points(robot: &kinematics::Robot, q: &[f64]) -> Vec<Vector3<f64>> {
+    let tip = forward::base_from_tip(robot, q).unwrap();
+    [
+        Vector3::zeros(),
+        Vector3::new(0.0, 0.0, TIP_REACH),
+        Vector3::new(TIP_REACH * 0.6, 0.0, TIP_REACH * 0.8),
+        Vector3::new(0.0, -TIP_REACH, 0.0),
+        Vector3::new(-TIP_REACH * 0.48, TIP_REACH * 0.6, -TIP_REACH * 0.64),
+    ]
+    .iter()
+    .map(|p| (tip * nalgebra::Point3::from(*p)).coords)
+    .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// `rigid_path_curvature` bounds the second differences of tip-attached points along
+    /// straight motions in angle space, and with it the displacement between any two times
+    /// is within `|t − s| (chord + W)`.
+    #[test]
+    fn a_tip_point_path_curves_no_more_than_the_bound(
+        q in prop::array::uniform4(-1.48f64..1.48),
+        delta in prop::array::uniform4(-0.6f64..0.6),
+    ) {
+        let robot = support::cruciform();
+        let w = forward::rigid_path_curvature(&robot, TIP_REACH, &delta).unwrap();
+        let at = |t: f64| -> Vec<Vector3<f64>> {
+            let a: Vec<f64> = q.iter().zip(&delta).map(|(a, d)| a + t * d).collect();
+            tip_points(&robot, &a)
+        };
+        let h = 1e-3;
+        let n = 20;
+        let path: Vec<Vec<Vector3<f64>>> = (0..=n).map(|k| at(k as f64 / n as f64)).collect();
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let (m, c, p) = (at(t - h), &path[k], at(t + h));
+            for i in 0..c.len() {
+                let second = (p[i] - 2.0 * c[i] + m[i]).norm() / (h * h);
+                prop_assert!(second <= w * (1.0 + 1e-4) + 1e-6, "t {}: {} > bound {}", t, second, w);
+            }
+        }
+        for i in 0..path[0].len() {
+            let chord = (path[n][i] - path[0][i]).norm();
+            for a in 0..=n {
+                for b in a + 1..=n {
+                    let dt = (b - a) as f64 / n as f64;
+                    let moved = (path[b][i] - path[a][i]).norm();
+                    prop_assert!(moved <= dt * (chord + w) + 1e-9, "point {}: {} > {}", i, moved, dt * (chord + w));
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_curvature_bound_worked_by_hand() {
+    // Only the last section turns, by Δ: W = (S/3 + d + reach) Δ² (no distal speed).
+    let robot = support::cruciform();
+    let w = forward::rigid_path_curvature(&robot, 100.0, &[0.0, 0.0, 0.0, 0.5]).unwrap();
+    assert!((w - (50.0 / 3.0 + 14.0 + 100.0) * 0.25).abs() < 1e-12);
+    // The third and the fourth: W = (S/3 + d + 64 + 100) Δ₃² + 2 |Δ₃| V₄ + W₄,
+    // V₄ = (25 + 14 + 100) |Δ₄|.
+    let (d3, d4) = (0.2, -0.5);
+    let w4 = (50.0 / 3.0 + 14.0 + 100.0) * d4 * d4;
+    let expected = (50.0 / 3.0 + 10.0 + 64.0 + 100.0) * d3 * d3 + 2.0 * d3 * (139.0 * 0.5) + w4;
+    let got = forward::rigid_path_curvature(&robot, 100.0, &[0.0, 0.0, d3, d4]).unwrap();
+    assert!((got - expected).abs() < 1e-12, "{got} vs {expected}");
+    assert!(forward::rigid_path_curvature(&robot, 100.0, &[0.0; 3]).is_err());
+}

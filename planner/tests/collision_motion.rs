@@ -207,3 +207,54 @@ fn a_chain_of_motions_proves_each_exactly_as_the_check_of_that_motion_alone() {
     let (a, b) = (m.state(&[0.0; 4], 10.0).unwrap(), m.state(&[0.0; 4], 30.0).unwrap());
     assert_eq!(chain.check(&a, &b), m.check_motion(&a, &b, Some(&s), &rules, &MotionOptions::default()));
 }
+
+/// The points of the tool and the swab as the collision model poses them at `state` (the
+/// second method): each capsule's segment, its ends and three points between (points fixed to
+/// the tip frame).
+fn rigid_points(m: &CollisionModel, state: &State, swab: &Swab) -> Vec<nalgebra::Point3<f64>> {
+    m.capsules(state, Some(swab))
+        .into_iter()
+        .filter(|c| matches!(c.part, PartId::Tool | PartId::SwabShaft | PartId::SwabTip))
+        .flat_map(|c| (0..=4).map(move |k| c.a + (c.b - c.a) * (f64::from(k) / 4.0)))
+        .collect()
+}
+
+/// The tool's and the swab's bound (`DisplacementBound::rigid_between`: their chord between
+/// the motion's ends and how far their paths can curve) covers how far any of their points
+/// moves between any two times of random motions (the model's own posing along the motion),
+/// never exceeds the lever arms' bound, and for bends against each other (a stroke's kind of
+/// motion) is several times under it.
+#[test]
+fn the_tool_and_swab_move_no_farther_than_their_bound() {
+    use rand::{RngExt, SeedableRng};
+    let m = stage_model(vec![]);
+    let s = swab();
+    let bound = DisplacementBound::new(&m, Some(&s));
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let n = 16;
+    for case in 0..300 {
+        let a: Vec<f64> = (0..4).map(|_| rng.random_range(-1.3..1.3)).collect();
+        let span = if case % 2 == 0 { 0.05 } else { 0.4 };
+        let b: Vec<f64> = a.iter().map(|x| (x + rng.random_range(-span..span)).clamp(-1.48, 1.48)).collect();
+        let (from, to) =
+            (m.state(&a, rng.random_range(-10.0..50.0)).unwrap(), m.state(&b, rng.random_range(0.0..50.0)).unwrap());
+        let rigid = bound.rigid_between(&m, &from, &to);
+        assert!(rigid <= bound.between(&from, &to) + 1e-12, "case {case}");
+        let points: Vec<_> =
+            (0..=n).map(|k| rigid_points(&m, &State::lerp(&from, &to, f64::from(k) / f64::from(n)), &s)).collect();
+        for i in 0..=n as usize {
+            for j in i + 1..=n as usize {
+                let share = (j - i) as f64 / f64::from(n);
+                let moved = points[i].iter().zip(&points[j]).map(|(p, q)| (q - p).norm()).fold(0.0, f64::max);
+                assert!(
+                    moved <= share * rigid + 1e-9,
+                    "case {case}: {moved} mm over {share} of a motion bounded by {rigid}"
+                );
+            }
+        }
+    }
+    // Sections 1 and 3 bend in one plane (2 and 4 in the other).
+    let (a, b) = (m.state(&[0.1, 0.0, -0.1, 0.0], 20.0).unwrap(), m.state(&[0.12, 0.0, -0.12, 0.0], 20.0).unwrap());
+    let (rigid, arms) = (bound.rigid_between(&m, &a, &b), bound.between(&a, &b));
+    assert!(3.0 * rigid < arms, "opposed bends: {rigid} mm against the lever arms' {arms} mm");
+}

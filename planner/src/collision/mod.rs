@@ -8,7 +8,8 @@
 //! - `segment_triangle`: a segment's distance to a triangle in closed form (a head mesh's leaf test);
 //! - `allowed`: per-step allowed contacts and the margin;
 //! - `model`: the collision model ([`CollisionModel`]), its states, `in_collision`, `keeps_margin` and `clearance`;
-//! - `displacement`: how far any robot or swab point can move between two states;
+//! - `displacement`: how far any robot or swab point can move between two states (and the tool's and the
+//!   swab's tighter bound);
 //! - `motion`: the certified (clearance-stepped) motion check, and chains of motions sharing their ends (`MotionChain`);
 //! - `scene_model`: the model of a loaded scene.
 //!

@@ -7,8 +7,9 @@
 //! `relative(q, q') ≤ c_self − m`, and an allowed pair with slack `s = allowance + d` certifies
 //! `D ≤ s` (a penetration deepens by at most the displacement). In the motion parameter
 //! `t ∈ [0, 1]` the state at `t` covers `[t − ρ, t + ρ]` with
-//! `ρ = min((c_obs − m)/D₁, (c_self − m)/R₁, s/D₁)`, `D₁`/`R₁` being the bounds over the whole
-//! motion.
+//! `ρ = min((c_obs − m)/D₁, (c_self − m)/R₁, s/A₁)`, `D₁`/`R₁` being the bounds over the whole
+//! motion and `A₁` the bound of the allowed pairs' parts: [`DisplacementBound::rigid_between`]
+//! when those are all the tool's or the swab's (they move with the tip), else `D₁`.
 //!
 //! **Algorithm.** Check both ends; keep a stack of uncovered gaps (initially what the ends
 //! leave); take the leftmost gap, check its midpoint, and replace the gap by what that state's
@@ -26,6 +27,7 @@
 use super::allowed::AllowedContacts;
 use super::displacement::DisplacementBound;
 use super::model::{Clearance, CollisionModel, Pair, State};
+use super::parts::PartId;
 use super::swab::Swab;
 
 /// Options of [`CollisionModel::check_motion`].
@@ -112,6 +114,8 @@ pub struct MotionChain<'a> {
     allowed: &'a AllowedContacts,
     options: MotionOptions,
     bound: DisplacementBound,
+    /// Whether every allowed contact is of the tool or the swab (parts rigid with the tip).
+    rigid_allowed: bool,
     /// The last motion's end and its clearance.
     end: Option<(State, Clearance)>,
 }
@@ -130,13 +134,19 @@ impl<'a> MotionChain<'a> {
         allowed: &'a AllowedContacts,
         options: MotionOptions,
     ) -> Self {
-        Self { model, attached, allowed, options, bound: DisplacementBound::new(model, attached), end: None }
+        let rigid_allowed =
+            allowed.entries().iter().all(|e| matches!(e.part, PartId::Tool | PartId::SwabShaft | PartId::SwabTip));
+        let bound = DisplacementBound::new(model, attached);
+        Self { model, attached, allowed, options, bound, rigid_allowed, end: None }
     }
 
     /// Checks the straight-line motion from `from` to `to` (see [`CollisionModel::check_motion`]).
     pub fn check(&mut self, from: &State, to: &State) -> MotionCheck {
         let (model, attached, allowed) = (self.model, self.attached, self.allowed);
         let (d1, r1) = (self.bound.between(from, to), self.bound.relative(from, to));
+        // Only the allowed pairs' parts move their slack: the tool's and the swab's bound when
+        // those are all the table allows (the strokes: the swab's tip on the tissue).
+        let d_allowed = if self.rigid_allowed { self.bound.rigid_between(model, from, to) } else { d1 };
         let m = allowed.margin();
         let per = |slack: f64, over: f64| if over > 0.0 { slack / over } else { f64::INFINITY };
         let mut out = MotionCheck { free: false, min_clearance: f64::INFINITY, checks: 0, failure: None };
@@ -160,7 +170,7 @@ impl<'a> MotionChain<'a> {
                     clearance: Some(c.clone()),
                 }));
             }
-            Ok(per(c.obstacle_distance - m, d1).min(per(c.self_distance - m, r1)).min(per(c.allowed_slack, d1)))
+            Ok(per(c.obstacle_distance - m, d1).min(per(c.self_distance - m, r1)).min(per(c.allowed_slack, d_allowed)))
         };
         let start = match self.end.take() {
             Some((s, c)) if same_state(&s, from) => c,
