@@ -145,8 +145,12 @@ impl<'a> MotionChain<'a> {
         let (model, attached, allowed) = (self.model, self.attached, self.allowed);
         let (d1, r1) = (self.bound.between(from, to), self.bound.relative(from, to));
         // Only the allowed pairs' parts move their slack: the tool's and the swab's bound when
-        // those are all the table allows (the strokes: the swab's tip on the tissue).
-        let d_allowed = if self.rigid_allowed { self.bound.rigid_between(model, from, to) } else { d1 };
+        // those are all the table allows (the strokes: the swab's tip on the tissue), computed
+        // once a state's slack would bind with the lever arms' bound (it is at most that one,
+        // so where the slack does not bind with it, it does not with the tighter one either).
+        let rigid = std::cell::OnceCell::new();
+        let d_allowed =
+            || *rigid.get_or_init(|| if self.rigid_allowed { self.bound.rigid_between(model, from, to) } else { d1 });
         let m = allowed.margin();
         let per = |slack: f64, over: f64| if over > 0.0 { slack / over } else { f64::INFINITY };
         let mut out = MotionCheck { free: false, min_clearance: f64::INFINITY, checks: 0, failure: None };
@@ -170,7 +174,11 @@ impl<'a> MotionChain<'a> {
                     clearance: Some(c.clone()),
                 }));
             }
-            Ok(per(c.obstacle_distance - m, d1).min(per(c.self_distance - m, r1)).min(per(c.allowed_slack, d_allowed)))
+            let cover = per(c.obstacle_distance - m, d1).min(per(c.self_distance - m, r1));
+            if per(c.allowed_slack, d1) >= cover {
+                return Ok(cover);
+            }
+            Ok(cover.min(per(c.allowed_slack, d_allowed())))
         };
         let start = match self.end.take() {
             Some((s, c)) if same_state(&s, from) => c,
