@@ -104,20 +104,20 @@ proptest! {
         let h = 1e-3;
         let n = 20;
         let path: Vec<Vec<Vector3<f64>>> = (0..=n).map(|k| at(k as f64 / n as f64)).collect();
-        for k in 0..=n {
+        for (k, c) in path.iter().enumerate() {
             let t = k as f64 / n as f64;
-            let (m, c, p) = (at(t - h), &path[k], at(t + h));
-            for i in 0..c.len() {
-                let second = (p[i] - 2.0 * c[i] + m[i]).norm() / (h * h);
+            let (m, p) = (at(t - h), at(t + h));
+            for ((m, c), p) in m.iter().zip(c).zip(&p) {
+                let second = (p - 2.0 * c + m).norm() / (h * h);
                 prop_assert!(second <= w * (1.0 + 1e-4) + 1e-6, "t {}: {} > bound {}", t, second, w);
             }
         }
         for i in 0..path[0].len() {
             let chord = (path[n][i] - path[0][i]).norm();
-            for a in 0..=n {
-                for b in a + 1..=n {
+            for (a, from) in path.iter().enumerate() {
+                for (b, to) in path.iter().enumerate().skip(a + 1) {
                     let dt = (b - a) as f64 / n as f64;
-                    let moved = (path[b][i] - path[a][i]).norm();
+                    let moved = (to[i] - from[i]).norm();
                     prop_assert!(moved <= dt * (chord + w) + 1e-9, "point {}: {} > {}", i, moved, dt * (chord + w));
                 }
             }
