@@ -27,6 +27,21 @@ use super::model::{CollisionModel, State};
 use super::swab::Swab;
 use crate::timing::{capsule_displacement, TipCapsule};
 
+/// The capsules of the tool and of the held swab in the tip frame (empty with neither): the
+/// parts that move rigidly with the tip.
+pub fn tip_rigid_capsules(model: &CollisionModel, attached: Option<&Swab>) -> Vec<TipCapsule> {
+    let env = model.envelope();
+    let tip_from_tool: Isometry3<f64> = *env.tip_from_tool();
+    let mut out = Vec::with_capacity(3);
+    if env.tool_reach() > 0.0 {
+        out.push((Point3::origin(), Point3::from(tip_from_tool.translation.vector), env.tool_radius()));
+    }
+    if let Some(s) = attached {
+        out.extend(s.capsules_in_tool().into_iter().map(|(a, b, r)| (tip_from_tool * a, tip_from_tool * b, r)));
+    }
+    out
+}
+
 /// Lever arms (mm/rad) for one robot with one (or no) attached swab.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DisplacementBound {
@@ -43,14 +58,7 @@ impl DisplacementBound {
         let env = model.envelope();
         let swab = attached.map_or(0.0, |s| s.reach_from(env.tip_from_tool()));
         let reach = model.robot().max_body_radius().max(env.tool_reach()).max(swab);
-        let tip_from_tool: Isometry3<f64> = *env.tip_from_tool();
-        let mut rigid = Vec::with_capacity(3);
-        if env.tool_reach() > 0.0 {
-            rigid.push((Point3::origin(), Point3::from(tip_from_tool.translation.vector), env.tool_radius()));
-        }
-        if let Some(s) = attached {
-            rigid.extend(s.capsules_in_tool().into_iter().map(|(a, b, r)| (tip_from_tool * a, tip_from_tool * b, r)));
-        }
+        let rigid = tip_rigid_capsules(model, attached);
         let rigid_reach = rigid.iter().map(|(a, b, r)| a.coords.norm().max(b.coords.norm()) + r).fold(0.0, f64::max);
         Self { arms: lever_arms(model.robot(), reach), reach, rigid, rigid_reach }
     }

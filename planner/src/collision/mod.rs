@@ -30,7 +30,7 @@ mod swab;
 pub(crate) mod world;
 
 pub use allowed::{AllowedContact, AllowedContacts};
-pub use displacement::DisplacementBound;
+pub use displacement::{tip_rigid_capsules, DisplacementBound};
 pub use envelope::{BodyCapsule, Envelope};
 pub use model::{Clearance, CollisionModel, InsertionStage, ModelConfig, Other, Pair, State};
 pub use motion::{FailureReason, MotionChain, MotionCheck, MotionFailure, MotionOptions};

@@ -20,7 +20,7 @@
 
 use nalgebra::{Isometry3, Point3};
 
-use crate::collision::{CollisionModel, State, Swab};
+use crate::collision::{tip_rigid_capsules, CollisionModel, State, Swab};
 use crate::geometry::Rig;
 use crate::timing::{BodySpeedLimit, CapBands, CapNear, TipCapsule, DEFAULT_MOUTH_TIP_SPEED};
 use crate::validity::CollisionValidity;
@@ -87,16 +87,9 @@ impl NearFace {
 /// The capsules of the tool and of the held swab (or part of it) in the tip frame: what the
 /// rule caps. Without a tool, the tip face's centre.
 pub fn capped_body(model: &CollisionModel, swab: Option<&Swab>) -> Vec<TipCapsule> {
-    let envelope = model.envelope();
-    let tip_from_tool: Isometry3<f64> = *envelope.tip_from_tool();
-    let mut out = Vec::with_capacity(3);
-    if envelope.tool_reach() > 0.0 {
-        out.push((Point3::origin(), Point3::from(tip_from_tool.translation.vector), envelope.tool_radius()));
-    } else {
-        out.push((Point3::origin(), Point3::origin(), 0.0));
-    }
-    if let Some(s) = swab {
-        out.extend(s.capsules_in_tool().into_iter().map(|(a, b, r)| (tip_from_tool * a, tip_from_tool * b, r)));
+    let mut out = tip_rigid_capsules(model, swab);
+    if model.envelope().tool_reach() <= 0.0 {
+        out.insert(0, (Point3::origin(), Point3::origin(), 0.0));
     }
     out
 }

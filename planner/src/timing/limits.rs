@@ -218,27 +218,15 @@ impl TimingLimits<'_> {
         qs: &[Q],
         poses: &[Option<Isometry3<f64>>],
     ) -> Result<Vec<Option<f64>>, TimingError> {
-        let Some(body) = self.body.as_ref() else { return Ok(vec![None; qs.len()]) };
-        let Some(bands) = body.bands else { return qs.iter().map(|q| self.body_cap(q.as_ref())).collect() };
-        let mut anchor: Option<(Isometry3<f64>, f64, f64)> = None;
-        let mut caps = Vec::with_capacity(qs.len());
-        for (q, pose) in qs.iter().zip(poses) {
-            if let (Some((at, lower, upper)), Some(pose)) = (&anchor, pose) {
-                let moved = capsule_displacement(&body.capsules, at, pose);
-                if upper + moved <= bands.floor_within - ROOM {
-                    caps.push(Some(body.floor));
-                    continue;
-                }
-                if lower - moved >= bands.none_beyond + ROOM {
-                    caps.push(None);
-                    continue;
-                }
-            }
-            let near = (bands.cap_near)(q.as_ref());
-            caps.push(self.checked_body_cap(near.cap)?);
-            anchor = pose.map(|p| (p, near.lower, near.upper));
-        }
-        Ok(caps)
+        // Nothing settled by a bound: every cap exact.
+        let caps = self.body_caps_bounded(qs, poses, |_, _| false)?;
+        Ok(caps
+            .into_iter()
+            .map(|c| match c {
+                SampleCap::Exact(cap) => cap,
+                SampleCap::AtLeast(_) => unreachable!("no bound settles a cap here"),
+            })
+            .collect())
     }
 
     /// As [`Self::body_caps`], except that a configuration whose cap the bands' distance bound
